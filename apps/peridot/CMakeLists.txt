@@ -1,0 +1,2 @@
+add_executable(peridot main.cpp)
+target_link_libraries(peridot PRIVATE peridot_core CLI11::CLI11)

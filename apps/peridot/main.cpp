@@ -1,0 +1,56 @@
+// peridot: the command line. run, check; --help, --version.
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <cstdio>
+#include <exception>
+
+#include "peridot/core/error.hpp"
+#include "peridot/run/simulation.hpp"
+#include "peridot/version.hpp"
+
+namespace {
+void on_signal(int) {
+  peridot::g_stop_requested.store(true);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Peridot: peridynamics for fracture, fragmentation and impact"};
+  app.set_version_flag("--version", std::string("peridot ") + peridot::kVersion);
+  app.require_subcommand(1);
+
+  std::string deck;
+  peridot::RunOptions opts;
+  std::string out_dir;
+  auto* run = app.add_subcommand("run", "Run a simulation deck");
+  run->add_option("deck", deck, "Input deck (YAML)")->required();
+  run->add_option("-o,--output", out_dir, "Output folder (overrides output.directory)");
+  run->add_option("-t,--threads", opts.threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::PositiveNumber);
+  run->add_flag("-q,--quiet", opts.quiet, "No progress or messages on stderr");
+
+  auto* check = app.add_subcommand("check", "Validate a deck and print the model's size");
+  check->add_option("deck", deck, "Input deck (YAML)")->required();
+  check->add_option("-t,--threads", opts.threads, "OpenMP threads")->check(CLI::PositiveNumber);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  if (!out_dir.empty()) opts.output_dir = out_dir;
+
+  try {
+    if (*check) return peridot::check_deck(deck, opts);
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    return peridot::run_deck(deck, opts);
+  } catch (const peridot::InputError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "peridot: error: %s\n", e.what());
+    return 1;
+  }
+}

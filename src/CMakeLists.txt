@@ -1,0 +1,27 @@
+configure_file(peridot/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/peridot/version.hpp @ONLY)
+
+add_library(peridot_core
+  peridot/core/error.cpp
+  peridot/core/timer.cpp
+  peridot/geometry/shape.cpp
+  peridot/geometry/lattice.cpp
+  peridot/neighbor/families.cpp
+  peridot/model/model.cpp
+  peridot/material/pmb.cpp
+  peridot/material/registry.cpp
+  peridot/damage/precrack.cpp
+  peridot/loading/expression.cpp
+  peridot/loading/loads.cpp
+  peridot/config/reader.cpp
+  peridot/config/deck.cpp
+  peridot/problem/problem.cpp
+  peridot/solver/explicit.cpp
+  peridot/output/vtu.cpp
+  peridot/output/history.cpp
+  peridot/run/simulation.cpp
+)
+target_include_directories(peridot_core PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}
+  ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(peridot_core PUBLIC
+  OpenMP::OpenMP_CXX fmt::fmt yaml-cpp muparser::muparser nlohmann_json::nlohmann_json)

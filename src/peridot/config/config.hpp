@@ -1,0 +1,108 @@
+#pragma once
+// The typed configuration of a run: what the deck says, checked and with every default filled
+// in. Each entry keeps the location of its definition so that later stages (an empty block, a
+// node set that selects nothing) can still name the file, line and key.
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "peridot/core/error.hpp"
+#include "peridot/core/vec3.hpp"
+#include "peridot/geometry/shape.hpp"
+#include "peridot/material/material.hpp"
+
+namespace peridot::config {
+
+struct Discretization {
+  double spacing = 0;
+  double horizon_factor = 3.015;
+  std::optional<double> horizon;  // overrides horizon_factor * spacing
+  double jitter = 0;              // fraction of the spacing
+  std::uint64_t seed = 1;
+};
+
+struct Block {
+  std::string name;
+  std::string material;
+  geometry::ShapePtr shape;              // lattice-filled shape, or
+  std::optional<std::string> node_file;  // a node file (path resolved against the deck's folder)
+  long node_file_block = -1;             // keep only this block column of the file; -1: all
+  double spacing = 0;                    // resolved (block override or global)
+  double horizon = 0;                    // resolved
+  SourceLoc loc;
+};
+
+struct Precrack {
+  Vec3 corner, edge1, edge2;  // the parallelogram corner + a edge1 + b edge2, a, b in [0, 1]
+  SourceLoc loc;
+};
+
+struct NodeSet {
+  std::string name;
+  std::vector<std::string> blocks;  // empty: every block
+  geometry::ShapePtr region;        // null: the whole of the blocks
+  SourceLoc loc;
+};
+
+// What a condition applies to: a node set or a whole block.
+struct Target {
+  std::string node_set;
+  std::string block;
+};
+
+struct InitialCondition {
+  enum class Kind { Velocity, Displacement };
+  Kind kind = Kind::Velocity;
+  Target target;
+  std::array<std::string, 3> expr;  // expressions of x, y, z
+  SourceLoc loc;
+};
+
+struct BoundaryCondition {
+  enum class Kind { Velocity, Displacement, BodyForce };
+  Kind kind = Kind::Velocity;
+  Target target;
+  std::array<std::optional<std::string>, 3> expr;  // per component; absent: not prescribed
+  SourceLoc loc;
+};
+
+struct Solver {
+  std::string type = "explicit";
+  std::optional<double> final_time, time_step;
+  std::optional<long> steps;
+  double safety_factor = 0.8;
+  SourceLoc loc;
+};
+
+struct Output {
+  std::string directory = "out";
+  long fields_every = 100;
+  long history_every = 10;
+};
+
+struct Config {
+  std::string file;                // the deck's path as given
+  std::filesystem::path base_dir;  // its folder: relative paths in the deck resolve here
+  Discretization discretization;
+  std::vector<Block> blocks;
+  std::vector<MaterialParams> materials;
+  std::vector<Precrack> precracks;
+  std::vector<NodeSet> node_sets;
+  std::vector<InitialCondition> initial_conditions;
+  std::vector<BoundaryCondition> boundary_conditions;
+  Solver solver;
+  Output output;
+  std::string resolved_yaml;  // the deck with every default filled in
+
+  const MaterialParams& material(const std::string& name) const;
+};
+
+// Parses and checks a deck. Throws InputError naming file, line and key.
+Config load_deck(const std::string& path);
+Config parse_deck(const std::string& yaml_text, const std::string& file_name,
+                  const std::filesystem::path& base_dir);
+
+}  // namespace peridot::config

@@ -1,0 +1,502 @@
+// The deck: YAML text -> typed Config. Every key is documented in docs/input-reference.md.
+#include <fmt/format.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "peridot/config/config.hpp"
+#include "peridot/config/reader.hpp"
+#include "peridot/loading/expression.hpp"
+
+namespace peridot::config {
+
+namespace {
+
+const std::vector<std::string> kShapeKeys = {"box", "cylinder", "sphere", "union", "difference"};
+
+geometry::ShapePtr parse_shape_node(const YAML::Node& node, const std::string& path,
+                                    const std::string* file, YAML::Node out);
+
+// A shape is a map with exactly one shape key: {box: {...}}.
+geometry::ShapePtr parse_shape_entry(const MapReader& r, const std::string& key) {
+  const YAML::Node v = r.node()[key];
+  YAML::Node out(YAML::NodeType::Map);
+  r.record(key, out);
+  const std::string path = r.key_path(key);
+  const std::string* file = r.file();
+  if (key == "box") {
+    MapReader b(v, path, file, r.out()[key], {"min", "max"});
+    const Vec3 lo = b.vec3("min"), hi = b.vec3("max");
+    for (int d = 0; d < 3; ++d)
+      if (!(hi[d] > lo[d]))
+        b.fail("max", fmt::format("box max must exceed min in every component ({} <= {} in "
+                                  "component {})",
+                                  hi[d], lo[d], d));
+    return std::make_shared<geometry::Box>(lo, hi);
+  }
+  if (key == "cylinder") {
+    MapReader c(v, path, file, r.out()[key], {"base", "axis", "radius", "inner_radius", "length"});
+    const Vec3 base = c.vec3("base"), axis = c.vec3("axis");
+    if (norm(axis) == 0) c.fail("axis", "axis must not be the zero vector");
+    const double radius = c.positive("radius");
+    const double inner = c.number("inner_radius", 0.0);
+    if (inner < 0 || inner >= radius)
+      c.fail("inner_radius",
+             fmt::format("expected 0 <= inner_radius < radius ({}), got {}", radius, inner));
+    const double length = c.positive("length");
+    return std::make_shared<geometry::Cylinder>(base, axis, radius, inner, length);
+  }
+  if (key == "sphere") {
+    MapReader s(v, path, file, r.out()[key], {"center", "radius"});
+    return std::make_shared<geometry::Sphere>(s.vec3("center"), s.positive("radius"));
+  }
+  // union / difference: a list of shapes
+  if (!v.IsSequence() || v.size() == 0)
+    throw InputError(location_of(v, file, path), "expected a list of shapes");
+  if (key == "difference" && v.size() != 2)
+    throw InputError(
+        location_of(v, file, path),
+        fmt::format("difference takes exactly two shapes [A, B] (A minus B), got {}", v.size()));
+  YAML::Node seq(YAML::NodeType::Sequence);
+  std::vector<geometry::ShapePtr> parts;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    YAML::Node o(YAML::NodeType::Map);
+    parts.push_back(parse_shape_node(v[i], fmt::format("{}[{}]", path, i), file, o));
+    seq.push_back(o);
+  }
+  r.record(key, seq);
+  if (key == "difference") return std::make_shared<geometry::Difference>(parts[0], parts[1]);
+  return std::make_shared<geometry::Union>(std::move(parts));
+}
+
+geometry::ShapePtr parse_shape_node(const YAML::Node& node, const std::string& path,
+                                    const std::string* file, YAML::Node out) {
+  MapReader r(node, path, file, out, kShapeKeys);
+  if (node.size() != 1)
+    throw InputError(r.loc(),
+                     "a shape is a map with exactly one of: box, cylinder, sphere, "
+                     "union, difference");
+  return parse_shape_entry(r, node.begin()->first.Scalar());
+}
+
+// The optional single shape key of a map that also has other keys (node sets).
+geometry::ShapePtr optional_shape(const MapReader& r) {
+  std::string found;
+  for (const auto& k : kShapeKeys)
+    if (r.has(k)) {
+      if (!found.empty())
+        r.fail(k, fmt::format("only one shape may be given here ('{}' and '{}')", found, k));
+      found = k;
+    }
+  if (found.empty()) return nullptr;
+  return parse_shape_entry(r, found);
+}
+
+void check_expression(const MapReader& r, const YAML::Node& at, const std::string& key,
+                      const std::string& text) {
+  try {
+    Expression e(text);
+  } catch (const std::invalid_argument& err) {
+    throw InputError(location_of(at, r.file(), r.key_path(key)),
+                     fmt::format("expression '{}' does not parse: {} (variables: x, y, z, t)", text,
+                                 err.what()));
+  }
+}
+
+// Three expressions: a list [ex, ey, ez] (numbers or strings).
+std::array<std::string, 3> expression_list(const MapReader& r, const std::string& key) {
+  const YAML::Node v = r.node()[key];
+  if (!v.IsSequence() || v.size() != 3) r.fail(key, "expected a list of 3 expressions [x, y, z]");
+  std::array<std::string, 3> e;
+  YAML::Node rec(YAML::NodeType::Sequence);
+  rec.SetStyle(YAML::EmitterStyle::Flow);
+  for (std::size_t d = 0; d < 3; ++d) {
+    e[d] = r.expression_text(v[d], key);
+    check_expression(r, v[d], key, e[d]);
+    rec.push_back(e[d]);
+  }
+  r.record(key, rec);
+  return e;
+}
+
+// Per-component expressions: a map {x: .., y: .., z: ..} (any subset) or a list of 3.
+std::array<std::optional<std::string>, 3> component_expressions(const MapReader& r,
+                                                                const std::string& key) {
+  std::array<std::optional<std::string>, 3> e;
+  const YAML::Node v = r.node()[key];
+  if (v.IsSequence()) {
+    const auto all = expression_list(r, key);
+    for (int d = 0; d < 3; ++d) e[d] = all[d];
+    return e;
+  }
+  MapReader m = r.map(key, {"x", "y", "z"});
+  const char* names[3] = {"x", "y", "z"};
+  for (int d = 0; d < 3; ++d)
+    if (m.has(names[d])) {
+      const YAML::Node c = m.node()[names[d]];
+      e[d] = m.expression_text(c, names[d]);
+      check_expression(m, c, names[d], *e[d]);
+      m.record(names[d], YAML::Node(*e[d]));
+    }
+  if (!e[0] && !e[1] && !e[2]) r.fail(key, "give at least one component (x, y or z)");
+  return e;
+}
+
+Target parse_target(const MapReader& r) {
+  Target t;
+  if (r.has("node_set")) t.node_set = r.string("node_set");
+  if (r.has("block")) t.block = r.string("block");
+  if (t.node_set.empty() == t.block.empty())
+    throw InputError(r.loc(), "give exactly one of 'node_set' or 'block'");
+  return t;
+}
+
+template <class T>
+std::vector<std::string> names_of(const std::vector<T>& v) {
+  std::vector<std::string> n;
+  for (const auto& x : v) n.push_back(x.name);
+  return n;
+}
+
+void check_target(const Config& c, const Target& t, const SourceLoc& loc) {
+  if (!t.node_set.empty()) {
+    const auto names = names_of(c.node_sets);
+    if (std::find(names.begin(), names.end(), t.node_set) == names.end())
+      throw InputError(loc, fmt::format("no node set named '{}'{}", t.node_set,
+                                        did_you_mean(t.node_set, names)));
+  } else {
+    const auto names = names_of(c.blocks);
+    if (std::find(names.begin(), names.end(), t.block) == names.end())
+      throw InputError(loc,
+                       fmt::format("no block named '{}'{}", t.block, did_you_mean(t.block, names)));
+  }
+}
+
+YAML::Node sequence_at(const MapReader& top, const std::string& key) {
+  if (!top.has(key)) return YAML::Node(YAML::NodeType::Sequence);
+  const YAML::Node v = top.node()[key];
+  if (!v.IsSequence())
+    throw InputError(top.loc(key), "expected a list (entries starting with '-')");
+  return v;
+}
+
+}  // namespace
+
+const MaterialParams& Config::material(const std::string& name) const {
+  for (const auto& m : materials)
+    if (m.name == name) return m;
+  throw std::out_of_range("no material " + name);
+}
+
+Config parse_deck(const std::string& yaml_text, const std::string& file_name,
+                  const std::filesystem::path& base_dir) {
+  Config c;
+  c.file = file_name;
+  c.base_dir = base_dir;
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(SourceLoc{file_name, e.mark.line + 1, e.mark.column + 1, ""},
+                     fmt::format("malformed YAML: {}", e.msg));
+  }
+  if (!root.IsDefined() || root.IsNull())
+    throw InputError(SourceLoc{file_name, 0, 0, ""}, "the deck is empty");
+  YAML::Node out(YAML::NodeType::Map);
+  const std::string* file = &c.file;
+  MapReader top(root, "", file, out,
+                {"title", "discretization", "blocks", "materials", "precracks", "node_sets",
+                 "initial_conditions", "boundary_conditions", "solver", "output"});
+  if (top.has("title")) top.string("title");
+
+  // discretization
+  {
+    MapReader d =
+        top.map("discretization", {"spacing", "horizon_factor", "horizon", "jitter", "seed"});
+    c.discretization.spacing = d.positive("spacing");
+    c.discretization.horizon_factor = d.positive("horizon_factor", 3.015);
+    c.discretization.horizon = d.optional_positive("horizon");
+    c.discretization.jitter = d.number("jitter", 0.0);
+    if (c.discretization.jitter < 0 || c.discretization.jitter >= 0.5)
+      d.fail("jitter", fmt::format("expected a fraction of the spacing in [0, 0.5), got {}",
+                                   c.discretization.jitter));
+    c.discretization.seed = static_cast<std::uint64_t>(d.integer("seed", 1, 0));
+  }
+
+  // materials
+  {
+    if (!top.has("materials")) top.fail("materials", "required key is missing (expected a map)");
+    const YAML::Node& mats = top.node()["materials"];
+    if (!mats.IsMap() || mats.size() == 0)
+      throw InputError(top.loc("materials"), "expected a map of named materials");
+    YAML::Node mout(YAML::NodeType::Map);
+    top.record("materials", mout);
+    for (auto it = mats.begin(); it != mats.end(); ++it) {
+      const std::string name = it->first.Scalar();
+      YAML::Node o(YAML::NodeType::Map);
+      top.out()["materials"][name] = o;
+      MapReader m(it->second, "materials." + name, file, top.out()["materials"][name],
+                  {"model", "density", "bulk_modulus", "youngs_modulus", "shear_modulus",
+                   "poissons_ratio", "failure"});
+      MaterialParams p;
+      p.name = name;
+      p.loc = m.loc();
+      p.model = m.string("model");
+      const auto models = material_models();
+      if (std::find(models.begin(), models.end(), p.model) == models.end()) {
+        std::string known;
+        for (const auto& k : models) known += (known.empty() ? "" : ", ") + k;
+        m.fail("model", fmt::format("unknown material model '{}'{}; known: {}", p.model,
+                                    did_you_mean(p.model, models), known));
+      }
+      p.density = m.positive("density");
+      p.bulk_modulus = m.optional_positive("bulk_modulus");
+      p.youngs_modulus = m.optional_positive("youngs_modulus");
+      p.shear_modulus = m.optional_positive("shear_modulus");
+      p.poissons_ratio = m.optional_number("poissons_ratio");
+      if (p.poissons_ratio && !(*p.poissons_ratio > -1.0 && *p.poissons_ratio < 0.5))
+        m.fail("poissons_ratio",
+               fmt::format("expected a value in (-1, 0.5), got {}", *p.poissons_ratio));
+      if (m.has("failure")) {
+        MapReader f = m.map("failure", {"critical_stretch", "fracture_energy"});
+        const bool s = f.has("critical_stretch"), g = f.has("fracture_energy");
+        if (s == g)
+          throw InputError(f.loc(),
+                           "give exactly one of critical_stretch or "
+                           "fracture_energy");
+        p.failure.kind =
+            s ? FailureParams::Kind::CriticalStretch : FailureParams::Kind::FractureEnergy;
+        p.failure.value = f.positive(s ? "critical_stretch" : "fracture_energy");
+      }
+      c.materials.push_back(std::move(p));
+    }
+  }
+
+  // blocks
+  {
+    const YAML::Node blocks = sequence_at(top, "blocks");
+    if (blocks.size() == 0) top.fail("blocks", "required: a list of at least one block");
+    YAML::Node seq(YAML::NodeType::Sequence);
+    std::set<std::string> seen;
+    for (std::size_t i = 0; i < blocks.size(); ++i) {
+      YAML::Node o(YAML::NodeType::Map);
+      MapReader b(blocks[i], fmt::format("blocks[{}]", i), file, o,
+                  {"name", "material", "shape", "nodes", "spacing", "horizon"});
+      Block blk;
+      blk.loc = b.loc();
+      blk.name = b.string("name");
+      blk.loc.key = "blocks." + blk.name;
+      if (!seen.insert(blk.name).second)
+        b.fail("name", fmt::format("a block named '{}' is already defined", blk.name));
+      blk.material = b.string("material");
+      const auto mats = names_of(c.materials);
+      if (std::find(mats.begin(), mats.end(), blk.material) == mats.end())
+        b.fail("material", fmt::format("no material named '{}'{}", blk.material,
+                                       did_you_mean(blk.material, mats)));
+      if (b.has("shape") == b.has("nodes"))
+        throw InputError(b.loc(), "give exactly one of 'shape' or 'nodes' for a block");
+      if (b.has("shape")) {
+        YAML::Node so(YAML::NodeType::Map);
+        o["shape"] = so;
+        blk.shape = parse_shape_node(b.node()["shape"], b.key_path("shape"), file, o["shape"]);
+      } else {
+        MapReader n = b.map("nodes", {"file", "block_id"});
+        const std::string rel = n.string("file");
+        const std::filesystem::path p(rel);
+        blk.node_file = (p.is_absolute() ? p : base_dir / p).string();
+        blk.node_file_block = n.integer("block_id", -1, -1);
+        if (!std::filesystem::exists(*blk.node_file))
+          n.fail("file", fmt::format("node file '{}' does not exist", *blk.node_file));
+      }
+      blk.spacing = b.positive("spacing", c.discretization.spacing);
+      const double h = c.discretization.horizon ? *c.discretization.horizon
+                                                : c.discretization.horizon_factor * blk.spacing;
+      blk.horizon = b.positive("horizon", h);
+      c.blocks.push_back(std::move(blk));
+      seq.push_back(o);
+    }
+    top.record("blocks", seq);
+  }
+
+  // precracks
+  {
+    const YAML::Node pcs = sequence_at(top, "precracks");
+    YAML::Node seq(YAML::NodeType::Sequence);
+    for (std::size_t i = 0; i < pcs.size(); ++i) {
+      YAML::Node o(YAML::NodeType::Map);
+      MapReader e(pcs[i], fmt::format("precracks[{}]", i), file, o, {"rectangle"});
+      MapReader r = e.map("rectangle", {"corner", "edge1", "edge2"});
+      Precrack p{r.vec3("corner"), r.vec3("edge1"), r.vec3("edge2"), e.loc()};
+      if (norm(cross(p.edge1, p.edge2)) == 0)
+        r.fail("edge2", "the rectangle's edges are parallel or zero: it has no area");
+      c.precracks.push_back(p);
+      seq.push_back(o);
+    }
+    if (pcs.size()) top.record("precracks", seq);
+  }
+
+  // node sets
+  if (top.has("node_sets")) {
+    const YAML::Node& sets = top.node()["node_sets"];
+    if (!sets.IsMap()) top.fail("node_sets", "expected a map of named node sets");
+    YAML::Node sout(YAML::NodeType::Map);
+    top.record("node_sets", sout);
+    for (auto it = sets.begin(); it != sets.end(); ++it) {
+      NodeSet ns;
+      ns.name = it->first.Scalar();
+      YAML::Node o(YAML::NodeType::Map);
+      top.out()["node_sets"][ns.name] = o;
+      std::vector<std::string> allowed = {"block", "blocks"};
+      allowed.insert(allowed.end(), kShapeKeys.begin(), kShapeKeys.end());
+      MapReader r(it->second, "node_sets." + ns.name, file, top.out()["node_sets"][ns.name],
+                  allowed);
+      ns.loc = r.loc();
+      if (r.has("block") && r.has("blocks")) r.fail("blocks", "give 'block' or 'blocks', not both");
+      if (r.has("block")) ns.blocks.push_back(r.string("block"));
+      if (r.has("blocks")) {
+        const YAML::Node& b = r.node()["blocks"];
+        if (!b.IsSequence()) r.fail("blocks", "expected a list of block names");
+        for (const auto& x : b) ns.blocks.push_back(x.Scalar());
+        r.record("blocks", b);
+      }
+      const auto names = names_of(c.blocks);
+      for (const auto& b : ns.blocks)
+        if (std::find(names.begin(), names.end(), b) == names.end())
+          r.fail(r.has("block") ? "block" : "blocks",
+                 fmt::format("no block named '{}'{}", b, did_you_mean(b, names)));
+      ns.region = optional_shape(r);
+      c.node_sets.push_back(std::move(ns));
+    }
+  }
+
+  // initial conditions
+  {
+    const YAML::Node ics = sequence_at(top, "initial_conditions");
+    YAML::Node seq(YAML::NodeType::Sequence);
+    for (std::size_t i = 0; i < ics.size(); ++i) {
+      YAML::Node o(YAML::NodeType::Map);
+      MapReader r(ics[i], fmt::format("initial_conditions[{}]", i), file, o,
+                  {"node_set", "block", "velocity", "displacement"});
+      const Target t = parse_target(r);
+      check_target(c, t, r.loc());
+      if (!r.has("velocity") && !r.has("displacement"))
+        throw InputError(r.loc(), "give 'velocity' and/or 'displacement' ([x, y, z] expressions)");
+      for (const char* key : {"velocity", "displacement"})
+        if (r.has(key)) {
+          InitialCondition ic;
+          ic.kind = std::string(key) == "velocity" ? InitialCondition::Kind::Velocity
+                                                   : InitialCondition::Kind::Displacement;
+          ic.target = t;
+          ic.expr = expression_list(r, key);
+          ic.loc = r.loc(key);
+          c.initial_conditions.push_back(ic);
+        }
+      seq.push_back(o);
+    }
+    if (ics.size()) top.record("initial_conditions", seq);
+  }
+
+  // boundary conditions
+  {
+    const YAML::Node bcs = sequence_at(top, "boundary_conditions");
+    YAML::Node seq(YAML::NodeType::Sequence);
+    for (std::size_t i = 0; i < bcs.size(); ++i) {
+      YAML::Node o(YAML::NodeType::Map);
+      MapReader r(bcs[i], fmt::format("boundary_conditions[{}]", i), file, o,
+                  {"node_set", "block", "velocity", "displacement", "body_force"});
+      const Target t = parse_target(r);
+      check_target(c, t, r.loc());
+      int kinds = 0;
+      for (const char* key : {"velocity", "displacement", "body_force"})
+        if (r.has(key)) {
+          ++kinds;
+          BoundaryCondition bc;
+          const std::string k = key;
+          bc.kind = k == "velocity"       ? BoundaryCondition::Kind::Velocity
+                    : k == "displacement" ? BoundaryCondition::Kind::Displacement
+                                          : BoundaryCondition::Kind::BodyForce;
+          bc.target = t;
+          bc.expr = component_expressions(r, key);
+          bc.loc = r.loc(key);
+          c.boundary_conditions.push_back(bc);
+        }
+      if (kinds == 0)
+        throw InputError(r.loc(), "give one of 'velocity', 'displacement' or 'body_force'");
+      if (r.has("velocity") && r.has("displacement"))
+        r.fail("displacement",
+               "a condition prescribes velocity or displacement, not both; "
+               "use two entries for different components");
+      seq.push_back(o);
+    }
+    if (bcs.size()) top.record("boundary_conditions", seq);
+  }
+
+  // solver
+  {
+    MapReader s = top.map("solver", {"type", "final_time", "time_step", "steps", "safety_factor"});
+    c.solver.loc = s.loc();
+    c.solver.type = s.string("type", "explicit");
+    if (c.solver.type != "explicit")
+      s.fail("type", fmt::format("unknown solver type '{}'{}; known: explicit", c.solver.type,
+                                 did_you_mean(c.solver.type, {"explicit"})));
+    c.solver.final_time = s.optional_positive("final_time");
+    c.solver.time_step = s.optional_positive("time_step");
+    c.solver.steps = s.optional_integer("steps", 1);
+    c.solver.safety_factor = s.positive("safety_factor", 0.8);
+    if (c.solver.safety_factor > 1.0)
+      s.fail("safety_factor",
+             fmt::format("expected a value in (0, 1], got {}", c.solver.safety_factor));
+    const int given =
+        (c.solver.final_time ? 1 : 0) + (c.solver.time_step ? 1 : 0) + (c.solver.steps ? 1 : 0);
+    if (!c.solver.final_time && !(c.solver.time_step && c.solver.steps))
+      throw InputError(s.loc(),
+                       "give final_time (with optional time_step or steps), or "
+                       "time_step and steps");
+    if (given == 3)
+      throw InputError(s.loc(),
+                       "final_time, time_step and steps together over-determine the "
+                       "run: give two of them at most");
+  }
+
+  // output
+  {
+    Output& o = c.output;
+    if (top.has("output")) {
+      MapReader r = top.map("output", {"directory", "fields", "history"});
+      o.directory = r.string("directory", "out");
+      if (r.has("fields")) {
+        MapReader f = r.map("fields", {"every"});
+        o.fields_every = f.integer("every", 100, 1);
+      }
+      if (r.has("history")) {
+        MapReader h = r.map("history", {"every"});
+        o.history_every = h.integer("every", 10, 1);
+      }
+    }
+    YAML::Node rec(YAML::NodeType::Map);
+    rec["directory"] = o.directory;
+    rec["fields"]["every"] = o.fields_every;
+    rec["history"]["every"] = o.history_every;
+    top.record("output", rec);
+  }
+
+  YAML::Emitter em;
+  em << out;
+  c.resolved_yaml = em.c_str();
+  return c;
+}
+
+Config load_deck(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) {
+    if (!std::filesystem::exists(path)) throw InputError(SourceLoc{path, 0, 0, ""}, "no such file");
+    throw InputError(SourceLoc{path, 0, 0, ""}, "cannot read the file");
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::filesystem::path base = std::filesystem::absolute(path).parent_path();
+  return parse_deck(ss.str(), path, base);
+}
+
+}  // namespace peridot::config

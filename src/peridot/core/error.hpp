@@ -1,0 +1,26 @@
+#pragma once
+// Errors. InputError is a problem with what the user gave (deck, node file, command line):
+// it names the file, line and key and stops the program with exit status 2 before any
+// computation. Anything else that escapes is a runtime failure (exit status 1).
+#include <stdexcept>
+#include <string>
+
+namespace peridot {
+
+// Where in an input file a value came from. line and column are 1-based; 0 means unknown.
+struct SourceLoc {
+  std::string file;
+  int line = 0;
+  int column = 0;
+  std::string key;  // dotted path of the key, e.g. "materials.steel.density"
+};
+
+class InputError : public std::runtime_error {
+ public:
+  InputError(const SourceLoc& loc, const std::string& message);
+  explicit InputError(const std::string& message) : std::runtime_error(message) {}
+};
+
+std::string format_location(const SourceLoc& loc);
+
+}  // namespace peridot

@@ -1,0 +1,30 @@
+#pragma once
+// Node generation: a simple-cubic lattice of spacing dx centred on a shape's bounding box
+// (n = round(extent/dx) cells per direction, node at each cell centre), keeping the nodes the
+// shape contains. Each node carries the full cell volume dx^3. Optional jitter moves every
+// node by a uniform random offset in [-j dx, j dx] per component from a seeded generator.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "peridot/core/vec3.hpp"
+#include "peridot/geometry/shape.hpp"
+
+namespace peridot::geometry {
+
+struct NodeCloud {
+  std::vector<Vec3> position;
+  std::vector<double> volume;
+};
+
+NodeCloud fill_lattice(const Shape& shape, double dx);
+
+// Deterministic jitter (splitmix64 stream from the seed; the same on every platform).
+void apply_jitter(NodeCloud& cloud, double dx, double fraction, std::uint64_t seed);
+
+// Reads a Peridigm-style text node file: one node a line, "x y z block volume", '#' starts a
+// comment. When block_id >= 0 only lines with that block number are kept. Errors name the
+// file and the line.
+NodeCloud read_node_file(const std::string& path, long block_id);
+
+}  // namespace peridot::geometry

@@ -1,0 +1,94 @@
+#pragma once
+// Solid primitives and their combinations. A shape answers whether a point lies inside it
+// (boundary included, within a tolerance) and gives an axis-aligned bounding box.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "peridot/core/vec3.hpp"
+
+namespace peridot::geometry {
+
+struct Aabb {
+  Vec3 lo, hi;
+};
+
+class Shape {
+ public:
+  virtual ~Shape() = default;
+  // True when p is inside or on the boundary, the shape grown by tol in every direction.
+  virtual bool contains(Vec3 p, double tol) const = 0;
+  virtual Aabb bounds() const = 0;
+  // Exact volume where the shape knows it (primitives, disjoint-free combinations skipped).
+  virtual double volume() const = 0;
+  virtual std::string describe() const = 0;
+};
+
+using ShapePtr = std::shared_ptr<const Shape>;
+
+class Box final : public Shape {
+ public:
+  Box(Vec3 lo, Vec3 hi) : lo_(lo), hi_(hi) {}
+  bool contains(Vec3 p, double tol) const override;
+  Aabb bounds() const override { return {lo_, hi_}; }
+  double volume() const override;
+  std::string describe() const override;
+
+ private:
+  Vec3 lo_, hi_;
+};
+
+// Solid or hollow circular cylinder: base centre, axis direction (normalised here), radii and
+// length along the axis from the base.
+class Cylinder final : public Shape {
+ public:
+  Cylinder(Vec3 base, Vec3 axis, double radius, double inner_radius, double length);
+  bool contains(Vec3 p, double tol) const override;
+  Aabb bounds() const override;
+  double volume() const override;
+  std::string describe() const override;
+
+ private:
+  Vec3 base_, axis_;
+  double radius_, inner_, length_;
+};
+
+class Sphere final : public Shape {
+ public:
+  Sphere(Vec3 center, double radius) : c_(center), r_(radius) {}
+  bool contains(Vec3 p, double tol) const override;
+  Aabb bounds() const override;
+  double volume() const override;
+  std::string describe() const override;
+
+ private:
+  Vec3 c_;
+  double r_;
+};
+
+class Union final : public Shape {
+ public:
+  explicit Union(std::vector<ShapePtr> parts) : parts_(std::move(parts)) {}
+  bool contains(Vec3 p, double tol) const override;
+  Aabb bounds() const override;
+  double volume() const override;  // sum of parts: exact only for disjoint parts
+  std::string describe() const override;
+
+ private:
+  std::vector<ShapePtr> parts_;
+};
+
+// A minus B. Bounds are those of A.
+class Difference final : public Shape {
+ public:
+  Difference(ShapePtr a, ShapePtr b) : a_(std::move(a)), b_(std::move(b)) {}
+  bool contains(Vec3 p, double tol) const override;
+  Aabb bounds() const override { return a_->bounds(); }
+  double volume() const override;  // vol(A) - vol(B): exact only when B lies inside A
+  std::string describe() const override;
+
+ private:
+  ShapePtr a_, b_;
+};
+
+}  // namespace peridot::geometry

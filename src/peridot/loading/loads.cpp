@@ -1,0 +1,39 @@
+#include "peridot/loading/loads.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace peridot {
+
+void Loads::finalize(const Model& m) {
+  cached_.assign(dofs.size(), std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t k = 0; k < dofs.size(); ++k) {
+    const Prescription& r = rules[dofs[k].rule];
+    if (r.expr.uses_time()) continue;
+    const std::size_t i = dofs[k].node;
+    cached_[k] = r.expr(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], 0.0);
+  }
+}
+
+double Loads::prescribed_value(const Model& m, std::size_t k, double t) const {
+  if (!std::isnan(cached_[k])) return cached_[k];
+  const Prescription& r = rules[dofs[k].rule];
+  const std::size_t i = dofs[k].node;
+  return r.expr(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], t);
+}
+
+void Loads::body_force(const Model& m, double t, std::vector<double>& b) const {
+  if (body_forces.empty()) return;
+  b.assign(3 * m.num_nodes, 0.0);
+  for (const BodyForceTerm& term : body_forces) {
+    if (!term.expr.uses_space()) {
+      const double value = term.expr(0, 0, 0, t);
+      for (std::uint32_t i : term.nodes) b[3 * i + term.component] += value;
+      continue;
+    }
+    for (std::uint32_t i : term.nodes)
+      b[3 * i + term.component] += term.expr(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], t);
+  }
+}
+
+}  // namespace peridot

@@ -1,0 +1,60 @@
+#pragma once
+// Node sets and the prescribed conditions of a run, resolved to node indices.
+//
+// Prescribed velocity and displacement act on degrees of freedom (node, component); where two
+// conditions name the same one, the later in the deck wins. Body forces (force per unit
+// volume) add up.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "peridot/loading/expression.hpp"
+#include "peridot/model/model.hpp"
+
+namespace peridot {
+
+struct NodeSetData {
+  std::string name;
+  std::vector<std::uint32_t> nodes;  // ascending local indices
+};
+
+struct Prescription {
+  enum class Kind { Velocity, Displacement };
+  Kind kind;
+  int component;  // 0, 1, 2
+  Expression expr;
+};
+
+// One prescribed degree of freedom.
+struct PrescribedDof {
+  std::uint32_t node;
+  std::uint8_t component;
+  std::uint32_t rule;  // index into Loads::rules
+};
+
+struct BodyForceTerm {
+  int component;
+  std::vector<std::uint32_t> nodes;
+  Expression expr;
+};
+
+class Loads {
+ public:
+  std::vector<Prescription> rules;
+  std::vector<PrescribedDof> dofs;  // sorted by (node, component), unique
+  std::vector<BodyForceTerm> body_forces;
+
+  // Value of a prescribed dof's expression at time t (cached when independent of t).
+  double prescribed_value(const Model& m, std::size_t k, double t) const;
+  // Body force density b (3 n) at time t; zero where no term applies. No-op without terms.
+  void body_force(const Model& m, double t, std::vector<double>& b) const;
+  bool has_body_force() const { return !body_forces.empty(); }
+
+  // Called once the rules and dofs are final: caches time-independent values.
+  void finalize(const Model& m);
+
+ private:
+  std::vector<double> cached_;  // per dof; NaN when the rule depends on t
+};
+
+}  // namespace peridot

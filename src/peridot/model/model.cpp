@@ -1,0 +1,39 @@
+#include "peridot/model/model.hpp"
+
+namespace peridot {
+
+template <class T>
+static std::size_t bytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+
+std::size_t Model::memory_bytes() const {
+  return bytes(x) + bytes(u) + bytes(v) + bytes(f) + bytes(volume) + bytes(density) + bytes(block) +
+         bytes(id) + bytes(strain_energy_density) + bytes(dissipated) + bytes(families.offset) +
+         bytes(families.neighbor) + bytes(intact);
+}
+
+void compute_damage(const Model& m, std::vector<double>& damage) {
+  damage.assign(m.num_nodes, 0.0);
+  const auto& off = m.families.offset;
+  const auto& nb = m.families.neighbor;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < m.num_nodes; ++i) {
+    double all = 0, kept = 0;
+    for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
+      const double vj = m.volume[nb[k]];
+      all += vj;
+      kept += m.intact[k] ? vj : 0.0;
+    }
+    damage[i] = all > 0 ? 1.0 - kept / all : 0.0;
+  }
+}
+
+std::size_t count_broken(const Model& m) {
+  std::size_t broken = 0;
+#pragma omp parallel for reduction(+ : broken) schedule(static)
+  for (std::size_t k = 0; k < m.intact.size(); ++k) broken += m.intact[k] ? 0 : 1;
+  return broken;
+}
+
+}  // namespace peridot

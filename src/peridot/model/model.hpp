@@ -1,0 +1,55 @@
+#pragma once
+// The model's data: nodes as flat arrays (structure of arrays; 3-vectors interleaved xyz so that
+// one neighbour's components share a cache line), bond families in compressed rows, and the
+// per-block ranges. Nodes of a block are contiguous (sorted by block, then along a Morton
+// curve), so material kernels run over [begin, end) ranges.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "peridot/neighbor/families.hpp"
+
+namespace peridot {
+
+struct BlockInfo {
+  std::string name;
+  std::size_t material = 0;  // index into the model's materials
+  double spacing = 0;
+  double horizon = 0;
+  std::size_t begin = 0, end = 0;  // node range
+  std::size_t size() const { return end - begin; }
+};
+
+struct Model {
+  std::size_t num_nodes = 0;
+  // Node fields.
+  std::vector<double> x;  // reference position, 3 n
+  std::vector<double> u;  // displacement, 3 n
+  std::vector<double> v;  // velocity, 3 n
+  std::vector<double> f;  // force density (internal + body), 3 n
+  std::vector<double> volume;
+  std::vector<double> density;  // per node (from its block's material)
+  std::vector<std::uint16_t> block;
+  std::vector<std::int64_t> id;  // global id: order of generation, before any reordering
+  // Per-node results.
+  std::vector<double> strain_energy_density;  // filled on energy steps
+  std::vector<double> dissipated;             // cumulative energy density of broken bonds
+  // Bonds.
+  neighbor::Families families;
+  std::vector<std::uint8_t> intact;  // 1 intact, 0 broken; one per directed bond
+  std::size_t precracked_bonds = 0;  // directed bonds cut at t = 0
+  std::vector<BlockInfo> blocks;
+
+  std::size_t num_bonds() const { return families.num_bonds(); }
+  // Bytes held by the arrays above (what `peridot check` reports).
+  std::size_t memory_bytes() const;
+};
+
+// phi_i = 1 - sum(intact V_j) / sum(V_j) over the family.
+void compute_damage(const Model& m, std::vector<double>& damage);
+
+// Directed bonds currently broken (pre-cracks included).
+std::size_t count_broken(const Model& m);
+
+}  // namespace peridot

@@ -1,0 +1,139 @@
+#include "peridot/neighbor/families.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+namespace peridot::neighbor {
+
+namespace {
+
+struct Grid {
+  double lo[3];
+  double inv_cell;
+  long n[3];
+  long cell_of(double x, int d) const {
+    const long c = static_cast<long>(std::floor((x - lo[d]) * inv_cell));
+    return std::clamp(c, 0L, n[d] - 1);
+  }
+  std::size_t index(long i, long j, long k) const {
+    return static_cast<std::size_t>((k * n[1] + j) * n[0] + i);
+  }
+};
+
+}  // namespace
+
+Families find_families(std::span<const double> x, std::span<const double> horizon) {
+  const std::size_t n = horizon.size();
+  if (x.size() != 3 * n) throw std::invalid_argument("find_families: size mismatch");
+  if (n > std::numeric_limits<std::uint32_t>::max())
+    throw std::length_error("find_families: more than 2^32 nodes on one rank");
+  Families fam;
+  fam.offset.assign(n + 1, 0);
+  if (n == 0) return fam;
+
+  double hmax = 0, lo[3], hi[3];
+  for (int d = 0; d < 3; ++d) lo[d] = hi[d] = x[d];
+  for (std::size_t i = 0; i < n; ++i) {
+    hmax = std::max(hmax, horizon[i]);
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], x[3 * i + d]);
+      hi[d] = std::max(hi[d], x[3 * i + d]);
+    }
+  }
+  Grid g{};
+  g.inv_cell = 1.0 / hmax;
+  for (int d = 0; d < 3; ++d) {
+    g.lo[d] = lo[d];
+    g.n[d] = std::max(1L, static_cast<long>(std::floor((hi[d] - lo[d]) * g.inv_cell)) + 1);
+  }
+  const std::size_t ncells = static_cast<std::size_t>(g.n[0] * g.n[1] * g.n[2]);
+  // Counting sort of nodes into cells: cell_start[c] .. cell_start[c+1] in cell_nodes.
+  std::vector<std::size_t> cell_of(n), cell_start(ncells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    cell_of[i] =
+        g.index(g.cell_of(x[3 * i], 0), g.cell_of(x[3 * i + 1], 1), g.cell_of(x[3 * i + 2], 2));
+    ++cell_start[cell_of[i] + 1];
+  }
+  std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
+  std::vector<std::uint32_t> cell_nodes(n);
+  {
+    std::vector<std::size_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      cell_nodes[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  }
+
+  // Two passes: count, then fill. Each node's list is sorted by neighbour index.
+  auto visit = [&](std::size_t i, auto&& emit) {
+    const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
+    const long ci = g.cell_of(xi, 0), cj = g.cell_of(yi, 1), ck = g.cell_of(zi, 2);
+    for (long k = std::max(0L, ck - 1); k <= std::min(g.n[2] - 1, ck + 1); ++k)
+      for (long j = std::max(0L, cj - 1); j <= std::min(g.n[1] - 1, cj + 1); ++j)
+        for (long c = std::max(0L, ci - 1); c <= std::min(g.n[0] - 1, ci + 1); ++c) {
+          const std::size_t cell = g.index(c, j, k);
+          for (std::size_t s = cell_start[cell]; s < cell_start[cell + 1]; ++s) {
+            const std::uint32_t m = cell_nodes[s];
+            if (m == i) continue;
+            const double dx = x[3 * m] - xi, dy = x[3 * m + 1] - yi, dz = x[3 * m + 2] - zi;
+            const double h = std::max(horizon[i], horizon[m]);
+            if (dx * dx + dy * dy + dz * dz <= h * h) emit(m);
+          }
+        }
+  };
+  std::vector<std::uint64_t> count(n);
+#pragma omp parallel for schedule(dynamic, 1024)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t c = 0;
+    visit(i, [&](std::uint32_t) { ++c; });
+    count[i] = c;
+  }
+  for (std::size_t i = 0; i < n; ++i) fam.offset[i + 1] = fam.offset[i] + count[i];
+  fam.neighbor.resize(fam.offset[n]);
+#pragma omp parallel for schedule(dynamic, 1024)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t at = fam.offset[i];
+    visit(i, [&](std::uint32_t m) { fam.neighbor[at++] = m; });
+    std::sort(fam.neighbor.begin() + static_cast<std::ptrdiff_t>(fam.offset[i]),
+              fam.neighbor.begin() + static_cast<std::ptrdiff_t>(fam.offset[i + 1]));
+  }
+  return fam;
+}
+
+namespace {
+std::uint64_t spread3(std::uint64_t v) {  // 21 bits -> every third bit of 63
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+}  // namespace
+
+std::vector<std::uint32_t> morton_order(std::span<const double> x, double cell) {
+  const std::size_t n = x.size() / 3;
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  if (n == 0) return order;
+  double lo[3] = {x[0], x[1], x[2]};
+  for (std::size_t i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) lo[d] = std::min(lo[d], x[3 * i + d]);
+  std::vector<std::uint64_t> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t k = 0;
+    for (int d = 0; d < 3; ++d) {
+      const double q = std::floor((x[3 * i + d] - lo[d]) / cell);
+      const auto c = static_cast<std::uint64_t>(std::clamp(q, 0.0, 2097151.0));
+      k |= spread3(c) << d;
+    }
+    key[i] = k;
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  return order;
+}
+
+}  // namespace peridot::neighbor

@@ -1,0 +1,30 @@
+#pragma once
+// Horizon search and bond families in compressed-row form.
+//
+// Node i's family is every other node j with |X_j - X_i| <= max(delta_i, delta_j) (a
+// symmetric criterion, so that bond i->j exists iff j->i does). Families are full lists:
+// each bond is stored at both ends, in ascending neighbour index.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace peridot::neighbor {
+
+struct Families {
+  std::vector<std::uint64_t> offset;    // n + 1 entries
+  std::vector<std::uint32_t> neighbor;  // offset[n] entries
+  std::size_t num_nodes() const { return offset.empty() ? 0 : offset.size() - 1; }
+  std::size_t num_bonds() const { return neighbor.size(); }
+};
+
+// x: interleaved reference positions (3 n); horizon: per-node horizon (n).
+// Cell lists with cell size max(horizon): O(n) for bounded density. Threads over nodes;
+// the result does not depend on the thread count.
+Families find_families(std::span<const double> x, std::span<const double> horizon);
+
+// Morton (Z-order) permutation of points: order[k] is the old index of the node placed at k.
+// Ties (same cell) keep their input order. cell is the quantisation length.
+std::vector<std::uint32_t> morton_order(std::span<const double> x, double cell);
+
+}  // namespace peridot::neighbor

@@ -1,0 +1,277 @@
+#include "peridot/problem/problem.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "peridot/damage/precrack.hpp"
+#include "peridot/geometry/lattice.hpp"
+#include "peridot/neighbor/families.hpp"
+
+namespace peridot {
+
+void Problem::compute_forces(bool energy, const std::vector<double>* body_force) {
+  for (std::size_t b = 0; b < model.blocks.size(); ++b)
+    materials[b]->compute_forces(model, model.blocks[b], pairs, energy);
+  if (body_force && !body_force->empty()) {
+    const double* bf = body_force->data();
+    double* f = model.f.data();
+    const std::size_t n3 = 3 * model.num_nodes;
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < n3; ++k) f[k] += bf[k];
+  }
+}
+
+double stable_time_step(const Model& m, const BondPairs& pairs,
+                        const std::vector<std::unique_ptr<Material>>& materials) {
+  (void)materials;
+  double dt = std::numeric_limits<double>::infinity();
+  const auto& off = m.families.offset;
+  const auto& nb = m.families.neighbor;
+#pragma omp parallel for reduction(min : dt) schedule(static)
+  for (std::size_t i = 0; i < m.num_nodes; ++i) {
+    double sum = 0;
+    for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
+      const std::size_t j = nb[k];
+      const double dx = m.x[3 * j] - m.x[3 * i], dy = m.x[3 * j + 1] - m.x[3 * i + 1],
+                   dz = m.x[3 * j + 2] - m.x[3 * i + 2];
+      sum +=
+          m.volume[j] * pairs.c_of(m.block[i], m.block[j]) / std::sqrt(dx * dx + dy * dy + dz * dz);
+    }
+    if (sum > 0) dt = std::min(dt, std::sqrt(2.0 * m.density[i] / sum));
+  }
+  return dt;
+}
+
+namespace {
+
+// Selects the nodes of the given blocks (all when empty) inside region (all when null).
+std::vector<std::uint32_t> select_nodes(const Model& m, const std::vector<std::size_t>& blocks,
+                                        const geometry::Shape* region, double tol) {
+  std::vector<std::uint32_t> out;
+  for (std::size_t b = 0; b < m.blocks.size(); ++b) {
+    if (!blocks.empty() && std::find(blocks.begin(), blocks.end(), b) == blocks.end()) continue;
+    for (std::size_t i = m.blocks[b].begin; i < m.blocks[b].end; ++i)
+      if (!region || region->contains({m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2]}, tol))
+        out.push_back(static_cast<std::uint32_t>(i));
+  }
+  return out;
+}
+
+std::size_t block_index(const config::Config& cfg, const std::string& name) {
+  for (std::size_t b = 0; b < cfg.blocks.size(); ++b)
+    if (cfg.blocks[b].name == name) return b;
+  throw std::out_of_range("no block " + name);
+}
+
+std::vector<std::uint32_t> target_nodes(const Problem& p, const config::Config& cfg,
+                                        const config::Target& t) {
+  if (!t.node_set.empty()) {
+    for (const auto& ns : p.node_sets)
+      if (ns.name == t.node_set) return ns.nodes;
+    throw std::out_of_range("no node set " + t.node_set);
+  }
+  const BlockInfo& b = p.model.blocks[block_index(cfg, t.block)];
+  std::vector<std::uint32_t> out(b.size());
+  std::iota(out.begin(), out.end(), static_cast<std::uint32_t>(b.begin));
+  return out;
+}
+
+}  // namespace
+
+std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
+  auto prob = std::make_unique<Problem>();
+  Model& m = prob->model;
+
+  // 1. Nodes, block by block.
+  std::vector<geometry::NodeCloud> clouds;
+  std::size_t total = 0;
+  for (std::size_t b = 0; b < cfg.blocks.size(); ++b) {
+    const auto& bc = cfg.blocks[b];
+    geometry::NodeCloud cloud = bc.node_file
+                                    ? geometry::read_node_file(*bc.node_file, bc.node_file_block)
+                                    : geometry::fill_lattice(*bc.shape, bc.spacing);
+    if (cloud.position.empty())
+      throw InputError(bc.loc, bc.node_file ? "the node file gives this block no nodes"
+                                            : fmt::format("the block has no nodes: its shape "
+                                                          "holds no lattice point at spacing {}",
+                                                          bc.spacing));
+    if (!bc.node_file)
+      geometry::apply_jitter(cloud, bc.spacing, cfg.discretization.jitter,
+                             cfg.discretization.seed + 0x9e3779b97f4a7c15ULL * b);
+    total += cloud.position.size();
+    clouds.push_back(std::move(cloud));
+  }
+  if (total > std::numeric_limits<std::uint32_t>::max())
+    throw InputError(cfg.blocks.front().loc, "more than 2^32 nodes");
+  if (cfg.blocks.size() > std::numeric_limits<std::uint16_t>::max())
+    throw InputError(cfg.blocks.back().loc, "too many blocks");
+
+  // 2. Order: blocks in deck order, each along a Morton curve; ids in generation order.
+  m.num_nodes = total;
+  m.x.resize(3 * total);
+  m.volume.resize(total);
+  m.density.resize(total);
+  m.block.resize(total);
+  m.id.resize(total);
+  std::size_t at = 0;
+  std::int64_t next_id = 0;
+  for (std::size_t b = 0; b < clouds.size(); ++b) {
+    const auto& cloud = clouds[b];
+    std::vector<double> xs(3 * cloud.position.size());
+    for (std::size_t i = 0; i < cloud.position.size(); ++i)
+      for (int d = 0; d < 3; ++d) xs[3 * i + d] = cloud.position[i][d];
+    const auto order = neighbor::morton_order(xs, cfg.blocks[b].spacing);
+    BlockInfo info;
+    info.name = cfg.blocks[b].name;
+    info.material = b;
+    info.spacing = cfg.blocks[b].spacing;
+    info.horizon = cfg.blocks[b].horizon;
+    info.begin = at;
+    const double rho = cfg.material(cfg.blocks[b].material).density;
+    for (std::uint32_t src : order) {
+      for (int d = 0; d < 3; ++d) m.x[3 * at + d] = xs[3 * src + d];
+      m.volume[at] = cloud.volume[src];
+      m.density[at] = rho;
+      m.block[at] = static_cast<std::uint16_t>(b);
+      m.id[at] = next_id + src;
+      ++at;
+    }
+    next_id += static_cast<std::int64_t>(cloud.position.size());
+    info.end = at;
+    m.blocks.push_back(info);
+  }
+  clouds.clear();
+
+  // 3. Families.
+  {
+    std::vector<double> horizon(total);
+    for (const auto& b : m.blocks)
+      std::fill(horizon.begin() + b.begin, horizon.begin() + b.end, b.horizon);
+    m.families = neighbor::find_families(m.x, horizon);
+  }
+  m.intact.assign(m.num_bonds(), 1);
+  m.u.assign(3 * total, 0.0);
+  m.v.assign(3 * total, 0.0);
+  m.f.assign(3 * total, 0.0);
+  m.strain_energy_density.assign(total, 0.0);
+  m.dissipated.assign(total, 0.0);
+
+  // 4. Materials and bond pairs (mixing rule across blocks: mean micromodulus, weaker s0).
+  for (const auto& b : cfg.blocks)
+    prob->materials.push_back(make_material(cfg.material(b.material), b.horizon));
+  const std::size_t nb = m.blocks.size();
+  prob->pairs.num_blocks = nb;
+  prob->pairs.c.resize(nb * nb);
+  prob->pairs.s0.resize(nb * nb);
+  for (std::size_t a = 0; a < nb; ++a)
+    for (std::size_t b = 0; b < nb; ++b) {
+      prob->pairs.c[a * nb + b] =
+          0.5 * (prob->materials[a]->micromodulus() + prob->materials[b]->micromodulus());
+      prob->pairs.s0[a * nb + b] =
+          std::min(prob->materials[a]->critical_stretch(), prob->materials[b]->critical_stretch());
+    }
+
+  // 5. Pre-cracks.
+  std::vector<CrackPlane> planes;
+  for (const auto& p : cfg.precracks) planes.push_back({p.corner, p.edge1, p.edge2});
+  m.precracked_bonds = cut_bonds(m, planes);
+
+  // 6. Node sets.
+  for (const auto& ns : cfg.node_sets) {
+    std::vector<std::size_t> blocks;
+    double tol = std::numeric_limits<double>::infinity();
+    for (const auto& name : ns.blocks) blocks.push_back(block_index(cfg, name));
+    for (const auto& b : m.blocks) tol = std::min(tol, 1e-6 * b.spacing);
+    NodeSetData data{ns.name, select_nodes(m, blocks, ns.region.get(), tol)};
+    if (data.nodes.empty())
+      throw InputError(ns.loc, fmt::format("node set '{}' selects no node{}", ns.name,
+                                           ns.region ? " (its region holds no node of its "
+                                                       "blocks)"
+                                                     : ""));
+    prob->node_sets.push_back(std::move(data));
+  }
+
+  // 7. Initial conditions, in deck order.
+  for (const auto& ic : cfg.initial_conditions) {
+    std::vector<double>& field = ic.kind == config::InitialCondition::Kind::Velocity ? m.v : m.u;
+    for (int d = 0; d < 3; ++d) {
+      const Expression e(ic.expr[d]);
+      for (std::uint32_t i : target_nodes(*prob, cfg, ic.target))
+        field[3 * i + d] = e(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], 0.0);
+    }
+  }
+
+  // 8. Boundary conditions.
+  {
+    Loads& L = prob->loads;
+    std::vector<std::int64_t> owner(3 * total, -1);  // dof -> rule (last one wins)
+    for (const auto& bc : cfg.boundary_conditions) {
+      const auto nodes = target_nodes(*prob, cfg, bc.target);
+      for (int d = 0; d < 3; ++d) {
+        if (!bc.expr[d]) continue;
+        Expression e(*bc.expr[d]);
+        if (bc.kind == config::BoundaryCondition::Kind::BodyForce) {
+          L.body_forces.push_back({d, nodes, std::move(e)});
+          continue;
+        }
+        const auto kind = bc.kind == config::BoundaryCondition::Kind::Velocity
+                              ? Prescription::Kind::Velocity
+                              : Prescription::Kind::Displacement;
+        L.rules.push_back({kind, d, std::move(e)});
+        for (std::uint32_t i : nodes)
+          owner[3 * i + d] = static_cast<std::int64_t>(L.rules.size() - 1);
+      }
+    }
+    for (std::size_t k = 0; k < owner.size(); ++k)
+      if (owner[k] >= 0)
+        L.dofs.push_back({static_cast<std::uint32_t>(k / 3), static_cast<std::uint8_t>(k % 3),
+                          static_cast<std::uint32_t>(owner[k])});
+    L.finalize(m);
+  }
+
+  // 9. Time step and step count.
+  prob->stable_time_step = stable_time_step(m, prob->pairs, prob->materials);
+  const auto& s = cfg.solver;
+  if (!std::isfinite(prob->stable_time_step))
+    throw InputError(s.loc,
+                     "no node has a bond: the horizon is smaller than the spacing, so "
+                     "no stable time step exists");
+  if (s.time_step) {
+    prob->time_step = *s.time_step;
+    prob->steps =
+        s.steps ? *s.steps
+                : std::max(1L, static_cast<long>(std::ceil(*s.final_time / *s.time_step - 1e-9)));
+    if (*s.time_step > prob->stable_time_step)
+      prob->warnings.push_back(
+          fmt::format("time_step {:.4g} s exceeds the stable time step "
+                      "{:.4g} s: the run may blow up",
+                      *s.time_step, prob->stable_time_step));
+  } else if (s.steps) {
+    prob->steps = *s.steps;
+    prob->time_step = *s.final_time / static_cast<double>(*s.steps);
+    if (prob->time_step > prob->stable_time_step)
+      prob->warnings.push_back(
+          fmt::format("final_time / steps = {:.4g} s exceeds the stable "
+                      "time step {:.4g} s: the run may blow up",
+                      prob->time_step, prob->stable_time_step));
+  } else {
+    prob->time_step = s.safety_factor * prob->stable_time_step;
+    prob->steps =
+        std::max(1L, static_cast<long>(std::ceil(*s.final_time / prob->time_step - 1e-9)));
+  }
+  std::size_t lonely = 0;
+  for (std::size_t i = 0; i < total; ++i)
+    lonely += m.families.offset[i + 1] == m.families.offset[i] ? 1 : 0;
+  if (lonely)
+    prob->warnings.push_back(
+        fmt::format("{} node(s) have no bond and will not move unless "
+                    "prescribed",
+                    lonely));
+  return prob;
+}
+
+}  // namespace peridot

@@ -1,0 +1,270 @@
+#include "peridot/run/simulation.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "peridot/core/timer.hpp"
+#include "peridot/output/history.hpp"
+#include "peridot/output/vtu.hpp"
+#include "peridot/solver/explicit.hpp"
+#include "peridot/version.hpp"
+
+namespace peridot {
+
+std::atomic<bool> g_stop_requested{false};
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Messages go to stderr and to the log file.
+class Reporter {
+ public:
+  explicit Reporter(bool quiet) : quiet_(quiet), tty_(isatty(fileno(stderr)) != 0) {}
+  void open_log(const fs::path& p) {
+    log_.open(p, std::ios::trunc);
+    log_ << pending_;
+    pending_.clear();
+  }
+  void line(const std::string& s) {
+    end_progress();
+    if (!quiet_) std::fprintf(stderr, "%s\n", s.c_str());
+    if (log_.is_open())
+      log_ << s << '\n';
+    else
+      pending_ += s + '\n';
+  }
+  // Progress: refreshed in place on a terminal; otherwise only lines marked `milestone`.
+  void progress(const std::string& s, bool milestone) {
+    if (milestone && log_.is_open()) log_ << s << '\n';
+    if (quiet_) return;
+    if (tty_) {
+      std::fprintf(stderr, "\r%s\033[K", s.c_str());
+      std::fflush(stderr);
+      open_progress_ = true;
+    } else if (milestone) {
+      std::fprintf(stderr, "%s\n", s.c_str());
+    }
+  }
+  void end_progress() {
+    if (open_progress_ && !quiet_) std::fprintf(stderr, "\n");
+    open_progress_ = false;
+  }
+  std::ofstream& log() { return log_; }
+
+ private:
+  bool quiet_, tty_, open_progress_ = false;
+  std::ofstream log_;
+  std::string pending_;
+};
+
+std::string human_bytes(double b) {
+  const char* unit[] = {"B", "KiB", "MiB", "GiB", "TiB"};
+  int u = 0;
+  while (b >= 1024 && u < 4) {
+    b /= 1024;
+    ++u;
+  }
+  return fmt::format("{:.1f} {}", b, unit[u]);
+}
+
+std::string human_seconds(double s) {
+  if (s < 60) return fmt::format("{:.1f} s", s);
+  if (s < 3600) return fmt::format("{}m{:02}s", static_cast<int>(s / 60), static_cast<int>(s) % 60);
+  return fmt::format("{}h{:02}m", static_cast<int>(s / 3600), static_cast<int>(s / 60) % 60);
+}
+
+void describe_model(Reporter& rep, const config::Config& cfg, const Problem& p) {
+  const Model& m = p.model;
+  rep.line(fmt::format("deck: {}", cfg.file));
+  for (const auto& b : m.blocks)
+    rep.line(
+        fmt::format("  block {}: {} nodes, material {} ({}), spacing {:.4g} m, horizon "
+                    "{:.4g} m",
+                    b.name, b.size(), cfg.blocks[b.material].material,
+                    p.materials[b.material]->model_name(), b.spacing, b.horizon));
+  const double per_node = m.num_nodes ? static_cast<double>(m.num_bonds()) / m.num_nodes : 0.0;
+  rep.line(fmt::format("  nodes {}, bonds {} (directed; {:.1f} per node), pre-cracked bonds {}",
+                       m.num_nodes, m.num_bonds(), per_node, m.precracked_bonds));
+  for (const auto& ns : p.node_sets)
+    rep.line(fmt::format("  node set {}: {} nodes", ns.name, ns.nodes.size()));
+  rep.line(fmt::format("  memory (model arrays): {}", human_bytes(double(m.memory_bytes()))));
+  rep.line(fmt::format(
+      "  stable time step {:.6g} s, time step {:.6g} s, steps {}, final time "
+      "{:.6g} s",
+      p.stable_time_step, p.time_step, p.steps, p.time_step * static_cast<double>(p.steps)));
+  for (const auto& w : p.warnings) rep.line("warning: " + w);
+}
+
+}  // namespace
+
+int check_deck(const std::string& deck_path, const RunOptions& opts) {
+  if (opts.threads > 0) omp_set_num_threads(opts.threads);
+  const config::Config cfg = config::load_deck(deck_path);
+  const auto prob = build_problem(cfg);
+  Reporter rep(false);
+  describe_model(rep, cfg, *prob);
+  rep.line("deck OK");
+  return 0;
+}
+
+int run_deck(const std::string& deck_path, const RunOptions& opts) {
+  Stopwatch wall;
+  if (opts.threads > 0) omp_set_num_threads(opts.threads);
+  const int threads = omp_get_max_threads();
+  Reporter rep(opts.quiet);
+  const config::Config cfg = config::load_deck(deck_path);
+  auto prob = build_problem(cfg);
+  Model& m = prob->model;
+  rep.line(fmt::format("peridot {} ({} thread{})", kVersion, threads, threads == 1 ? "" : "s"));
+  describe_model(rep, cfg, *prob);
+
+  // Output folder: our own files from an earlier run are removed first.
+  const fs::path dir =
+      opts.output_dir ? fs::path(*opts.output_dir) : fs::path(cfg.output.directory);
+  std::error_code ec;
+  fs::create_directories(dir / "fields", ec);
+  if (ec || !fs::is_directory(dir))
+    throw std::runtime_error(
+        fmt::format("cannot create output folder '{}': {}", dir.string(), ec.message()));
+  for (const auto& e : fs::directory_iterator(dir / "fields"))
+    if (e.path().extension() == ".vtu" || e.path().extension() == ".tmp") fs::remove(e.path());
+  for (const char* f : {"fields.pvd", "history.csv", "run.json", "log.txt"}) fs::remove(dir / f);
+  rep.open_log(dir / "log.txt");
+  rep.line(fmt::format("output: {}", dir.string()));
+
+  // History columns.
+  std::vector<std::string> cols = {
+      "step",          "time",        "kinetic_energy", "strain_energy", "dissipated_energy",
+      "external_work", "broken_bonds"};
+  for (const auto& ns : prob->node_sets)
+    for (const char* q : {"force", "disp"})
+      for (const char* c : {"x", "y", "z"}) cols.push_back(fmt::format("{}_{}_{}", ns.name, q, c));
+  output::HistoryWriter history(dir / "history.csv", cols);
+  output::PvdWriter pvd(dir / "fields.pvd");
+
+  ExplicitSolver solver(
+      m, prob->loads,
+      [&](bool energy, const std::vector<double>* b) { prob->compute_forces(energy, b); },
+      prob->time_step);
+  const double setup_seconds = wall.seconds();
+
+  const long steps = prob->steps;
+  const long fields_every = cfg.output.fields_every, history_every = cfg.output.history_every;
+  auto due = [&](long s) { return s == steps || s % fields_every == 0 || s % history_every == 0; };
+  std::vector<double> damage;
+  const std::size_t broken_at_start = m.precracked_bonds;
+
+  // VTK has no UInt16 reader in every version: blocks are written as Int32.
+  std::vector<std::int32_t> block32(m.block.begin(), m.block.end());
+  auto write_frame = [&](long s) {
+    compute_damage(m, damage);
+    const std::string name = fmt::format("fields/step_{:08}.vtu", s);
+    output::write_vtu(dir / name, m.num_nodes, m.x.data(),
+                      {{"displacement", 3, m.u.data()},
+                       {"velocity", 3, m.v.data()},
+                       {"force_density", 3, m.f.data()},
+                       {"damage", 1, damage.data()},
+                       {"strain_energy_density", 1, m.strain_energy_density.data()},
+                       {"volume", 1, m.volume.data()},
+                       {"block", 1, block32.data()},
+                       {"id", 1, m.id.data()}});
+    pvd.add(solver.time(), name);
+  };
+
+  auto write_history = [&](long s) {
+    std::vector<double> row = {static_cast<double>(s),
+                               solver.time(),
+                               kinetic_energy(m),
+                               strain_energy(m),
+                               dissipated_energy(m),
+                               solver.external_work(),
+                               static_cast<double>(count_broken(m) - broken_at_start)};
+    for (const auto& ns : prob->node_sets) {
+      double fsum[3] = {0, 0, 0}, usum[3] = {0, 0, 0};
+      for (std::uint32_t i : ns.nodes)
+        for (int c = 0; c < 3; ++c) {
+          fsum[c] += m.f[3 * i + c] * m.volume[i];
+          usum[c] += m.u[3 * i + c];
+        }
+      for (int c = 0; c < 3; ++c) row.push_back(fsum[c]);
+      for (int c = 0; c < 3; ++c) row.push_back(usum[c] / static_cast<double>(ns.nodes.size()));
+    }
+    history.row(row);
+  };
+
+  solver.initialize(true);
+  write_frame(0);
+  write_history(0);
+
+  Stopwatch loop;
+  double last_print = -1;
+  long next_milestone = std::max(1L, steps / 10);
+  long done = 0;
+  bool interrupted = false;
+  for (long s = 1; s <= steps; ++s) {
+    const bool need = due(s);
+    solver.step(need);
+    done = s;
+    if (s % fields_every == 0 || s == steps) write_frame(s);
+    if (s % history_every == 0 || s == steps) write_history(s);
+    const double t = loop.seconds();
+    const bool milestone = s >= next_milestone || s == steps;
+    if (milestone) next_milestone += std::max(1L, steps / 10);
+    if (milestone || t - last_print > 0.25) {
+      last_print = t;
+      const double eta = t / static_cast<double>(s) * static_cast<double>(steps - s);
+      rep.progress(fmt::format("step {}/{}  t = {:.4e} s  wall {}  eta {}  broken bonds {}", s,
+                               steps, solver.time(), human_seconds(t), human_seconds(eta),
+                               count_broken(m) - broken_at_start),
+                   milestone);
+    }
+    if (g_stop_requested.load()) {
+      interrupted = s != steps;
+      if (interrupted && s % fields_every != 0) {
+        prob->compute_forces(true, &solver.body_force());
+        write_frame(s);
+        write_history(s);
+      }
+      break;
+    }
+  }
+  const double loop_seconds = loop.seconds();
+  rep.end_progress();
+  const double rate = loop_seconds > 0 ? static_cast<double>(m.num_bonds()) *
+                                             static_cast<double>(done) / loop_seconds
+                                       : 0.0;
+  rep.line(fmt::format("{} {} steps in {} ({:.3g} bond updates/s, {:.3g} per thread)",
+                       interrupted ? "interrupted after" : "done:", done,
+                       human_seconds(loop_seconds), rate, rate / threads));
+
+  nlohmann::ordered_json j;
+  j["status"] = interrupted ? "interrupted" : "complete";
+  j["version"] = kVersion;
+  j["deck"] = cfg.file;
+  j["nodes"] = m.num_nodes;
+  j["bonds"] = m.num_bonds();
+  j["precracked_bonds"] = m.precracked_bonds;
+  j["broken_bonds"] = count_broken(m) - broken_at_start;
+  j["stable_time_step"] = prob->stable_time_step;
+  j["time_step"] = prob->time_step;
+  j["steps"] = done;
+  j["final_time"] = solver.time();
+  j["setup_seconds"] = setup_seconds;
+  j["loop_seconds"] = loop_seconds;
+  j["wall_seconds"] = wall.seconds();
+  j["bond_updates_per_second"] = rate;
+  j["peak_memory_bytes"] = peak_memory_bytes();
+  j["threads"] = threads;
+  output::write_atomically(dir / "run.json", j.dump(2) + "\n");
+
+  rep.log() << "\n# resolved deck (every default filled in)\n" << cfg.resolved_yaml << "\n";
+  return interrupted ? 130 : 0;
+}
+
+}  // namespace peridot

@@ -1,0 +1,29 @@
+#pragma once
+// A Simulation drives one run: deck -> problem -> explicit steps, with fields, histories,
+// progress, run.json and log.txt written as the run goes.
+#include <atomic>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "peridot/config/config.hpp"
+#include "peridot/problem/problem.hpp"
+
+namespace peridot {
+
+struct RunOptions {
+  std::optional<std::string> output_dir;  // overrides the deck's output.directory
+  int threads = 0;                        // 0: OpenMP's default
+  bool quiet = false;
+};
+
+// Prints the model's size and what the run would do (peridot check). Returns 0.
+int check_deck(const std::string& deck_path, const RunOptions& opts);
+
+// Runs the deck. Returns the process exit status (0, or 130 when interrupted).
+int run_deck(const std::string& deck_path, const RunOptions& opts);
+
+// Set from a signal handler: the run stops after the current step and writes what it has.
+extern std::atomic<bool> g_stop_requested;
+
+}  // namespace peridot

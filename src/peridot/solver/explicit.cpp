@@ -1,0 +1,144 @@
+#include "peridot/solver/explicit.hpp"
+
+#include "peridot/core/reduce.hpp"
+
+namespace peridot {
+
+double kinetic_energy(const Model& m) {
+  return deterministic_sum(m.num_nodes, [&](std::size_t i) {
+    const double* v = &m.v[3 * i];
+    return 0.5 * m.density[i] * m.volume[i] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  });
+}
+double strain_energy(const Model& m) {
+  return deterministic_sum(m.num_nodes,
+                           [&](std::size_t i) { return m.strain_energy_density[i] * m.volume[i]; });
+}
+double dissipated_energy(const Model& m) {
+  return deterministic_sum(m.num_nodes,
+                           [&](std::size_t i) { return m.dissipated[i] * m.volume[i]; });
+}
+
+ExplicitSolver::ExplicitSolver(Model& m, const Loads& loads, ForceFn forces, double dt)
+    : m_(m), loads_(loads), forces_(std::move(forces)), dt_(dt) {
+  const std::size_t nd = loads_.dofs.size();
+  dof_u_.resize(nd);
+  dof_v_.resize(nd);
+  dof_fint_.resize(nd);
+  dof_vhalf_.resize(nd);
+  scratch_.resize(nd);
+  if (loads_.has_body_force() && nd) {
+    fixed_.assign(3 * m_.num_nodes, 0);
+    for (const auto& dof : loads_.dofs) fixed_[3 * dof.node + dof.component] = 1;
+  }
+}
+
+void ExplicitSolver::internal_force_of_dofs(std::vector<double>& out) const {
+  for (std::size_t k = 0; k < loads_.dofs.size(); ++k) {
+    const std::size_t d = 3 * loads_.dofs[k].node + loads_.dofs[k].component;
+    out[k] = m_.f[d] - (body_.empty() ? 0.0 : body_[d]);
+  }
+}
+
+void ExplicitSolver::initialize(bool energy) {
+  time_ = 0;
+  step_ = 0;
+  external_work_ = 0;
+  for (std::size_t k = 0; k < loads_.dofs.size(); ++k) {
+    const auto& dof = loads_.dofs[k];
+    const std::size_t d = 3 * dof.node + dof.component;
+    const double value = loads_.prescribed_value(m_, k, 0.0);
+    if (loads_.rules[dof.rule].kind == Prescription::Kind::Velocity)
+      m_.v[d] = value;
+    else
+      m_.u[d] = value;
+  }
+  loads_.body_force(m_, 0.0, body_);
+  forces_(energy, &body_);
+}
+
+void ExplicitSolver::step(bool energy) {
+  const double dt = dt_, half = 0.5 * dt_;
+  const std::size_t n = m_.num_nodes;
+  const std::size_t nd = loads_.dofs.size();
+  double* u = m_.u.data();
+  double* v = m_.v.data();
+  const double* f = m_.f.data();
+  const double* rho = m_.density.data();
+
+  for (std::size_t k = 0; k < nd; ++k) {
+    const std::size_t d = 3 * loads_.dofs[k].node + loads_.dofs[k].component;
+    dof_u_[k] = u[d];
+    dof_v_[k] = v[d];
+  }
+  internal_force_of_dofs(dof_fint_);
+  const bool body = loads_.has_body_force();
+  if (body) u_prev_ = m_.u;
+
+    // Kick and drift every dof; prescribed ones are overwritten below.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double inv = half / rho[i];
+    for (int c = 0; c < 3; ++c) {
+      v[3 * i + c] += inv * f[3 * i + c];
+      u[3 * i + c] += dt * v[3 * i + c];
+    }
+  }
+  for (std::size_t k = 0; k < nd; ++k) {
+    const auto& dof = loads_.dofs[k];
+    const std::size_t d = 3 * dof.node + dof.component;
+    if (loads_.rules[dof.rule].kind == Prescription::Kind::Velocity) {
+      dof_vhalf_[k] = loads_.prescribed_value(m_, k, time_ + half);
+      u[d] = dof_u_[k] + dt * dof_vhalf_[k];
+    } else {
+      u[d] = loads_.prescribed_value(m_, k, time_ + dt);
+      dof_vhalf_[k] = (u[d] - dof_u_[k]) / dt;
+    }
+    v[d] = dof_vhalf_[k];
+  }
+  time_ += dt;
+  ++step_;
+
+  if (body) {
+    body_prev_.swap(body_);
+    loads_.body_force(m_, time_, body_);
+  }
+  forces_(energy, &body_);
+
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double inv = half / rho[i];
+    for (int c = 0; c < 3; ++c) v[3 * i + c] += inv * f[3 * i + c];
+  }
+
+  // Prescribed velocities at the end of the step; constraint work.
+  internal_force_of_dofs(scratch_);
+  double work = 0;
+  for (std::size_t k = 0; k < nd; ++k) {
+    const auto& dof = loads_.dofs[k];
+    const std::size_t i = dof.node, d = 3 * i + dof.component;
+    if (loads_.rules[dof.rule].kind == Prescription::Kind::Velocity)
+      v[d] = loads_.prescribed_value(m_, k, time_);
+    else
+      v[d] = dof_vhalf_[k];
+    const double mass = rho[i] * m_.volume[i];
+    work += 0.5 * mass * (v[d] * v[d] - dof_v_[k] * dof_v_[k]) -
+            0.5 * (dof_fint_[k] + scratch_[k]) * m_.volume[i] * (u[d] - dof_u_[k]);
+  }
+  if (body) {
+    // Body-force work on free dofs (prescribed ones are in the constraint term above).
+    const std::vector<std::uint8_t>& fixed = fixed_;
+    work += deterministic_sum(n, [&](std::size_t i) {
+      double w = 0;
+      for (int c = 0; c < 3; ++c) {
+        const std::size_t d = 3 * i + c;
+        if (!fixed.empty() && fixed[d]) continue;
+        w += 0.5 * (body_prev_[d] + body_[d]) * (u[d] - u_prev_[d]);
+      }
+      return w * m_.volume[i];
+    });
+  }
+  external_work_ += work;
+}
+
+}  // namespace peridot

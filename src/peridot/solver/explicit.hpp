@@ -1,0 +1,61 @@
+#pragma once
+// Explicit dynamics by velocity Verlet (kick-drift-kick) with prescribed degrees of freedom
+// and energy bookkeeping. Knows nothing of files: the caller asks for outputs between steps.
+//
+//   v(n+1/2) = v(n) + dt/2 a(n);  u(n+1) = u(n) + dt v(n+1/2);  forces at u(n+1) (bonds break);
+//   v(n+1)   = v(n+1/2) + dt/2 a(n+1)
+// A prescribed velocity h(t) sets v(n+1/2) = h(t + dt/2) and v(n+1) = h(t + dt); a prescribed
+// displacement g(t) sets u(n+1) = g(t + dt) and v = (u(n+1) - u(n)) / dt.
+//
+// external_work accumulates, by the trapezoidal rule, the work of body forces on free degrees
+// of freedom and the work of the constraints on prescribed ones (the change of their kinetic
+// energy less the work of the internal force on them), so that
+//   kinetic + strain + dissipated = initial kinetic + initial strain + external_work
+// up to the integrator's error.
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "peridot/loading/loads.hpp"
+#include "peridot/model/model.hpp"
+
+namespace peridot {
+
+class ExplicitSolver {
+ public:
+  // forces(energy, body_force): fills m.f (internal + body force density).
+  using ForceFn = std::function<void(bool energy, const std::vector<double>* body_force)>;
+
+  ExplicitSolver(Model& m, const Loads& loads, ForceFn forces, double dt);
+
+  // Applies the conditions at t = 0 and computes the first forces.
+  void initialize(bool energy);
+  // One step; energy: also compute strain energy densities at the new state.
+  void step(bool energy);
+
+  double time() const { return time_; }
+  long step_count() const { return step_; }
+  double dt() const { return dt_; }
+  double external_work() const { return external_work_; }
+  const std::vector<double>& body_force() const { return body_; }
+
+ private:
+  void internal_force_of_dofs(std::vector<double>& out) const;
+  Model& m_;
+  const Loads& loads_;
+  ForceFn forces_;
+  double dt_, time_ = 0;
+  long step_ = 0;
+  double external_work_ = 0;
+  std::vector<double> body_, body_prev_, u_prev_;
+  // Per prescribed dof: state at the start of the step.
+  std::vector<double> dof_u_, dof_v_, dof_fint_, dof_vhalf_, scratch_;
+  std::vector<std::uint8_t> fixed_;  // 1 for prescribed dofs (only with body forces)
+};
+
+// Kinetic energy sum 1/2 rho V |v|^2, and strain energy sum W V (deterministic sums).
+double kinetic_energy(const Model& m);
+double strain_energy(const Model& m);
+double dissipated_energy(const Model& m);
+
+}  // namespace peridot
