@@ -1,8 +1,8 @@
 # Kalthoff-Winkler experiment: a maraging-steel plate with two parallel edge notches is struck
-# between the notches at 16 m/s; cracks leave the notch tips at about 70 degrees to the notch.
+# between the notches at 32 m/s; cracks leave the notch tips at about 70 degrees to the notch.
 # PMB (bond-based, nu = 1/4), fracture energy from shared/REFERENCE.md. Lengths in m.
-title: Kalthoff-Winkler plate, PMB, 2 mm spacing
-discretization: {spacing: 2.0e-3, horizon_factor: 3.015}
+title: Kalthoff-Winkler plate, PMB, 1 mm spacing
+discretization: {spacing: 1.0e-3, horizon_factor: 3.015}
 blocks:
   - name: plate
     material: steel
@@ -17,11 +17,11 @@ precracks:   # the two notches, 50 mm long, 25 mm either side of the centre line
   - {rectangle: {corner: [0, 0.025, -1], edge1: [0.05, 0, 0], edge2: [0, 0, 3]}}
   - {rectangle: {corner: [0, 0.075, -1], edge1: [0.05, 0, 0], edge2: [0, 0, 3]}}
 node_sets:
-  impact: {block: plate, box: {min: [0, 0.025, 0], max: [0.006, 0.075, 0.01]}}
+  impact: {block: plate, box: {min: [0, 0.025, 0], max: [0.003, 0.075, 0.01]}}
 initial_conditions:
-  - {node_set: impact, velocity: [16, 0, 0]}
+  - {node_set: impact, velocity: [32, 0, 0]}
 boundary_conditions:
-  - {node_set: impact, velocity: {x: "16"}}
+  - {node_set: impact, velocity: {x: "32"}}
 solver: {type: explicit, final_time: 9.0e-5, safety_factor: 0.8}
 output:
   directory: out/kalthoff-winkler

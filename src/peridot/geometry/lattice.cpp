@@ -67,8 +67,8 @@ NodeCloud read_node_file(const std::string& path, long block_id) {
     std::istringstream ss(line);
     double x, y, z, vol;
     long blk;
-    if (!(ss >> x)) continue;  // blank or comment line
-    if (!(ss >> y >> z >> blk >> vol))
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank or comment
+    if (!(ss >> x >> y >> z >> blk >> vol))
       throw InputError(SourceLoc{path, lineno, 0, ""}, "expected 5 columns 'x y z block volume'");
     std::string extra;
     if (ss >> extra)

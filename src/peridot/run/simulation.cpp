@@ -25,7 +25,8 @@ namespace fs = std::filesystem;
 // Messages go to stderr and to the log file.
 class Reporter {
  public:
-  explicit Reporter(bool quiet) : quiet_(quiet), tty_(isatty(fileno(stderr)) != 0) {}
+  explicit Reporter(bool quiet, std::FILE* stream = stderr)
+      : quiet_(quiet), stream_(stream), tty_(isatty(fileno(stream)) != 0) {}
   void open_log(const fs::path& p) {
     log_.open(p, std::ios::trunc);
     log_ << pending_;
@@ -33,7 +34,7 @@ class Reporter {
   }
   void line(const std::string& s) {
     end_progress();
-    if (!quiet_) std::fprintf(stderr, "%s\n", s.c_str());
+    if (!quiet_) std::fprintf(stream_, "%s\n", s.c_str());
     if (log_.is_open())
       log_ << s << '\n';
     else
@@ -44,21 +45,23 @@ class Reporter {
     if (milestone && log_.is_open()) log_ << s << '\n';
     if (quiet_) return;
     if (tty_) {
-      std::fprintf(stderr, "\r%s\033[K", s.c_str());
-      std::fflush(stderr);
+      std::fprintf(stream_, "\r%s\033[K", s.c_str());
+      std::fflush(stream_);
       open_progress_ = true;
     } else if (milestone) {
-      std::fprintf(stderr, "%s\n", s.c_str());
+      std::fprintf(stream_, "%s\n", s.c_str());
     }
   }
   void end_progress() {
-    if (open_progress_ && !quiet_) std::fprintf(stderr, "\n");
+    if (open_progress_ && !quiet_) std::fprintf(stream_, "\n");
     open_progress_ = false;
   }
   std::ofstream& log() { return log_; }
 
  private:
-  bool quiet_, tty_, open_progress_ = false;
+  bool quiet_;
+  std::FILE* stream_;
+  bool tty_, open_progress_ = false;
   std::ofstream log_;
   std::string pending_;
 };
@@ -107,7 +110,7 @@ int check_deck(const std::string& deck_path, const RunOptions& opts) {
   if (opts.threads > 0) omp_set_num_threads(opts.threads);
   const config::Config cfg = config::load_deck(deck_path);
   const auto prob = build_problem(cfg);
-  Reporter rep(false);
+  Reporter rep(false, stdout);  // the report is the command's output
   describe_model(rep, cfg, *prob);
   rep.line("deck OK");
   return 0;
@@ -226,10 +229,12 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
     }
     if (g_stop_requested.load()) {
       interrupted = s != steps;
-      if (interrupted && s % fields_every != 0) {
-        prob->compute_forces(true, &solver.body_force());
-        write_frame(s);
-        write_history(s);
+      if (interrupted) {
+        // Leave the state where the run stopped: a frame and a history row for this step,
+        // unless the schedule has just written them.
+        if (!due(s)) prob->compute_forces(true, &solver.body_force());
+        if (s % fields_every != 0) write_frame(s);
+        if (s % history_every != 0) write_history(s);
       }
       break;
     }

@@ -1,0 +1,29 @@
+# Kalthoff-Winkler experiment: a maraging-steel plate with two parallel edge notches is struck
+# between the notches at 32 m/s; cracks leave the notch tips at about 70 degrees to the notch.
+# PMB (bond-based, nu = 1/4), fracture energy from shared/REFERENCE.md. Lengths in m.
+title: Kalthoff-Winkler plate, PMB, 2 mm spacing (coarse)
+discretization: {spacing: 2.0e-3, horizon_factor: 3.015}
+blocks:
+  - name: plate
+    material: steel
+    shape: {box: {min: [0, 0, 0], max: [0.2, 0.1, 0.01]}}
+materials:
+  steel:
+    model: pmb
+    density: 8000
+    youngs_modulus: 191.0e9
+    failure: {fracture_energy: 22170}
+precracks:   # the two notches, 50 mm long, 25 mm either side of the centre line
+  - {rectangle: {corner: [0, 0.025, -1], edge1: [0.05, 0, 0], edge2: [0, 0, 3]}}
+  - {rectangle: {corner: [0, 0.075, -1], edge1: [0.05, 0, 0], edge2: [0, 0, 3]}}
+node_sets:
+  impact: {block: plate, box: {min: [0, 0.025, 0], max: [0.004, 0.075, 0.01]}}
+initial_conditions:
+  - {node_set: impact, velocity: [32, 0, 0]}
+boundary_conditions:
+  - {node_set: impact, velocity: {x: "32"}}
+solver: {type: explicit, final_time: 9.0e-5, safety_factor: 0.8}
+output:
+  directory: out/kalthoff-winkler-coarse
+  fields: {every: 50}
+  history: {every: 10}

@@ -1,0 +1,84 @@
+#!/usr/bin/python3
+"""Damage map of a Peridot frame as a PNG (top view: the largest damage through the thickness).
+
+usage: scripts/plot_damage.py OUT_DIR [--frame N|last] [-o damage.png] [--field damage]
+
+Reads the raw-appended .vtu files that `peridot run` writes (no VTK needed); uses Debian's
+python3-numpy and python3-matplotlib.
+"""
+import argparse
+import os
+import sys
+import xml.etree.ElementTree as ET
+
+import numpy as np
+
+TYPES = {"Float64": np.float64, "Int32": np.int32, "Int64": np.int64, "UInt8": np.uint8}
+
+
+def read_vtu(path):
+    """Returns (points [n,3], {name: array}) from a Peridot .vtu file."""
+    data = open(path, "rb").read()
+    marker = data.index(b'<AppendedData encoding="raw">')
+    base = data.index(b"_", marker) + 1
+    root = ET.fromstring(data[:marker].decode() + "</VTKFile>")
+    arrays = {}
+    for da in root.iter("DataArray"):
+        off = base + int(da.get("offset"))
+        nbytes = int(np.frombuffer(data, np.uint64, 1, off)[0])
+        a = np.frombuffer(data, TYPES[da.get("type")], nbytes // np.dtype(TYPES[da.get("type")]).itemsize, off + 8)
+        ncomp = int(da.get("NumberOfComponents", "1"))
+        arrays[da.get("Name")] = a.reshape(-1, ncomp) if ncomp > 1 else a
+    return arrays.pop("Points"), arrays
+
+
+def frames(out_dir):
+    pvd = ET.parse(os.path.join(out_dir, "fields.pvd")).getroot()
+    return [(float(d.get("timestep")), os.path.join(out_dir, d.get("file"))) for d in pvd.iter("DataSet")]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("out_dir")
+    ap.add_argument("--frame", default="last", help="frame index in fields.pvd, or 'last'")
+    ap.add_argument("--field", default="damage")
+    ap.add_argument("-o", "--output", default=None, help="PNG path (default OUT_DIR/damage.png)")
+    args = ap.parse_args()
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fr = frames(args.out_dir)
+    if not fr:
+        sys.exit(f"{args.out_dir}/fields.pvd lists no frame")
+    t, path = fr[-1] if args.frame == "last" else fr[int(args.frame)]
+    pts, arrays = read_vtu(path)
+    if args.field not in arrays:
+        sys.exit(f"no field '{args.field}' in {path}; fields: {', '.join(arrays)}")
+    val = arrays[args.field]
+    if val.ndim > 1:
+        val = np.linalg.norm(val, axis=1)
+    # Top view: the largest value over the nodes that share an (x, y) position.
+    key = np.round(pts[:, :2] / 1e-9).astype(np.int64)
+    uniq, inv = np.unique(key, axis=0, return_inverse=True)
+    inv = inv.reshape(-1)
+    top = np.full(len(uniq), -np.inf)
+    np.maximum.at(top, inv, val)
+    xy = uniq * 1e-9
+    fig, ax = plt.subplots(figsize=(8, 8 * np.ptp(xy[:, 1]) / max(np.ptp(xy[:, 0]), 1e-30) + 0.8))
+    spacing = np.min(np.diff(np.unique(xy[:, 0]))) if len(np.unique(xy[:, 0])) > 1 else 1.0
+    sc = ax.scatter(xy[:, 0] * 1e3, xy[:, 1] * 1e3, c=top, s=(72 * spacing * 1e3 * 8 / max(np.ptp(xy[:, 0]) * 1e3, 1e-30)) ** 2,
+                    marker="s", cmap="viridis", vmin=0, vmax=1 if args.field == "damage" else None, linewidths=0)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    ax.set_title(f"{args.field}, t = {t * 1e6:.1f} µs")
+    fig.colorbar(sc, ax=ax, shrink=0.8)
+    out = args.output or os.path.join(args.out_dir, f"{args.field}.png")
+    fig.savefig(out, dpi=120, bbox_inches="tight")
+    print(out)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,586 @@
+// The real binary on bad decks: exit status 2, one message "FILE:LINE:COL: error: 'key': ..."
+// that names the file, the line, the key and what was expected, no crash, and nothing computed
+// (no output folder). Also the command line itself: check, --version, --help, bad arguments.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "peridot/version.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status = -1;  // exit status; 128 + signal when killed by one
+  bool signaled = false;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Runs the peridot binary with args in the folder cwd, capturing stdout and stderr.
+Result run_peridot(const std::vector<std::string>& args, const fs::path& cwd) {
+  const std::string out_file = (cwd / ".stdout").string(), err_file = (cwd / ".stderr").string();
+  std::vector<std::string> all = {PERIDOT_BINARY};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const std::string dir = cwd.string();
+
+  const pid_t pid = fork();
+  if (pid < 0) {
+    ADD_FAILURE() << "fork failed";
+    return {};
+  }
+  if (pid == 0) {  // only async-signal-safe calls until exec
+    if (chdir(dir.c_str()) != 0) _exit(126);
+    const int fo = open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int fe = open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fo < 0 || fe < 0 || dup2(fo, 1) < 0 || dup2(fe, 2) < 0) _exit(126);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  int st = 0;
+  while (waitpid(pid, &st, 0) < 0) {
+  }
+  Result r;
+  if (WIFSIGNALED(st)) {
+    r.signaled = true;
+    r.status = 128 + WTERMSIG(st);
+  } else {
+    r.status = WEXITSTATUS(st);
+  }
+  r.out = slurp(out_file);
+  r.err = slurp(err_file);
+  fs::remove(out_file);
+  fs::remove(err_file);
+  return r;
+}
+
+std::string regex_escape(const std::string& s) {
+  static const std::string special = R"(\^$.|?*+()[]{})";
+  std::string o;
+  for (char c : s) {
+    if (special.find(c) != std::string::npos) o += '\\';
+    o += c;
+  }
+  return o;
+}
+
+// 1-based line of the first occurrence of needle in text (0 and a failure when absent).
+int line_of(const std::string& text, const std::string& needle) {
+  const auto at = text.find(needle);
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "'" << needle << "' is not in the deck";
+    return 0;
+  }
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+}
+
+// Replaces the one occurrence of what in text.
+std::string replaced(std::string text, const std::string& what, const std::string& with) {
+  const auto at = text.find(what);
+  if (at == std::string::npos || text.find(what, at + 1) != std::string::npos) {
+    ADD_FAILURE() << "'" << what << "' does not occur exactly once in the deck";
+    return text;
+  }
+  return text.replace(at, what.size(), with);
+}
+
+// A good deck of 200 nodes; each key on its own line so that lines can be checked. The bad
+// decks below are edits of it.
+const std::string kGood = R"(title: tiny plate
+discretization:
+  spacing: 1.0e-3
+  horizon_factor: 3.015
+blocks:
+  - name: plate
+    material: steel
+    shape: {box: {min: [0, 0, 0], max: [0.01, 0.01, 0.002]}}
+materials:
+  steel:
+    model: pmb
+    density: 8000
+    youngs_modulus: 191.0e9
+    failure: {critical_stretch: 0.01}
+node_sets:
+  left: {block: plate, box: {min: [0, 0, 0], max: [0.001, 0.01, 0.002]}}
+initial_conditions:
+  - node_set: left
+    velocity: [1, 0, 0]
+boundary_conditions:
+  - node_set: left
+    velocity: {x: "1"}
+solver:
+  type: explicit
+  time_step: 1.0e-8
+  steps: 5
+output:
+  directory: out-deck
+  fields: {every: 5}
+  history: {every: 1}
+)";
+
+class DeckErrors : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           (std::string("peridot-deck-errors-") + std::to_string(getpid()) + "-" +
+            info->test_suite_name() + "-" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+
+  // Writes a file into the test's folder; returns its absolute path.
+  std::string write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p.string();
+  }
+
+  // peridot run DECK -o <dir>/out-cli
+  Result run_deck(const std::string& deck) {
+    return run_peridot({"run", deck, "-o", (dir_ / "out-cli").string()}, dir_);
+  }
+
+  // Nothing was computed: neither the -o folder nor the deck's output.directory exists.
+  void expect_nothing_written() const {
+    EXPECT_FALSE(fs::exists(dir_ / "out-cli")) << "an output folder was created";
+    EXPECT_FALSE(fs::exists(dir_ / "out-deck")) << "an output folder was created";
+  }
+
+  // Exit status 2 and one clean message on stderr that starts with `where` (a regular
+  // expression) and contains every one of `says`.
+  static void expect_bad_input(const Result& r, const std::string& where,
+                               std::initializer_list<std::string> says) {
+    EXPECT_FALSE(r.signaled) << "killed by a signal; stderr:\n" << r.err;
+    EXPECT_EQ(r.status, 2) << "stderr:\n" << r.err;
+    for (const char* crash : {"terminate called", "what()", "Aborted", "core dumped",
+                              "Segmentation", "peridot: error:"})
+      EXPECT_EQ(r.err.find(crash), std::string::npos) << "stderr:\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1)
+        << "expected one line on stderr, got:\n"
+        << r.err;
+    EXPECT_TRUE(std::regex_search(r.err, std::regex("^" + where)))
+        << "stderr does not start with /" << where << "/:\n"
+        << r.err;
+    for (const auto& s : says)
+      EXPECT_NE(r.err.find(s), std::string::npos) << "stderr lacks '" << s << "':\n" << r.err;
+  }
+
+  // "FILE:LINE:COL: error: 'KEY': "
+  static std::string at(const std::string& file, int line, const std::string& key) {
+    return regex_escape(file) + ":" + std::to_string(line) + ":[0-9]+: error: '" +
+           regex_escape(key) + "': ";
+  }
+
+  // The edited deck gives exit status 2 with the message at `line` naming `key`, for `run`
+  // (which then writes nothing) and for `check`.
+  void expect_deck_error(const std::string& deck_text, int line, const std::string& key,
+                         std::initializer_list<std::string> says) {
+    const std::string deck = write("deck.yaml", deck_text);
+    {
+      SCOPED_TRACE("peridot run");
+      expect_bad_input(run_deck(deck), at(deck, line, key), says);
+      expect_nothing_written();
+    }
+    {
+      SCOPED_TRACE("peridot check");
+      expect_bad_input(run_peridot({"check", deck}, dir_), at(deck, line, key), says);
+    }
+  }
+
+  fs::path dir_;
+};
+
+// --- the deck file itself -------------------------------------------------------------------
+
+TEST_F(DeckErrors, MissingDeckFile) {
+  const std::string deck = (dir_ / "no-such-deck.yaml").string();
+  expect_bad_input(run_deck(deck), regex_escape(deck) + ": error: ", {"no such file"});
+  expect_nothing_written();
+}
+
+TEST_F(DeckErrors, DeckIsAFolder) {
+  fs::create_directories(dir_ / "folder.yaml");
+  const std::string deck = (dir_ / "folder.yaml").string();
+  expect_bad_input(run_deck(deck), regex_escape(deck) + ": error: ", {"folder"});
+  expect_nothing_written();
+}
+
+TEST_F(DeckErrors, EmptyDeck) {
+  const std::string deck = write("deck.yaml", "# nothing but a comment\n");
+  expect_bad_input(run_deck(deck), regex_escape(deck) + ": error: ", {"empty"});
+  expect_nothing_written();
+}
+
+// --- malformed YAML -------------------------------------------------------------------------
+
+TEST_F(DeckErrors, UnclosedBracketNamesItsLine) {
+  // The parser notices on the next line; the message points at the bracket left open.
+  const std::string text = replaced(kGood, "spacing: 1.0e-3", "spacing: [1.0e-3");
+  const std::string deck = write("deck.yaml", text);
+  const int line = line_of(text, "spacing: [");
+  expect_bad_input(run_deck(deck), regex_escape(deck) + ":" + std::to_string(line) + ":12: error: ",
+                   {"malformed YAML", "'['", "never closed"});
+  expect_nothing_written();
+}
+
+TEST_F(DeckErrors, UnclosedBraceNamesItsLine) {
+  const std::string text = replaced(kGood, "velocity: {x: \"1\"}", "velocity: {x: \"1\"");
+  const std::string deck = write("deck.yaml", text);
+  const int line = line_of(text, "velocity: {x");
+  expect_bad_input(run_deck(deck), regex_escape(deck) + ":" + std::to_string(line) + ":15: error: ",
+                   {"malformed YAML", "'{'", "never closed"});
+  expect_nothing_written();
+}
+
+TEST_F(DeckErrors, MismatchedBracketNamesItsLine) {
+  const std::string text =
+      replaced(kGood, "max: [0.01, 0.01, 0.002]}}", "max: [0.01, 0.01, 0.002}}");
+  const std::string deck = write("deck.yaml", text);
+  const int line = line_of(text, "0.002}}");
+  expect_bad_input(run_deck(deck), regex_escape(deck) + ":" + std::to_string(line) + ":[0-9]+: ",
+                   {"malformed YAML"});
+  expect_nothing_written();
+}
+
+// --- unknown keys ---------------------------------------------------------------------------
+
+TEST_F(DeckErrors, UnknownTopLevelKey) {
+  const std::string text = replaced(kGood, "materials:", "materails:");
+  expect_deck_error(text, line_of(text, "materails:"), "materails",
+                    {"unknown key", "did you mean 'materials'", "expected one of:", "solver"});
+}
+
+TEST_F(DeckErrors, UnknownNestedKey) {
+  const std::string text = replaced(kGood, "density: 8000", "densty: 8000");
+  expect_deck_error(text, line_of(text, "densty"), "materials.steel.densty",
+                    {"unknown key", "did you mean 'density'", "expected one of:"});
+}
+
+TEST_F(DeckErrors, UnknownKeyInShape) {
+  const std::string text = replaced(kGood, "max: [0.01, 0.01, 0.002]", "maks: [0.01, 0.01, 0.002]");
+  expect_deck_error(text, line_of(text, "maks"), "blocks[0].shape.box.maks",
+                    {"unknown key", "did you mean 'max'"});
+}
+
+// --- wrong types and values -----------------------------------------------------------------
+
+TEST_F(DeckErrors, StringWhereANumberIsExpected) {
+  const std::string text = replaced(kGood, "density: 8000", "density: \"abc\"");
+  expect_deck_error(text, line_of(text, "density:"), "materials.steel.density",
+                    {"expected a number", "'abc'"});
+}
+
+TEST_F(DeckErrors, ListWhereANumberIsExpected) {
+  const std::string text = replaced(kGood, "spacing: 1.0e-3", "spacing: [1, 2]");
+  expect_deck_error(text, line_of(text, "spacing:"), "discretization.spacing",
+                    {"expected a number", "a list"});
+}
+
+TEST_F(DeckErrors, FractionWhereAnIntegerIsExpected) {
+  const std::string text = replaced(kGood, "steps: 5", "steps: 2.5");
+  expect_deck_error(text, line_of(text, "steps:"), "solver.steps",
+                    {"expected an integer", "'2.5'"});
+}
+
+TEST_F(DeckErrors, NumberWhereAMapIsExpected) {
+  const std::string text = replaced(kGood, "fields: {every: 5}", "fields: 5");
+  expect_deck_error(text, line_of(text, "fields:"), "output.fields", {"expected a map"});
+}
+
+TEST_F(DeckErrors, NegativeModulus) {
+  const std::string text = replaced(kGood, "youngs_modulus: 191.0e9", "youngs_modulus: -191.0e9");
+  expect_deck_error(text, line_of(text, "youngs_modulus:"), "materials.steel.youngs_modulus",
+                    {"expected a positive number"});
+}
+
+TEST_F(DeckErrors, TwoModuliForPmb) {
+  const std::string text =
+      replaced(kGood, "youngs_modulus: 191.0e9", "youngs_modulus: 191.0e9\n    bulk_modulus: 1e11");
+  expect_deck_error(text, line_of(text, "model: pmb"), "materials.steel",
+                    {"bulk_modulus", "youngs_modulus", "not both"});
+}
+
+TEST_F(DeckErrors, SafetyFactorAboveOne) {
+  const std::string text = replaced(kGood, "steps: 5", "steps: 5\n  safety_factor: 1.5");
+  expect_deck_error(text, line_of(text, "safety_factor:"), "solver.safety_factor",
+                    {"expected a value in (0, 1]"});
+}
+
+// --- missing keys ---------------------------------------------------------------------------
+
+TEST_F(DeckErrors, MissingSolver) {
+  std::string text = kGood;
+  text.erase(text.find("solver:"), text.find("output:") - text.find("solver:"));
+  // A missing key is reported at the map that lacks it: here the whole deck, line 1.
+  expect_deck_error(text, 1, "solver", {"required key is missing", "expected a map"});
+}
+
+TEST_F(DeckErrors, MissingSpacing) {
+  const std::string text = replaced(kGood, "  spacing: 1.0e-3\n", "");
+  // Reported at the discretization map, which starts at its first key.
+  expect_deck_error(text, line_of(text, "horizon_factor"), "discretization.spacing",
+                    {"required key is missing", "expected a positive number"});
+}
+
+TEST_F(DeckErrors, SolverWithoutDuration) {
+  const std::string text = replaced(kGood, "  steps: 5\n", "");
+  expect_deck_error(text, line_of(text, "type: explicit"), "solver",
+                    {"final_time", "time_step and steps"});
+}
+
+// --- errors that show once the geometry exists ----------------------------------------------
+
+TEST_F(DeckErrors, EmptyBlockHasNoNodes) {
+  // A hollow cylinder thinner than the spacing: its one candidate lattice point, on the axis,
+  // lies in the hole.
+  const std::string text = replaced(kGood, "materials:\n", R"(  - name: pin
+    material: steel
+    shape:
+      cylinder: {base: [0.02, 0, 0], axis: [0, 0, 1], radius: 4.0e-4, inner_radius: 2.0e-4, length: 5.0e-4}
+materials:
+)");
+  expect_deck_error(text, line_of(text, "name: pin"), "blocks.pin", {"no nodes", "spacing"});
+}
+
+TEST_F(DeckErrors, NodeSetSelectsNothing) {
+  const std::string text = replaced(
+      kGood, "initial_conditions:", R"(  far: {block: plate, box: {min: [1, 1, 1], max: [2, 2, 2]}}
+initial_conditions:)");
+  expect_deck_error(text, line_of(text, "far:"), "node_sets.far", {"selects no node"});
+}
+
+// --- expressions ----------------------------------------------------------------------------
+
+TEST_F(DeckErrors, ExpressionDoesNotParse) {
+  const std::string text = replaced(kGood, "velocity: {x: \"1\"}", "velocity: {x: \"16*(\"}");
+  expect_deck_error(text, line_of(text, "16*("), "boundary_conditions[0].velocity.x",
+                    {"'16*('", "does not parse", "variables: x, y, z, t"});
+}
+
+TEST_F(DeckErrors, ExpressionWithUnknownVariable) {
+  const std::string text = replaced(kGood, "velocity: {x: \"1\"}", "velocity: {x: \"16*q\"}");
+  expect_deck_error(text, line_of(text, "16*q"), "boundary_conditions[0].velocity.x",
+                    {"'16*q'", "does not parse", "\"q\"", "variables: x, y, z, t"});
+}
+
+TEST_F(DeckErrors, InitialConditionExpressionDoesNotParse) {
+  const std::string text = replaced(kGood, "velocity: [1, 0, 0]", "velocity: [1, \"2*\", 0]");
+  expect_deck_error(text, line_of(text, "2*"), "initial_conditions[0].velocity",
+                    {"'2*'", "does not parse"});
+}
+
+TEST_F(DeckErrors, ExpressionListOfWrongLength) {
+  const std::string text = replaced(kGood, "velocity: [1, 0, 0]", "velocity: [1, 0]");
+  expect_deck_error(text, line_of(text, "velocity: [1, 0]"), "initial_conditions[0].velocity",
+                    {"expected a list of 3 expressions"});
+}
+
+// --- names ----------------------------------------------------------------------------------
+
+TEST_F(DeckErrors, UnknownMaterialName) {
+  const std::string text = replaced(kGood, "material: steel", "material: stel");
+  expect_deck_error(text, line_of(text, "material: stel"), "blocks[0].material",
+                    {"no material named 'stel'", "did you mean 'steel'"});
+}
+
+TEST_F(DeckErrors, UnknownNodeSetName) {
+  const std::string text =
+      replaced(kGood, "  - node_set: left\n    velocity: {", "  - node_set: lft\n    velocity: {");
+  expect_deck_error(text, line_of(text, "node_set: lft"), "boundary_conditions[0]",
+                    {"no node set named 'lft'", "did you mean 'left'"});
+}
+
+TEST_F(DeckErrors, UnknownBlockNameInNodeSet) {
+  const std::string text = replaced(kGood, "{block: plate,", "{block: plat,");
+  expect_deck_error(text, line_of(text, "plat,"), "node_sets.left.block",
+                    {"no block named 'plat'", "did you mean 'plate'"});
+}
+
+// --- node files -----------------------------------------------------------------------------
+
+const std::string kShapeLine = "shape: {box: {min: [0, 0, 0], max: [0.01, 0.01, 0.002]}}";
+
+TEST_F(DeckErrors, MissingNodeFile) {
+  const std::string text = replaced(kGood, kShapeLine, "nodes: {file: missing-nodes.txt}");
+  expect_deck_error(text, line_of(text, "missing-nodes.txt"), "blocks[0].nodes.file",
+                    {"missing-nodes.txt", "does not exist"});
+}
+
+TEST_F(DeckErrors, MalformedNodeFileLineIsNamed) {
+  write("nodes.txt",
+        "# x y z block volume\n"
+        "0 0 0 1 1e-9\n"
+        "0.001 0 0 1 1e-9\n"
+        "0 0.001 oops 1 1e-9\n");
+  const std::string text = replaced(kGood, kShapeLine, "nodes: {file: nodes.txt}");
+  const std::string deck = write("deck.yaml", text);
+  const std::string nodes = (dir_ / "nodes.txt").string();
+  expect_bad_input(run_deck(deck), regex_escape(nodes) + ":4: error: ",
+                   {"expected 5 columns 'x y z block volume'"});
+  expect_nothing_written();
+}
+
+TEST_F(DeckErrors, NodeFileLineThatIsNotNumbersIsAnError) {
+  // A line whose first field is not a number is not a comment: only '#' starts one.
+  write("nodes.txt",
+        "x y z block volume\n"
+        "0 0 0 1 1e-9\n");
+  const std::string text = replaced(kGood, kShapeLine, "nodes: {file: nodes.txt}");
+  const std::string deck = write("deck.yaml", text);
+  expect_bad_input(run_deck(deck), regex_escape((dir_ / "nodes.txt").string()) + ":1: error: ",
+                   {"expected 5 columns"});
+  expect_nothing_written();
+}
+
+TEST_F(DeckErrors, NodeFileWithoutNodesOfTheBlock) {
+  write("nodes.txt", "0 0 0 1 1e-9\n0.001 0 0 1 1e-9\n");
+  const std::string text = replaced(kGood, kShapeLine, "nodes: {file: nodes.txt, block_id: 7}");
+  expect_deck_error(text, line_of(text, "name: plate"), "blocks.plate", {"no nodes"});
+}
+
+// --- the command line -----------------------------------------------------------------------
+
+using DeckCommandLine = DeckErrors;
+
+TEST_F(DeckCommandLine, CheckGoodDeckPrintsTheModel) {
+  const std::string deck = write("deck.yaml", kGood);
+  const Result r = run_peridot({"check", deck}, dir_);
+  EXPECT_EQ(r.status, 0) << r.err;
+  const std::string all = r.out + r.err;
+  for (const char* s : {"nodes 200", "bonds ", "stable time step", "time step 1e-08 s", "steps 5",
+                        "node set left: 20 nodes", "deck OK"})
+    EXPECT_NE(all.find(s), std::string::npos) << "'" << s << "' missing from:\n" << all;
+  expect_nothing_written();
+}
+
+TEST_F(DeckCommandLine, CheckNodeFileDeck) {
+  write("nodes.txt",
+        "# x y z block volume\n"
+        "0 0 0 1 1e-9   # first\n"
+        "\n"
+        "0.001 0 0 1 1e-9\n"
+        "0.002 0 0 2 1e-9\n");
+  std::string text = replaced(kGood, kShapeLine, "nodes: {file: nodes.txt, block_id: 1}");
+  text = replaced(text, "max: [0.001, 0.01, 0.002]", "max: [0.0005, 0.01, 0.002]");
+  const Result r = run_peridot({"check", write("deck.yaml", text)}, dir_);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE((r.out + r.err).find("nodes 2,"), std::string::npos) << r.out << r.err;
+}
+
+TEST_F(DeckCommandLine, RunGoodDeckWritesItsOutputs) {
+  const std::string deck = write("deck.yaml", kGood);
+  const Result r =
+      run_peridot({"run", deck, "-o", (dir_ / "out-cli").string(), "-q", "-t", "1"}, dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "") << "-q prints nothing";
+  const fs::path out = dir_ / "out-cli";
+  EXPECT_FALSE(fs::exists(dir_ / "out-deck")) << "-o overrides output.directory";
+  for (const char* f : {"fields.pvd", "fields/step_00000000.vtu", "fields/step_00000005.vtu",
+                        "history.csv", "run.json", "log.txt"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const std::string history = slurp(out / "history.csv");
+  EXPECT_EQ(
+      history.rfind("step,time,kinetic_energy,strain_energy,dissipated_energy,external_work,"
+                    "broken_bonds,left_force_x,left_force_y,left_force_z,left_disp_x,left_disp_y,"
+                    "left_disp_z\n",
+                    0),
+      0u)
+      << history;
+  EXPECT_EQ(std::count(history.begin(), history.end(), '\n'), 7) << "header + steps 0..5";
+  EXPECT_NE(slurp(out / "run.json").find("\"status\": \"complete\""), std::string::npos);
+  const std::string vtu = slurp(out / "fields/step_00000005.vtu");
+  for (const char* name : {"displacement", "velocity", "force_density", "damage",
+                           "strain_energy_density", "volume", "block", "id"})
+    EXPECT_NE(vtu.find(std::string("Name=\"") + name + "\""), std::string::npos) << name;
+  EXPECT_NE(slurp(out / "log.txt").find("resolved deck"), std::string::npos);
+}
+
+TEST_F(DeckCommandLine, UnwritableOutputFolderIsARuntimeFailure) {
+  const std::string deck = write("deck.yaml", kGood);
+  write("a-file", "");
+  const Result r = run_peridot({"run", deck, "-q", "-o", (dir_ / "a-file" / "out").string()}, dir_);
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("peridot: error: cannot create output folder"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("terminate called"), std::string::npos) << r.err;
+}
+
+TEST_F(DeckCommandLine, Version) {
+  const Result r = run_peridot({"--version"}, dir_);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE((r.out + r.err).find(std::string("peridot ") + peridot::kVersion), std::string::npos)
+      << r.out << r.err;
+}
+
+TEST_F(DeckCommandLine, Help) {
+  const std::vector<std::vector<std::string>> helps = {
+      {"--help"}, {"-h"}, {"run", "--help"}, {"check", "--help"}};
+  for (const auto& args : helps) {
+    const Result r = run_peridot(args, dir_);
+    EXPECT_EQ(r.status, 0) << args[0] << "\n" << r.err;
+    EXPECT_NE((r.out + r.err).find("Usage"), std::string::npos) << r.out << r.err;
+  }
+  const Result r = run_peridot({"--help"}, dir_);
+  for (const char* s : {"run", "check", "--version"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s << " missing from:\n" << r.out;
+}
+
+TEST_F(DeckCommandLine, UnknownSubcommand) {
+  const Result r = run_peridot({"frobnicate", "deck.yaml"}, dir_);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_FALSE(r.err.empty());
+}
+
+TEST_F(DeckCommandLine, NoSubcommand) {
+  const Result r = run_peridot({}, dir_);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("subcommand"), std::string::npos) << r.err;
+}
+
+TEST_F(DeckCommandLine, UnknownFlag) {
+  const std::string deck = write("deck.yaml", kGood);
+  const Result r =
+      run_peridot({"run", deck, "--frobnicate", "-o", (dir_ / "out-cli").string()}, dir_);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("--frobnicate"), std::string::npos) << r.err;
+  expect_nothing_written();
+}
+
+TEST_F(DeckCommandLine, BadThreadCount) {
+  const std::string deck = write("deck.yaml", kGood);
+  const Result r = run_peridot({"run", deck, "-t", "0", "-o", (dir_ / "out-cli").string()}, dir_);
+  EXPECT_EQ(r.status, 2) << r.err;
+  expect_nothing_written();
+}
+
+TEST_F(DeckCommandLine, MissingDeckArgument) {
+  const Result r = run_peridot({"run"}, dir_);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("deck"), std::string::npos) << r.err;
+}
+
+}  // namespace

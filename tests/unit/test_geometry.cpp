@@ -1,0 +1,127 @@
+// Primitives: node counts and volumes match their geometry; jitter; node files.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "peridot/core/error.hpp"
+#include "peridot/geometry/lattice.hpp"
+
+using namespace peridot;
+using namespace peridot::geometry;
+
+namespace {
+double total_volume(const NodeCloud& c) {
+  double v = 0;
+  for (double x : c.volume) v += x;
+  return v;
+}
+}  // namespace
+
+TEST(Geometry, BoxFillsExactly) {
+  const Box box({0, 0, 0}, {0.2, 0.1, 0.009});
+  const auto cloud = fill_lattice(box, 1e-3);
+  EXPECT_EQ(cloud.position.size(), 200u * 100u * 9u);
+  EXPECT_NEAR(total_volume(cloud), box.volume(), 1e-10 * box.volume());  // summation round-off
+  for (const Vec3& p : cloud.position) ASSERT_TRUE(box.contains(p, 0.0));
+  // Cell centres: the first node sits half a spacing in from the corner.
+  double xmin = 1, ymin = 1, zmin = 1;
+  for (const Vec3& p : cloud.position) {
+    xmin = std::min(xmin, p.x);
+    ymin = std::min(ymin, p.y);
+    zmin = std::min(zmin, p.z);
+  }
+  EXPECT_NEAR(xmin, 0.5e-3, 1e-15);
+  EXPECT_NEAR(ymin, 0.5e-3, 1e-15);
+  EXPECT_NEAR(zmin, 0.5e-3, 1e-15);
+}
+
+TEST(Geometry, SphereVolumeConverges) {
+  const Sphere s({0.1, -0.2, 0.3}, 1.0);
+  const auto coarse = fill_lattice(s, 0.1), fine = fill_lattice(s, 0.05);
+  const double e_coarse = std::abs(total_volume(coarse) / s.volume() - 1);
+  const double e_fine = std::abs(total_volume(fine) / s.volume() - 1);
+  EXPECT_LT(e_coarse, 0.02);
+  EXPECT_LT(e_fine, 0.01);
+  EXPECT_NEAR(s.volume(), 4.0 / 3.0 * std::numbers::pi, 1e-12);
+}
+
+TEST(Geometry, CylinderSolidHollowAndTilted) {
+  const Cylinder solid({0, 0, 0}, {0, 0, 1}, 0.5, 0.0, 2.0);
+  const auto c = fill_lattice(solid, 0.025);
+  EXPECT_NEAR(total_volume(c) / solid.volume(), 1.0, 0.01);
+  const Cylinder hollow({0, 0, 0}, {0, 0, 1}, 0.5, 0.3, 2.0);
+  const auto h = fill_lattice(hollow, 0.025);
+  EXPECT_NEAR(total_volume(h) / hollow.volume(), 1.0, 0.02);
+  for (const Vec3& p : h.position) {
+    const double r = std::hypot(p.x, p.y);
+    ASSERT_GE(r, 0.3 - 1e-9);
+    ASSERT_LE(r, 0.5 + 1e-9);
+  }
+  // Axis along (1,1,0): same volume, bounds cover the rotated body.
+  const Cylinder tilted({0, 0, 0}, {1, 1, 0}, 0.5, 0.0, 2.0);
+  const auto t = fill_lattice(tilted, 0.025);
+  EXPECT_NEAR(total_volume(t) / tilted.volume(), 1.0, 0.01);
+}
+
+TEST(Geometry, UnionAndDifference) {
+  auto a = std::make_shared<Box>(Vec3{0, 0, 0}, Vec3{1, 1, 1});
+  auto b = std::make_shared<Box>(Vec3{1, 0, 0}, Vec3{2, 1, 1});
+  const Union u({a, b});
+  EXPECT_EQ(fill_lattice(u, 0.1).position.size(), 20u * 10u * 10u);
+  auto hole = std::make_shared<Box>(Vec3{0.2, 0.2, 0.2}, Vec3{0.8, 0.8, 0.8});
+  const Difference d(a, hole);
+  EXPECT_EQ(fill_lattice(d, 0.1).position.size(), 1000u - 216u);
+  auto ball = std::make_shared<Sphere>(Vec3{0.5, 0.5, 0.5}, 0.3);
+  const Difference holed(a, ball);
+  const auto cloud = fill_lattice(holed, 0.02);
+  EXPECT_NEAR(total_volume(cloud) / holed.volume(), 1.0, 0.01);
+}
+
+TEST(Geometry, JitterIsBoundedAndReproducible) {
+  const Box box({0, 0, 0}, {1, 1, 1});
+  auto a = fill_lattice(box, 0.1), b = a, c = a;
+  const auto ref = a;
+  apply_jitter(a, 0.1, 0.05, 11);
+  apply_jitter(b, 0.1, 0.05, 11);
+  apply_jitter(c, 0.1, 0.05, 12);
+  double maxd = 0;
+  bool differs = false;
+  for (std::size_t i = 0; i < a.position.size(); ++i)
+    for (int d = 0; d < 3; ++d) {
+      maxd = std::max(maxd, std::abs(a.position[i][d] - ref.position[i][d]));
+      ASSERT_EQ(a.position[i][d], b.position[i][d]);
+      differs |= a.position[i][d] != c.position[i][d];
+    }
+  EXPECT_LE(maxd, 0.005 + 1e-15);
+  EXPECT_GT(maxd, 0.004);  // the whole range is used
+  EXPECT_TRUE(differs);
+}
+
+TEST(Geometry, NodeFileReadsAndFilters) {
+  const auto path = std::filesystem::temp_directory_path() / "peridot_nodes_test.txt";
+  {
+    std::ofstream f(path);
+    f << "# x y z block volume\n0 0 0 1 1e-9\n\n1e-3 0 0 2 2e-9  # trailing comment\n"
+         "2e-3 0 0 1 1e-9\n";
+  }
+  const auto all = read_node_file(path.string(), -1);
+  EXPECT_EQ(all.position.size(), 3u);
+  EXPECT_DOUBLE_EQ(all.volume[1], 2e-9);
+  const auto one = read_node_file(path.string(), 1);
+  EXPECT_EQ(one.position.size(), 2u);
+  EXPECT_DOUBLE_EQ(one.position[1].x, 2e-3);
+  {
+    std::ofstream f(path);
+    f << "0 0 0 1 1e-9\n0 0 oops 1 1e-9\n";
+  }
+  try {
+    read_node_file(path.string(), -1);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string() + ":2"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
