@@ -1,7 +1,10 @@
 #!/usr/bin/python3
 """Damage map of a Peridot frame as a PNG (top view: the largest damage through the thickness).
 
-usage: scripts/plot_damage.py OUT_DIR [--frame N|last] [-o damage.png] [--field damage]
+usage: scripts/plot_damage.py OUT_DIR [--frame N|last] [-o damage.png] [--field damage] [--unroll]
+
+--unroll maps a body of revolution about the z axis onto (arc length at the mean radius, z),
+the largest value through the wall, for shells such as the fragmenting cylinder.
 
 Reads the raw-appended .vtu files that `peridot run` writes (no VTK needed); uses Debian's
 python3-numpy and python3-matplotlib.
@@ -43,6 +46,7 @@ def main():
     ap.add_argument("--frame", default="last", help="frame index in fields.pvd, or 'last'")
     ap.add_argument("--field", default="damage")
     ap.add_argument("-o", "--output", default=None, help="PNG path (default OUT_DIR/damage.png)")
+    ap.add_argument("--unroll", action="store_true", help="unroll a shell about the z axis")
     args = ap.parse_args()
     import matplotlib
 
@@ -59,20 +63,37 @@ def main():
     val = arrays[args.field]
     if val.ndim > 1:
         val = np.linalg.norm(val, axis=1)
+    labels = ("x (mm)", "y (mm)")
+    # Nodes are binned on a grid of the lattice spacing (from the node volumes; in 2D the
+    # volume is spacing^2 x thickness, so take the closest spacing between nodes instead).
+    flat = np.ptp(pts[:, 2]) == 0
+    if flat:
+        from numpy.linalg import norm
+        sample = pts[:: max(1, len(pts) // 200), :2]
+        d = norm(sample[:, None, :] - pts[None, :, :2], axis=2)
+        d[d == 0] = np.inf
+        spacing = float(np.median(d.min(axis=1)))
+    else:
+        spacing = float(np.cbrt(np.median(arrays["volume"])))
+    if args.unroll:
+        # (arc length at the mean radius, z) of each node.
+        rmean = np.hypot(pts[:, 0], pts[:, 1]).mean()
+        s = np.arctan2(pts[:, 1], pts[:, 0]) * rmean
+        pts = np.column_stack([s, pts[:, 2], np.zeros(len(s))])
+        labels = ("arc length at the mean radius (mm)", "z (mm)")
     # Top view: the largest value over the nodes that share an (x, y) position.
-    key = np.round(pts[:, :2] / 1e-9).astype(np.int64)
+    key = np.round(pts[:, :2] / spacing).astype(np.int64)
     uniq, inv = np.unique(key, axis=0, return_inverse=True)
     inv = inv.reshape(-1)
     top = np.full(len(uniq), -np.inf)
     np.maximum.at(top, inv, val)
-    xy = uniq * 1e-9
+    xy = uniq * spacing
     fig, ax = plt.subplots(figsize=(8, 8 * np.ptp(xy[:, 1]) / max(np.ptp(xy[:, 0]), 1e-30) + 0.8))
-    spacing = np.min(np.diff(np.unique(xy[:, 0]))) if len(np.unique(xy[:, 0])) > 1 else 1.0
     sc = ax.scatter(xy[:, 0] * 1e3, xy[:, 1] * 1e3, c=top, s=(72 * spacing * 1e3 * 8 / max(np.ptp(xy[:, 0]) * 1e3, 1e-30)) ** 2,
                     marker="s", cmap="viridis", vmin=0, vmax=1 if args.field == "damage" else None, linewidths=0)
     ax.set_aspect("equal")
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("y (mm)")
+    ax.set_xlabel(labels[0])
+    ax.set_ylabel(labels[1])
     ax.set_title(f"{args.field}, t = {t * 1e6:.1f} µs")
     fig.colorbar(sc, ax=ax, shrink=0.8)
     out = args.output or os.path.join(args.out_dir, f"{args.field}.png")

@@ -8,6 +8,10 @@ add_library(peridot_core
   peridot/neighbor/families.cpp
   peridot/model/model.cpp
   peridot/material/pmb.cpp
+  peridot/material/pmb_general.cpp
+  peridot/material/lps.cpp
+  peridot/material/elastic.cpp
+  peridot/material/influence.cpp
   peridot/material/registry.cpp
   peridot/damage/precrack.cpp
   peridot/loading/expression.cpp
@@ -20,6 +24,11 @@ add_library(peridot_core
   peridot/output/history.cpp
   peridot/run/simulation.cpp
 )
+# The PMB kernel spells out its floating-point operations (fma where it wants one) so that its
+# vector and scalar paths agree bit for bit: no contraction by the compiler. It reads no errno,
+# so sqrt need not set it (which lets sqrt stay inline).
+set_source_files_properties(peridot/material/pmb.cpp PROPERTIES
+  COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
 target_include_directories(peridot_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_BINARY_DIR}/generated)

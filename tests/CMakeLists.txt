@@ -4,11 +4,18 @@ add_executable(peridot_tests
   regression/test_deck_errors.cpp
   unit/test_neighbor.cpp
   unit/test_geometry.cpp
+  unit/test_pmb_kernel.cpp
+  unit/test_geometry_2d.cpp
   physics/test_pmb.cpp
   physics/test_waves.cpp
   physics/test_energy.cpp
+  physics/test_lps.cpp
+  physics/test_pmb_options.cpp
+  physics/test_thermal.cpp
   regression/test_threads.cpp
 )
+# The kernel test's reference must perform exactly the floating-point operations it spells out.
+set_source_files_properties(unit/test_pmb_kernel.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(peridot_tests PRIVATE peridot_core GTest::gtest_main)
 target_compile_definitions(peridot_tests PRIVATE
   PERIDOT_BINARY="$<TARGET_FILE:peridot>"

@@ -29,15 +29,15 @@ double ke_centroid(const Model& m, double x_from) {
 }  // namespace
 
 TEST(Waves, LongitudinalPulseTravelsAtLatticePWaveSpeed) {
-  // Bar 0.3 x 0.005 x 0.005 m, lateral displacement held at zero (uniaxial strain), a Gaussian
-  // pulse of displacement (width 12 dx, ~4 horizons) released at rest at x0 = 0.1 m.
-  const double K = 1.6e11, rho = 8000, x0 = 0.1;
+  // Bar 0.5 x 0.005 x 0.005 m, lateral displacement held at zero (uniaxial strain), a Gaussian
+  // pulse of displacement (width 20 dx, ~7 horizons) released at rest at x0 = 0.15 m.
+  const double K = 1.6e11, rho = 8000, x0 = 0.15;
   auto prob = test::problem_from_yaml(
       "discretization: {spacing: 1.0e-3, horizon_factor: 3.015}\n"
-      "blocks: [{name: bar, material: m, shape: {box: {min: [0, 0, 0], max: [0.3, 0.005, "
+      "blocks: [{name: bar, material: m, shape: {box: {min: [0, 0, 0], max: [0.5, 0.005, "
       "0.005]}}}]\n"
       "materials: {m: {model: pmb, density: 8000, bulk_modulus: 1.6e11}}\n"
-      "initial_conditions: [{block: bar, displacement: [\"1e-6*exp(-((x-0.1)/0.012)^2)\", 0, 0]}]\n"
+      "initial_conditions: [{block: bar, displacement: [\"1e-6*exp(-((x-0.15)/0.02)^2)\", 0, 0]}]\n"
       "boundary_conditions: [{block: bar, displacement: {y: 0, z: 0}}]\n"
       "solver: {final_time: 1.0}\n");
   Model& m = prob->model;
@@ -47,7 +47,7 @@ TEST(Waves, LongitudinalPulseTravelsAtLatticePWaveSpeed) {
   const double c = prob->materials[0]->micromodulus();
   double c11 = 0, vol = 0;
   for (std::size_t i = 0; i < m.num_nodes; ++i) {
-    if (std::abs(m.x[3 * i] - 0.15) > 0.6e-3) continue;  // one cross-section, mid-bar
+    if (std::abs(m.x[3 * i] - 0.25) > 0.6e-3) continue;  // one cross-section, mid-bar
     double sum = 0;
     for (auto k = m.families.offset[i]; k < m.families.offset[i + 1]; ++k) {
       const std::size_t j = m.families.neighbor[k];
@@ -72,7 +72,7 @@ TEST(Waves, LongitudinalPulseTravelsAtLatticePWaveSpeed) {
   auto run_until = [&](double t) {
     while (solver.time() + 0.5 * solver.dt() < t) solver.step(false);
   };
-  const double t1 = 0.03 / expected, t2 = 0.12 / expected;
+  const double t1 = 0.04 / expected, t2 = 0.2 / expected;
   run_until(t1);
   const double c1 = ke_centroid(m, x0), time1 = solver.time();
   run_until(t2);

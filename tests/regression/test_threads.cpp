@@ -36,6 +36,24 @@ solver: {final_time: 6.0e-6}
 output: {fields: {every: 10}, history: {every: 5}}
 )";
 
+// An LPS plate with thermal load, bond weights (linear influence, partial volumes) and failure:
+// the state-based kernels' two passes and the options' code paths.
+const char* kLpsDeck = R"yaml(discretization: {spacing: 1.0e-3, horizon_factor: 3.015, jitter: 0.1, partial_volume: linear}
+blocks:
+  - {name: plate, material: m, shape: {box: {min: [0, 0, 0], max: [0.03, 0.02, 0.004]}}}
+materials:
+  m: {model: lps, density: 2440, youngs_modulus: 72.0e9, poissons_ratio: 0.22,
+      influence_function: linear, thermal_expansion: 1.0e-5, failure: {critical_stretch: 2.0e-3}}
+precracks:
+  - {rectangle: {corner: [0, 0.01, -1], edge1: [0.01, 0, 0], edge2: [0, 0, 3]}}
+initial_conditions:
+  - {block: plate, velocity: [0, "2e3*(y-0.01)", 0]}
+boundary_conditions:
+  - {block: plate, temperature_change: "50*x/0.03"}
+solver: {final_time: 4.0e-6}
+output: {fields: {every: 10}, history: {every: 5}}
+)yaml";
+
 int run(const fs::path& deck, const fs::path& out, int threads) {
   const std::string cmd = std::string(PERIDOT_BINARY) + " run " + deck.string() + " -o " +
                           out.string() + " -q --threads " + std::to_string(threads);
@@ -96,5 +114,34 @@ TEST(Regression, OneAndTwoThreadsWriteIdenticalOutputs) {
         "\"loop_seconds\"", "\"wall_seconds\"", "\"bond_updates_per_second\"",
         "\"peak_memory_bytes\"", "\"threads\"", "\"version\""})
     EXPECT_NE(slurp(dir / "t1" / "run.json").find(key), std::string::npos) << key;
+  fs::remove_all(dir);
+}
+
+TEST(Regression, LpsOneAndTwoThreadsWriteIdenticalOutputs) {
+  const fs::path dir = fs::temp_directory_path() / "peridot_threads_lps_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path deck = dir / "deck.yaml";
+  std::ofstream(deck) << kLpsDeck;
+  ASSERT_EQ(run(deck, dir / "t1", 1), 0);
+  ASSERT_EQ(run(deck, dir / "t2", 2), 0);
+  std::size_t frames = 0;
+  for (const auto& e : fs::directory_iterator(dir / "t1" / "fields")) {
+    const std::string a = slurp(e.path());
+    EXPECT_TRUE(a == slurp(dir / "t2" / "fields" / e.path().filename()))
+        << e.path().filename() << " differs between 1 and 2 threads";
+    EXPECT_NE(a.find("Name=\"dilatation\""), std::string::npos);
+    ++frames;
+  }
+  EXPECT_GE(frames, 2u);
+  const std::string h1 = slurp(dir / "t1" / "history.csv");
+  EXPECT_EQ(h1, slurp(dir / "t2" / "history.csv"));
+  // Bonds broke: failure is exercised.
+  const std::string last = h1.substr(h1.rfind('\n', h1.size() - 2) + 1);
+  std::vector<std::string> cells;
+  std::stringstream ls(last);
+  for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+  ASSERT_GE(cells.size(), 7u);
+  EXPECT_GT(std::stod(cells[6]), 0.0);
   fs::remove_all(dir);
 }

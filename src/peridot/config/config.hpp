@@ -17,6 +17,11 @@
 namespace peridot::config {
 
 struct Discretization {
+  int dimension = 3;          // 2: plane model of the given thickness, nodes at z = 0
+  double thickness = 0;       // 2D only (m)
+  bool plane_strain = false;  // 2D only: plane stress (default) or plane strain
+  bool partial_volume = false;      // linear ramp of neighbour volumes at the horizon's edge
+  bool surface_correction = false;  // energy-based per-direction bond factors near surfaces
   double spacing = 0;
   double horizon_factor = 3.015;
   std::optional<double> horizon;  // overrides horizon_factor * spacing
@@ -62,10 +67,11 @@ struct InitialCondition {
 };
 
 struct BoundaryCondition {
-  enum class Kind { Velocity, Displacement, BodyForce };
+  enum class Kind { Velocity, Displacement, BodyForce, Temperature };
   Kind kind = Kind::Velocity;
   Target target;
-  std::array<std::optional<std::string>, 3> expr;  // per component; absent: not prescribed
+  // Per component; absent: not prescribed. Temperature: expr[0] is the temperature change.
+  std::array<std::optional<std::string>, 3> expr;
   SourceLoc loc;
 };
 

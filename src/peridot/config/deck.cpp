@@ -15,13 +15,30 @@ namespace peridot::config {
 
 namespace {
 
-const std::vector<std::string> kShapeKeys = {"box", "cylinder", "sphere", "union", "difference"};
+const std::vector<std::string> kShapeKeys3 = {"box", "cylinder", "sphere", "union", "difference"};
+const std::vector<std::string> kShapeKeys2 = {"rectangle", "disk",  "annulus",   "polygon",
+                                              "half_disk", "union", "difference"};
+const std::vector<std::string>& shape_keys(int dim) { return dim == 2 ? kShapeKeys2 : kShapeKeys3; }
+std::string joined(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& x : v) out += (out.empty() ? "" : ", ") + x;
+  return out;
+}
 
 geometry::ShapePtr parse_shape_node(const YAML::Node& node, const std::string& path,
-                                    const std::string* file, YAML::Node out);
+                                    const std::string* file, YAML::Node out, int dim);
 
-// A shape is a map with exactly one shape key: {box: {...}}.
-geometry::ShapePtr parse_shape_entry(const MapReader& r, const std::string& key) {
+std::vector<std::string> influence_names() { return {"constant", "linear", "inverse", "gaussian"}; }
+std::optional<Influence> parse_influence(const std::string& name) {
+  if (name == "constant") return Influence::Constant;
+  if (name == "linear") return Influence::Linear;
+  if (name == "inverse") return Influence::Inverse;
+  if (name == "gaussian") return Influence::Gaussian;
+  return std::nullopt;
+}
+
+// A shape is a map with exactly one shape key: {box: {...}}. Plane shapes in 2D, solids in 3D.
+geometry::ShapePtr parse_shape_entry(const MapReader& r, const std::string& key, int dim) {
   const YAML::Node v = r.node()[key];
   YAML::Node out(YAML::NodeType::Map);
   r.record(key, out);
@@ -53,6 +70,62 @@ geometry::ShapePtr parse_shape_entry(const MapReader& r, const std::string& key)
     MapReader s(v, path, file, r.out()[key], {"center", "radius"});
     return std::make_shared<geometry::Sphere>(s.vec3("center"), s.positive("radius"));
   }
+  if (key == "rectangle") {
+    MapReader b(v, path, file, r.out()[key], {"min", "max"});
+    const Vec3 lo = b.vec3("min", 2), hi = b.vec3("max", 2);
+    for (int d = 0; d < 2; ++d)
+      if (!(hi[d] > lo[d]))
+        b.fail("max", fmt::format("rectangle max must exceed min in x and y ({} <= {} in "
+                                  "component {})",
+                                  hi[d], lo[d], d));
+    return std::make_shared<geometry::Rectangle>(lo.x, lo.y, hi.x, hi.y);
+  }
+  if (key == "disk" || key == "annulus") {
+    const bool ring = key == "annulus";
+    MapReader c(v, path, file, r.out()[key],
+                ring ? std::vector<std::string>{"center", "radius", "inner_radius"}
+                     : std::vector<std::string>{"center", "radius"});
+    const Vec3 centre = c.vec3("center", 2);
+    const double radius = c.positive("radius");
+    const double inner = ring ? c.positive("inner_radius") : 0.0;
+    if (inner >= radius)
+      c.fail("inner_radius",
+             fmt::format("expected inner_radius < radius ({}), got {}", radius, inner));
+    return std::make_shared<geometry::Disk>(centre.x, centre.y, radius, inner);
+  }
+  if (key == "half_disk") {
+    MapReader c(v, path, file, r.out()[key], {"center", "radius", "normal"});
+    const Vec3 centre = c.vec3("center", 2), normal = c.vec3("normal", 2);
+    if (normal.x == 0 && normal.y == 0) c.fail("normal", "normal must not be the zero vector");
+    return std::make_shared<geometry::HalfDisk>(centre.x, centre.y, c.positive("radius"), normal.x,
+                                                normal.y);
+  }
+  if (key == "polygon") {
+    MapReader c(v, path, file, r.out()[key], {"points"});
+    const YAML::Node pts = c.node()["points"];
+    if (!pts.IsSequence() || pts.size() < 3)
+      c.fail("points", "expected a list of at least 3 points [[x, y], ...]");
+    std::vector<std::pair<double, double>> vertices;
+    YAML::Node rec(YAML::NodeType::Sequence);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      double x = 0, y = 0;
+      if (!pts[i].IsSequence() || pts[i].size() != 2 ||
+          !YAML::convert<double>::decode(pts[i][0], x) ||
+          !YAML::convert<double>::decode(pts[i][1], y) || !std::isfinite(x) || !std::isfinite(y))
+        throw InputError(location_of(pts[i], file, c.key_path("points")),
+                         fmt::format("point {} of the polygon: expected [x, y]", i));
+      vertices.emplace_back(x, y);
+      YAML::Node p(YAML::NodeType::Sequence);
+      p.SetStyle(YAML::EmitterStyle::Flow);
+      p.push_back(x);
+      p.push_back(y);
+      rec.push_back(p);
+    }
+    c.record("points", rec);
+    auto poly = std::make_shared<geometry::Polygon>(std::move(vertices));
+    if (!(poly->volume() > 0)) c.fail("points", "the polygon has no area");
+    return poly;
+  }
   // union / difference: a list of shapes
   if (!v.IsSequence() || v.size() == 0)
     throw InputError(location_of(v, file, path), "expected a list of shapes");
@@ -64,7 +137,7 @@ geometry::ShapePtr parse_shape_entry(const MapReader& r, const std::string& key)
   std::vector<geometry::ShapePtr> parts;
   for (std::size_t i = 0; i < v.size(); ++i) {
     YAML::Node o(YAML::NodeType::Map);
-    parts.push_back(parse_shape_node(v[i], fmt::format("{}[{}]", path, i), file, o));
+    parts.push_back(parse_shape_node(v[i], fmt::format("{}[{}]", path, i), file, o, dim));
     seq.push_back(o);
   }
   r.record(key, seq);
@@ -72,27 +145,43 @@ geometry::ShapePtr parse_shape_entry(const MapReader& r, const std::string& key)
   return std::make_shared<geometry::Union>(std::move(parts));
 }
 
+// Names a solid used in 2D or a plane shape used in 3D, with what to use instead.
+void check_shape_dimension(const YAML::Node& node, const std::string& path,
+                           const std::string* file, int dim) {
+  if (!node.IsMap()) return;
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string k = it->first.Scalar();
+    const auto& other = shape_keys(dim == 2 ? 3 : 2);
+    const auto& mine = shape_keys(dim);
+    if (std::find(other.begin(), other.end(), k) != other.end() &&
+        std::find(mine.begin(), mine.end(), k) == mine.end())
+      throw InputError(location_of(it->first, file, path + "." + k),
+                       fmt::format("'{}' is a {} shape but the model is {}D (discretization."
+                                   "dimension); use one of: {}",
+                                   k, dim == 2 ? "3D" : "2D", dim, joined(mine)));
+  }
+}
+
 geometry::ShapePtr parse_shape_node(const YAML::Node& node, const std::string& path,
-                                    const std::string* file, YAML::Node out) {
-  MapReader r(node, path, file, out, kShapeKeys);
+                                    const std::string* file, YAML::Node out, int dim) {
+  check_shape_dimension(node, path, file, dim);
+  MapReader r(node, path, file, out, shape_keys(dim));
   if (node.size() != 1)
-    throw InputError(r.loc(),
-                     "a shape is a map with exactly one of: box, cylinder, sphere, "
-                     "union, difference");
-  return parse_shape_entry(r, node.begin()->first.Scalar());
+    throw InputError(r.loc(), "a shape is a map with exactly one of: " + joined(shape_keys(dim)));
+  return parse_shape_entry(r, node.begin()->first.Scalar(), dim);
 }
 
 // The optional single shape key of a map that also has other keys (node sets).
-geometry::ShapePtr optional_shape(const MapReader& r) {
+geometry::ShapePtr optional_shape(const MapReader& r, int dim) {
   std::string found;
-  for (const auto& k : kShapeKeys)
+  for (const auto& k : shape_keys(dim))
     if (r.has(k)) {
       if (!found.empty())
         r.fail(k, fmt::format("only one shape may be given here ('{}' and '{}')", found, k));
       found = k;
     }
   if (found.empty()) return nullptr;
-  return parse_shape_entry(r, found);
+  return parse_shape_entry(r, found, dim);
 }
 
 void check_expression(const MapReader& r, const YAML::Node& at, const std::string& key,
@@ -106,14 +195,16 @@ void check_expression(const MapReader& r, const YAML::Node& at, const std::strin
   }
 }
 
-// Three expressions: a list [ex, ey, ez] (numbers or strings).
-std::array<std::string, 3> expression_list(const MapReader& r, const std::string& key) {
+// Three expressions: a list [ex, ey, ez] (numbers or strings); in 2D [ex, ey] with ez = 0.
+std::array<std::string, 3> expression_list(const MapReader& r, const std::string& key, int dim) {
   const YAML::Node v = r.node()[key];
-  if (!v.IsSequence() || v.size() != 3) r.fail(key, "expected a list of 3 expressions [x, y, z]");
-  std::array<std::string, 3> e;
+  if (!v.IsSequence() || v.size() > 3 || v.size() < (dim == 2 ? 2u : 3u))
+    r.fail(key, dim == 2 ? "expected a list of 2 (or 3) expressions [x, y]"
+                         : "expected a list of 3 expressions [x, y, z]");
+  std::array<std::string, 3> e = {"0", "0", "0"};
   YAML::Node rec(YAML::NodeType::Sequence);
   rec.SetStyle(YAML::EmitterStyle::Flow);
-  for (std::size_t d = 0; d < 3; ++d) {
+  for (std::size_t d = 0; d < v.size(); ++d) {
     e[d] = r.expression_text(v[d], key);
     check_expression(r, v[d], key, e[d]);
     rec.push_back(e[d]);
@@ -124,12 +215,12 @@ std::array<std::string, 3> expression_list(const MapReader& r, const std::string
 
 // Per-component expressions: a map {x: .., y: .., z: ..} (any subset) or a list of 3.
 std::array<std::optional<std::string>, 3> component_expressions(const MapReader& r,
-                                                                const std::string& key) {
+                                                                const std::string& key, int dim) {
   std::array<std::optional<std::string>, 3> e;
   const YAML::Node v = r.node()[key];
   if (v.IsSequence()) {
-    const auto all = expression_list(r, key);
-    for (int d = 0; d < 3; ++d) e[d] = all[d];
+    const auto all = expression_list(r, key, dim);
+    for (int d = 0; d < static_cast<int>(v.size()); ++d) e[d] = all[d];
     return e;
   }
   MapReader m = r.map(key, {"x", "y", "z"});
@@ -290,8 +381,37 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
 
   // discretization
   {
-    MapReader d =
-        top.map("discretization", {"spacing", "horizon_factor", "horizon", "jitter", "seed"});
+    MapReader d = top.map("discretization",
+                          {"spacing", "horizon_factor", "horizon", "jitter", "seed", "dimension",
+                           "thickness", "plane", "partial_volume", "surface_correction"});
+    auto& disc = c.discretization;
+    disc.dimension = static_cast<int>(d.integer("dimension", 3, 2));
+    if (disc.dimension != 2 && disc.dimension != 3)
+      d.fail("dimension", fmt::format("expected 2 or 3, got {}", disc.dimension));
+    if (disc.dimension == 2) {
+      disc.thickness = d.positive("thickness");
+      const std::string plane = d.string("plane", "stress");
+      if (plane != "stress" && plane != "strain")
+        d.fail("plane", fmt::format("expected 'stress' or 'strain', got '{}'{}", plane,
+                                    did_you_mean(plane, {"stress", "strain"})));
+      disc.plane_strain = plane == "strain";
+    } else {
+      for (const char* k : {"thickness", "plane"})
+        if (d.has(k)) d.fail(k, "only for 2D models (dimension: 2)");
+    }
+    const std::string pv = d.string("partial_volume", "none");
+    if (pv != "none" && pv != "linear")
+      d.fail("partial_volume", fmt::format("expected 'none' or 'linear', got '{}'{}", pv,
+                                           did_you_mean(pv, {"none", "linear"})));
+    disc.partial_volume = pv == "linear";
+    if (d.has("surface_correction")) {
+      const YAML::Node sc = d.node()["surface_correction"];
+      bool on = false;
+      if (!sc.IsScalar() || !YAML::convert<bool>::decode(sc, on))
+        d.fail("surface_correction", "expected true or false");
+      disc.surface_correction = on;
+    }
+    d.record("surface_correction", YAML::Node(disc.surface_correction));
     c.discretization.spacing = d.positive("spacing");
     c.discretization.horizon_factor = d.positive("horizon_factor", 3.015);
     c.discretization.horizon = d.optional_positive("horizon");
@@ -316,7 +436,8 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       top.out()["materials"][name] = o;
       MapReader m(it->second, "materials." + name, file, top.out()["materials"][name],
                   {"model", "density", "bulk_modulus", "youngs_modulus", "shear_modulus",
-                   "poissons_ratio", "failure"});
+                   "poissons_ratio", "failure", "influence_function", "thermal_expansion",
+                   "weighted_volume"});
       MaterialParams p;
       p.name = name;
       p.loc = m.loc();
@@ -336,6 +457,19 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       if (p.poissons_ratio && !(*p.poissons_ratio > -1.0 && *p.poissons_ratio < 0.5))
         m.fail("poissons_ratio",
                fmt::format("expected a value in (-1, 0.5), got {}", *p.poissons_ratio));
+      const std::string infl = m.string("influence_function", "constant");
+      const auto kind = parse_influence(infl);
+      if (!kind)
+        m.fail("influence_function",
+               fmt::format("unknown influence function '{}'{}; known: {}", infl,
+                           did_you_mean(infl, influence_names()), joined(influence_names())));
+      p.influence = *kind;
+      p.thermal_expansion = m.number("thermal_expansion", 0.0);
+      const std::string wv = m.string("weighted_volume", "numerical");
+      if (wv != "numerical" && wv != "analytic")
+        m.fail("weighted_volume", fmt::format("expected 'numerical' or 'analytic', got '{}'{}", wv,
+                                              did_you_mean(wv, {"numerical", "analytic"})));
+      p.analytic_weighted_volume = wv == "analytic";
       if (m.has("failure")) {
         MapReader f = m.map("failure", {"critical_stretch", "fracture_energy"});
         const bool s = f.has("critical_stretch"), g = f.has("fracture_energy");
@@ -377,7 +511,8 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       if (b.has("shape")) {
         YAML::Node so(YAML::NodeType::Map);
         o["shape"] = so;
-        blk.shape = parse_shape_node(b.node()["shape"], b.key_path("shape"), file, o["shape"]);
+        blk.shape = parse_shape_node(b.node()["shape"], b.key_path("shape"), file, o["shape"],
+                                     c.discretization.dimension);
       } else {
         MapReader n = b.map("nodes", {"file", "block_id"});
         const std::string rel = n.string("file");
@@ -403,12 +538,26 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
     YAML::Node seq(YAML::NodeType::Sequence);
     for (std::size_t i = 0; i < pcs.size(); ++i) {
       YAML::Node o(YAML::NodeType::Map);
-      MapReader e(pcs[i], fmt::format("precracks[{}]", i), file, o, {"rectangle"});
-      MapReader r = e.map("rectangle", {"corner", "edge1", "edge2"});
-      Precrack p{r.vec3("corner"), r.vec3("edge1"), r.vec3("edge2"), e.loc()};
-      if (norm(cross(p.edge1, p.edge2)) == 0)
-        r.fail("edge2", "the rectangle's edges are parallel or zero: it has no area");
-      c.precracks.push_back(p);
+      const bool plane = c.discretization.dimension == 2;
+      MapReader e(pcs[i], fmt::format("precracks[{}]", i), file, o,
+                  plane ? std::vector<std::string>{"segment", "rectangle"}
+                        : std::vector<std::string>{"rectangle"});
+      if (e.has("segment") == e.has("rectangle"))
+        throw InputError(e.loc(), plane ? "give one of 'segment' or 'rectangle'"
+                                        : "give a 'rectangle'");
+      if (e.has("segment")) {
+        // A 2D crack segment is the rectangle through it, normal to the plane, spanning z.
+        MapReader r = e.map("segment", {"start", "end"});
+        const Vec3 a = r.vec3("start", 2), b = r.vec3("end", 2);
+        if (a.x == b.x && a.y == b.y) r.fail("end", "the segment has no length");
+        c.precracks.push_back({{a.x, a.y, -1.0}, {b.x - a.x, b.y - a.y, 0.0}, {0, 0, 2.0}, e.loc()});
+      } else {
+        MapReader r = e.map("rectangle", {"corner", "edge1", "edge2"});
+        Precrack p{r.vec3("corner"), r.vec3("edge1"), r.vec3("edge2"), e.loc()};
+        if (norm(cross(p.edge1, p.edge2)) == 0)
+          r.fail("edge2", "the rectangle's edges are parallel or zero: it has no area");
+        c.precracks.push_back(p);
+      }
       seq.push_back(o);
     }
     if (pcs.size()) top.record("precracks", seq);
@@ -426,7 +575,8 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       YAML::Node o(YAML::NodeType::Map);
       top.out()["node_sets"][ns.name] = o;
       std::vector<std::string> allowed = {"block", "blocks"};
-      allowed.insert(allowed.end(), kShapeKeys.begin(), kShapeKeys.end());
+      const auto& keys = shape_keys(c.discretization.dimension);
+      allowed.insert(allowed.end(), keys.begin(), keys.end());
       MapReader r(it->second, "node_sets." + ns.name, file, top.out()["node_sets"][ns.name],
                   allowed);
       ns.loc = r.loc();
@@ -443,7 +593,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
         if (std::find(names.begin(), names.end(), b) == names.end())
           r.fail(r.has("block") ? "block" : "blocks",
                  fmt::format("no block named '{}'{}", b, did_you_mean(b, names)));
-      ns.region = optional_shape(r);
+      ns.region = optional_shape(r, c.discretization.dimension);
       c.node_sets.push_back(std::move(ns));
     }
   }
@@ -466,7 +616,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
           ic.kind = std::string(key) == "velocity" ? InitialCondition::Kind::Velocity
                                                    : InitialCondition::Kind::Displacement;
           ic.target = t;
-          ic.expr = expression_list(r, key);
+          ic.expr = expression_list(r, key, c.discretization.dimension);
           ic.loc = r.loc(key);
           c.initial_conditions.push_back(ic);
         }
@@ -482,10 +632,23 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
     for (std::size_t i = 0; i < bcs.size(); ++i) {
       YAML::Node o(YAML::NodeType::Map);
       MapReader r(bcs[i], fmt::format("boundary_conditions[{}]", i), file, o,
-                  {"node_set", "block", "velocity", "displacement", "body_force"});
+                  {"node_set", "block", "velocity", "displacement", "body_force",
+                   "temperature_change"});
       const Target t = parse_target(r);
       check_target(c, t, r.loc());
       int kinds = 0;
+      if (r.has("temperature_change")) {
+        ++kinds;
+        BoundaryCondition bc;
+        bc.kind = BoundaryCondition::Kind::Temperature;
+        bc.target = t;
+        const YAML::Node v = r.node()["temperature_change"];
+        bc.expr[0] = r.expression_text(v, "temperature_change");
+        check_expression(r, v, "temperature_change", *bc.expr[0]);
+        r.record("temperature_change", YAML::Node(*bc.expr[0]));
+        bc.loc = r.loc("temperature_change");
+        c.boundary_conditions.push_back(bc);
+      }
       for (const char* key : {"velocity", "displacement", "body_force"})
         if (r.has(key)) {
           ++kinds;
@@ -495,12 +658,13 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
                     : k == "displacement" ? BoundaryCondition::Kind::Displacement
                                           : BoundaryCondition::Kind::BodyForce;
           bc.target = t;
-          bc.expr = component_expressions(r, key);
+          bc.expr = component_expressions(r, key, c.discretization.dimension);
           bc.loc = r.loc(key);
           c.boundary_conditions.push_back(bc);
         }
       if (kinds == 0)
-        throw InputError(r.loc(), "give one of 'velocity', 'displacement' or 'body_force'");
+        throw InputError(r.loc(), "give one of 'velocity', 'displacement', 'body_force' or "
+                                  "'temperature_change'");
       if (r.has("velocity") && r.has("displacement"))
         r.fail("displacement",
                "a condition prescribes velocity or displacement, not both; "

@@ -157,13 +157,16 @@ std::string MapReader::string(const std::string& key, const std::string& fallbac
   record(key, YAML::Node(fallback));
   return fallback;
 }
-Vec3 MapReader::vec3(const std::string& key) const {
-  if (!has(key)) fail(key, "required key is missing (expected a list of 3 numbers)");
+Vec3 MapReader::vec3(const std::string& key, int dimension) const {
+  const std::string want = dimension == 2 ? "a list of 2 (or 3) numbers" : "a list of 3 numbers";
+  if (!has(key)) fail(key, "required key is missing (expected " + want + ")");
   const YAML::Node v = node_[key];
-  if (!v.IsSequence() || v.size() != 3)
-    fail(key, fmt::format("expected a list of 3 numbers, got {}", describe(v)));
+  if (!v.IsSequence() || v.size() > 3 || v.size() < static_cast<std::size_t>(dimension == 2 ? 2 : 3))
+    fail(key, fmt::format("expected {}, got {}", want,
+                          v.IsSequence() ? fmt::format("{} numbers", v.size()) : describe(v)));
   Vec3 out;
-  for (int d = 0; d < 3; ++d) {
+  const int n = static_cast<int>(v.size());
+  for (int d = 0; d < n; ++d) {
     double x = 0;
     if (!v[d].IsScalar() || !YAML::convert<double>::decode(v[d], x) || !std::isfinite(x))
       throw InputError(location_of(v[d], file_, key_path(key)),
@@ -172,7 +175,7 @@ Vec3 MapReader::vec3(const std::string& key) const {
   }
   YAML::Node rec(YAML::NodeType::Sequence);
   rec.SetStyle(YAML::EmitterStyle::Flow);
-  for (int d = 0; d < 3; ++d) rec.push_back(out[d]);
+  for (int d = 0; d < n; ++d) rec.push_back(out[d]);
   record(key, rec);
   return out;
 }

@@ -41,7 +41,8 @@ class MapReader {
   std::optional<long> optional_integer(const std::string& key, long minimum) const;
   std::string string(const std::string& key) const;
   std::string string(const std::string& key, const std::string& fallback) const;
-  Vec3 vec3(const std::string& key) const;
+  // A point or vector: 3 numbers; in 2D (dimension 2) 2 or 3, z defaulting to 0.
+  Vec3 vec3(const std::string& key, int dimension = 3) const;
   // An expression given as a number or a string; recorded as a string.
   std::string expression_text(const YAML::Node& value, const std::string& key) const;
 

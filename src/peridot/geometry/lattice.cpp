@@ -10,7 +10,7 @@
 
 namespace peridot::geometry {
 
-NodeCloud fill_lattice(const Shape& shape, double dx) {
+NodeCloud fill_lattice(const Shape& shape, double dx, double thickness) {
   const Aabb b = shape.bounds();
   long n[3];
   Vec3 first;
@@ -22,7 +22,7 @@ NodeCloud fill_lattice(const Shape& shape, double dx) {
   }
   NodeCloud cloud;
   const double tol = 1e-9 * dx;
-  const double vol = dx * dx * dx;
+  const double vol = thickness > 0 ? dx * dx * thickness : dx * dx * dx;
   for (long k = 0; k < n[2]; ++k)
     for (long j = 0; j < n[1]; ++j)
       for (long i = 0; i < n[0]; ++i) {
@@ -45,11 +45,12 @@ std::uint64_t splitmix64(std::uint64_t& state) {
 }
 }  // namespace
 
-void apply_jitter(NodeCloud& cloud, double dx, double fraction, std::uint64_t seed) {
+void apply_jitter(NodeCloud& cloud, double dx, double fraction, std::uint64_t seed,
+                  int dimension) {
   if (fraction <= 0) return;
   std::uint64_t state = seed;
   for (Vec3& p : cloud.position)
-    for (int d = 0; d < 3; ++d) {
+    for (int d = 0; d < dimension; ++d) {
       const double u01 = static_cast<double>(splitmix64(state) >> 11) * 0x1.0p-53;
       p[d] += (2.0 * u01 - 1.0) * fraction * dx;
     }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 
 namespace peridot::geometry {
@@ -64,6 +65,75 @@ double Sphere::volume() const {
 std::string Sphere::describe() const {
   return fmt::format("sphere R={}", r_);
 }
+
+bool Rectangle::contains(Vec3 p, double tol) const {
+  return p.x >= x0_ - tol && p.x <= x1_ + tol && p.y >= y0_ - tol && p.y <= y1_ + tol;
+}
+std::string Rectangle::describe() const {
+  return fmt::format("rectangle [{}, {}]-[{}, {}]", x0_, y0_, x1_, y1_);
+}
+
+bool Disk::contains(Vec3 p, double tol) const {
+  const double r = std::hypot(p.x - cx_, p.y - cy_);
+  return r <= r_ + tol && (in_ <= 0 || r >= in_ - tol);
+}
+double Disk::volume() const { return std::numbers::pi * (r_ * r_ - in_ * in_); }
+std::string Disk::describe() const { return fmt::format("disk R={} r={}", r_, in_); }
+
+HalfDisk::HalfDisk(double cx, double cy, double radius, double nx, double ny)
+    : cx_(cx), cy_(cy), r_(radius), nx_(nx / std::hypot(nx, ny)), ny_(ny / std::hypot(nx, ny)) {}
+bool HalfDisk::contains(Vec3 p, double tol) const {
+  const double dx = p.x - cx_, dy = p.y - cy_;
+  return std::hypot(dx, dy) <= r_ + tol && dx * nx_ + dy * ny_ >= -tol;
+}
+Aabb HalfDisk::bounds() const {
+  // The half disk's extent: the arc's extreme points plus the two ends of the flat edge.
+  double lo[2] = {cx_ - ny_ * r_, cy_ + nx_ * r_}, hi[2] = {lo[0], lo[1]};
+  auto grow = [&](double x, double y) {
+    lo[0] = std::min(lo[0], x);
+    lo[1] = std::min(lo[1], y);
+    hi[0] = std::max(hi[0], x);
+    hi[1] = std::max(hi[1], y);
+  };
+  grow(cx_ + ny_ * r_, cy_ - nx_ * r_);
+  const double ext[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+  for (const auto& e : ext)
+    if (e[0] * nx_ + e[1] * ny_ >= 0) grow(cx_ + e[0] * r_, cy_ + e[1] * r_);
+  return {{lo[0], lo[1], 0}, {hi[0], hi[1], 0}};
+}
+double HalfDisk::volume() const { return 0.5 * std::numbers::pi * r_ * r_; }
+std::string HalfDisk::describe() const { return fmt::format("half disk R={}", r_); }
+
+Polygon::Polygon(std::vector<std::pair<double, double>> vertices) : v_(std::move(vertices)) {}
+bool Polygon::contains(Vec3 p, double tol) const {
+  // Even-odd rule; points within tol of an edge count as inside.
+  bool inside = false;
+  const std::size_t n = v_.size();
+  for (std::size_t a = 0, b = n - 1; a < n; b = a++) {
+    const auto [xa, ya] = v_[a];
+    const auto [xb, yb] = v_[b];
+    const double ex = xb - xa, ey = yb - ya, len2 = ex * ex + ey * ey;
+    const double t = len2 > 0 ? std::clamp(((p.x - xa) * ex + (p.y - ya) * ey) / len2, 0.0, 1.0) : 0;
+    if (std::hypot(p.x - (xa + t * ex), p.y - (ya + t * ey)) <= tol) return true;
+    if ((ya > p.y) != (yb > p.y) && p.x < xa + (p.y - ya) * ex / ey) inside = !inside;
+  }
+  return inside;
+}
+Aabb Polygon::bounds() const {
+  Aabb b{{v_[0].first, v_[0].second, 0}, {v_[0].first, v_[0].second, 0}};
+  for (const auto& [x, y] : v_) {
+    b.lo = min(b.lo, {x, y, 0});
+    b.hi = max(b.hi, {x, y, 0});
+  }
+  return b;
+}
+double Polygon::volume() const {
+  double a = 0;
+  for (std::size_t i = 0, j = v_.size() - 1; i < v_.size(); j = i++)
+    a += v_[j].first * v_[i].second - v_[i].first * v_[j].second;
+  return 0.5 * std::abs(a);
+}
+std::string Polygon::describe() const { return fmt::format("polygon of {} vertices", v_.size()); }
 
 bool Union::contains(Vec3 p, double tol) const {
   return std::any_of(parts_.begin(), parts_.end(),

@@ -66,6 +66,61 @@ class Sphere final : public Shape {
   double r_;
 };
 
+// Plane (2D) shapes live in the x-y plane: they ignore z, and their bounds have zero extent in
+// z, so a lattice fills them with one layer of nodes at z = 0. volume() is their area.
+
+class Rectangle final : public Shape {
+ public:
+  Rectangle(double x0, double y0, double x1, double y1) : x0_(x0), y0_(y0), x1_(x1), y1_(y1) {}
+  bool contains(Vec3 p, double tol) const override;
+  Aabb bounds() const override { return {{x0_, y0_, 0}, {x1_, y1_, 0}}; }
+  double volume() const override { return (x1_ - x0_) * (y1_ - y0_); }
+  std::string describe() const override;
+
+ private:
+  double x0_, y0_, x1_, y1_;
+};
+
+// Disk, or annulus when inner > 0.
+class Disk final : public Shape {
+ public:
+  Disk(double cx, double cy, double radius, double inner) : cx_(cx), cy_(cy), r_(radius), in_(inner) {}
+  bool contains(Vec3 p, double tol) const override;
+  Aabb bounds() const override { return {{cx_ - r_, cy_ - r_, 0}, {cx_ + r_, cy_ + r_, 0}}; }
+  double volume() const override;
+  std::string describe() const override;
+
+ private:
+  double cx_, cy_, r_, in_;
+};
+
+// Half of a disk: the points of the disk with (p - centre) . normal >= 0 (the flat edge passes
+// through the centre, normal to `normal`). The notched semi-circular bend (NSCB) specimen.
+class HalfDisk final : public Shape {
+ public:
+  HalfDisk(double cx, double cy, double radius, double nx, double ny);
+  bool contains(Vec3 p, double tol) const override;
+  Aabb bounds() const override;
+  double volume() const override;
+  std::string describe() const override;
+
+ private:
+  double cx_, cy_, r_, nx_, ny_;
+};
+
+// Simple polygon (vertices in order, either orientation; even-odd rule).
+class Polygon final : public Shape {
+ public:
+  explicit Polygon(std::vector<std::pair<double, double>> vertices);
+  bool contains(Vec3 p, double tol) const override;
+  Aabb bounds() const override;
+  double volume() const override;
+  std::string describe() const override;
+
+ private:
+  std::vector<std::pair<double, double>> v_;
+};
+
 class Union final : public Shape {
  public:
   explicit Union(std::vector<ShapePtr> parts) : parts_(std::move(parts)) {}

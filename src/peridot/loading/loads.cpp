@@ -37,3 +37,21 @@ void Loads::body_force(const Model& m, double t, std::vector<double>& b) const {
 }
 
 }  // namespace peridot
+
+namespace peridot {
+
+void Loads::temperature_change(const Model& m, double t, std::vector<double>& dT) const {
+  if (temperature.empty()) return;
+  dT.assign(m.num_nodes, 0.0);
+  for (const TemperatureTerm& term : temperature)
+    for (std::uint32_t i : term.nodes)
+      dT[i] = term.expr(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], t);
+}
+
+bool Loads::temperature_varies() const {
+  for (const auto& term : temperature)
+    if (term.expr.uses_time()) return true;
+  return false;
+}
+
+}  // namespace peridot

@@ -38,6 +38,11 @@ struct BodyForceTerm {
   Expression expr;
 };
 
+struct TemperatureTerm {
+  std::vector<std::uint32_t> nodes;
+  Expression expr;  // temperature change (K), expression of x, y, z, t
+};
+
 class Loads {
  public:
   std::vector<Prescription> rules;
@@ -49,6 +54,12 @@ class Loads {
   // Body force density b (3 n) at time t; zero where no term applies. No-op without terms.
   void body_force(const Model& m, double t, std::vector<double>& b) const;
   bool has_body_force() const { return !body_forces.empty(); }
+
+  // Temperature changes: later terms override earlier ones on the same node; nodes no term
+  // names have dT = 0. dT is sized to the node count.
+  std::vector<TemperatureTerm> temperature;
+  void temperature_change(const Model& m, double t, std::vector<double>& dT) const;
+  bool temperature_varies() const;
 
   // Called once the rules and dofs are final: caches time-independent values.
   void finalize(const Model& m);

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <limits>
 #include <memory>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,6 +22,21 @@ struct FailureParams {
   double value = 0;  // critical stretch (-) or fracture energy G0 (J/m^2)
 };
 
+// Influence function omega(|xi|) of a bond: constant 1, linear 1 - r/delta, inverse delta/r,
+// gaussian exp(-(r/delta)^2).
+enum class Influence { Constant, Linear, Inverse, Gaussian };
+double influence(Influence kind, double r, double horizon);
+// I_n = int_0^delta omega(r) r^n dr (the moments that calibrate micromoduli and weighted volumes).
+double influence_moment(Influence kind, int n, double horizon);
+
+// Where a material lives: its block's horizon and spacing, and the model's dimension.
+struct MaterialContext {
+  double horizon = 0, spacing = 0;
+  int dimension = 3;
+  double thickness = 0;  // 2D
+  bool plane_strain = false;
+};
+
 // What a deck says of a material; each model takes what it needs and rejects what it cannot use.
 struct MaterialParams {
   std::string name;
@@ -28,14 +44,22 @@ struct MaterialParams {
   double density = 0;
   std::optional<double> bulk_modulus, youngs_modulus, shear_modulus, poissons_ratio;
   FailureParams failure;
+  Influence influence = Influence::Constant;
+  double thermal_expansion = 0;           // 1/K
+  bool analytic_weighted_volume = false;  // state-based models: m from the continuum integral
   SourceLoc loc;
 };
 
-// Parameters of bonds between (or within) blocks, for bond-based kernels: micromodulus c and
-// critical stretch s0 for every ordered pair of blocks (symmetric).
+// Parameters of bonds between (or within) blocks: micromodulus c and critical stretch s0 for
+// every ordered pair of blocks (symmetric), and per block what a state-based kernel needs of
+// its neighbours' blocks. Bonds between a state-based and a bond-based block act as PMB bonds
+// of the pair's micromodulus (and do not enter dilatations).
 struct BondPairs {
   std::size_t num_blocks = 0;
   std::vector<double> c, s0;
+  std::vector<std::uint8_t> state_based;  // per block
+  std::vector<double> state_a, state_b;   // per block: t = omega (a |xi| theta/m + b e/m)
+  std::vector<double> alpha;              // per block: thermal expansion (1/K)
   double c_of(std::size_t a, std::size_t b) const { return c[a * num_blocks + b]; }
   double s0_of(std::size_t a, std::size_t b) const { return s0[a * num_blocks + b]; }
 };
@@ -51,18 +75,48 @@ class Material {
   virtual double micromodulus() const = 0;
   // Critical stretch of the failure law; +infinity when bonds never break.
   virtual double critical_stretch() const = 0;
+  virtual Influence influence_function() const = 0;
+  virtual double thermal_expansion() const = 0;
+  // State-based models: passes over the bonds per force evaluation (the per-node state of
+  // every node is complete between passes: the ghost-exchange point), and the coefficients of
+  // t = omega (a |xi| theta/m + b e/m). Bond-based: one pass.
+  virtual bool state_based() const { return false; }
+  virtual int passes() const { return 1; }
+  virtual double state_a() const { return 0; }
+  virtual double state_b() const { return 0; }
+  // Uses the continuum weighted volume instead of the lattice sum (state-based models).
+  virtual bool analytic_weighted_volume() const { return false; }
   // Force density of every node in blk (overwrites m.f for those nodes). When energy is set,
   // also writes m.strain_energy_density. Bonds that fail are marked broken in m.intact and
   // their stored energy is added to m.dissipated.
-  virtual void compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
-                              bool energy) const = 0;
+  virtual void compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs, bool energy,
+                              int pass) const = 0;
 };
 
 inline constexpr double kNoFailure = std::numeric_limits<double>::infinity();
 
 // The registry: builds the named model for a block of the given horizon. Errors name the
 // deck location in params.loc.
-std::unique_ptr<Material> make_material(const MaterialParams& params, double horizon);
+std::unique_ptr<Material> make_material(const MaterialParams& params, const MaterialContext& ctx);
+
+// The bulk-like moduli of a (K, G) material in the model's dimension: 3D K; 2D the plane
+// modulus kappa2 = 9KG/(3K+4G) in plane stress, K + G/3 in plane strain.
+double plane_bulk_modulus(double K, double G, const MaterialContext& ctx);
+// PMB micromodulus matching bulk-like modulus kappa (3D: K, 2D: kappa2) for the influence
+// function: 3D c = 18K/(4 pi I_3), 2D c = 8 kappa2/(2 pi h I_2).
+double pmb_micromodulus(double kappa, Influence w, const MaterialContext& ctx);
+// Critical stretch from G0 for a PMB bond of micromodulus c: the work to break every bond
+// across a plane equals G0. 3D G0 = (pi/2) c s0^2 I_4; 2D G0 = h c s0^2 I_3.
+double pmb_critical_stretch(double G0, double c, Influence w, const MaterialContext& ctx);
+// Continuum weighted volume: 3D 4 pi I_4; 2D h 2 pi I_3.
+double analytic_weighted_volume(Influence w, const MaterialContext& ctx);
+
+// Bulk and shear moduli from any two of bulk_modulus, shear_modulus, youngs_modulus and
+// poissons_ratio (exactly two must be given). Errors name params.loc.
+struct IsotropicModuli {
+  double K, G;
+};
+IsotropicModuli isotropic_moduli(const MaterialParams& params);
 
 // Names the registry knows, for error messages.
 std::vector<std::string> material_models();

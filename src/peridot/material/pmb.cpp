@@ -2,29 +2,43 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numbers>
+#include <vector>
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 namespace peridot {
 
-PmbMaterial::PmbMaterial(const MaterialParams& p, double horizon)
-    : density_(p.density), horizon_(horizon) {
+PmbMaterial::PmbMaterial(const MaterialParams& p, const MaterialContext& ctx)
+    : density_(p.density), horizon_(ctx.horizon), alpha_(p.thermal_expansion),
+      influence_(p.influence) {
+  // Bond-based: Poisson's ratio is fixed, 1/4 in 3D and plane strain, 1/3 in plane stress.
+  const double nu = ctx.dimension == 2 && !ctx.plane_strain ? 1.0 / 3.0 : 0.25;
   if (p.shear_modulus)
-    throw InputError(p.loc,
-                     "model 'pmb' takes no shear_modulus (its Poisson ratio is fixed at "
-                     "1/4); give bulk_modulus or youngs_modulus");
-  if (p.poissons_ratio && std::abs(*p.poissons_ratio - 0.25) > 1e-12)
-    throw InputError(p.loc, fmt::format("model 'pmb' fixes poissons_ratio at 0.25 in 3D, got {}",
-                                        *p.poissons_ratio));
+    throw InputError(p.loc, fmt::format("model 'pmb' takes no shear_modulus (its Poisson ratio is "
+                                        "fixed at {:.4g}); give bulk_modulus or youngs_modulus",
+                                        nu));
+  if (p.poissons_ratio && std::abs(*p.poissons_ratio - nu) > 1e-12)
+    throw InputError(p.loc, fmt::format("model 'pmb' fixes poissons_ratio at {:.4g} here, got {}",
+                                        nu, *p.poissons_ratio));
   if (p.bulk_modulus && p.youngs_modulus)
     throw InputError(p.loc, "give either bulk_modulus or youngs_modulus for model 'pmb', not both");
-  if (p.bulk_modulus)
-    bulk_ = *p.bulk_modulus;
-  else if (p.youngs_modulus)
-    bulk_ = *p.youngs_modulus / (3.0 * (1.0 - 2.0 * 0.25));
+  double E = 0;
+  if (p.youngs_modulus)
+    E = *p.youngs_modulus;
+  else if (p.bulk_modulus)
+    E = 3.0 * *p.bulk_modulus * (1.0 - 2.0 * nu);
   else
     throw InputError(p.loc, "model 'pmb' needs bulk_modulus or youngs_modulus");
-  c_ = 18.0 * bulk_ / (std::numbers::pi * std::pow(horizon_, 4));
+  bulk_ = E / (3.0 * (1.0 - 2.0 * nu));
+  const double G = E / (2.0 * (1.0 + nu));
+  c_ = pmb_micromodulus(plane_bulk_modulus(bulk_, G, ctx), influence_, ctx);
   switch (p.failure.kind) {
     case FailureParams::Kind::None:
       s0_ = kNoFailure;
@@ -33,69 +47,299 @@ PmbMaterial::PmbMaterial(const MaterialParams& p, double horizon)
       s0_ = p.failure.value;
       break;
     case FailureParams::Kind::FractureEnergy:
-      s0_ = std::sqrt(5.0 * p.failure.value / (9.0 * bulk_ * horizon_));
+      s0_ = pmb_critical_stretch(p.failure.value, c_, influence_, ctx);
       break;
   }
 }
 
 void PmbMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
-                                 bool energy) const {
-  pmb_forces(m, blk.begin, blk.end, c_, s0_, pairs.num_blocks > 1 ? &pairs : nullptr, energy);
+                                 bool energy, int pass) const {
+  if (pass != 0) return;
+  const BondPairs* mixed = pairs.num_blocks > 1 ? &pairs : nullptr;
+  if (!m.bond_scale.empty() || !m.temperature_change.empty())
+    pmb_forces_general(m, blk.begin, blk.end, c_, s0_, alpha_, mixed, energy);
+  else
+    pmb_forces(m, blk.begin, blk.end, c_, s0_, mixed, energy);
 }
 
 namespace {
 
-template <bool Energy, bool Mixed>
-void pmb_kernel(Model& m, std::size_t begin, std::size_t end, double c_own, double s0_own,
-                const BondPairs* pairs) {
-  const double* __restrict X = m.x.data();
-  const double* __restrict U = m.u.data();
-  const double* __restrict V = m.volume.data();
-  const std::uint64_t* __restrict off = m.families.offset.data();
-  const std::uint32_t* __restrict nb = m.families.neighbor.data();
-  const std::uint16_t* __restrict blk = m.block.data();
-  std::uint8_t* __restrict intact = m.intact.data();
-  double* __restrict F = m.f.data();
-  double* __restrict W = m.strain_energy_density.data();
-  double* __restrict D = m.dissipated.data();
+// The arithmetic of one directed bond i->j, spelled out: this file is compiled with
+// -ffp-contract=off (src/CMakeLists.txt), so the compiler fuses nothing on its own and the
+// vector and scalar paths below give bitwise the same numbers. Where FMA is fast (FP_FAST_FMA),
+// fma(a, b, c) is one rounding; without it a*b + c, so builds without FMA hardware round
+// differently, but each build is still deterministic and symmetric.
+//   xi = X_j - X_i;  e = xi + (U_j - U_i)          (e at j is exactly -e at i)
+//   |xi| = sqrt(fma(xi_z, xi_z, fma(xi_x, xi_x, xi_y xi_y))), |y| likewise from e
+//   s = (|y| - |xi|) / |xi|;  intact iff it was intact and s <= s0
+//   t = ((c s) / |y|) V_j;  f_i = fma(t, e, f_i) over the family in order (0 for broken bonds)
+//   energy: W_i = fma(((c/4 s) s) |xi|, V_j, W_i) over intact bonds in order
+//   a bond that breaks adds ((((c/4) s) s) |xi|) V_j to D_i, in family order
+// Both ends of a bond compute the same s from the same operands, so i->j breaks iff j->i does.
+// (These are the operations GCC 12 emitted for the earlier single-loop kernel at -O3
+// -march=native; results are bitwise unchanged.)
+#ifdef FP_FAST_FMA
+inline double madd(double a, double b, double c) {
+  return std::fma(a, b, c);
+}
+#else
+inline double madd(double a, double b, double c) {
+  return a * b + c;
+}
+#endif
 
+struct KernelArgs {
+  const double* __restrict X;
+  const double* __restrict U;
+  const double* __restrict V;
+  const std::uint64_t* __restrict off;
+  const std::uint32_t* __restrict nb;
+  const std::uint16_t* __restrict blk;
+  std::uint8_t* __restrict intact;
+  double* __restrict F;
+  double* __restrict W;
+  double* __restrict D;
+  double c, s0;
+  const BondPairs* pairs;
+};
+
+KernelArgs kernel_args(Model& m, double c, double s0, const BondPairs* pairs) {
+  return {m.x.data(),
+          m.u.data(),
+          m.volume.data(),
+          m.families.offset.data(),
+          m.families.neighbor.data(),
+          m.block.data(),
+          m.intact.data(),
+          m.f.data(),
+          m.strain_energy_density.data(),
+          m.dissipated.data(),
+          c,
+          s0,
+          pairs};
+}
+
+// Portable path: one node at a time, in family order.
+template <bool Energy, bool Mixed>
+void pmb_scalar(const KernelArgs& a, std::size_t begin, std::size_t end) {
+  const double* __restrict X = a.X;
+  const double* __restrict U = a.U;
+  const double* __restrict V = a.V;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = begin; i < end; ++i) {
     const double xi = X[3 * i], yi = X[3 * i + 1], zi = X[3 * i + 2];
     const double ui = U[3 * i], vi = U[3 * i + 1], wi = U[3 * i + 2];
     double fx = 0, fy = 0, fz = 0, w = 0, lost = 0;
-    const std::size_t bi = blk[i];
-    for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
-      const std::uint32_t j = nb[k];
+    const std::size_t bi = a.blk[i];
+    for (std::uint64_t k = a.off[i]; k < a.off[i + 1]; ++k) {
+      if (!a.intact[k]) continue;  // a broken bond adds exactly nothing
+      const std::size_t j = a.nb[k];
       const double dx = X[3 * j] - xi, dy = X[3 * j + 1] - yi, dz = X[3 * j + 2] - zi;
       const double ex = dx + (U[3 * j] - ui), ey = dy + (U[3 * j + 1] - vi),
                    ez = dz + (U[3 * j + 2] - wi);
-      const double r0 = std::sqrt(dx * dx + dy * dy + dz * dz);
-      const double r = std::sqrt(ex * ex + ey * ey + ez * ez);
+      const double r0 = std::sqrt(madd(dz, dz, madd(dx, dx, dy * dy)));
+      const double r = std::sqrt(madd(ez, ez, madd(ex, ex, ey * ey)));
       const double s = (r - r0) / r0;
-      double c = c_own, s0 = s0_own;
+      double c = a.c, s0 = a.s0;
       if constexpr (Mixed) {
-        c = pairs->c_of(bi, blk[j]);
-        s0 = pairs->s0_of(bi, blk[j]);
+        c = a.pairs->c_of(bi, a.blk[j]);
+        s0 = a.pairs->s0_of(bi, a.blk[j]);
       }
-      const bool was = intact[k] != 0;
-      const bool ok = was && s <= s0;
-      intact[k] = ok ? 1 : 0;
-      const double t = ok ? c * s / r * V[j] : 0.0;
-      fx += t * ex;
-      fy += t * ey;
-      fz += t * ez;
-      // Bond energy per unit volume of i: (1/2) w V_j with micropotential w = c s^2 |xi| / 2.
-      const double e = 0.25 * c * s * s * r0 * V[j];
-      if constexpr (Energy) w += ok ? e : 0.0;
-      lost += (was && !ok) ? e : 0.0;
+      const double q = c * 0.25 * s * s * r0;
+      if (!(s <= s0)) {
+        a.intact[k] = 0;
+        lost += q * V[j];
+        continue;
+      }
+      const double t = c * s / r * V[j];
+      fx = madd(t, ex, fx);
+      fy = madd(t, ey, fy);
+      fz = madd(t, ez, fz);
+      if constexpr (Energy) w = madd(q, V[j], w);
     }
-    F[3 * i] = fx;
-    F[3 * i + 1] = fy;
-    F[3 * i + 2] = fz;
-    if constexpr (Energy) W[i] = w;
-    D[i] += lost;
+    a.F[3 * i] = fx;
+    a.F[3 * i + 1] = fy;
+    a.F[3 * i + 2] = fz;
+    if constexpr (Energy) a.W[i] = w;
+    a.D[i] += lost;
   }
+}
+
+#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__) && defined(FP_FAST_FMA)
+#define PERIDOT_PMB_AVX512 1
+// GCC 12 flags the _mm512_undefined_pd() inside some intrinsics as maybe-uninitialized.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+// Rows (a[3j], a[3j+1], a[3j+2]) of the 8 nodes j[0..7] -> three 8-lane columns, lanes in
+// order (masked 3-wide loads: the row of the last node has no fourth value to read).
+inline __attribute__((always_inline)) void load_columns(const double* a, const std::uint32_t* j,
+                                                        __m512d& cx, __m512d& cy, __m512d& cz) {
+  auto row = [&](int l) {
+    return _mm256_maskz_loadu_pd(0x7, a + 3 * static_cast<std::size_t>(j[l]));
+  };
+  const __m512d a0 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(0)), row(2), 1);
+  const __m512d a1 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(1)), row(3), 1);
+  const __m512d a2 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(4)), row(6), 1);
+  const __m512d a3 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(5)), row(7), 1);
+  const __m512d t0 = _mm512_unpacklo_pd(a0, a1), t1 = _mm512_unpackhi_pd(a0, a1);
+  const __m512d t2 = _mm512_unpacklo_pd(a2, a3), t3 = _mm512_unpackhi_pd(a2, a3);
+  cx = _mm512_shuffle_f64x2(t0, t2, 0x88);
+  cy = _mm512_shuffle_f64x2(t1, t3, 0x88);
+  cz = _mm512_shuffle_f64x2(t0, t2, 0xdd);
+}
+
+// Nodes are taken kGroup at a time. Pass 1, per node: 8 bonds per step in AVX-512 lanes
+// (stretch, failure, force scalar t), writing t and e (and the energy terms) per bond to a
+// buffer; the state update touches m.intact only where a bond breaks. Pass 2: the in-order
+// sums of the kGroup nodes interleaved, so that the additions of one node (a chain of
+// dependent fmas, latency bound) overlap those of the others.
+constexpr int kGroup = 4;
+
+template <bool Energy, bool Mixed>
+void pmb_avx512(const KernelArgs& a, std::size_t begin, std::size_t end) {
+  std::uint64_t longest = 0;
+  for (std::size_t i = begin; i < end; ++i) longest = std::max(longest, a.off[i + 1] - a.off[i]);
+  const std::size_t stride = (longest + 7) / 8 * 8;  // doubles per array, a multiple of 8
+  constexpr int kArrays = Energy ? 6 : 4;            // t, ex, ey, ez [, q masked, V_j]
+  const std::size_t groups = (end - begin + kGroup - 1) / kGroup;
+  const __m512d c_all = _mm512_set1_pd(a.c), s0_all = _mm512_set1_pd(a.s0);
+  const double* __restrict X = a.X;
+  const double* __restrict U = a.U;
+  const double* __restrict V = a.V;
+#pragma omp parallel
+  {
+    std::vector<double> storage(stride * kArrays * kGroup + 8);
+    double* const buf = reinterpret_cast<double*>(
+        (reinterpret_cast<std::uintptr_t>(storage.data()) + 63) & ~std::uintptr_t{63});
+#pragma omp for schedule(static)
+    for (std::size_t g = 0; g < groups; ++g) {
+      const std::size_t i0 = begin + g * kGroup;
+      const int members = static_cast<int>(std::min<std::size_t>(kGroup, end - i0));
+      int len[kGroup] = {};
+      for (int l = 0; l < members; ++l) {
+        const std::size_t i = i0 + l;
+        double* __restrict tb = buf + stride * kArrays * l;
+        double* __restrict xb = tb + stride;
+        double* __restrict yb = xb + stride;
+        double* __restrict zb = yb + stride;
+        const __m512d xi = _mm512_set1_pd(X[3 * i]), yi = _mm512_set1_pd(X[3 * i + 1]),
+                      zi = _mm512_set1_pd(X[3 * i + 2]);
+        const __m512d ui = _mm512_set1_pd(U[3 * i]), vi = _mm512_set1_pd(U[3 * i + 1]),
+                      wi = _mm512_set1_pd(U[3 * i + 2]);
+        const double* crow = nullptr;
+        const double* s0row = nullptr;
+        if constexpr (Mixed) {
+          crow = a.pairs->c.data() + a.blk[i] * a.pairs->num_blocks;
+          s0row = a.pairs->s0.data() + a.blk[i] * a.pairs->num_blocks;
+        }
+        double lost = 0;
+        const std::uint64_t k0 = a.off[i], k1 = a.off[i + 1];
+        len[l] = static_cast<int>(k1 - k0);
+        for (std::uint64_t k = k0; k < k1; k += 8) {
+          const std::size_t q = k - k0;
+          const unsigned n = static_cast<unsigned>(std::min<std::uint64_t>(8, k1 - k));
+          const __mmask8 lanes = static_cast<__mmask8>((1u << n) - 1);
+          // Lanes past the family repeat its first bond (harmless numbers, masked off below).
+          const __m256i jv = _mm256_mask_loadu_epi32(_mm256_set1_epi32(static_cast<int>(a.nb[k])),
+                                                     lanes, a.nb + k);
+          alignas(32) std::uint32_t jj[8];
+          _mm256_store_si256(reinterpret_cast<__m256i*>(jj), jv);
+          __m512d xj, yj, zj, uj, vj, wj;
+          load_columns(X, jj, xj, yj, zj);
+          load_columns(U, jj, uj, vj, wj);
+          const __m512d Vj = _mm512_i32gather_pd(jv, V, 8);
+          __m512d c = c_all, s0 = s0_all;
+          if constexpr (Mixed) {
+            alignas(32) std::int32_t bj[8];
+            for (int b = 0; b < 8; ++b) bj[b] = a.blk[jj[b]];
+            const __m256i bv = _mm256_load_si256(reinterpret_cast<const __m256i*>(bj));
+            c = _mm512_i32gather_pd(bv, crow, 8);
+            s0 = _mm512_i32gather_pd(bv, s0row, 8);
+          }
+          const __m512d dx = _mm512_sub_pd(xj, xi), dy = _mm512_sub_pd(yj, yi),
+                        dz = _mm512_sub_pd(zj, zi);
+          const __m512d ex = _mm512_add_pd(dx, _mm512_sub_pd(uj, ui));
+          const __m512d ey = _mm512_add_pd(dy, _mm512_sub_pd(vj, vi));
+          const __m512d ez = _mm512_add_pd(dz, _mm512_sub_pd(wj, wi));
+          const __m512d r0 = _mm512_sqrt_pd(
+              _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy))));
+          const __m512d r = _mm512_sqrt_pd(
+              _mm512_fmadd_pd(ez, ez, _mm512_fmadd_pd(ex, ex, _mm512_mul_pd(ey, ey))));
+          const __m512d s = _mm512_div_pd(_mm512_sub_pd(r, r0), r0);
+          const __m128i state = _mm_maskz_loadu_epi8(lanes, a.intact + k);
+          const __mmask8 was = static_cast<__mmask8>(_mm_test_epi8_mask(state, state));
+          const __mmask8 ok = was & _mm512_cmp_pd_mask(s, s0, _CMP_LE_OQ);
+          const __mmask8 breaks = was & ~ok;
+          _mm512_store_pd(tb + q,
+                          _mm512_maskz_mul_pd(ok, _mm512_div_pd(_mm512_mul_pd(c, s), r), Vj));
+          _mm512_store_pd(xb + q, ex);
+          _mm512_store_pd(yb + q, ey);
+          _mm512_store_pd(zb + q, ez);
+          if (Energy || breaks) {
+            const __m512d qv = _mm512_mul_pd(
+                _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(c, _mm512_set1_pd(0.25)), s), s), r0);
+            if constexpr (Energy) {
+              _mm512_store_pd(zb + stride + q, _mm512_maskz_mov_pd(ok, qv));
+              _mm512_store_pd(zb + 2 * stride + q, Vj);
+            }
+            if (breaks) {
+              alignas(64) double e[8];
+              _mm512_store_pd(e, _mm512_mul_pd(qv, Vj));
+              for (unsigned b = 0; b < n; ++b)
+                if (breaks >> b & 1) {
+                  lost += e[b];
+                  a.intact[k + b] = 0;
+                }
+            }
+          }
+        }
+        a.D[i] += lost;
+      }
+      double fx[kGroup] = {}, fy[kGroup] = {}, fz[kGroup] = {}, w[kGroup] = {};
+      auto add = [&](int l, int q) {
+        const double* tb = buf + stride * kArrays * l;
+        fx[l] = std::fma(tb[q], tb[stride + q], fx[l]);
+        fy[l] = std::fma(tb[q], tb[2 * stride + q], fy[l]);
+        fz[l] = std::fma(tb[q], tb[3 * stride + q], fz[l]);
+        if constexpr (Energy) w[l] = std::fma(tb[4 * stride + q], tb[5 * stride + q], w[l]);
+      };
+      int common = 0;
+      if (members == kGroup) {
+        common = *std::min_element(len, len + kGroup);
+        for (int q = 0; q < common; ++q)
+          for (int l = 0; l < kGroup; ++l) add(l, q);
+      }
+      for (int l = 0; l < members; ++l) {
+        for (int q = common; q < len[l]; ++q) add(l, q);
+        const std::size_t i = i0 + l;
+        a.F[3 * i] = fx[l];
+        a.F[3 * i + 1] = fy[l];
+        a.F[3 * i + 2] = fz[l];
+        if constexpr (Energy) a.W[i] = w[l];
+      }
+    }
+  }
+}
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+#endif
+
+template <bool Energy, bool Mixed>
+void pmb_kernel(Model& m, std::size_t begin, std::size_t end, double c, double s0,
+                const BondPairs* pairs) {
+  const KernelArgs a = kernel_args(m, c, s0, pairs);
+#ifdef PERIDOT_PMB_AVX512
+  // The vector path gathers volumes with signed 32-bit indices.
+  if (m.num_nodes <= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
+    pmb_avx512<Energy, Mixed>(a, begin, end);
+    return;
+  }
+#endif
+  pmb_scalar<Energy, Mixed>(a, begin, end);
 }
 
 }  // namespace

@@ -1,25 +1,31 @@
 #pragma once
-// Prototype microelastic brittle (PMB) bond-based material, 3D (Silling & Askari 2005).
-//   f = c s (y_j - y_i)/|y_j - y_i|,   s = (|y| - |xi|)/|xi|,   c = 18 K / (pi delta^4)
-// Poisson's ratio is fixed at 1/4, so K = E / (3 (1 - 2/4)) = 2E/3 when E is given.
-// Critical stretch given, or from G0: s0 = sqrt(5 G0 / (9 K delta)).
+// Prototype microelastic brittle (PMB) bond-based material (Silling & Askari 2005).
+//   f = c omega s (y_j - y_i)/|y_j - y_i|,   s = (|y| - |xi|)/|xi| (- alpha dT)
+// Poisson's ratio is fixed: 1/4 in 3D and plane strain, 1/3 in plane stress. The micromodulus
+// matches the bulk-like modulus (pmb_micromodulus): constant influence gives 3D c = 18K/(pi
+// delta^4), plane stress c = 9E/(pi h delta^3), plane strain c = 48E/(5 pi h delta^3).
+// Critical stretch given, or from G0 (pmb_critical_stretch): 3D s0 = sqrt(5 G0/(9 K delta)),
+// plane stress sqrt(4 pi G0/(9 E delta)), plane strain sqrt(5 pi G0/(12 E delta)).
 #include "peridot/material/material.hpp"
 
 namespace peridot {
 
 class PmbMaterial final : public Material {
  public:
-  PmbMaterial(const MaterialParams& p, double horizon);
+  PmbMaterial(const MaterialParams& p, const MaterialContext& ctx);
   const char* model_name() const override { return "pmb"; }
   double density() const override { return density_; }
   double bulk_modulus() const override { return bulk_; }
   double micromodulus() const override { return c_; }
   double critical_stretch() const override { return s0_; }
-  void compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
-                      bool energy) const override;
+  Influence influence_function() const override { return influence_; }
+  double thermal_expansion() const override { return alpha_; }
+  void compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs, bool energy,
+                      int pass) const override;
 
  private:
-  double density_, bulk_, horizon_, c_, s0_;
+  double density_, bulk_, horizon_, alpha_, c_, s0_;
+  Influence influence_;
 };
 
 // The PMB kernel, exposed for benchmarks and tests: one pass over the bonds of nodes
@@ -27,5 +33,10 @@ class PmbMaterial final : public Material {
 // otherwise c and s0.
 void pmb_forces(Model& m, std::size_t begin, std::size_t end, double c, double s0,
                 const BondPairs* pairs, bool energy);
+
+// The same with per-bond weights (m.bond_scale) and thermal strain (m.temperature_change, alpha
+// the expansion coefficient; pairs->alpha across blocks). Scalar, in family order.
+void pmb_forces_general(Model& m, std::size_t begin, std::size_t end, double c, double s0,
+                        double alpha, const BondPairs* pairs, bool energy);
 
 }  // namespace peridot

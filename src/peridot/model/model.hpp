@@ -32,14 +32,26 @@ struct Model {
   std::vector<double> density;  // per node (from its block's material)
   std::vector<std::uint16_t> block;
   std::vector<std::int64_t> id;  // global id: order of generation, before any reordering
+  std::vector<double> temperature_change;  // per node Delta T (K); empty: no thermal load
   // Per-node results.
   std::vector<double> strain_energy_density;  // filled on energy steps
   std::vector<double> dissipated;             // cumulative energy density of broken bonds
+  // State-based models: weighted volume m (fixed at setup) and dilatation theta (per step).
+  // Empty when no block is state-based.
+  std::vector<double> weighted_volume, inverse_weighted_volume, dilatation;
   // Bonds.
   neighbor::Families families;
   std::vector<std::uint8_t> intact;  // 1 intact, 0 broken; one per directed bond
+  // Per directed bond: influence function x partial-volume fraction x surface correction,
+  // identical at both ends of a bond. Empty when all are 1 (constant influence, no correction).
+  std::vector<float> bond_scale;
+  int dimension = 3;
   std::size_t precracked_bonds = 0;  // directed bonds cut at t = 0
   std::vector<BlockInfo> blocks;
+  // Time since the previous force evaluation (0 for the first). During a force evaluation
+  // v holds the mid-step velocity, so u(n) = u(n+1) - step_dt v: kernels use it to apportion
+  // the energy of bonds that break during the step consistently with the integrator.
+  double step_dt = 0;
 
   std::size_t num_bonds() const { return families.num_bonds(); }
   // Bytes held by the arrays above (what `peridot check` reports).

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <numeric>
 
 #include "peridot/damage/precrack.hpp"
@@ -14,8 +15,13 @@
 namespace peridot {
 
 void Problem::compute_forces(bool energy, const std::vector<double>* body_force) {
-  for (std::size_t b = 0; b < model.blocks.size(); ++b)
-    materials[b]->compute_forces(model, model.blocks[b], pairs, energy);
+  int passes = 1;
+  for (const auto& mat : materials) passes = std::max(passes, mat->passes());
+  // Between passes every node's state (dilatation) is complete: the ghost-exchange point.
+  for (int pass = 0; pass < passes; ++pass)
+    for (std::size_t b = 0; b < model.blocks.size(); ++b)
+      if (pass < materials[b]->passes())
+        materials[b]->compute_forces(model, model.blocks[b], pairs, energy, pass);
   if (body_force && !body_force->empty()) {
     const double* bf = body_force->data();
     double* f = model.f.data();
@@ -80,11 +86,164 @@ std::vector<std::uint32_t> target_nodes(const Problem& p, const config::Config& 
   return out;
 }
 
+
+// Influence function x partial-volume fraction per bond; left empty when every factor is 1.
+// Both ends of a bond compute the same factor from the same numbers.
+void compute_bond_scales(Model& m, const std::vector<std::unique_ptr<Material>>& mats,
+                         const config::Discretization& disc) {
+  bool needed = disc.partial_volume || disc.surface_correction;
+  for (const auto& mat : mats) needed |= mat->influence_function() != Influence::Constant;
+  if (!needed) return;
+  m.bond_scale.assign(m.num_bonds(), 1.0f);
+  const auto& off = m.families.offset;
+  const auto& nbr = m.families.neighbor;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < m.num_nodes; ++i)
+    for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
+      const std::size_t j = nbr[k];
+      const BlockInfo& bi = m.blocks[m.block[i]];
+      const BlockInfo& bj = m.blocks[m.block[j]];
+      const double dx = m.x[3 * j] - m.x[3 * i], dy = m.x[3 * j + 1] - m.x[3 * i + 1],
+                   dz = m.x[3 * j + 2] - m.x[3 * i + 2];
+      const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double delta = std::max(bi.horizon, bj.horizon);
+      const Influence wi = mats[m.block[i]]->influence_function();
+      const Influence w = wi == mats[m.block[j]]->influence_function() ? wi : Influence::Constant;
+      double scale = influence(w, r, delta);
+      if (disc.partial_volume) {
+        // Linear ramp (LAMMPS, Madenci-Oterkus): 1 up to delta - dx/2, (delta + dx/2 - r)/dx
+        // up to delta.
+        const double h = 0.5 * std::max(bi.spacing, bj.spacing);
+        if (r > delta - h) scale *= (delta + h - r) / (2 * h);
+      }
+      m.bond_scale[k] = static_cast<float>(scale);
+    }
+}
+
+// Energy-based surface correction (Madenci & Oterkus 2014, ch. 4): for each direction d, the
+// strain energy density of a uniform stretch along d at node i, against the bulk value, gives
+// g_d(i) = W_bulk / W_i; a bond takes G = [sum_d (n_d / gbar_d)^2]^(-1/2), gbar_d the mean of
+// its ends' factors and n its unit direction.
+void apply_surface_correction(Model& m, const std::vector<std::unique_ptr<Material>>& mats,
+                              const config::Config& cfg) {
+  for (std::size_t b = 0; b < mats.size(); ++b)
+    if (mats[b]->state_based())
+      throw InputError(cfg.blocks[b].loc,
+                       "discretization.surface_correction applies to bond-based models (pmb); "
+                       "the LPS dilatation is normalised by its numerical weighted volume");
+  const int dims = m.dimension;
+  const double thickness = cfg.discretization.thickness;
+  const auto& off = m.families.offset;
+  const auto& nbr = m.families.neighbor;
+  std::vector<double> g(static_cast<std::size_t>(dims) * m.num_nodes, 1.0);
+  for (int d = 0; d < dims; ++d) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < m.num_nodes; ++i) {
+      const BlockInfo& blk = m.blocks[m.block[i]];
+      const Material& mat = *mats[m.block[i]];
+      const double c = mat.micromodulus(), delta = blk.horizon;
+      // Bulk value of 1/4 c sum omega s^2 |xi| V for s = xi_d^2/|xi|^2 (unit strain): the
+      // direction average of cos^4 is 4 pi/5 in 3D, 3 pi/4 in 2D.
+      const double bulk =
+          dims == 3 ? 0.25 * c * (4.0 * std::numbers::pi / 5.0) *
+                          influence_moment(mat.influence_function(), 3, delta)
+                    : 0.25 * c * thickness * (3.0 * std::numbers::pi / 4.0) *
+                          influence_moment(mat.influence_function(), 2, delta);
+      double w = 0;
+      for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
+        const std::size_t j = nbr[k];
+        double xi[3], r2 = 0;
+        for (int e = 0; e < 3; ++e) {
+          xi[e] = m.x[3 * j + e] - m.x[3 * i + e];
+          r2 += xi[e] * xi[e];
+        }
+        const double s = xi[d] * xi[d] / r2;
+        w += 0.25 * c * m.bond_scale[k] * s * s * std::sqrt(r2) * m.volume[j];
+      }
+      g[static_cast<std::size_t>(d) * m.num_nodes + i] = w > 0 ? bulk / w : 1.0;
+    }
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < m.num_nodes; ++i)
+    for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
+      const std::size_t j = nbr[k];
+      double xi[3], r2 = 0;
+      for (int e = 0; e < 3; ++e) {
+        xi[e] = m.x[3 * j + e] - m.x[3 * i + e];
+        r2 += xi[e] * xi[e];
+      }
+      double sum = 0;
+      for (int d = 0; d < dims; ++d) {
+        const double gbar = 0.5 * (g[static_cast<std::size_t>(d) * m.num_nodes + i] +
+                                   g[static_cast<std::size_t>(d) * m.num_nodes + j]);
+        sum += xi[d] * xi[d] / r2 / (gbar * gbar);
+      }
+      m.bond_scale[k] = static_cast<float>(m.bond_scale[k] / std::sqrt(sum));
+    }
+}
+
+// Weighted volumes of state-based nodes: m_i = sum over intact bonds to state-based nodes of
+// omega |xi|^2 V_j, or the continuum value where the material asks for it.
+template <class Context>
+void compute_weighted_volumes(Model& m, const std::vector<std::unique_ptr<Material>>& mats,
+                              const BondPairs& pairs, Context&& context) {
+  bool any = false;
+  for (const auto& mat : mats) any |= mat->state_based();
+  if (!any) return;
+  m.weighted_volume.assign(m.num_nodes, 0.0);
+  m.dilatation.assign(m.num_nodes, 0.0);
+  const auto& off = m.families.offset;
+  const auto& nbr = m.families.neighbor;
+  for (std::size_t b = 0; b < m.blocks.size(); ++b) {
+    const Material& mat = *mats[b];
+    if (!mat.state_based()) continue;
+    const BlockInfo& blk = m.blocks[b];
+    if (mat.analytic_weighted_volume()) {
+      const double value = analytic_weighted_volume(mat.influence_function(), context(b));
+      std::fill(m.weighted_volume.begin() + static_cast<std::ptrdiff_t>(blk.begin),
+                m.weighted_volume.begin() + static_cast<std::ptrdiff_t>(blk.end), value);
+      continue;
+    }
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = blk.begin; i < blk.end; ++i) {
+      double sum = 0;
+      for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
+        const std::size_t j = nbr[k];
+        if (!m.intact[k] || !pairs.state_based[m.block[j]]) continue;
+        double r2 = 0;
+        for (int e = 0; e < 3; ++e) {
+          const double d = m.x[3 * j + e] - m.x[3 * i + e];
+          r2 += d * d;
+        }
+        sum += (m.bond_scale.empty() ? 1.0 : m.bond_scale[k]) * r2 * m.volume[j];
+      }
+      // A node with no state-based bond keeps m = 1 (its dilatation stays 0).
+      m.weighted_volume[i] = sum > 0 ? sum : 1.0;
+    }
+  }
+  m.inverse_weighted_volume.resize(m.num_nodes);
+  for (std::size_t i = 0; i < m.num_nodes; ++i)
+    m.inverse_weighted_volume[i] = m.weighted_volume[i] > 0 ? 1.0 / m.weighted_volume[i] : 0.0;
+}
+
 }  // namespace
 
 std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   auto prob = std::make_unique<Problem>();
   Model& m = prob->model;
+
+  const auto& disc = cfg.discretization;
+  const double thickness = disc.dimension == 2 ? disc.thickness : 0.0;
+  auto context = [&](std::size_t b) {
+    MaterialContext ctx;
+    ctx.horizon = cfg.blocks[b].horizon;
+    ctx.spacing = cfg.blocks[b].spacing;
+    ctx.dimension = disc.dimension;
+    ctx.thickness = thickness;
+    ctx.plane_strain = disc.plane_strain;
+    return ctx;
+  };
+  m.dimension = disc.dimension;
 
   // 1. Nodes, block by block.
   std::vector<geometry::NodeCloud> clouds;
@@ -93,15 +252,21 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
     const auto& bc = cfg.blocks[b];
     geometry::NodeCloud cloud = bc.node_file
                                     ? geometry::read_node_file(*bc.node_file, bc.node_file_block)
-                                    : geometry::fill_lattice(*bc.shape, bc.spacing);
+                                    : geometry::fill_lattice(*bc.shape, bc.spacing, thickness);
     if (cloud.position.empty())
       throw InputError(bc.loc, bc.node_file ? "the node file gives this block no nodes"
                                             : fmt::format("the block has no nodes: its shape "
                                                           "holds no lattice point at spacing {}",
                                                           bc.spacing));
     if (!bc.node_file)
-      geometry::apply_jitter(cloud, bc.spacing, cfg.discretization.jitter,
-                             cfg.discretization.seed + 0x9e3779b97f4a7c15ULL * b);
+      geometry::apply_jitter(cloud, bc.spacing, disc.jitter, disc.seed + 0x9e3779b97f4a7c15ULL * b,
+                             disc.dimension);
+    if (disc.dimension == 2)
+      for (const Vec3& p : cloud.position)
+        if (p.z != 0)
+          throw InputError(bc.loc, fmt::format("a 2D model's nodes lie at z = 0; the node file "
+                                               "has a node at z = {}",
+                                               p.z));
     total += cloud.position.size();
     clouds.push_back(std::move(cloud));
   }
@@ -161,12 +326,18 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   m.dissipated.assign(total, 0.0);
 
   // 4. Materials and bond pairs (mixing rule across blocks: mean micromodulus, weaker s0).
-  for (const auto& b : cfg.blocks)
-    prob->materials.push_back(make_material(cfg.material(b.material), b.horizon));
+  for (std::size_t b = 0; b < cfg.blocks.size(); ++b)
+    prob->materials.push_back(make_material(cfg.material(cfg.blocks[b].material), context(b)));
   const std::size_t nb = m.blocks.size();
   prob->pairs.num_blocks = nb;
   prob->pairs.c.resize(nb * nb);
   prob->pairs.s0.resize(nb * nb);
+  for (const auto& mat : prob->materials) {
+    prob->pairs.state_based.push_back(mat->state_based() ? 1 : 0);
+    prob->pairs.state_a.push_back(mat->state_a());
+    prob->pairs.state_b.push_back(mat->state_b());
+    prob->pairs.alpha.push_back(mat->thermal_expansion());
+  }
   for (std::size_t a = 0; a < nb; ++a)
     for (std::size_t b = 0; b < nb; ++b) {
       prob->pairs.c[a * nb + b] =
@@ -175,10 +346,14 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
           std::min(prob->materials[a]->critical_stretch(), prob->materials[b]->critical_stretch());
     }
 
-  // 5. Pre-cracks.
+  // 5. Bond weights (influence function, partial volumes, surface correction), pre-cracks,
+  //    weighted volumes.
+  compute_bond_scales(m, prob->materials, disc);
+  if (disc.surface_correction) apply_surface_correction(m, prob->materials, cfg);
   std::vector<CrackPlane> planes;
   for (const auto& p : cfg.precracks) planes.push_back({p.corner, p.edge1, p.edge2});
   m.precracked_bonds = cut_bonds(m, planes);
+  compute_weighted_volumes(m, prob->materials, prob->pairs, context);
 
   // 6. Node sets.
   for (const auto& ns : cfg.node_sets) {
@@ -214,6 +389,10 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
       for (int d = 0; d < 3; ++d) {
         if (!bc.expr[d]) continue;
         Expression e(*bc.expr[d]);
+        if (bc.kind == config::BoundaryCondition::Kind::Temperature) {
+          L.temperature.push_back({nodes, std::move(e)});
+          continue;
+        }
         if (bc.kind == config::BoundaryCondition::Kind::BodyForce) {
           L.body_forces.push_back({d, nodes, std::move(e)});
           continue;
@@ -231,6 +410,7 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
         L.dofs.push_back({static_cast<std::uint32_t>(k / 3), static_cast<std::uint8_t>(k % 3),
                           static_cast<std::uint32_t>(owner[k])});
     L.finalize(m);
+    if (!L.temperature.empty()) L.temperature_change(m, 0.0, m.temperature_change);
   }
 
   // 9. Time step and step count.

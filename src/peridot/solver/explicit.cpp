@@ -54,6 +54,8 @@ void ExplicitSolver::initialize(bool energy) {
       m_.u[d] = value;
   }
   loads_.body_force(m_, 0.0, body_);
+  loads_.temperature_change(m_, 0.0, m_.temperature_change);
+  m_.step_dt = 0;
   forces_(energy, &body_);
 }
 
@@ -103,6 +105,8 @@ void ExplicitSolver::step(bool energy) {
     body_prev_.swap(body_);
     loads_.body_force(m_, time_, body_);
   }
+  if (loads_.temperature_varies()) loads_.temperature_change(m_, time_, m_.temperature_change);
+  m_.step_dt = dt;
   forces_(energy, &body_);
 
 #pragma omp parallel for schedule(static)

@@ -1,0 +1,295 @@
+#include "peridot/material/lps.hpp"
+
+#include <cmath>
+
+namespace peridot {
+
+LpsMaterial::LpsMaterial(const MaterialParams& p, const MaterialContext& ctx)
+    : density_(p.density), alpha_(p.thermal_expansion), influence_(p.influence),
+      analytic_m_(p.analytic_weighted_volume), dimension_(ctx.dimension) {
+  const IsotropicModuli mod = isotropic_moduli(p);
+  K_ = mod.K;
+  G_ = mod.G;
+  kappa_ = plane_bulk_modulus(K_, G_, ctx);
+  if (dimension_ == 3) {
+    a_ = 3 * K_ - 5 * G_;
+    b_ = 15 * G_;
+    theta_factor_ = 3;
+  } else {
+    a_ = 2 * kappa_ - 4 * G_;
+    b_ = 8 * G_;
+    theta_factor_ = 2;
+  }
+  c_ = pmb_micromodulus(kappa_, influence_, ctx);
+  switch (p.failure.kind) {
+    case FailureParams::Kind::None: s0_ = kNoFailure; break;
+    case FailureParams::Kind::CriticalStretch: s0_ = p.failure.value; break;
+    case FailureParams::Kind::FractureEnergy:
+      s0_ = pmb_critical_stretch(p.failure.value, c_, influence_, ctx);
+      break;
+  }
+}
+
+namespace {
+
+struct Bond {
+  double ex, ey, ez, r0, r, e;  // deformed bond, lengths, extension (thermal part removed)
+};
+
+inline Bond bond(const double* X, const double* U, std::size_t i, std::size_t j, double strain0) {
+  Bond b;
+  const double dx = X[3 * j] - X[3 * i], dy = X[3 * j + 1] - X[3 * i + 1],
+               dz = X[3 * j + 2] - X[3 * i + 2];
+  b.ex = dx + (U[3 * j] - U[3 * i]);
+  b.ey = dy + (U[3 * j + 1] - U[3 * i + 1]);
+  b.ez = dz + (U[3 * j + 2] - U[3 * i + 2]);
+  b.r0 = std::sqrt(dx * dx + dy * dy + dz * dz);
+  b.r = std::sqrt(b.ex * b.ex + b.ey * b.ey + b.ez * b.ez);
+  b.e = (b.r - b.r0) - strain0 * b.r0;
+  return b;
+}
+
+struct Args {
+  const double *X, *U, *V, *Vel;
+  double step_dt;
+  const std::uint64_t* off;
+  const std::uint32_t* nb;
+  const std::uint16_t* bk;
+  std::uint8_t* intact;
+  const float* S;
+  const double* dT;
+  const double* inv_m;
+  double* theta;
+  double *F, *W, *D;
+  const BondPairs* pairs;
+  std::size_t own;
+  double a, b, kappa, theta_factor, s0, alpha;
+};
+
+// Options are template parameters so that the common case (one block, constant influence, no
+// thermal load) carries no per-bond test: Mixed (several blocks), Scaled (bond weights),
+// Thermal (temperature change).
+template <bool Mixed, bool Scaled, bool Thermal>
+void dilatation_pass(const Args& g, std::size_t begin, std::size_t end) {
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = begin; i < end; ++i) {
+    double sum = 0;
+    int any_break = 0;
+    // The sums are vectorised (omp simd): their order is fixed by the build, not the thread
+    // count, so results stay identical for any number of threads.
+#pragma omp simd reduction(+ : sum) reduction(| : any_break)
+    for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+      const std::size_t j = g.nb[k];
+      double strain0 = 0, s0 = g.s0, same = 1.0;
+      if constexpr (Mixed) {
+        const std::size_t bj = g.bk[j];
+        same = (bj == g.own || g.pairs->state_based[bj]) ? 1.0 : 0.0;
+        s0 = g.pairs->s0_of(g.own, bj);
+        if constexpr (Thermal)
+          strain0 = 0.5 * (g.pairs->alpha[g.own] + g.pairs->alpha[bj]) * 0.5 * (g.dT[i] + g.dT[j]);
+      } else if constexpr (Thermal) {
+        strain0 = g.alpha * 0.5 * (g.dT[i] + g.dT[j]);
+      }
+      const Bond b = bond(g.X, g.U, i, j, strain0);
+      const double w = Scaled ? g.S[k] : 1.0;
+      const bool was = g.intact[k] != 0;
+      const bool ok = was && b.e <= s0 * b.r0;
+      any_break |= (was && !ok) ? 1 : 0;
+      sum += ok ? same * w * b.r0 * b.e * g.V[j] : 0.0;
+    }
+    if (any_break) {
+      // Rare: mark the bonds that fail. The energy they take with them is the drop of the
+      // node's strain energy density at this configuration, W(old bonds) - W(new bonds)
+      // (dilatation and deviatoric parts; PMB bonds to bond-based blocks: 1/4 c s^2 |xi| V_j).
+      const double inv_m = g.inv_m[i];
+      auto bond_of = [&](std::uint64_t k, std::size_t j) {
+        double strain0 = 0;
+        if constexpr (Mixed) {
+          if constexpr (Thermal)
+            strain0 = 0.5 * (g.pairs->alpha[g.own] + g.pairs->alpha[g.bk[j]]) * 0.5 *
+                      (g.dT[i] + g.dT[j]);
+        } else if constexpr (Thermal) {
+          strain0 = g.alpha * 0.5 * (g.dT[i] + g.dT[j]);
+        }
+        (void)k;
+        return bond(g.X, g.U, i, j, strain0);
+      };
+      auto is_state = [&](std::size_t j) {
+        if constexpr (Mixed) return g.bk[j] == g.own || g.pairs->state_based[g.bk[j]] != 0;
+        return true;
+      };
+      double sum_old = 0, sum_new = 0, spring_lost = 0;
+      for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+        if (!g.intact[k]) continue;
+        const std::size_t j = g.nb[k];
+        const Bond b = bond_of(k, j);
+        const double w = Scaled ? g.S[k] : 1.0;
+        const double s0 = Mixed ? g.pairs->s0_of(g.own, g.bk[j]) : g.s0;
+        const bool fails = !(b.e <= s0 * b.r0);
+        if (is_state(j)) {
+          sum_old += w * b.r0 * b.e * g.V[j];
+          if (!fails) sum_new += w * b.r0 * b.e * g.V[j];
+        } else if (fails) {
+          const double sv = b.e / b.r0;
+          spring_lost += 0.25 * g.pairs->c_of(g.own, g.bk[j]) * w * sv * sv * b.r0 * g.V[j];
+        }
+        if (fails) g.intact[k] = 2;  // failing now: counted below, then set to 0
+      }
+      const double th_old = g.theta_factor * sum_old * inv_m;
+      const double th_new = g.theta_factor * sum_new * inv_m;
+      // Consistency with velocity Verlet: the step's second half-kick uses the forces after
+      // the break, so the energy that leaves is the drop at u(n+1) less half the work the
+      // change of i's force states, t_old - t_new, does over the step's extension increments
+      // de = dt (v_j - v_i) . y/|y| (v is the mid-step velocity; dt = 0 at the first
+      // evaluation).
+      double dev_old = 0, dev_new = 0, work = 0;
+      for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+        if (!g.intact[k]) continue;
+        const std::size_t j = g.nb[k];
+        const Bond b = bond_of(k, j);
+        const double de =
+            g.step_dt *
+            ((g.Vel[3 * j] - g.Vel[3 * i]) * b.ex + (g.Vel[3 * j + 1] - g.Vel[3 * i + 1]) * b.ey +
+             (g.Vel[3 * j + 2] - g.Vel[3 * i + 2]) * b.ez) /
+            b.r;
+        const double w = Scaled ? g.S[k] : 1.0;
+        const bool fails = g.intact[k] == 2;
+        if (!is_state(j)) {
+          if (fails) {
+            g.intact[k] = 0;
+            work += 0.5 * g.pairs->c_of(g.own, g.bk[j]) * w * b.e / b.r0 * de * g.V[j];
+          }
+          continue;
+        }
+        const double d_old = b.e - th_old * b.r0 / g.theta_factor;
+        dev_old += w * d_old * d_old * g.V[j];
+        const double t_old = w * (g.a * b.r0 * th_old + g.b * b.e) * inv_m;
+        if (fails) {
+          g.intact[k] = 0;
+          work += t_old * de * g.V[j];
+        } else {
+          const double d_new = b.e - th_new * b.r0 / g.theta_factor;
+          dev_new += w * d_new * d_new * g.V[j];
+          const double t_new = w * (g.a * b.r0 * th_new + g.b * b.e) * inv_m;
+          work += (t_old - t_new) * de * g.V[j];
+        }
+      }
+      g.D[i] += 0.5 * g.kappa * (th_old * th_old - th_new * th_new) +
+                0.5 * g.b * inv_m * (dev_old - dev_new) + spring_lost - 0.5 * work;
+    }
+    g.theta[i] = g.theta_factor * sum * g.inv_m[i];
+  }
+}
+
+template <bool Mixed, bool Scaled, bool Thermal, bool Energy>
+void force_pass(const Args& g, std::size_t begin, std::size_t end) {
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = begin; i < end; ++i) {
+    double fx = 0, fy = 0, fz = 0, dev = 0, spring = 0;
+    const double inv_mi = g.inv_m[i], ti = g.theta[i], qi = ti * inv_mi;
+#pragma omp simd reduction(+ : fx, fy, fz, dev, spring)
+    for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+      const double live = g.intact[k] ? 1.0 : 0.0;  // broken bonds add exactly nothing
+      const std::size_t j = g.nb[k];
+      double strain0 = 0;
+      if constexpr (Mixed) {
+        if constexpr (Thermal)
+          strain0 = 0.5 * (g.pairs->alpha[g.own] + g.pairs->alpha[g.bk[j]]) * 0.5 *
+                    (g.dT[i] + g.dT[j]);
+      } else if constexpr (Thermal) {
+        strain0 = g.alpha * 0.5 * (g.dT[i] + g.dT[j]);
+      }
+      const Bond b = bond(g.X, g.U, i, j, strain0);
+      const double w = live * (Scaled ? g.S[k] : 1.0);
+      const double inv_mj = g.inv_m[j];
+      double t;
+      bool state = true;
+      if constexpr (Mixed) {
+        const std::size_t bj = g.bk[j];
+        if (bj == g.own) {
+          t = w * (g.a * b.r0 * (qi + g.theta[j] * inv_mj) + g.b * b.e * (inv_mi + inv_mj));
+        } else if (g.pairs->state_based[bj]) {
+          t = w * (g.a * b.r0 * qi + g.b * b.e * inv_mi +
+                   (g.pairs->state_a[bj] * b.r0 * g.theta[j] + g.pairs->state_b[bj] * b.e) *
+                       inv_mj);
+        } else {
+          const double c = g.pairs->c_of(g.own, bj), s = b.e / b.r0;
+          t = c * w * s;
+          state = false;
+          if constexpr (Energy) spring += 0.25 * c * w * s * s * b.r0 * g.V[j];
+        }
+      } else {
+        t = w * (g.a * b.r0 * (qi + g.theta[j] * inv_mj) + g.b * b.e * (inv_mi + inv_mj));
+      }
+      if constexpr (Energy) {
+        if (state) {
+          const double ed = b.e - ti * b.r0 / g.theta_factor;
+          dev += w * ed * ed * g.V[j];
+        }
+      }
+      const double h = t * g.V[j] / b.r;
+      fx += h * b.ex;
+      fy += h * b.ey;
+      fz += h * b.ez;
+    }
+    g.F[3 * i] = fx;
+    g.F[3 * i + 1] = fy;
+    g.F[3 * i + 2] = fz;
+    if constexpr (Energy)
+      g.W[i] = 0.5 * g.kappa * ti * ti + 0.5 * g.b * inv_mi * dev + spring;
+  }
+}
+
+template <bool Mixed, bool Scaled, bool Thermal>
+void run_pass(const Args& g, std::size_t begin, std::size_t end, int pass, bool energy) {
+  if (pass == 0)
+    dilatation_pass<Mixed, Scaled, Thermal>(g, begin, end);
+  else if (energy)
+    force_pass<Mixed, Scaled, Thermal, true>(g, begin, end);
+  else
+    force_pass<Mixed, Scaled, Thermal, false>(g, begin, end);
+}
+
+}  // namespace
+
+void LpsMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
+                                 bool energy, int pass) const {
+  Args g{m.x.data(),
+         m.u.data(),
+         m.volume.data(),
+         m.v.data(),
+         m.step_dt,
+         m.families.offset.data(),
+         m.families.neighbor.data(),
+         m.block.data(),
+         m.intact.data(),
+         m.bond_scale.empty() ? nullptr : m.bond_scale.data(),
+         m.temperature_change.empty() ? nullptr : m.temperature_change.data(),
+         m.inverse_weighted_volume.data(),
+         m.dilatation.data(),
+         m.f.data(),
+         m.strain_energy_density.data(),
+         m.dissipated.data(),
+         &pairs,
+         m.block[blk.begin],
+         a_,
+         b_,
+         kappa_,
+         theta_factor_,
+         s0_,
+         alpha_};
+  const bool mixed = pairs.num_blocks > 1, scaled = g.S != nullptr, thermal = g.dT != nullptr;
+  const int key = (mixed ? 4 : 0) + (scaled ? 2 : 0) + (thermal ? 1 : 0);
+  switch (key) {
+    case 0: run_pass<false, false, false>(g, blk.begin, blk.end, pass, energy); break;
+    case 1: run_pass<false, false, true>(g, blk.begin, blk.end, pass, energy); break;
+    case 2: run_pass<false, true, false>(g, blk.begin, blk.end, pass, energy); break;
+    case 3: run_pass<false, true, true>(g, blk.begin, blk.end, pass, energy); break;
+    case 4: run_pass<true, false, false>(g, blk.begin, blk.end, pass, energy); break;
+    case 5: run_pass<true, false, true>(g, blk.begin, blk.end, pass, energy); break;
+    case 6: run_pass<true, true, false>(g, blk.begin, blk.end, pass, energy); break;
+    default: run_pass<true, true, true>(g, blk.begin, blk.end, pass, energy); break;
+  }
+}
+
+}  // namespace peridot

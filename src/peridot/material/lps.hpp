@@ -1,0 +1,44 @@
+#pragma once
+// Linear peridynamic solid (ordinary state-based; Silling et al. 2007; 2D: Le et al. 2014).
+//   m_i = sum_j omega |xi|^2 V_j                         (weighted volume, fixed at setup)
+//   3D: theta = (3/m) sum omega |xi| e V_j,  t = (3K theta/m) omega |xi| + (15G/m) omega e^d,
+//       e^d = e - theta |xi| / 3,           W = K theta^2/2 + (15G/2m) sum omega (e^d)^2 V_j
+//   2D: theta = (2/m) sum omega |xi| e V_j,  t = (2 k2 theta/m) omega |xi| + (8G/m) omega e^d,
+//       e^d = e - theta |xi| / 2,           W = k2 theta^2/2 + (4G/m) sum omega (e^d)^2 V_j
+// with e = |y| - |xi| (less alpha dT |xi| under thermal load) and k2 the plane bulk modulus.
+// The bond force density is (t_i<xi> + t_j<-xi>) y/|y| V_j. Written as
+// t = omega (a |xi| theta/m + b e/m): 3D a = 3K - 5G, b = 15G; 2D a = 2 k2 - 4G, b = 8G.
+// Two passes per evaluation: dilatation (and bond failure), then forces.
+// Critical stretch from G0: the PMB value for the same bulk-like modulus (3D: s0 =
+// sqrt(5 G0/(9 K delta)) for constant influence, as the ceramic-tile study used).
+#include "peridot/material/material.hpp"
+
+namespace peridot {
+
+class LpsMaterial final : public Material {
+ public:
+  LpsMaterial(const MaterialParams& p, const MaterialContext& ctx);
+  const char* model_name() const override { return "lps"; }
+  double density() const override { return density_; }
+  double bulk_modulus() const override { return K_; }
+  double shear_modulus() const { return G_; }
+  double micromodulus() const override { return c_; }
+  double critical_stretch() const override { return s0_; }
+  Influence influence_function() const override { return influence_; }
+  double thermal_expansion() const override { return alpha_; }
+  bool state_based() const override { return true; }
+  int passes() const override { return 2; }
+  double state_a() const override { return a_; }
+  double state_b() const override { return b_; }
+  bool analytic_weighted_volume() const override { return analytic_m_; }
+  void compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs, bool energy,
+                      int pass) const override;
+
+ private:
+  double density_, K_, G_, kappa_, c_, s0_, alpha_, a_, b_, theta_factor_;
+  Influence influence_;
+  bool analytic_m_;
+  int dimension_;
+};
+
+}  // namespace peridot

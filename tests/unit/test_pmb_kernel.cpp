@@ -1,0 +1,136 @@
+// The PMB kernel (AVX-512 where the build has it, scalar otherwise) against a plain reference
+// written here with the arithmetic documented in material/pmb.cpp: forces, energy densities,
+// dissipation and bond states must be bitwise equal, on jittered one- and two-block models in
+// which bonds break, with and without energy, for 1 and 2 threads. This file is compiled with
+// -ffp-contract=off (tests/CMakeLists.txt), so the reference performs exactly the operations
+// written.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "../support.hpp"
+#include "peridot/material/pmb.hpp"
+
+using namespace peridot;
+
+namespace {
+
+#ifdef FP_FAST_FMA
+double madd(double a, double b, double c) {
+  return std::fma(a, b, c);
+}
+#else
+double madd(double a, double b, double c) {
+  return a * b + c;
+}
+#endif
+
+void reference(Model& m, double c_own, double s0_own, const BondPairs* pairs, bool energy) {
+  for (std::size_t i = 0; i < m.num_nodes; ++i) {
+    double fx = 0, fy = 0, fz = 0, w = 0, lost = 0;
+    for (std::uint64_t k = m.families.offset[i]; k < m.families.offset[i + 1]; ++k) {
+      if (!m.intact[k]) continue;
+      const std::size_t j = m.families.neighbor[k];
+      const double dx = m.x[3 * j] - m.x[3 * i], dy = m.x[3 * j + 1] - m.x[3 * i + 1],
+                   dz = m.x[3 * j + 2] - m.x[3 * i + 2];
+      const double ex = dx + (m.u[3 * j] - m.u[3 * i]), ey = dy + (m.u[3 * j + 1] - m.u[3 * i + 1]),
+                   ez = dz + (m.u[3 * j + 2] - m.u[3 * i + 2]);
+      const double r0 = std::sqrt(madd(dz, dz, madd(dx, dx, dy * dy)));
+      const double r = std::sqrt(madd(ez, ez, madd(ex, ex, ey * ey)));
+      const double s = (r - r0) / r0;
+      const double c = pairs ? pairs->c_of(m.block[i], m.block[j]) : c_own;
+      const double s0 = pairs ? pairs->s0_of(m.block[i], m.block[j]) : s0_own;
+      const double q = c * 0.25 * s * s * r0;
+      if (!(s <= s0)) {
+        m.intact[k] = 0;
+        lost += q * m.volume[j];
+        continue;
+      }
+      const double t = c * s / r * m.volume[j];
+      fx = madd(t, ex, fx);
+      fy = madd(t, ey, fy);
+      fz = madd(t, ez, fz);
+      if (energy) w = madd(q, m.volume[j], w);
+    }
+    m.f[3 * i] = fx;
+    m.f[3 * i + 1] = fy;
+    m.f[3 * i + 2] = fz;
+    if (energy) m.strain_energy_density[i] = w;
+    m.dissipated[i] += lost;
+  }
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+const char* kOneBlock =
+    "discretization: {spacing: 1.0e-3, horizon_factor: 3.015, jitter: 0.2, seed: 3}\n"
+    "blocks:\n"
+    "  - {name: a, material: m, shape: {box: {min: [0, 0, 0], max: [0.011, 0.009, 0.007]}}}\n"
+    "materials:\n"
+    "  m: {model: pmb, density: 8000, bulk_modulus: 1.6e11, failure: {critical_stretch: 8.0e-4}}\n"
+    "solver: {final_time: 1.0e-6}\n";
+
+// Two blocks of different materials and horizons: bonds across take the pair's c and s0.
+const char* kTwoBlocks =
+    "discretization: {spacing: 1.0e-3, horizon_factor: 3.015, jitter: 0.2, seed: 4}\n"
+    "blocks:\n"
+    "  - {name: a, material: m, shape: {box: {min: [0, 0, 0], max: [0.008, 0.009, 0.007]}}}\n"
+    "  - {name: b, material: n, horizon: 4.2e-3,\n"
+    "     shape: {box: {min: [0.008, 0, 0], max: [0.014, 0.009, 0.007]}}}\n"
+    "materials:\n"
+    "  m: {model: pmb, density: 8000, bulk_modulus: 1.6e11, failure: {critical_stretch: 8.0e-4}}\n"
+    "  n: {model: pmb, density: 2500, bulk_modulus: 5.0e10, failure: {critical_stretch: 6.0e-4}}\n"
+    "solver: {final_time: 1.0e-6}\n";
+
+}  // namespace
+
+TEST(PmbKernel, MatchesReferenceBitwise) {
+  const int threads_before = omp_get_max_threads();
+  for (const char* deck : {kOneBlock, kTwoBlocks})
+    for (bool energy : {false, true})
+      for (int threads : {1, 2}) {
+        SCOPED_TRACE(testing::Message() << (deck == kOneBlock ? "one block" : "two blocks")
+                                        << ", energy " << energy << ", threads " << threads);
+        auto prob = test::problem_from_yaml(deck);
+        Model& m = prob->model;
+        const bool mixed = m.blocks.size() > 1;
+        const BondPairs* pairs = mixed ? &prob->pairs : nullptr;
+        const double c = prob->materials[0]->micromodulus();
+        const double s0 = prob->materials[0]->critical_stretch();
+        std::mt19937_64 rng(11);
+        std::uniform_real_distribution<double> du(-1.5e-6, 1.5e-6);
+        for (double& u : m.u) u = du(rng);
+        Model ref = m;
+        omp_set_num_threads(threads);
+        // Twice: the second pass starts from the bond states the first one left.
+        for (int pass = 0; pass < 2; ++pass) {
+          pmb_forces(m, 0, m.num_nodes, c, s0, pairs, energy);
+          reference(ref, c, s0, pairs, energy);
+          for (double& u : m.u) u *= 1.2;
+          for (double& u : ref.u) u *= 1.2;
+        }
+        std::size_t broken = 0;
+        for (auto b : m.intact) broken += b ? 0 : 1;
+        EXPECT_GT(broken, m.num_bonds() / 20) << "too few bonds broke to exercise failure";
+        EXPECT_LT(broken, m.num_bonds() / 2);
+        EXPECT_TRUE(same_bits(m.intact, ref.intact));
+        EXPECT_TRUE(same_bits(m.f, ref.f));
+        EXPECT_TRUE(same_bits(m.dissipated, ref.dissipated));
+        if (energy) {
+          EXPECT_TRUE(same_bits(m.strain_energy_density, ref.strain_energy_density));
+        }
+        // Bond i->j is broken iff j->i is.
+        std::size_t asymmetric = 0;
+        for (std::size_t i = 0; i < m.num_nodes; ++i)
+          for (std::uint64_t k = m.families.offset[i]; k < m.families.offset[i + 1]; ++k)
+            asymmetric += m.intact[k] != m.intact[test::reverse_bond(m, i, m.families.neighbor[k])];
+        EXPECT_EQ(asymmetric, 0u);
+      }
+  omp_set_num_threads(threads_before);
+}
