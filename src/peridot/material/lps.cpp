@@ -66,6 +66,24 @@ struct Args {
   double a, b, kappa, theta_factor, s0, alpha;
 };
 
+// Thermal strain of bond i-j: the mean expansion coefficient of the two blocks times the mean
+// temperature change of the two ends (0 without thermal load).
+template <bool Mixed, bool Thermal>
+inline double thermal_strain(const Args& g, std::size_t i, std::size_t j) {
+  if constexpr (!Thermal) {
+    return 0.0;
+  } else if constexpr (Mixed) {
+    return 0.5 * (g.pairs->alpha[g.own] + g.pairs->alpha[g.bk[j]]) * 0.5 * (g.dT[i] + g.dT[j]);
+  } else {
+    return g.alpha * 0.5 * (g.dT[i] + g.dT[j]);
+  }
+}
+
+template <bool Mixed, bool Thermal>
+inline Bond bond_at(const Args& g, std::size_t i, std::size_t j) {
+  return bond(g.X, g.U, i, j, thermal_strain<Mixed, Thermal>(g, i, j));
+}
+
 // Options are template parameters so that the common case (one block, constant influence, no
 // thermal load) carries no per-bond test: Mixed (several blocks), Scaled (bond weights),
 // Thermal (temperature change).
@@ -80,17 +98,13 @@ void dilatation_pass(const Args& g, std::size_t begin, std::size_t end) {
 #pragma omp simd reduction(+ : sum) reduction(| : any_break)
     for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
       const std::size_t j = g.nb[k];
-      double strain0 = 0, s0 = g.s0, same = 1.0;
+      double s0 = g.s0, same = 1.0;
       if constexpr (Mixed) {
         const std::size_t bj = g.bk[j];
         same = (bj == g.own || g.pairs->state_based[bj]) ? 1.0 : 0.0;
         s0 = g.pairs->s0_of(g.own, bj);
-        if constexpr (Thermal)
-          strain0 = 0.5 * (g.pairs->alpha[g.own] + g.pairs->alpha[bj]) * 0.5 * (g.dT[i] + g.dT[j]);
-      } else if constexpr (Thermal) {
-        strain0 = g.alpha * 0.5 * (g.dT[i] + g.dT[j]);
       }
-      const Bond b = bond(g.X, g.U, i, j, strain0);
+      const Bond b = bond_at<Mixed, Thermal>(g, i, j);
       const double w = Scaled ? g.S[k] : 1.0;
       const bool was = g.intact[k] != 0;
       const bool ok = was && b.e <= s0 * b.r0;
@@ -102,18 +116,6 @@ void dilatation_pass(const Args& g, std::size_t begin, std::size_t end) {
       // node's strain energy density at this configuration, W(old bonds) - W(new bonds)
       // (dilatation and deviatoric parts; PMB bonds to bond-based blocks: 1/4 c s^2 |xi| V_j).
       const double inv_m = g.inv_m[i];
-      auto bond_of = [&](std::uint64_t k, std::size_t j) {
-        double strain0 = 0;
-        if constexpr (Mixed) {
-          if constexpr (Thermal)
-            strain0 = 0.5 * (g.pairs->alpha[g.own] + g.pairs->alpha[g.bk[j]]) * 0.5 *
-                      (g.dT[i] + g.dT[j]);
-        } else if constexpr (Thermal) {
-          strain0 = g.alpha * 0.5 * (g.dT[i] + g.dT[j]);
-        }
-        (void)k;
-        return bond(g.X, g.U, i, j, strain0);
-      };
       auto is_state = [&](std::size_t j) {
         if constexpr (Mixed) return g.bk[j] == g.own || g.pairs->state_based[g.bk[j]] != 0;
         return true;
@@ -122,7 +124,7 @@ void dilatation_pass(const Args& g, std::size_t begin, std::size_t end) {
       for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
         if (!g.intact[k]) continue;
         const std::size_t j = g.nb[k];
-        const Bond b = bond_of(k, j);
+        const Bond b = bond_at<Mixed, Thermal>(g, i, j);
         const double w = Scaled ? g.S[k] : 1.0;
         const double s0 = Mixed ? g.pairs->s0_of(g.own, g.bk[j]) : g.s0;
         const bool fails = !(b.e <= s0 * b.r0);
@@ -146,7 +148,7 @@ void dilatation_pass(const Args& g, std::size_t begin, std::size_t end) {
       for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
         if (!g.intact[k]) continue;
         const std::size_t j = g.nb[k];
-        const Bond b = bond_of(k, j);
+        const Bond b = bond_at<Mixed, Thermal>(g, i, j);
         const double de =
             g.step_dt *
             ((g.Vel[3 * j] - g.Vel[3 * i]) * b.ex + (g.Vel[3 * j + 1] - g.Vel[3 * i + 1]) * b.ey +
@@ -191,15 +193,7 @@ void force_pass(const Args& g, std::size_t begin, std::size_t end) {
     for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
       const double live = g.intact[k] ? 1.0 : 0.0;  // broken bonds add exactly nothing
       const std::size_t j = g.nb[k];
-      double strain0 = 0;
-      if constexpr (Mixed) {
-        if constexpr (Thermal)
-          strain0 = 0.5 * (g.pairs->alpha[g.own] + g.pairs->alpha[g.bk[j]]) * 0.5 *
-                    (g.dT[i] + g.dT[j]);
-      } else if constexpr (Thermal) {
-        strain0 = g.alpha * 0.5 * (g.dT[i] + g.dT[j]);
-      }
-      const Bond b = bond(g.X, g.U, i, j, strain0);
+      const Bond b = bond_at<Mixed, Thermal>(g, i, j);
       const double w = live * (Scaled ? g.S[k] : 1.0);
       const double inv_mj = g.inv_m[j];
       double t;

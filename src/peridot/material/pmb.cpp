@@ -99,9 +99,25 @@ struct KernelArgs {
   double* __restrict F;
   double* __restrict W;
   double* __restrict D;
+  const double* __restrict Vel;
+  double step_dt;
   double c, s0;
   const BondPairs* pairs;
 };
+
+// A bond failing at stretch s(n+1) takes 1/4 c s(n) s(n+1) |xi| V_j per directed bond: the
+// energy that velocity Verlet's trapezoidal work took from it (its energy at s(n+1) would
+// over-count by the fraction ds/s0). s(n) comes from u(n) = u(n+1) - dt v(n+1/2), v being the
+// mid-step velocity during the force evaluation; this returns s(n)/s(n+1).
+inline double previous_stretch_ratio(const KernelArgs& a, std::size_t i, std::size_t j,
+                                     double ex, double ey, double ez, double r, double r0) {
+  const double* v = a.Vel;
+  const double de = a.step_dt *
+                    ((v[3 * j] - v[3 * i]) * ex + (v[3 * j + 1] - v[3 * i + 1]) * ey +
+                     (v[3 * j + 2] - v[3 * i + 2]) * ez) /
+                    r;
+  return 1.0 - de / (r - r0);
+}
 
 KernelArgs kernel_args(Model& m, double c, double s0, const BondPairs* pairs) {
   return {m.x.data(),
@@ -114,6 +130,8 @@ KernelArgs kernel_args(Model& m, double c, double s0, const BondPairs* pairs) {
           m.f.data(),
           m.strain_energy_density.data(),
           m.dissipated.data(),
+          m.v.data(),
+          m.step_dt,
           c,
           s0,
           pairs};
@@ -148,7 +166,7 @@ void pmb_scalar(const KernelArgs& a, std::size_t begin, std::size_t end) {
       const double q = c * 0.25 * s * s * r0;
       if (!(s <= s0)) {
         a.intact[k] = 0;
-        lost += q * V[j];
+        lost += q * V[j] * previous_stretch_ratio(a, i, j, ex, ey, ez, r, r0);
         continue;
       }
       const double t = c * s / r * V[j];
@@ -286,11 +304,14 @@ void pmb_avx512(const KernelArgs& a, std::size_t begin, std::size_t end) {
               _mm512_store_pd(zb + 2 * stride + q, Vj);
             }
             if (breaks) {
-              alignas(64) double e[8];
+              alignas(64) double e[8], rr[8], rr0[8];
               _mm512_store_pd(e, _mm512_mul_pd(qv, Vj));
+              _mm512_store_pd(rr, r);
+              _mm512_store_pd(rr0, r0);
               for (unsigned b = 0; b < n; ++b)
                 if (breaks >> b & 1) {
-                  lost += e[b];
+                  lost += e[b] * previous_stretch_ratio(a, i, jj[b], xb[q + b], yb[q + b],
+                                                        zb[q + b], rr[b], rr0[b]);
                   a.intact[k + b] = 0;
                 }
             }

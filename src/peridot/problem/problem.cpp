@@ -87,6 +87,16 @@ std::vector<std::uint32_t> target_nodes(const Problem& p, const config::Config& 
 }
 
 
+// Reference bond j - i and its squared length.
+inline double reference_bond(const Model& m, std::size_t i, std::size_t j, double xi[3]) {
+  double r2 = 0;
+  for (int e = 0; e < 3; ++e) {
+    xi[e] = m.x[3 * j + e] - m.x[3 * i + e];
+    r2 += xi[e] * xi[e];
+  }
+  return r2;
+}
+
 // Influence function x partial-volume fraction per bond; left empty when every factor is 1.
 // Both ends of a bond compute the same factor from the same numbers.
 void compute_bond_scales(Model& m, const std::vector<std::unique_ptr<Material>>& mats,
@@ -152,11 +162,8 @@ void apply_surface_correction(Model& m, const std::vector<std::unique_ptr<Materi
       double w = 0;
       for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
         const std::size_t j = nbr[k];
-        double xi[3], r2 = 0;
-        for (int e = 0; e < 3; ++e) {
-          xi[e] = m.x[3 * j + e] - m.x[3 * i + e];
-          r2 += xi[e] * xi[e];
-        }
+        double xi[3];
+        const double r2 = reference_bond(m, i, j, xi);
         const double s = xi[d] * xi[d] / r2;
         w += 0.25 * c * m.bond_scale[k] * s * s * std::sqrt(r2) * m.volume[j];
       }
@@ -167,11 +174,8 @@ void apply_surface_correction(Model& m, const std::vector<std::unique_ptr<Materi
   for (std::size_t i = 0; i < m.num_nodes; ++i)
     for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
       const std::size_t j = nbr[k];
-      double xi[3], r2 = 0;
-      for (int e = 0; e < 3; ++e) {
-        xi[e] = m.x[3 * j + e] - m.x[3 * i + e];
-        r2 += xi[e] * xi[e];
-      }
+      double xi[3];
+      const double r2 = reference_bond(m, i, j, xi);
       double sum = 0;
       for (int d = 0; d < dims; ++d) {
         const double gbar = 0.5 * (g[static_cast<std::size_t>(d) * m.num_nodes + i] +
@@ -210,11 +214,8 @@ void compute_weighted_volumes(Model& m, const std::vector<std::unique_ptr<Materi
       for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
         const std::size_t j = nbr[k];
         if (!m.intact[k] || !pairs.state_based[m.block[j]]) continue;
-        double r2 = 0;
-        for (int e = 0; e < 3; ++e) {
-          const double d = m.x[3 * j + e] - m.x[3 * i + e];
-          r2 += d * d;
-        }
+        double xi[3];
+        const double r2 = reference_bond(m, i, j, xi);
         sum += (m.bond_scale.empty() ? 1.0 : m.bond_scale[k]) * r2 * m.volume[j];
       }
       // A node with no state-based bond keeps m = 1 (its dilatation stays 0).
