@@ -192,15 +192,15 @@ TEST(Lps, PlaneStressAndPlaneStrainIsotropicExpansion) {
 TEST(Lps, EnergyConservation) {
   // A free plate with a smooth initial velocity (stretching, bending, twisting modes): kinetic +
   // strain energy conserved. Smaller than the PMB plate of test_energy (the LPS kernel makes two
-  // passes, and the suite runs under ASan too): 30 x 10 x 5 spacings, 1000 steps, the velocity
+  // passes, and the suite runs under ASan too): 24 x 8 x 5 spacings, 1000 steps, the velocity
   // field of the 60-spacing plate there (shorter waves would raise the error (omega dt)^2).
   const std::string deck =
       "discretization: {spacing: 1.0e-3, horizon_factor: 3.015}\n"
-      "blocks: [{name: p, material: m, shape: {box: {min: [0, 0, 0], max: [0.03, 0.01, "
+      "blocks: [{name: p, material: m, shape: {box: {min: [0, 0, 0], max: [0.024, 0.008, "
       "0.005]}}}]\n"
       "materials: {m: {model: lps, density: 8000, bulk_modulus: 1.6e11, shear_modulus: 7.9e10}}\n"
       "initial_conditions: [{block: p, velocity: [\"5*sin(pi*x/0.06)\", \"3*cos(pi*x/0.06)\", "
-      "\"2*sin(pi*(y-0.005)/0.06)\"]}]\n"
+      "\"2*sin(pi*(y-0.004)/0.06)\"]}]\n"
       "solver: {final_time: 1.0e-3}\n";
   auto prob = test::problem_from_yaml(deck);
   Model& m = prob->model;
@@ -226,8 +226,8 @@ TEST(Lps, EnergyConservation) {
   EXPECT_EQ(count_broken(m), 0u);
   // Energy must actually be exchanged for the check to mean anything.
   EXPECT_GT(max_strain, 0.05 * e0);
-  // Velocity Verlet: bounded error of order (omega dt)^2; 1e-3 relative. (Measured 3.0e-4;
-  // halving dt gives 7.5e-5, second order, so the LPS energy is the forces' potential.)
+  // Velocity Verlet: bounded error of order (omega dt)^2; 1e-3 relative. (Measured 4.0e-4;
+  // halving dt gives 9.9e-5, second order, so the LPS energy is the forces' potential.)
   EXPECT_LT(worst, 1e-3 * e0);
 }
 

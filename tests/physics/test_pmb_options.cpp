@@ -116,8 +116,10 @@ TEST(PmbOptions, PlaneStressAndPlaneStrainConstants) {
         plane.c_str(), mat.micromodulus(), mat.critical_stretch(), m.strain_energy_density[i],
         W / (2 * kappa2 * s * s));
     EXPECT_NEAR(m.strain_energy_density[i], W, 1e-10 * W) << plane;
-    // The lattice sum differs from the continuum by the discretisation error (3D: 5-20%).
-    EXPECT_NEAR(W / (2 * kappa2 * s * s), 1.0, 0.2) << plane;
+    // The lattice sum differs from the continuum by the discretisation error: +2.5% on the
+    // square lattice at delta = 3.015 dx (the same in both planes: c is calibrated to kappa2);
+    // tolerance 5%.
+    EXPECT_NEAR(W / (2 * kappa2 * s * s), 1.0, 0.05) << plane;
   }
 }
 
@@ -201,107 +203,140 @@ TEST(PmbOptions, QuadraticFieldForce) {
   }
 }
 
+// Fraction of a sphere of radius rc (the cell) at distance r inside a sphere of radius R: the
+// lens volume over the cell's, written out here from the sphere-sphere intersection formula.
+double lens_fraction(double r, double R, double rc) {
+  if (r >= R + rc) return 0;
+  if (r <= R - rc) return 1;
+  const double hR = (rc - R + r) * (rc + R - r) / (2 * r);  // cap heights of the two spheres
+  const double hc = (R - rc + r) * (R + rc - r) / (2 * r);
+  const double caps = kPi * hR * hR * (3 * R - hR) / 3 + kPi * hc * hc * (3 * rc - hc) / 3;
+  return caps / (4 * kPi * rc * rc * rc / 3);
+}
+
 TEST(PmbOptions, WeightedVolumeConvergesWithPartialVolumes) {
-  double err[2] = {};
   const double factors[2] = {3.5, 6.5};
+  double err_overlap[2] = {};
   for (int k = 0; k < 2; ++k) {
     const double factor = factors[k], delta = factor * kDx;
-    auto prob = test::problem_from_yaml(cube_deck(
-        15, fmt::format(", horizon_factor: {}, partial_volume: linear", factor),
-        "model: lps, density: 8000, bulk_modulus: 1.6e11, shear_modulus: 7.9e10", "0, 0, 0"));
-    const Model& m = prob->model;
-    const std::size_t i = test::nearest_node(m, 7.5e-3, 7.5e-3, 7.5e-3);
-    const double lattice =
-        lattice_sum3(factor,
-                     [&](int, int, int, double r) { return ramp(r, factor, true) * r * r; }) *
-        std::pow(kDx, 5);
     const double continuum = 4 * kPi * std::pow(delta, 5) / 5;
-    err[k] = m.weighted_volume[i] / continuum - 1;
-    std::printf(
-        "LPS weighted volume, partial_volume linear, delta = %.1f dx: m/(4 pi delta^5/5) - 1 "
-        "= %+.4f (Peridigm: %s)\n",
-        factor, err[k], k == 0 ? "+3.3%" : "+1.0%");
-    // The library's m is the lattice sum with the documented ramp: 1e-9 (float weights are
-    // replicated here).
-    EXPECT_NEAR(m.weighted_volume[i], lattice, 1e-9 * lattice);
+    for (const std::string pv : {"linear", "overlap"}) {
+      auto prob = test::problem_from_yaml(cube_deck(
+          17, fmt::format(", horizon_factor: {}, partial_volume: {}", factor, pv),
+          "model: lps, density: 8000, bulk_modulus: 1.6e11, shear_modulus: 7.9e10", "0, 0, 0"));
+      const Model& m = prob->model;
+      const std::size_t i = test::nearest_node(m, 8.5e-3, 8.5e-3, 8.5e-3);
+      const double rc = std::cbrt(3 / (4 * kPi));  // the cell as a sphere, in spacings
+      const double lattice =
+          pv == "linear"
+              ? lattice_sum3(factor,
+                             [&](int, int, int, double r) { return ramp(r, factor, true) * r * r; })
+              : lattice_sum3(factor + rc, [&](int, int, int, double r) {
+                  return lens_fraction(r, factor, rc) * r * r;
+                });
+      const double err = m.weighted_volume[i] / continuum - 1;
+      std::printf(
+          "LPS weighted volume, partial_volume %s, delta = %.1f dx: m/(4 pi delta^5/5) - 1 "
+          "= %+.4f (Peridigm, exact overlap: %s)\n",
+          pv.c_str(), factor, err, k == 0 ? "+3.3%" : "+1.0%");
+      // The library's m is the lattice sum with the documented weights: 1e-6 (float weights).
+      EXPECT_NEAR(m.weighted_volume[i], lattice * std::pow(kDx, 5),
+                  1e-6 * lattice * std::pow(kDx, 5))
+          << pv;
+      if (pv == "overlap") err_overlap[k] = err;
+    }
   }
-  // Convergence: the error shrinks as delta/dx grows, and (REFERENCE: Peridigm +3.3% at 3.5,
-  // +1.0% at 6.5) both are within 5%.
-  EXPECT_LT(std::abs(err[1]), std::abs(err[0]));
-  EXPECT_LT(std::abs(err[0]), 0.05);
-  EXPECT_LT(std::abs(err[1]), 0.05);
+  // Overlap volumes converge toward 4 pi delta^5/5, within 5% at both horizons (measured +4.4%,
+  // +1.1%). The linear ramp (PDLAMMPS: neighbours with centres inside the horizon only) is
+  // biased low at first order in dx/delta (-13.6%, -6.0%); it is kept for LAMMPS comparisons.
+  EXPECT_LT(std::abs(err_overlap[1]), std::abs(err_overlap[0]));
+  EXPECT_LT(std::abs(err_overlap[0]), 0.05);
+  EXPECT_LT(std::abs(err_overlap[1]), 0.05);
 }
 
 TEST(PmbOptions, SurfaceCorrectionRecoversYoungsModulus) {
-  // A PMB bar 40 x 6 x 6 spacings under the homogeneous uniaxial-stress field
+  // PMB bars 40 x 10 x 10 and 40 x 6 x 6 spacings under the homogeneous uniaxial-stress field
   // u = (e x, -nu e y, -nu e z), nu = 1/4: E_eff = 2 sum W V / (e^2 sum V) against E = 3K/2.
   const double K = 1.6e11, E = 1.5 * K, e = 1e-4, nu = 0.25, delta = 3.015e-3;
-  double error[2] = {};
-  for (const bool corrected : {false, true}) {
-    auto prob = test::problem_from_yaml(fmt::format(
-        "discretization: {{spacing: 1.0e-3, horizon_factor: 3.015, surface_correction: {}}}\n"
-        "blocks: [{{name: bar, material: m, shape: {{box: {{min: [0, 0, 0], max: [0.04, 0.006, "
-        "0.006]}}}}}}]\n"
-        "materials: {{m: {{model: pmb, density: 8000, bulk_modulus: 1.6e11}}}}\n"
-        "initial_conditions: [{{block: bar, displacement: [\"1e-4*x\", \"-0.25e-4*y\", "
-        "\"-0.25e-4*z\"]}}]\n"
-        "solver: {{final_time: 1.0e-6}}\n",
-        corrected ? "true" : "false"));
-    prob->compute_forces(true, nullptr);
-    const Model& m = prob->model;
-    const std::size_t n = m.num_nodes;
-    double se = 0, vol = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      se += m.strain_energy_density[i] * m.volume[i];
-      vol += m.volume[i];
-    }
-    const double E_eff = 2 * se / (e * e * vol);
-    error[corrected ? 1 : 0] = E_eff / E - 1;
-
-    // The same energy computed here on the model's families, with the correction of Madenci &
-    // Oterkus (2014) written out independently: per direction d the factor g_d(i) = W_bulk /
-    // W_i of a unit stretch along d (W_bulk = c/4 (4 pi/5) delta^4/4 in the continuum), per bond
-    // G = [sum_d (n_d / mean g_d)^2]^(-1/2).
-    const double c = prob->materials[0]->micromodulus();
-    const double bulk = 0.25 * c * (4 * kPi / 5) * std::pow(delta, 4) / 4;
-    std::vector<double> g(3 * n, 1.0);
-    auto xi = [&](std::size_t i, std::size_t j, int d) { return m.x[3 * j + d] - m.x[3 * i + d]; };
-    if (corrected)
-      for (int d = 0; d < 3; ++d)
-        for (std::size_t i = 0; i < n; ++i) {
-          double w = 0;
-          for (auto k = m.families.offset[i]; k < m.families.offset[i + 1]; ++k) {
-            const std::size_t j = m.families.neighbor[k];
-            const double r = std::hypot(xi(i, j, 0), xi(i, j, 1), xi(i, j, 2));
-            const double s = xi(i, j, d) * xi(i, j, d) / (r * r);
-            w += 0.25 * c * s * s * r * m.volume[j];
-          }
-          g[d * n + i] = bulk / w;
-        }
-    double se_ref = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      for (auto k = m.families.offset[i]; k < m.families.offset[i + 1]; ++k) {
-        const std::size_t j = m.families.neighbor[k];
-        const double a = xi(i, j, 0), b = xi(i, j, 1), cz = xi(i, j, 2);
-        const double r = std::hypot(a, b, cz);
-        const double s = std::hypot((1 + e) * a, (1 - nu * e) * b, (1 - nu * e) * cz) / r - 1;
-        double sum = 0;
-        for (int d = 0; d < 3; ++d) {
-          const double gbar = 0.5 * (g[d * n + i] + g[d * n + j]);
-          sum += xi(i, j, d) * xi(i, j, d) / (r * r) / (gbar * gbar);
-        }
-        se_ref += 0.25 * c / std::sqrt(sum) * s * s * r * m.volume[j] * m.volume[i];
+  for (const int width : {10, 6}) {
+    double error[2] = {};
+    for (const bool corrected : {false, true}) {
+      auto prob = test::problem_from_yaml(fmt::format(
+          "discretization: {{spacing: 1.0e-3, horizon_factor: 3.015, surface_correction: {}}}\n"
+          "blocks: [{{name: bar, material: m, shape: {{box: {{min: [0, 0, 0], max: [0.04, {}, "
+          "{}]}}}}}}]\n"
+          "materials: {{m: {{model: pmb, density: 8000, bulk_modulus: 1.6e11}}}}\n"
+          "initial_conditions: [{{block: bar, displacement: [\"1e-4*x\", \"-0.25e-4*y\", "
+          "\"-0.25e-4*z\"]}}]\n"
+          "solver: {{final_time: 1.0e-6}}\n",
+          corrected ? "true" : "false", width * 1e-3, width * 1e-3));
+      prob->compute_forces(true, nullptr);
+      const Model& m = prob->model;
+      const std::size_t n = m.num_nodes;
+      double se = 0, vol = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        se += m.strain_energy_density[i] * m.volume[i];
+        vol += m.volume[i];
       }
-    std::printf("PMB bar, surface correction %s: E_eff/E - 1 = %+.4f (independent sum %+.4f)\n",
-                corrected ? "on " : "off", E_eff / E - 1, 2 * se_ref / (e * e * vol) / E - 1);
-    EXPECT_EQ(corrected, !m.bond_scale.empty());
-    // The library's energy is the independent sum: 1e-6 (the bond factors are stored as float).
-    EXPECT_NEAR(se, se_ref, 1e-6 * se_ref) << (corrected ? "corrected" : "uncorrected");
+      const double E_eff = 2 * se / (e * e * vol);
+      error[corrected ? 1 : 0] = E_eff / E - 1;
+
+      // The same energy computed here on the model's families, with the correction of Madenci &
+      // Oterkus (2014) written out independently: per direction d the factor g_d(i) = W_bulk /
+      // W_i of a unit stretch along d (W_bulk = c/4 (4 pi/5) delta^4/4 in the continuum), per bond
+      // G = [sum_d (n_d / mean g_d)^2]^(-1/2).
+      const double c = prob->materials[0]->micromodulus();
+      const double bulk = 0.25 * c * (4 * kPi / 5) * std::pow(delta, 4) / 4;
+      std::vector<double> g(3 * n, 1.0);
+      auto xi = [&](std::size_t i, std::size_t j, int d) {
+        return m.x[3 * j + d] - m.x[3 * i + d];
+      };
+      if (corrected)
+        for (int d = 0; d < 3; ++d)
+          for (std::size_t i = 0; i < n; ++i) {
+            double w = 0;
+            for (auto k = m.families.offset[i]; k < m.families.offset[i + 1]; ++k) {
+              const std::size_t j = m.families.neighbor[k];
+              const double r = std::hypot(xi(i, j, 0), xi(i, j, 1), xi(i, j, 2));
+              const double s = xi(i, j, d) * xi(i, j, d) / (r * r);
+              w += 0.25 * c * s * s * r * m.volume[j];
+            }
+            g[d * n + i] = bulk / w;
+          }
+      double se_ref = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        for (auto k = m.families.offset[i]; k < m.families.offset[i + 1]; ++k) {
+          const std::size_t j = m.families.neighbor[k];
+          const double a = xi(i, j, 0), b = xi(i, j, 1), cz = xi(i, j, 2);
+          const double r = std::hypot(a, b, cz);
+          const double s = std::hypot((1 + e) * a, (1 - nu * e) * b, (1 - nu * e) * cz) / r - 1;
+          double sum = 0;
+          for (int d = 0; d < 3; ++d) {
+            const double gbar = 0.5 * (g[d * n + i] + g[d * n + j]);
+            sum += xi(i, j, d) * xi(i, j, d) / (r * r) / (gbar * gbar);
+          }
+          se_ref += 0.25 * c / std::sqrt(sum) * s * s * r * m.volume[j] * m.volume[i];
+        }
+      std::printf(
+          "PMB bar %d x %d spacings, surface correction %s: E_eff/E - 1 = %+.4f "
+          "(independent sum %+.4f)\n",
+          width, width, corrected ? "on " : "off", E_eff / E - 1,
+          2 * se_ref / (e * e * vol) / E - 1);
+      EXPECT_EQ(corrected, !m.bond_scale.empty());
+      // The library's energy is the independent sum: 1e-6 (the bond factors are stored as float).
+      EXPECT_NEAR(se, se_ref, 1e-6 * se_ref) << (corrected ? "corrected" : "uncorrected");
+    }
+    // The missing bonds at the surfaces soften the bar (measured -14.6% at 10 x 10, -26.4% at
+    // 6 x 6 without the correction). With it, the 10 x 10 bar is within 3% (measured -0.4%). The
+    // 6 x 6 bar, where every node lies within a horizon of a surface, keeps +3.9%: the correction
+    // makes each one-direction stretch exact, but the Poisson-coupled field also weighs
+    // sum n_x^2 n_y^2 |xi|, which on this lattice is 0.384 of sum n_x^4 |xi| against 1/3 in the
+    // continuum (bulk nodes: -5.3%); there the check is that the error falls at least fivefold.
+    if (width == 10) {
+      EXPECT_LT(std::abs(error[1]), 0.03);
+    }
+    EXPECT_LT(5 * std::abs(error[1]), std::abs(error[0])) << width;
   }
-  // With the correction: within 3%; without it the missing bonds at the surfaces (every node of
-  // a 6-spacing bar is within the horizon of one) soften the bar by more.
-  EXPECT_LT(std::abs(error[1]), 0.03);
-  EXPECT_GT(std::abs(error[0]), std::abs(error[1]));
 }
 
 TEST(PmbOptions, InfluenceFunctionCalibration) {

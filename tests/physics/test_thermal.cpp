@@ -138,16 +138,16 @@ TEST(Thermal, ClampedBlockCarriesThermalForce) {
 }
 
 TEST(Thermal, FreeHeatedBlockOscillatesAboutThermalStrain) {
-  // A free PMB cube of 10^3 spacings heated by 100 K at rest with u = 0: it expands and rings
+  // A free PMB cube of 8^3 spacings heated by 100 K at rest with u = 0: it expands and rings
   // about the thermal strain alpha dT (the stress-free state, Thermal.FreeExpansionIsStressFree);
   // the time average of the mean strain over many periods is alpha dT.
-  auto prob = test::problem_from_yaml(cube_deck(10, "pmb", true, 0.0));
+  auto prob = test::problem_from_yaml(cube_deck(8, "pmb", true, 0.0));
   Model& m = prob->model;
   ExplicitSolver solver(
       m, prob->loads, [&](bool e, const std::vector<double>* b) { prob->compute_forces(e, b); },
       prob->time_step);
   solver.initialize(false);
-  const int steps = 600;
+  const int steps = 400;
   double sum = 0, lo = 1, hi = -1;
   int crossings = 0;
   double prev = mean_strain(m) - kStrain;

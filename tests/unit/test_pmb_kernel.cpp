@@ -46,7 +46,12 @@ void reference(Model& m, double c_own, double s0_own, const BondPairs* pairs, bo
       const double q = c * 0.25 * s * s * r0;
       if (!(s <= s0)) {
         m.intact[k] = 0;
-        lost += q * m.volume[j];
+        // 1/4 c s(n) s(n+1) |xi| V_j, s(n) from u(n) = u(n+1) - dt v.
+        const double de = m.step_dt *
+                          ((m.v[3 * j] - m.v[3 * i]) * ex + (m.v[3 * j + 1] - m.v[3 * i + 1]) * ey +
+                           (m.v[3 * j + 2] - m.v[3 * i + 2]) * ez) /
+                          r;
+        lost += q * m.volume[j] * (1.0 - de / (r - r0));
         continue;
       }
       const double t = c * s / r * m.volume[j];
@@ -106,6 +111,10 @@ TEST(PmbKernel, MatchesReferenceBitwise) {
         std::mt19937_64 rng(11);
         std::uniform_real_distribution<double> du(-1.5e-6, 1.5e-6);
         for (double& u : m.u) u = du(rng);
+        // Mid-step velocities and step: a breaking bond's energy uses s(n) from u - dt v.
+        std::uniform_real_distribution<double> dv(-2.0, 2.0);
+        for (double& v : m.v) v = dv(rng);
+        m.step_dt = 1.0e-7;
         Model ref = m;
         omp_set_num_threads(threads);
         // Twice: the second pass starts from the bond states the first one left.

@@ -20,7 +20,10 @@ struct Discretization {
   int dimension = 3;          // 2: plane model of the given thickness, nodes at z = 0
   double thickness = 0;       // 2D only (m)
   bool plane_strain = false;  // 2D only: plane stress (default) or plane strain
-  bool partial_volume = false;      // linear ramp of neighbour volumes at the horizon's edge
+  // Neighbour volumes at the horizon's edge: full cells, the LAMMPS / Madenci-Oterkus linear
+  // ramp, or the cell's overlap with the horizon (cell taken as a sphere or disk).
+  enum class PartialVolume { None, Linear, Overlap };
+  PartialVolume partial_volume = PartialVolume::None;
   bool surface_correction = false;  // energy-based per-direction bond factors near surfaces
   double spacing = 0;
   double horizon_factor = 3.015;

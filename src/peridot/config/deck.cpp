@@ -400,10 +400,12 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
         if (d.has(k)) d.fail(k, "only for 2D models (dimension: 2)");
     }
     const std::string pv = d.string("partial_volume", "none");
-    if (pv != "none" && pv != "linear")
-      d.fail("partial_volume", fmt::format("expected 'none' or 'linear', got '{}'{}", pv,
-                                           did_you_mean(pv, {"none", "linear"})));
-    disc.partial_volume = pv == "linear";
+    if (pv != "none" && pv != "linear" && pv != "overlap")
+      d.fail("partial_volume", fmt::format("expected 'none', 'linear' or 'overlap', got '{}'{}", pv,
+                                           did_you_mean(pv, {"none", "linear", "overlap"})));
+    disc.partial_volume = pv == "linear"    ? Discretization::PartialVolume::Linear
+                          : pv == "overlap" ? Discretization::PartialVolume::Overlap
+                                            : Discretization::PartialVolume::None;
     if (d.has("surface_correction")) {
       const YAML::Node sc = d.node()["surface_correction"];
       bool on = false;

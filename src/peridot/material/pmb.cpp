@@ -16,7 +16,9 @@
 namespace peridot {
 
 PmbMaterial::PmbMaterial(const MaterialParams& p, const MaterialContext& ctx)
-    : density_(p.density), horizon_(ctx.horizon), alpha_(p.thermal_expansion),
+    : density_(p.density),
+      horizon_(ctx.horizon),
+      alpha_(p.thermal_expansion),
       influence_(p.influence) {
   // Bond-based: Poisson's ratio is fixed, 1/4 in 3D and plane strain, 1/3 in plane stress.
   const double nu = ctx.dimension == 2 && !ctx.plane_strain ? 1.0 / 3.0 : 0.25;
@@ -74,10 +76,12 @@ namespace {
 //   s = (|y| - |xi|) / |xi|;  intact iff it was intact and s <= s0
 //   t = ((c s) / |y|) V_j;  f_i = fma(t, e, f_i) over the family in order (0 for broken bonds)
 //   energy: W_i = fma(((c/4 s) s) |xi|, V_j, W_i) over intact bonds in order
-//   a bond that breaks adds ((((c/4) s) s) |xi|) V_j to D_i, in family order
+//   a bond that breaks adds (((((c/4) s) s) |xi|) V_j) s(n)/s(n+1) to D_i, in family order
+//   (previous_stretch_ratio below)
 // Both ends of a bond compute the same s from the same operands, so i->j breaks iff j->i does.
-// (These are the operations GCC 12 emitted for the earlier single-loop kernel at -O3
-// -march=native; results are bitwise unchanged.)
+// The force, energy and bond-state operations are those GCC 12 emitted for the earlier
+// single-loop kernel at -O3 -march=native (same bits; tests/unit/test_pmb_kernel.cpp checks both
+// paths against this recipe).
 #ifdef FP_FAST_FMA
 inline double madd(double a, double b, double c) {
   return std::fma(a, b, c);
@@ -109,8 +113,8 @@ struct KernelArgs {
 // energy that velocity Verlet's trapezoidal work took from it (its energy at s(n+1) would
 // over-count by the fraction ds/s0). s(n) comes from u(n) = u(n+1) - dt v(n+1/2), v being the
 // mid-step velocity during the force evaluation; this returns s(n)/s(n+1).
-inline double previous_stretch_ratio(const KernelArgs& a, std::size_t i, std::size_t j,
-                                     double ex, double ey, double ez, double r, double r0) {
+inline double previous_stretch_ratio(const KernelArgs& a, std::size_t i, std::size_t j, double ex,
+                                     double ey, double ez, double r, double r0) {
   const double* v = a.Vel;
   const double de = a.step_dt *
                     ((v[3 * j] - v[3 * i]) * ex + (v[3 * j + 1] - v[3 * i + 1]) * ey +

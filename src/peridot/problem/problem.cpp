@@ -87,6 +87,35 @@ std::vector<std::uint32_t> target_nodes(const Problem& p, const config::Config& 
 }
 
 
+// Radius of the sphere (3D) or disk (2D) of a lattice cell's volume (area): the cell as the
+// overlap calculation sees it.
+double cell_radius(double spacing, int dimension) {
+  return dimension == 3 ? spacing * std::cbrt(3.0 / (4.0 * std::numbers::pi))
+                        : spacing / std::sqrt(std::numbers::pi);
+}
+
+// Fraction of a neighbour's cell inside the horizon, the cell taken as a sphere (disk in 2D)
+// of the same volume (area) centred at the neighbour, at distance r: the lens volume of two
+// spheres (area of two disks) over the cell's. Symmetric in the two ends. At delta/dx = 3.5 and
+// 6.5 the bulk weighted volume errs by +4.4% and +1.1% (exact cube overlap: +3.3%, +1.0%).
+double overlap_fraction(double r, double delta, double spacing, int dimension) {
+  const double rc = cell_radius(spacing, dimension), R = delta;
+  if (r >= R + rc) return 0.0;
+  if (r <= R - rc) return 1.0;
+  if (dimension == 3) {
+    const double lens = std::numbers::pi * (R + rc - r) * (R + rc - r) *
+                        (r * r + 2 * r * rc - 3 * rc * rc + 2 * r * R + 6 * rc * R - 3 * R * R) /
+                        (12 * r);
+    return lens / (4.0 / 3.0 * std::numbers::pi * rc * rc * rc);
+  }
+  const double a = (r * r + rc * rc - R * R) / (2 * r * rc), b = (r * r + R * R - rc * rc) / (2 * r * R);
+  const double area = rc * rc * std::acos(std::clamp(a, -1.0, 1.0)) +
+                      R * R * std::acos(std::clamp(b, -1.0, 1.0)) -
+                      0.5 * std::sqrt(std::max(0.0, (-r + rc + R) * (r + rc - R) * (r - rc + R) *
+                                                        (r + rc + R)));
+  return area / (std::numbers::pi * rc * rc);
+}
+
 // Reference bond j - i and its squared length.
 inline double reference_bond(const Model& m, std::size_t i, std::size_t j, double xi[3]) {
   double r2 = 0;
@@ -101,7 +130,8 @@ inline double reference_bond(const Model& m, std::size_t i, std::size_t j, doubl
 // Both ends of a bond compute the same factor from the same numbers.
 void compute_bond_scales(Model& m, const std::vector<std::unique_ptr<Material>>& mats,
                          const config::Discretization& disc) {
-  bool needed = disc.partial_volume || disc.surface_correction;
+  using PV = config::Discretization::PartialVolume;
+  bool needed = disc.partial_volume != PV::None || disc.surface_correction;
   for (const auto& mat : mats) needed |= mat->influence_function() != Influence::Constant;
   if (!needed) return;
   m.bond_scale.assign(m.num_bonds(), 1.0f);
@@ -119,12 +149,14 @@ void compute_bond_scales(Model& m, const std::vector<std::unique_ptr<Material>>&
       const double delta = std::max(bi.horizon, bj.horizon);
       const Influence wi = mats[m.block[i]]->influence_function();
       const Influence w = wi == mats[m.block[j]]->influence_function() ? wi : Influence::Constant;
-      double scale = influence(w, r, delta);
-      if (disc.partial_volume) {
+      double scale = influence(w, std::min(r, delta), delta);
+      if (disc.partial_volume == PV::Linear) {
         // Linear ramp (LAMMPS, Madenci-Oterkus): 1 up to delta - dx/2, (delta + dx/2 - r)/dx
         // up to delta.
         const double h = 0.5 * std::max(bi.spacing, bj.spacing);
         if (r > delta - h) scale *= (delta + h - r) / (2 * h);
+      } else if (disc.partial_volume == PV::Overlap) {
+        scale *= overlap_fraction(r, delta, std::max(bi.spacing, bj.spacing), m.dimension);
       }
       m.bond_scale[k] = static_cast<float>(scale);
     }
@@ -314,9 +346,14 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
 
   // 3. Families.
   {
+    // With overlap partial volumes, cells that reach into the horizon are bonded too.
     std::vector<double> horizon(total);
     for (const auto& b : m.blocks)
-      std::fill(horizon.begin() + b.begin, horizon.begin() + b.end, b.horizon);
+      std::fill(horizon.begin() + static_cast<std::ptrdiff_t>(b.begin),
+                horizon.begin() + static_cast<std::ptrdiff_t>(b.end),
+                b.horizon + (disc.partial_volume == config::Discretization::PartialVolume::Overlap
+                                 ? cell_radius(b.spacing, disc.dimension) * (1 - 1e-12)
+                                 : 0.0));
     m.families = neighbor::find_families(m.x, horizon);
   }
   m.intact.assign(m.num_bonds(), 1);
