@@ -22,3 +22,7 @@ target_compile_definitions(peridot_tests PRIVATE
   PERIDOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(peridot_tests peridot)
 gtest_discover_tests(peridot_tests DISCOVERY_TIMEOUT 60)
+# GCC 12 reports a false -Wmaybe-uninitialized inside libstdc++'s std::regex (std::function
+# members of its NFA states) when optimising with the sanitizers on; the test uses std::regex.
+set_source_files_properties(regression/test_deck_errors.cpp PROPERTIES
+  COMPILE_OPTIONS "-Wno-maybe-uninitialized")

@@ -31,9 +31,7 @@ void Problem::compute_forces(bool energy, const std::vector<double>* body_force)
   }
 }
 
-double stable_time_step(const Model& m, const BondPairs& pairs,
-                        const std::vector<std::unique_ptr<Material>>& materials) {
-  (void)materials;
+double stable_time_step(const Model& m, const BondPairs& pairs) {
   double dt = std::numeric_limits<double>::infinity();
   const auto& off = m.families.offset;
   const auto& nb = m.families.neighbor;
@@ -44,8 +42,9 @@ double stable_time_step(const Model& m, const BondPairs& pairs,
       const std::size_t j = nb[k];
       const double dx = m.x[3 * j] - m.x[3 * i], dy = m.x[3 * j + 1] - m.x[3 * i + 1],
                    dz = m.x[3 * j + 2] - m.x[3 * i + 2];
-      sum +=
-          m.volume[j] * pairs.c_of(m.block[i], m.block[j]) / std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double w = m.bond_scale.empty() ? 1.0 : m.bond_scale[k];
+      sum += w * m.volume[j] * pairs.c_of(m.block[i], m.block[j]) /
+             std::sqrt(dx * dx + dy * dy + dz * dz);
     }
     if (sum > 0) dt = std::min(dt, std::sqrt(2.0 * m.density[i] / sum));
   }
@@ -86,7 +85,6 @@ std::vector<std::uint32_t> target_nodes(const Problem& p, const config::Config& 
   return out;
 }
 
-
 // Radius of the sphere (3D) or disk (2D) of a lattice cell's volume (area): the cell as the
 // overlap calculation sees it.
 double cell_radius(double spacing, int dimension) {
@@ -108,11 +106,11 @@ double overlap_fraction(double r, double delta, double spacing, int dimension) {
                         (12 * r);
     return lens / (4.0 / 3.0 * std::numbers::pi * rc * rc * rc);
   }
-  const double a = (r * r + rc * rc - R * R) / (2 * r * rc), b = (r * r + R * R - rc * rc) / (2 * r * R);
-  const double area = rc * rc * std::acos(std::clamp(a, -1.0, 1.0)) +
-                      R * R * std::acos(std::clamp(b, -1.0, 1.0)) -
-                      0.5 * std::sqrt(std::max(0.0, (-r + rc + R) * (r + rc - R) * (r - rc + R) *
-                                                        (r + rc + R)));
+  const double a = (r * r + rc * rc - R * R) / (2 * r * rc),
+               b = (r * r + R * R - rc * rc) / (2 * r * R);
+  const double area =
+      rc * rc * std::acos(std::clamp(a, -1.0, 1.0)) + R * R * std::acos(std::clamp(b, -1.0, 1.0)) -
+      0.5 * std::sqrt(std::max(0.0, (-r + rc + R) * (r + rc - R) * (r - rc + R) * (r + rc + R)));
   return area / (std::numbers::pi * rc * rc);
 }
 
@@ -186,11 +184,10 @@ void apply_surface_correction(Model& m, const std::vector<std::unique_ptr<Materi
       const double c = mat.micromodulus(), delta = blk.horizon;
       // Bulk value of 1/4 c sum omega s^2 |xi| V for s = xi_d^2/|xi|^2 (unit strain): the
       // direction average of cos^4 is 4 pi/5 in 3D, 3 pi/4 in 2D.
-      const double bulk =
-          dims == 3 ? 0.25 * c * (4.0 * std::numbers::pi / 5.0) *
-                          influence_moment(mat.influence_function(), 3, delta)
-                    : 0.25 * c * thickness * (3.0 * std::numbers::pi / 4.0) *
-                          influence_moment(mat.influence_function(), 2, delta);
+      const double bulk = dims == 3 ? 0.25 * c * (4.0 * std::numbers::pi / 5.0) *
+                                          influence_moment(mat.influence_function(), 3, delta)
+                                    : 0.25 * c * thickness * (3.0 * std::numbers::pi / 4.0) *
+                                          influence_moment(mat.influence_function(), 2, delta);
       double w = 0;
       for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
         const std::size_t j = nbr[k];
@@ -452,7 +449,7 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   }
 
   // 9. Time step and step count.
-  prob->stable_time_step = stable_time_step(m, prob->pairs, prob->materials);
+  prob->stable_time_step = stable_time_step(m, prob->pairs);
   const auto& s = cfg.solver;
   if (!std::isfinite(prob->stable_time_step))
     throw InputError(s.loc,

@@ -33,8 +33,8 @@ struct Problem {
 // set that selects nothing).
 std::unique_ptr<Problem> build_problem(const config::Config& cfg);
 
-// Silling-Askari stable time step: min over nodes of sqrt(2 rho_i / sum_j V_j c_ij / |xi_ij|).
-double stable_time_step(const Model& m, const BondPairs& pairs,
-                        const std::vector<std::unique_ptr<Material>>& materials);
+// Silling-Askari stable time step: min over nodes of sqrt(2 rho_i / sum_j w_ij V_j c_ij / |xi_ij|)
+// (w the bond weight: influence function, partial volume, surface correction).
+double stable_time_step(const Model& m, const BondPairs& pairs);
 
 }  // namespace peridot
