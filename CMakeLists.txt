@@ -22,6 +22,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Werror)
+# Nothing reads errno after a math call; without this, sqrt is a call that blocks vectorisation.
+add_compile_options(-fno-math-errno)
 if(PERIDOT_NATIVE AND NOT PERIDOT_SANITIZE)
   add_compile_options(-march=native)
 endif()

@@ -93,23 +93,37 @@ void dilatation_pass(const Args& g, std::size_t begin, std::size_t end) {
   for (std::size_t i = begin; i < end; ++i) {
     double sum = 0;
     int any_break = 0;
+    const std::uint64_t k0 = g.off[i], k1 = g.off[i + 1];
+    const std::uint32_t* nb = g.nb;
+    const std::uint8_t* intact = g.intact;
+    const double *X = g.X, *U = g.U, *V = g.V;
+    const float* S = g.S;
+    const double xi = X[3 * i], yi = X[3 * i + 1], zi = X[3 * i + 2];
+    const double ui = U[3 * i], vi = U[3 * i + 1], wi = U[3 * i + 2];
     // The sums are vectorised (omp simd): their order is fixed by the build, not the thread
     // count, so results stay identical for any number of threads.
 #pragma omp simd reduction(+ : sum) reduction(| : any_break)
-    for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
-      const std::size_t j = g.nb[k];
+    for (std::uint64_t k = k0; k < k1; ++k) {
+      // Written out (no Bond aggregate, no short-circuit, pointers hoisted) so that the loop
+      // vectorises.
+      const std::size_t j = nb[k];
       double s0 = g.s0, same = 1.0;
       if constexpr (Mixed) {
         const std::size_t bj = g.bk[j];
         same = (bj == g.own || g.pairs->state_based[bj]) ? 1.0 : 0.0;
         s0 = g.pairs->s0_of(g.own, bj);
       }
-      const Bond b = bond_at<Mixed, Thermal>(g, i, j);
-      const double w = Scaled ? g.S[k] : 1.0;
-      const bool was = g.intact[k] != 0;
-      const bool ok = was && b.e <= s0 * b.r0;
-      any_break |= (was && !ok) ? 1 : 0;
-      sum += ok ? same * w * b.r0 * b.e * g.V[j] : 0.0;
+      const double dx = X[3 * j] - xi, dy = X[3 * j + 1] - yi, dz = X[3 * j + 2] - zi;
+      const double ex = dx + (U[3 * j] - ui), ey = dy + (U[3 * j + 1] - vi),
+                   ez = dz + (U[3 * j + 2] - wi);
+      const double r0 = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double r = std::sqrt(ex * ex + ey * ey + ez * ez);
+      const double e = (r - r0) - thermal_strain<Mixed, Thermal>(g, i, j) * r0;
+      const double w = Scaled ? S[k] : 1.0;
+      const int was = intact[k];
+      const int holds = e <= s0 * r0 ? 1 : 0;
+      any_break |= was & (1 - holds);
+      sum += static_cast<double>(was & holds) * same * w * r0 * e * V[j];
     }
     if (any_break) {
       // Rare: mark the bonds that fail. The energy they take with them is the drop of the
