@@ -38,7 +38,8 @@ output: {fields: {every: 10}, history: {every: 5}}
 
 // An LPS plate with thermal load, bond weights (linear influence, partial volumes) and failure:
 // the state-based kernels' two passes and the options' code paths.
-const char* kLpsDeck = R"yaml(discretization: {spacing: 1.0e-3, horizon_factor: 3.015, jitter: 0.1, partial_volume: linear}
+const char* kLpsDeck =
+    R"yaml(discretization: {spacing: 1.0e-3, horizon_factor: 3.015, jitter: 0.1, partial_volume: linear}
 blocks:
   - {name: plate, material: m, shape: {box: {min: [0, 0, 0], max: [0.03, 0.02, 0.004]}}}
 materials:

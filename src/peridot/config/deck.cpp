@@ -18,7 +18,9 @@ namespace {
 const std::vector<std::string> kShapeKeys3 = {"box", "cylinder", "sphere", "union", "difference"};
 const std::vector<std::string> kShapeKeys2 = {"rectangle", "disk",  "annulus",   "polygon",
                                               "half_disk", "union", "difference"};
-const std::vector<std::string>& shape_keys(int dim) { return dim == 2 ? kShapeKeys2 : kShapeKeys3; }
+const std::vector<std::string>& shape_keys(int dim) {
+  return dim == 2 ? kShapeKeys2 : kShapeKeys3;
+}
 std::string joined(const std::vector<std::string>& v) {
   std::string out;
   for (const auto& x : v) out += (out.empty() ? "" : ", ") + x;
@@ -28,7 +30,9 @@ std::string joined(const std::vector<std::string>& v) {
 geometry::ShapePtr parse_shape_node(const YAML::Node& node, const std::string& path,
                                     const std::string* file, YAML::Node out, int dim);
 
-std::vector<std::string> influence_names() { return {"constant", "linear", "inverse", "gaussian"}; }
+std::vector<std::string> influence_names() {
+  return {"constant", "linear", "inverse", "gaussian"};
+}
 std::optional<Influence> parse_influence(const std::string& name) {
   if (name == "constant") return Influence::Constant;
   if (name == "linear") return Influence::Linear;
@@ -146,8 +150,8 @@ geometry::ShapePtr parse_shape_entry(const MapReader& r, const std::string& key,
 }
 
 // Names a solid used in 2D or a plane shape used in 3D, with what to use instead.
-void check_shape_dimension(const YAML::Node& node, const std::string& path,
-                           const std::string* file, int dim) {
+void check_shape_dimension(const YAML::Node& node, const std::string& path, const std::string* file,
+                           int dim) {
   if (!node.IsMap()) return;
   for (auto it = node.begin(); it != node.end(); ++it) {
     const std::string k = it->first.Scalar();
@@ -436,10 +440,10 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       const std::string name = it->first.Scalar();
       YAML::Node o(YAML::NodeType::Map);
       top.out()["materials"][name] = o;
-      MapReader m(it->second, "materials." + name, file, top.out()["materials"][name],
-                  {"model", "density", "bulk_modulus", "youngs_modulus", "shear_modulus",
-                   "poissons_ratio", "failure", "influence_function", "thermal_expansion",
-                   "weighted_volume"});
+      MapReader m(
+          it->second, "materials." + name, file, top.out()["materials"][name],
+          {"model", "density", "bulk_modulus", "youngs_modulus", "shear_modulus", "poissons_ratio",
+           "failure", "influence_function", "thermal_expansion", "weighted_volume"});
       MaterialParams p;
       p.name = name;
       p.loc = m.loc();
@@ -545,14 +549,15 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
                   plane ? std::vector<std::string>{"segment", "rectangle"}
                         : std::vector<std::string>{"rectangle"});
       if (e.has("segment") == e.has("rectangle"))
-        throw InputError(e.loc(), plane ? "give one of 'segment' or 'rectangle'"
-                                        : "give a 'rectangle'");
+        throw InputError(e.loc(),
+                         plane ? "give one of 'segment' or 'rectangle'" : "give a 'rectangle'");
       if (e.has("segment")) {
         // A 2D crack segment is the rectangle through it, normal to the plane, spanning z.
         MapReader r = e.map("segment", {"start", "end"});
         const Vec3 a = r.vec3("start", 2), b = r.vec3("end", 2);
         if (a.x == b.x && a.y == b.y) r.fail("end", "the segment has no length");
-        c.precracks.push_back({{a.x, a.y, -1.0}, {b.x - a.x, b.y - a.y, 0.0}, {0, 0, 2.0}, e.loc()});
+        c.precracks.push_back(
+            {{a.x, a.y, -1.0}, {b.x - a.x, b.y - a.y, 0.0}, {0, 0, 2.0}, e.loc()});
       } else {
         MapReader r = e.map("rectangle", {"corner", "edge1", "edge2"});
         Precrack p{r.vec3("corner"), r.vec3("edge1"), r.vec3("edge2"), e.loc()};
@@ -633,9 +638,9 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
     YAML::Node seq(YAML::NodeType::Sequence);
     for (std::size_t i = 0; i < bcs.size(); ++i) {
       YAML::Node o(YAML::NodeType::Map);
-      MapReader r(bcs[i], fmt::format("boundary_conditions[{}]", i), file, o,
-                  {"node_set", "block", "velocity", "displacement", "body_force",
-                   "temperature_change"});
+      MapReader r(
+          bcs[i], fmt::format("boundary_conditions[{}]", i), file, o,
+          {"node_set", "block", "velocity", "displacement", "body_force", "temperature_change"});
       const Target t = parse_target(r);
       check_target(c, t, r.loc());
       int kinds = 0;
@@ -665,8 +670,9 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
           c.boundary_conditions.push_back(bc);
         }
       if (kinds == 0)
-        throw InputError(r.loc(), "give one of 'velocity', 'displacement', 'body_force' or "
-                                  "'temperature_change'");
+        throw InputError(r.loc(),
+                         "give one of 'velocity', 'displacement', 'body_force' or "
+                         "'temperature_change'");
       if (r.has("velocity") && r.has("displacement"))
         r.fail("displacement",
                "a condition prescribes velocity or displacement, not both; "

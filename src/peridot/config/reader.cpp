@@ -161,7 +161,8 @@ Vec3 MapReader::vec3(const std::string& key, int dimension) const {
   const std::string want = dimension == 2 ? "a list of 2 (or 3) numbers" : "a list of 3 numbers";
   if (!has(key)) fail(key, "required key is missing (expected " + want + ")");
   const YAML::Node v = node_[key];
-  if (!v.IsSequence() || v.size() > 3 || v.size() < static_cast<std::size_t>(dimension == 2 ? 2 : 3))
+  if (!v.IsSequence() || v.size() > 3 ||
+      v.size() < static_cast<std::size_t>(dimension == 2 ? 2 : 3))
     fail(key, fmt::format("expected {}, got {}", want,
                           v.IsSequence() ? fmt::format("{} numbers", v.size()) : describe(v)));
   Vec3 out;

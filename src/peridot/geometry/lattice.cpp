@@ -45,8 +45,7 @@ std::uint64_t splitmix64(std::uint64_t& state) {
 }
 }  // namespace
 
-void apply_jitter(NodeCloud& cloud, double dx, double fraction, std::uint64_t seed,
-                  int dimension) {
+void apply_jitter(NodeCloud& cloud, double dx, double fraction, std::uint64_t seed, int dimension) {
   if (fraction <= 0) return;
   std::uint64_t state = seed;
   for (Vec3& p : cloud.position)

@@ -1,8 +1,8 @@
 #pragma once
 // Node generation: a simple-cubic lattice of spacing dx centred on a shape's bounding box
 // (n = round(extent/dx) cells per direction, node at each cell centre), keeping the nodes the
-// shape contains. Each node carries the full cell volume dx^3 (dx^2 h in 2D). Optional jitter moves every
-// node by a uniform random offset in [-j dx, j dx] per component from a seeded generator.
+// shape contains. Each node carries the full cell volume dx^3 (dx^2 h in 2D). Optional jitter moves
+// every node by a uniform random offset in [-j dx, j dx] per component from a seeded generator.
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -77,8 +77,12 @@ bool Disk::contains(Vec3 p, double tol) const {
   const double r = std::hypot(p.x - cx_, p.y - cy_);
   return r <= r_ + tol && (in_ <= 0 || r >= in_ - tol);
 }
-double Disk::volume() const { return std::numbers::pi * (r_ * r_ - in_ * in_); }
-std::string Disk::describe() const { return fmt::format("disk R={} r={}", r_, in_); }
+double Disk::volume() const {
+  return std::numbers::pi * (r_ * r_ - in_ * in_);
+}
+std::string Disk::describe() const {
+  return fmt::format("disk R={} r={}", r_, in_);
+}
 
 HalfDisk::HalfDisk(double cx, double cy, double radius, double nx, double ny)
     : cx_(cx), cy_(cy), r_(radius), nx_(nx / std::hypot(nx, ny)), ny_(ny / std::hypot(nx, ny)) {}
@@ -101,8 +105,12 @@ Aabb HalfDisk::bounds() const {
     if (e[0] * nx_ + e[1] * ny_ >= 0) grow(cx_ + e[0] * r_, cy_ + e[1] * r_);
   return {{lo[0], lo[1], 0}, {hi[0], hi[1], 0}};
 }
-double HalfDisk::volume() const { return 0.5 * std::numbers::pi * r_ * r_; }
-std::string HalfDisk::describe() const { return fmt::format("half disk R={}", r_); }
+double HalfDisk::volume() const {
+  return 0.5 * std::numbers::pi * r_ * r_;
+}
+std::string HalfDisk::describe() const {
+  return fmt::format("half disk R={}", r_);
+}
 
 Polygon::Polygon(std::vector<std::pair<double, double>> vertices) : v_(std::move(vertices)) {}
 bool Polygon::contains(Vec3 p, double tol) const {
@@ -113,7 +121,8 @@ bool Polygon::contains(Vec3 p, double tol) const {
     const auto [xa, ya] = v_[a];
     const auto [xb, yb] = v_[b];
     const double ex = xb - xa, ey = yb - ya, len2 = ex * ex + ey * ey;
-    const double t = len2 > 0 ? std::clamp(((p.x - xa) * ex + (p.y - ya) * ey) / len2, 0.0, 1.0) : 0;
+    const double t =
+        len2 > 0 ? std::clamp(((p.x - xa) * ex + (p.y - ya) * ey) / len2, 0.0, 1.0) : 0;
     if (std::hypot(p.x - (xa + t * ex), p.y - (ya + t * ey)) <= tol) return true;
     if ((ya > p.y) != (yb > p.y) && p.x < xa + (p.y - ya) * ex / ey) inside = !inside;
   }
@@ -133,7 +142,9 @@ double Polygon::volume() const {
     a += v_[j].first * v_[i].second - v_[i].first * v_[j].second;
   return 0.5 * std::abs(a);
 }
-std::string Polygon::describe() const { return fmt::format("polygon of {} vertices", v_.size()); }
+std::string Polygon::describe() const {
+  return fmt::format("polygon of {} vertices", v_.size());
+}
 
 bool Union::contains(Vec3 p, double tol) const {
   return std::any_of(parts_.begin(), parts_.end(),

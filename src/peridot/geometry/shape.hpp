@@ -84,7 +84,8 @@ class Rectangle final : public Shape {
 // Disk, or annulus when inner > 0.
 class Disk final : public Shape {
  public:
-  Disk(double cx, double cy, double radius, double inner) : cx_(cx), cy_(cy), r_(radius), in_(inner) {}
+  Disk(double cx, double cy, double radius, double inner)
+      : cx_(cx), cy_(cy), r_(radius), in_(inner) {}
   bool contains(Vec3 p, double tol) const override;
   Aabb bounds() const override { return {{cx_ - r_, cy_ - r_, 0}, {cx_ + r_, cy_ + r_, 0}}; }
   double volume() const override;

@@ -16,7 +16,8 @@ double plane_bulk_modulus(double K, double G, const MaterialContext& ctx) {
 double pmb_micromodulus(double kappa, Influence w, const MaterialContext& ctx) {
   if (ctx.dimension == 3)
     return 18.0 * kappa / (4.0 * std::numbers::pi * influence_moment(w, 3, ctx.horizon));
-  return 8.0 * kappa / (2.0 * std::numbers::pi * ctx.thickness * influence_moment(w, 2, ctx.horizon));
+  return 8.0 * kappa /
+         (2.0 * std::numbers::pi * ctx.thickness * influence_moment(w, 2, ctx.horizon));
 }
 
 double pmb_critical_stretch(double G0, double c, Influence w, const MaterialContext& ctx) {

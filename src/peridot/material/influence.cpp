@@ -6,10 +6,14 @@ namespace peridot {
 
 double influence(Influence kind, double r, double horizon) {
   switch (kind) {
-    case Influence::Constant: return 1.0;
-    case Influence::Linear: return 1.0 - r / horizon;
-    case Influence::Inverse: return horizon / r;
-    case Influence::Gaussian: return std::exp(-(r / horizon) * (r / horizon));
+    case Influence::Constant:
+      return 1.0;
+    case Influence::Linear:
+      return 1.0 - r / horizon;
+    case Influence::Inverse:
+      return horizon / r;
+    case Influence::Gaussian:
+      return std::exp(-(r / horizon) * (r / horizon));
   }
   return 1.0;
 }
@@ -17,9 +21,12 @@ double influence(Influence kind, double r, double horizon) {
 double influence_moment(Influence kind, int n, double horizon) {
   const double d = std::pow(horizon, n + 1);
   switch (kind) {
-    case Influence::Constant: return d / (n + 1);
-    case Influence::Linear: return d / ((n + 1) * (n + 2));
-    case Influence::Inverse: return d / n;
+    case Influence::Constant:
+      return d / (n + 1);
+    case Influence::Linear:
+      return d / ((n + 1) * (n + 2));
+    case Influence::Inverse:
+      return d / n;
     case Influence::Gaussian: {
       // int_0^1 exp(-x^2) x^n dx by composite Simpson (smooth integrand: 1e-14 accurate).
       const int steps = 2000;

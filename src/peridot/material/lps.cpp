@@ -1,12 +1,20 @@
 #include "peridot/material/lps.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "peridot/material/simd.hpp"
 
 namespace peridot {
 
 LpsMaterial::LpsMaterial(const MaterialParams& p, const MaterialContext& ctx)
-    : density_(p.density), alpha_(p.thermal_expansion), influence_(p.influence),
-      analytic_m_(p.analytic_weighted_volume), dimension_(ctx.dimension) {
+    : density_(p.density),
+      alpha_(p.thermal_expansion),
+      influence_(p.influence),
+      analytic_m_(p.analytic_weighted_volume),
+      dimension_(ctx.dimension) {
   const IsotropicModuli mod = isotropic_moduli(p);
   K_ = mod.K;
   G_ = mod.G;
@@ -22,8 +30,12 @@ LpsMaterial::LpsMaterial(const MaterialParams& p, const MaterialContext& ctx)
   }
   c_ = pmb_micromodulus(kappa_, influence_, ctx);
   switch (p.failure.kind) {
-    case FailureParams::Kind::None: s0_ = kNoFailure; break;
-    case FailureParams::Kind::CriticalStretch: s0_ = p.failure.value; break;
+    case FailureParams::Kind::None:
+      s0_ = kNoFailure;
+      break;
+    case FailureParams::Kind::CriticalStretch:
+      s0_ = p.failure.value;
+      break;
     case FailureParams::Kind::FractureEnergy:
       s0_ = pmb_critical_stretch(p.failure.value, c_, influence_, ctx);
       break;
@@ -31,6 +43,20 @@ LpsMaterial::LpsMaterial(const MaterialParams& p, const MaterialContext& ctx)
 }
 
 namespace {
+
+// This file is compiled with -ffp-contract=off (src/CMakeLists.txt): the lengths |xi| and |y|
+// that decide a bond's failure are spelled out with explicit fmas, so the vector path, the
+// scalar path and the re-computation where a bond breaks give bitwise the same numbers, and both
+// ends of a bond (e at j is exactly -e at i) decide alike.
+#ifdef FP_FAST_FMA
+inline double madd(double a, double b, double c) {
+  return std::fma(a, b, c);
+}
+#else
+inline double madd(double a, double b, double c) {
+  return a * b + c;
+}
+#endif
 
 struct Bond {
   double ex, ey, ez, r0, r, e;  // deformed bond, lengths, extension (thermal part removed)
@@ -43,8 +69,8 @@ inline Bond bond(const double* X, const double* U, std::size_t i, std::size_t j,
   b.ex = dx + (U[3 * j] - U[3 * i]);
   b.ey = dy + (U[3 * j + 1] - U[3 * i + 1]);
   b.ez = dz + (U[3 * j + 2] - U[3 * i + 2]);
-  b.r0 = std::sqrt(dx * dx + dy * dy + dz * dz);
-  b.r = std::sqrt(b.ex * b.ex + b.ey * b.ey + b.ez * b.ez);
+  b.r0 = std::sqrt(madd(dz, dz, madd(dx, dx, dy * dy)));
+  b.r = std::sqrt(madd(b.ez, b.ez, madd(b.ex, b.ex, b.ey * b.ey)));
   b.e = (b.r - b.r0) - strain0 * b.r0;
   return b;
 }
@@ -61,6 +87,7 @@ struct Args {
   const double* inv_m;
   double* theta;
   double *F, *W, *D;
+  double* rows;  // Model::state_rows (vector path only)
   const BondPairs* pairs;
   std::size_t own;
   double a, b, kappa, theta_factor, s0, alpha;
@@ -82,6 +109,78 @@ inline double thermal_strain(const Args& g, std::size_t i, std::size_t j) {
 template <bool Mixed, bool Thermal>
 inline Bond bond_at(const Args& g, std::size_t i, std::size_t j) {
   return bond(g.X, g.U, i, j, thermal_strain<Mixed, Thermal>(g, i, j));
+}
+
+// Rare: node i has bonds that fail at this configuration; mark them. The energy they take with
+// them is the drop of the node's strain energy density at this configuration,
+// W(old bonds) - W(new bonds) (dilatation and deviatoric parts; PMB bonds to bond-based blocks:
+// 1/4 c s^2 |xi| V_j). Bonds are recomputed with bond(), which gives bitwise the numbers of the
+// test that found the failure.
+template <bool Mixed, bool Scaled, bool Thermal>
+void break_bonds(const Args& g, std::size_t i) {
+  const double inv_m = g.inv_m[i];
+  auto is_state = [&](std::size_t j) {
+    if constexpr (Mixed) return g.bk[j] == g.own || g.pairs->state_based[g.bk[j]] != 0;
+    return true;
+  };
+  double sum_old = 0, sum_new = 0, spring_lost = 0;
+  for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+    if (!g.intact[k]) continue;
+    const std::size_t j = g.nb[k];
+    const Bond b = bond_at<Mixed, Thermal>(g, i, j);
+    const double w = Scaled ? g.S[k] : 1.0;
+    const double s0 = Mixed ? g.pairs->s0_of(g.own, g.bk[j]) : g.s0;
+    const bool fails = !(b.e <= s0 * b.r0);
+    if (is_state(j)) {
+      sum_old += w * b.r0 * b.e * g.V[j];
+      if (!fails) sum_new += w * b.r0 * b.e * g.V[j];
+    } else if (fails) {
+      const double sv = b.e / b.r0;
+      spring_lost += 0.25 * g.pairs->c_of(g.own, g.bk[j]) * w * sv * sv * b.r0 * g.V[j];
+    }
+    if (fails) g.intact[k] = 2;  // failing now: counted below, then set to 0
+  }
+  const double th_old = g.theta_factor * sum_old * inv_m;
+  const double th_new = g.theta_factor * sum_new * inv_m;
+  // Consistency with velocity Verlet: the step's second half-kick uses the forces after
+  // the break, so the energy that leaves is the drop at u(n+1) less half the work the
+  // change of i's force states, t_old - t_new, does over the step's extension increments
+  // de = dt (v_j - v_i) . y/|y| (v is the mid-step velocity; dt = 0 at the first
+  // evaluation).
+  double dev_old = 0, dev_new = 0, work = 0;
+  for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+    if (!g.intact[k]) continue;
+    const std::size_t j = g.nb[k];
+    const Bond b = bond_at<Mixed, Thermal>(g, i, j);
+    const double de =
+        g.step_dt *
+        ((g.Vel[3 * j] - g.Vel[3 * i]) * b.ex + (g.Vel[3 * j + 1] - g.Vel[3 * i + 1]) * b.ey +
+         (g.Vel[3 * j + 2] - g.Vel[3 * i + 2]) * b.ez) /
+        b.r;
+    const double w = Scaled ? g.S[k] : 1.0;
+    const bool fails = g.intact[k] == 2;
+    if (!is_state(j)) {
+      if (fails) {
+        g.intact[k] = 0;
+        work += 0.5 * g.pairs->c_of(g.own, g.bk[j]) * w * b.e / b.r0 * de * g.V[j];
+      }
+      continue;
+    }
+    const double d_old = b.e - th_old * b.r0 / g.theta_factor;
+    dev_old += w * d_old * d_old * g.V[j];
+    const double t_old = w * (g.a * b.r0 * th_old + g.b * b.e) * inv_m;
+    if (fails) {
+      g.intact[k] = 0;
+      work += t_old * de * g.V[j];
+    } else {
+      const double d_new = b.e - th_new * b.r0 / g.theta_factor;
+      dev_new += w * d_new * d_new * g.V[j];
+      const double t_new = w * (g.a * b.r0 * th_new + g.b * b.e) * inv_m;
+      work += (t_old - t_new) * de * g.V[j];
+    }
+  }
+  g.D[i] += 0.5 * g.kappa * (th_old * th_old - th_new * th_new) +
+            0.5 * g.b * inv_m * (dev_old - dev_new) + spring_lost - 0.5 * work;
 }
 
 // Options are template parameters so that the common case (one block, constant influence, no
@@ -116,8 +215,8 @@ void dilatation_pass(const Args& g, std::size_t begin, std::size_t end) {
       const double dx = X[3 * j] - xi, dy = X[3 * j + 1] - yi, dz = X[3 * j + 2] - zi;
       const double ex = dx + (U[3 * j] - ui), ey = dy + (U[3 * j + 1] - vi),
                    ez = dz + (U[3 * j + 2] - wi);
-      const double r0 = std::sqrt(dx * dx + dy * dy + dz * dz);
-      const double r = std::sqrt(ex * ex + ey * ey + ez * ez);
+      const double r0 = std::sqrt(madd(dz, dz, madd(dx, dx, dy * dy)));
+      const double r = std::sqrt(madd(ez, ez, madd(ex, ex, ey * ey)));
       const double e = (r - r0) - thermal_strain<Mixed, Thermal>(g, i, j) * r0;
       const double w = Scaled ? S[k] : 1.0;
       const int was = intact[k];
@@ -125,74 +224,7 @@ void dilatation_pass(const Args& g, std::size_t begin, std::size_t end) {
       any_break |= was & (1 - holds);
       sum += static_cast<double>(was & holds) * same * w * r0 * e * V[j];
     }
-    if (any_break) {
-      // Rare: mark the bonds that fail. The energy they take with them is the drop of the
-      // node's strain energy density at this configuration, W(old bonds) - W(new bonds)
-      // (dilatation and deviatoric parts; PMB bonds to bond-based blocks: 1/4 c s^2 |xi| V_j).
-      const double inv_m = g.inv_m[i];
-      auto is_state = [&](std::size_t j) {
-        if constexpr (Mixed) return g.bk[j] == g.own || g.pairs->state_based[g.bk[j]] != 0;
-        return true;
-      };
-      double sum_old = 0, sum_new = 0, spring_lost = 0;
-      for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
-        if (!g.intact[k]) continue;
-        const std::size_t j = g.nb[k];
-        const Bond b = bond_at<Mixed, Thermal>(g, i, j);
-        const double w = Scaled ? g.S[k] : 1.0;
-        const double s0 = Mixed ? g.pairs->s0_of(g.own, g.bk[j]) : g.s0;
-        const bool fails = !(b.e <= s0 * b.r0);
-        if (is_state(j)) {
-          sum_old += w * b.r0 * b.e * g.V[j];
-          if (!fails) sum_new += w * b.r0 * b.e * g.V[j];
-        } else if (fails) {
-          const double sv = b.e / b.r0;
-          spring_lost += 0.25 * g.pairs->c_of(g.own, g.bk[j]) * w * sv * sv * b.r0 * g.V[j];
-        }
-        if (fails) g.intact[k] = 2;  // failing now: counted below, then set to 0
-      }
-      const double th_old = g.theta_factor * sum_old * inv_m;
-      const double th_new = g.theta_factor * sum_new * inv_m;
-      // Consistency with velocity Verlet: the step's second half-kick uses the forces after
-      // the break, so the energy that leaves is the drop at u(n+1) less half the work the
-      // change of i's force states, t_old - t_new, does over the step's extension increments
-      // de = dt (v_j - v_i) . y/|y| (v is the mid-step velocity; dt = 0 at the first
-      // evaluation).
-      double dev_old = 0, dev_new = 0, work = 0;
-      for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
-        if (!g.intact[k]) continue;
-        const std::size_t j = g.nb[k];
-        const Bond b = bond_at<Mixed, Thermal>(g, i, j);
-        const double de =
-            g.step_dt *
-            ((g.Vel[3 * j] - g.Vel[3 * i]) * b.ex + (g.Vel[3 * j + 1] - g.Vel[3 * i + 1]) * b.ey +
-             (g.Vel[3 * j + 2] - g.Vel[3 * i + 2]) * b.ez) /
-            b.r;
-        const double w = Scaled ? g.S[k] : 1.0;
-        const bool fails = g.intact[k] == 2;
-        if (!is_state(j)) {
-          if (fails) {
-            g.intact[k] = 0;
-            work += 0.5 * g.pairs->c_of(g.own, g.bk[j]) * w * b.e / b.r0 * de * g.V[j];
-          }
-          continue;
-        }
-        const double d_old = b.e - th_old * b.r0 / g.theta_factor;
-        dev_old += w * d_old * d_old * g.V[j];
-        const double t_old = w * (g.a * b.r0 * th_old + g.b * b.e) * inv_m;
-        if (fails) {
-          g.intact[k] = 0;
-          work += t_old * de * g.V[j];
-        } else {
-          const double d_new = b.e - th_new * b.r0 / g.theta_factor;
-          dev_new += w * d_new * d_new * g.V[j];
-          const double t_new = w * (g.a * b.r0 * th_new + g.b * b.e) * inv_m;
-          work += (t_old - t_new) * de * g.V[j];
-        }
-      }
-      g.D[i] += 0.5 * g.kappa * (th_old * th_old - th_new * th_new) +
-                0.5 * g.b * inv_m * (dev_old - dev_new) + spring_lost - 0.5 * work;
-    }
+    if (any_break) break_bonds<Mixed, Scaled, Thermal>(g, i);
     g.theta[i] = g.theta_factor * sum * g.inv_m[i];
   }
 }
@@ -217,9 +249,9 @@ void force_pass(const Args& g, std::size_t begin, std::size_t end) {
         if (bj == g.own) {
           t = w * (g.a * b.r0 * (qi + g.theta[j] * inv_mj) + g.b * b.e * (inv_mi + inv_mj));
         } else if (g.pairs->state_based[bj]) {
-          t = w * (g.a * b.r0 * qi + g.b * b.e * inv_mi +
-                   (g.pairs->state_a[bj] * b.r0 * g.theta[j] + g.pairs->state_b[bj] * b.e) *
-                       inv_mj);
+          t = w *
+              (g.a * b.r0 * qi + g.b * b.e * inv_mi +
+               (g.pairs->state_a[bj] * b.r0 * g.theta[j] + g.pairs->state_b[bj] * b.e) * inv_mj);
         } else {
           const double c = g.pairs->c_of(g.own, bj), s = b.e / b.r0;
           t = c * w * s;
@@ -243,13 +275,151 @@ void force_pass(const Args& g, std::size_t begin, std::size_t end) {
     g.F[3 * i] = fx;
     g.F[3 * i + 1] = fy;
     g.F[3 * i + 2] = fz;
-    if constexpr (Energy)
-      g.W[i] = 0.5 * g.kappa * ti * ti + 0.5 * g.b * inv_mi * dev + spring;
+    if constexpr (Energy) g.W[i] = 0.5 * g.kappa * ti * ti + 0.5 * g.b * inv_mi * dev + spring;
   }
 }
 
+#ifdef PERIDOT_SIMD_AVX512
+// GCC 12 flags the _mm512_undefined_pd() inside some intrinsics as maybe-uninitialized.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+// The common case (one block, no thermal load) in AVX-512: 8 bonds of a node per step, the
+// neighbours' positions and displacements read as rows and transposed (no gathers for them), the
+// tail masked. Each node sums its own family in 8 lanes, reduced in a fixed order at the end, so
+// results depend on the build only, not on the thread count. |xi|, |y| and e are those of
+// bond() (same operations), so the failure test agrees with the scalar re-computation.
+struct Lanes {
+  __m256i j;  // neighbour indices (lanes past the family repeat its first bond)
+  alignas(32) std::uint32_t jj[8];
+  __m512d dx, dy, dz, ex, ey, ez, r0, r, e;
+  __mmask8 lanes, was;
+};
+
+inline __attribute__((always_inline)) void load_bonds(const Args& g, std::uint64_t k,
+                                                      std::uint64_t k1, __m512d xi, __m512d yi,
+                                                      __m512d zi, __m512d ui, __m512d vi,
+                                                      __m512d wi, Lanes& b) {
+  const unsigned n = static_cast<unsigned>(std::min<std::uint64_t>(8, k1 - k));
+  b.lanes = static_cast<__mmask8>((1u << n) - 1);
+  b.j = _mm256_mask_loadu_epi32(_mm256_set1_epi32(static_cast<int>(g.nb[k])), b.lanes, g.nb + k);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(b.jj), b.j);
+  __m512d xj, yj, zj, uj, vj, wj;
+  simd::load_columns(g.X, b.jj, xj, yj, zj);
+  simd::load_columns(g.U, b.jj, uj, vj, wj);
+  b.dx = _mm512_sub_pd(xj, xi);
+  b.dy = _mm512_sub_pd(yj, yi);
+  b.dz = _mm512_sub_pd(zj, zi);
+  b.ex = _mm512_add_pd(b.dx, _mm512_sub_pd(uj, ui));
+  b.ey = _mm512_add_pd(b.dy, _mm512_sub_pd(vj, vi));
+  b.ez = _mm512_add_pd(b.dz, _mm512_sub_pd(wj, wi));
+  b.r0 = _mm512_sqrt_pd(
+      _mm512_fmadd_pd(b.dz, b.dz, _mm512_fmadd_pd(b.dx, b.dx, _mm512_mul_pd(b.dy, b.dy))));
+  b.r = _mm512_sqrt_pd(
+      _mm512_fmadd_pd(b.ez, b.ez, _mm512_fmadd_pd(b.ex, b.ex, _mm512_mul_pd(b.ey, b.ey))));
+  b.e = _mm512_sub_pd(b.r, b.r0);  // bond(): (r - r0) - 0 r0, the same bits
+  const __m128i state = _mm_maskz_loadu_epi8(b.lanes, g.intact + k);
+  b.was = static_cast<__mmask8>(_mm_test_epi8_mask(state, state));
+}
+
+template <bool Scaled>
+void dilatation_avx512(const Args& g, std::size_t begin, std::size_t end) {
+  const __m512d s0 = _mm512_set1_pd(g.s0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = begin; i < end; ++i) {
+    const __m512d xi = _mm512_set1_pd(g.X[3 * i]), yi = _mm512_set1_pd(g.X[3 * i + 1]),
+                  zi = _mm512_set1_pd(g.X[3 * i + 2]);
+    const __m512d ui = _mm512_set1_pd(g.U[3 * i]), vi = _mm512_set1_pd(g.U[3 * i + 1]),
+                  wi = _mm512_set1_pd(g.U[3 * i + 2]);
+    __m512d sum = _mm512_setzero_pd();
+    unsigned any_break = 0;
+    const std::uint64_t k0 = g.off[i], k1 = g.off[i + 1];
+    for (std::uint64_t k = k0; k < k1; k += 8) {
+      Lanes b;
+      load_bonds(g, k, k1, xi, yi, zi, ui, vi, wi, b);
+      const __m512d Vj = _mm512_i32gather_pd(b.j, g.V, 8);
+      const __mmask8 holds = _mm512_cmp_pd_mask(b.e, _mm512_mul_pd(s0, b.r0), _CMP_LE_OQ);
+      any_break |= b.was & ~holds;
+      __m512d term = b.r0;
+      if constexpr (Scaled)
+        term = _mm512_mul_pd(_mm512_cvtps_pd(_mm256_maskz_loadu_ps(b.lanes, g.S + k)), term);
+      term = _mm512_mul_pd(term, b.e);
+      sum = _mm512_mask3_fmadd_pd(term, Vj, sum, b.was & holds);
+    }
+    if (any_break) break_bonds<false, Scaled, false>(g, i);
+    const double theta = g.theta_factor * _mm512_reduce_add_pd(sum) * g.inv_m[i];
+    g.theta[i] = theta;
+    // The row pass 1 reads for neighbour i: theta_i / m_i, 1 / m_i, V_i.
+    _mm256_storeu_pd(g.rows + 4 * i, _mm256_setr_pd(theta * g.inv_m[i], g.inv_m[i], g.V[i], 0.0));
+  }
+}
+
+template <bool Scaled, bool Energy>
+void force_avx512(const Args& g, std::size_t begin, std::size_t end) {
+  const __m512d a = _mm512_set1_pd(g.a), bm = _mm512_set1_pd(g.b),
+                tf = _mm512_set1_pd(g.theta_factor);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = begin; i < end; ++i) {
+    const double inv_mi = g.inv_m[i], ti = g.theta[i];
+    const __m512d qi = _mm512_set1_pd(ti * inv_mi), mi = _mm512_set1_pd(inv_mi),
+                  tiv = _mm512_set1_pd(ti);
+    const __m512d xi = _mm512_set1_pd(g.X[3 * i]), yi = _mm512_set1_pd(g.X[3 * i + 1]),
+                  zi = _mm512_set1_pd(g.X[3 * i + 2]);
+    const __m512d ui = _mm512_set1_pd(g.U[3 * i]), vi = _mm512_set1_pd(g.U[3 * i + 1]),
+                  wi = _mm512_set1_pd(g.U[3 * i + 2]);
+    __m512d fx = _mm512_setzero_pd(), fy = fx, fz = fx, dev = fx;
+    const std::uint64_t k0 = g.off[i], k1 = g.off[i + 1];
+    for (std::uint64_t k = k0; k < k1; k += 8) {
+      Lanes b;
+      load_bonds(g, k, k1, xi, yi, zi, ui, vi, wi, b);
+      __m512d qj, mj, Vj, unused;
+      simd::load_columns4(g.rows, b.jj, qj, mj, Vj, unused);
+      // t = w (a |xi| (theta_i/m_i + theta_j/m_j) + b e (1/m_i + 1/m_j)); 0 for broken bonds.
+      __m512d t = _mm512_fmadd_pd(_mm512_mul_pd(a, b.r0), _mm512_add_pd(qi, qj),
+                                  _mm512_mul_pd(_mm512_mul_pd(bm, b.e), _mm512_add_pd(mi, mj)));
+      __m512d w = _mm512_set1_pd(1.0);
+      if constexpr (Scaled) {
+        w = _mm512_cvtps_pd(_mm256_maskz_loadu_ps(b.lanes, g.S + k));
+        t = _mm512_mul_pd(w, t);
+      }
+      const __m512d h = _mm512_maskz_div_pd(b.was, _mm512_mul_pd(t, Vj), b.r);
+      fx = _mm512_fmadd_pd(h, b.ex, fx);
+      fy = _mm512_fmadd_pd(h, b.ey, fy);
+      fz = _mm512_fmadd_pd(h, b.ez, fz);
+      if constexpr (Energy) {
+        const __m512d ed = _mm512_sub_pd(b.e, _mm512_div_pd(_mm512_mul_pd(tiv, b.r0), tf));
+        dev = _mm512_mask3_fmadd_pd(_mm512_mul_pd(_mm512_mul_pd(w, ed), ed), Vj, dev, b.was);
+      }
+    }
+    g.F[3 * i] = _mm512_reduce_add_pd(fx);
+    g.F[3 * i + 1] = _mm512_reduce_add_pd(fy);
+    g.F[3 * i + 2] = _mm512_reduce_add_pd(fz);
+    if constexpr (Energy)
+      g.W[i] = 0.5 * g.kappa * ti * ti + 0.5 * g.b * inv_mi * _mm512_reduce_add_pd(dev);
+  }
+}
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+#endif
+
 template <bool Mixed, bool Scaled, bool Thermal>
 void run_pass(const Args& g, std::size_t begin, std::size_t end, int pass, bool energy) {
+#ifdef PERIDOT_SIMD_AVX512
+  if constexpr (!Mixed && !Thermal) {
+    if (g.rows) {
+      if (pass == 0)
+        dilatation_avx512<Scaled>(g, begin, end);
+      else if (energy)
+        force_avx512<Scaled, true>(g, begin, end);
+      else
+        force_avx512<Scaled, false>(g, begin, end);
+      return;
+    }
+  }
+#endif
   if (pass == 0)
     dilatation_pass<Mixed, Scaled, Thermal>(g, begin, end);
   else if (energy)
@@ -278,6 +448,7 @@ void LpsMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
          m.f.data(),
          m.strain_energy_density.data(),
          m.dissipated.data(),
+         nullptr,
          &pairs,
          m.block[blk.begin],
          a_,
@@ -287,16 +458,42 @@ void LpsMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
          s0_,
          alpha_};
   const bool mixed = pairs.num_blocks > 1, scaled = g.S != nullptr, thermal = g.dT != nullptr;
+#ifdef PERIDOT_SIMD_AVX512
+  // The vector path (one block, no thermal load) gathers with signed 32-bit indices and hands
+  // pass 1 each node's theta/m, 1/m and V as a row of Model::state_rows, written by pass 0.
+  if (!mixed && !thermal &&
+      m.num_nodes <= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
+    if (pass == 0 && m.state_rows.size() != 4 * m.num_nodes)
+      m.state_rows.assign(4 * m.num_nodes, 0.0);
+    if (m.state_rows.size() == 4 * m.num_nodes) g.rows = m.state_rows.data();
+  }
+#endif
   const int key = (mixed ? 4 : 0) + (scaled ? 2 : 0) + (thermal ? 1 : 0);
   switch (key) {
-    case 0: run_pass<false, false, false>(g, blk.begin, blk.end, pass, energy); break;
-    case 1: run_pass<false, false, true>(g, blk.begin, blk.end, pass, energy); break;
-    case 2: run_pass<false, true, false>(g, blk.begin, blk.end, pass, energy); break;
-    case 3: run_pass<false, true, true>(g, blk.begin, blk.end, pass, energy); break;
-    case 4: run_pass<true, false, false>(g, blk.begin, blk.end, pass, energy); break;
-    case 5: run_pass<true, false, true>(g, blk.begin, blk.end, pass, energy); break;
-    case 6: run_pass<true, true, false>(g, blk.begin, blk.end, pass, energy); break;
-    default: run_pass<true, true, true>(g, blk.begin, blk.end, pass, energy); break;
+    case 0:
+      run_pass<false, false, false>(g, blk.begin, blk.end, pass, energy);
+      break;
+    case 1:
+      run_pass<false, false, true>(g, blk.begin, blk.end, pass, energy);
+      break;
+    case 2:
+      run_pass<false, true, false>(g, blk.begin, blk.end, pass, energy);
+      break;
+    case 3:
+      run_pass<false, true, true>(g, blk.begin, blk.end, pass, energy);
+      break;
+    case 4:
+      run_pass<true, false, false>(g, blk.begin, blk.end, pass, energy);
+      break;
+    case 5:
+      run_pass<true, false, true>(g, blk.begin, blk.end, pass, energy);
+      break;
+    case 6:
+      run_pass<true, true, false>(g, blk.begin, blk.end, pass, energy);
+      break;
+    default:
+      run_pass<true, true, true>(g, blk.begin, blk.end, pass, energy);
+      break;
   }
 }
 

@@ -4,9 +4,9 @@
 // sweep over bonds is needed), and reports what the time-step bound and the pairing of bonds
 // across blocks need.
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <memory>
-#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>

@@ -9,9 +9,7 @@
 #include <numbers>
 #include <vector>
 
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
+#include "peridot/material/simd.hpp"
 
 namespace peridot {
 
@@ -187,31 +185,14 @@ void pmb_scalar(const KernelArgs& a, std::size_t begin, std::size_t end) {
   }
 }
 
-#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__) && defined(FP_FAST_FMA)
-#define PERIDOT_PMB_AVX512 1
+#ifdef PERIDOT_SIMD_AVX512
 // GCC 12 flags the _mm512_undefined_pd() inside some intrinsics as maybe-uninitialized.
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 
-// Rows (a[3j], a[3j+1], a[3j+2]) of the 8 nodes j[0..7] -> three 8-lane columns, lanes in
-// order (masked 3-wide loads: the row of the last node has no fourth value to read).
-inline __attribute__((always_inline)) void load_columns(const double* a, const std::uint32_t* j,
-                                                        __m512d& cx, __m512d& cy, __m512d& cz) {
-  auto row = [&](int l) {
-    return _mm256_maskz_loadu_pd(0x7, a + 3 * static_cast<std::size_t>(j[l]));
-  };
-  const __m512d a0 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(0)), row(2), 1);
-  const __m512d a1 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(1)), row(3), 1);
-  const __m512d a2 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(4)), row(6), 1);
-  const __m512d a3 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(5)), row(7), 1);
-  const __m512d t0 = _mm512_unpacklo_pd(a0, a1), t1 = _mm512_unpackhi_pd(a0, a1);
-  const __m512d t2 = _mm512_unpacklo_pd(a2, a3), t3 = _mm512_unpackhi_pd(a2, a3);
-  cx = _mm512_shuffle_f64x2(t0, t2, 0x88);
-  cy = _mm512_shuffle_f64x2(t1, t3, 0x88);
-  cz = _mm512_shuffle_f64x2(t0, t2, 0xdd);
-}
+using simd::load_columns;
 
 // Nodes are taken kGroup at a time. Pass 1, per node: 8 bonds per step in AVX-512 lanes
 // (stretch, failure, force scalar t), writing t and e (and the energy terms) per bond to a
@@ -357,7 +338,7 @@ template <bool Energy, bool Mixed>
 void pmb_kernel(Model& m, std::size_t begin, std::size_t end, double c, double s0,
                 const BondPairs* pairs) {
   const KernelArgs a = kernel_args(m, c, s0, pairs);
-#ifdef PERIDOT_PMB_AVX512
+#ifdef PERIDOT_SIMD_AVX512
   // The vector path gathers volumes with signed 32-bit indices.
   if (m.num_nodes <= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
     pmb_avx512<Energy, Mixed>(a, begin, end);

@@ -7,8 +7,8 @@
 
 namespace peridot {
 
-void pmb_forces_general(Model& m, std::size_t begin, std::size_t end, double c_own,
-                        double s0_own, double alpha_own, const BondPairs* pairs, bool energy) {
+void pmb_forces_general(Model& m, std::size_t begin, std::size_t end, double c_own, double s0_own,
+                        double alpha_own, const BondPairs* pairs, bool energy) {
   const double* X = m.x.data();
   const double* U = m.u.data();
   const double* V = m.volume.data();
@@ -51,9 +51,10 @@ void pmb_forces_general(Model& m, std::size_t begin, std::size_t end, double c_o
         intact[k] = 0;
         // Energy that leaves with the bond, consistent with velocity Verlet's trapezoidal work:
         // 1/4 c s(n) s(n+1) |xi| V_j, where s(n) comes from u(n) = u(n+1) - dt v(n+1/2).
-        const double de = step_dt * ((Vel[3 * j] - Vel[3 * i]) * ex +
-                                     (Vel[3 * j + 1] - Vel[3 * i + 1]) * ey +
-                                     (Vel[3 * j + 2] - Vel[3 * i + 2]) * ez) / r;
+        const double de = step_dt *
+                          ((Vel[3 * j] - Vel[3 * i]) * ex + (Vel[3 * j + 1] - Vel[3 * i + 1]) * ey +
+                           (Vel[3 * j + 2] - Vel[3 * i + 2]) * ez) /
+                          r;
         lost += q * (s - de / r0) / s;
         continue;
       }

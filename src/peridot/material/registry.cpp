@@ -1,8 +1,8 @@
 // The material registry: one line per model.
 #include <fmt/format.h>
 
-#include "peridot/material/material.hpp"
 #include "peridot/material/lps.hpp"
+#include "peridot/material/material.hpp"
 #include "peridot/material/pmb.hpp"
 
 namespace peridot {

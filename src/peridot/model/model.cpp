@@ -11,7 +11,8 @@ std::size_t Model::memory_bytes() const {
   return bytes(x) + bytes(u) + bytes(v) + bytes(f) + bytes(volume) + bytes(density) + bytes(block) +
          bytes(id) + bytes(strain_energy_density) + bytes(dissipated) + bytes(families.offset) +
          bytes(families.neighbor) + bytes(intact) + bytes(bond_scale) + bytes(temperature_change) +
-         bytes(weighted_volume) + bytes(inverse_weighted_volume) + bytes(dilatation);
+         bytes(weighted_volume) + bytes(inverse_weighted_volume) + bytes(dilatation) +
+         bytes(state_rows);
 }
 
 void compute_damage(const Model& m, std::vector<double>& damage) {

@@ -31,7 +31,7 @@ struct Model {
   std::vector<double> volume;
   std::vector<double> density;  // per node (from its block's material)
   std::vector<std::uint16_t> block;
-  std::vector<std::int64_t> id;  // global id: order of generation, before any reordering
+  std::vector<std::int64_t> id;            // global id: order of generation, before any reordering
   std::vector<double> temperature_change;  // per node Delta T (K); empty: no thermal load
   // Per-node results.
   std::vector<double> strain_energy_density;  // filled on energy steps
@@ -39,6 +39,9 @@ struct Model {
   // State-based models: weighted volume m (fixed at setup) and dilatation theta (per step).
   // Empty when no block is state-based.
   std::vector<double> weighted_volume, inverse_weighted_volume, dilatation;
+  // LPS scratch, 4 n: per node (theta/m, 1/m, V, 0), written by the dilatation pass for the force
+  // pass to read as rows (AVX-512 path only).
+  std::vector<double> state_rows;
   // Bonds.
   neighbor::Families families;
   std::vector<std::uint8_t> intact;  // 1 intact, 0 broken; one per directed bond

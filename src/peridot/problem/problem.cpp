@@ -225,6 +225,7 @@ void compute_weighted_volumes(Model& m, const std::vector<std::unique_ptr<Materi
   if (!any) return;
   m.weighted_volume.assign(m.num_nodes, 0.0);
   m.dilatation.assign(m.num_nodes, 0.0);
+  m.state_rows.assign(4 * m.num_nodes, 0.0);
   const auto& off = m.families.offset;
   const auto& nbr = m.families.neighbor;
   for (std::size_t b = 0; b < m.blocks.size(); ++b) {
