@@ -48,15 +48,7 @@ namespace {
 // that decide a bond's failure are spelled out with explicit fmas, so the vector path, the
 // scalar path and the re-computation where a bond breaks give bitwise the same numbers, and both
 // ends of a bond (e at j is exactly -e at i) decide alike.
-#ifdef FP_FAST_FMA
-inline double madd(double a, double b, double c) {
-  return std::fma(a, b, c);
-}
-#else
-inline double madd(double a, double b, double c) {
-  return a * b + c;
-}
-#endif
+using simd::madd;
 
 struct Bond {
   double ex, ey, ez, r0, r, e;  // deformed bond, lengths, extension (thermal part removed)

@@ -80,15 +80,7 @@ namespace {
 // The force, energy and bond-state operations are those GCC 12 emitted for the earlier
 // single-loop kernel at -O3 -march=native (same bits; tests/unit/test_pmb_kernel.cpp checks both
 // paths against this recipe).
-#ifdef FP_FAST_FMA
-inline double madd(double a, double b, double c) {
-  return std::fma(a, b, c);
-}
-#else
-inline double madd(double a, double b, double c) {
-  return a * b + c;
-}
-#endif
+using simd::madd;
 
 struct KernelArgs {
   const double* __restrict X;

@@ -1,8 +1,26 @@
 #pragma once
 // AVX-512 helpers shared by the material kernels. PERIDOT_SIMD_AVX512 is defined where the build
 // targets AVX-512 (F, VL, BW) with fast FMA; the kernels fall back to portable code otherwise.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+
+namespace peridot::simd {
+
+// a*b + c with one rounding where the hardware fuses it (FP_FAST_FMA), else two. Kernels that
+// must give bitwise the same numbers in their vector and scalar paths spell their arithmetic
+// with this (and are compiled with -ffp-contract=off).
+#ifdef FP_FAST_FMA
+inline double madd(double a, double b, double c) {
+  return std::fma(a, b, c);
+}
+#else
+inline double madd(double a, double b, double c) {
+  return a * b + c;
+}
+#endif
+
+}  // namespace peridot::simd
 
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__) && defined(FP_FAST_FMA)
 #define PERIDOT_SIMD_AVX512 1
