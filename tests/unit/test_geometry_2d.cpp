@@ -178,6 +178,20 @@ TEST(Geometry2D, DeckErrors) {
   std::printf("box in 2D: %s\n", box.c_str());
   EXPECT_NE(box.find("'box'"), std::string::npos) << box;
   EXPECT_NE(box.find("rectangle"), std::string::npos) << box;
+  // The same in a node set, and a plane shape in a 3D model.
+  const std::string set_box = deck_error(
+      "discretization: {spacing: 1.0e-3, dimension: 2, thickness: 1.0e-3}\n"
+      "blocks: [{name: p, material: m, shape: {rectangle: {min: [0, 0], max: [0.01, 0.01]}}}]\n"
+      "node_sets: {edge: {box: {min: [0, 0, 0], max: [0.001, 0.01, 0]}}}\n" +
+      tail);
+  EXPECT_NE(set_box.find("'node_sets.edge.box'"), std::string::npos) << set_box;
+  EXPECT_NE(set_box.find("rectangle"), std::string::npos) << set_box;
+  const std::string disk3 = deck_error(
+      "discretization: {spacing: 1.0e-3}\n"
+      "blocks: [{name: p, material: m, shape: {disk: {center: [0, 0], radius: 0.01}}}]\n" +
+      tail);
+  EXPECT_NE(disk3.find("'disk' is a 2D shape"), std::string::npos) << disk3;
+  EXPECT_NE(disk3.find("box"), std::string::npos) << disk3;
   // dimension 2 needs a thickness.
   const std::string thick = deck_error(
       "discretization: {spacing: 1.0e-3, dimension: 2}\n"

@@ -584,6 +584,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       std::vector<std::string> allowed = {"block", "blocks"};
       const auto& keys = shape_keys(c.discretization.dimension);
       allowed.insert(allowed.end(), keys.begin(), keys.end());
+      check_shape_dimension(it->second, "node_sets." + ns.name, file, c.discretization.dimension);
       MapReader r(it->second, "node_sets." + ns.name, file, top.out()["node_sets"][ns.name],
                   allowed);
       ns.loc = r.loc();
