@@ -39,4 +39,35 @@ inline std::size_t reverse_bond(const Model& m, std::size_t i, std::size_t j) {
   return static_cast<std::size_t>(it - m.families.neighbor.data());
 }
 
+// Sum of term(a, b, c, r) over the integer offsets (a, b, c) != 0 of a simple-cubic lattice
+// with r = |(a, b, c)| <= radius (all in units of the spacing): lattice sums computed in the
+// tests independently of the library's families.
+template <class F>
+double lattice_sum3(double radius, F&& term) {
+  const int n = static_cast<int>(std::ceil(radius));
+  double s = 0;
+  for (int a = -n; a <= n; ++a)
+    for (int b = -n; b <= n; ++b)
+      for (int c = -n; c <= n; ++c) {
+        const double d2 = a * a + b * b + c * c;
+        if (d2 == 0 || d2 > radius * radius) continue;
+        s += term(a, b, c, std::sqrt(d2));
+      }
+  return s;
+}
+
+// The same over a square lattice in the plane: term(a, b, r).
+template <class F>
+double lattice_sum2(double radius, F&& term) {
+  const int n = static_cast<int>(std::ceil(radius));
+  double s = 0;
+  for (int a = -n; a <= n; ++a)
+    for (int b = -n; b <= n; ++b) {
+      const double d2 = a * a + b * b;
+      if (d2 == 0 || d2 > radius * radius) continue;
+      s += term(a, b, std::sqrt(d2));
+    }
+  return s;
+}
+
 }  // namespace peridot::test

@@ -48,34 +48,6 @@ std::string plate_deck(const std::string& plane, const std::string& extra_materi
       plane, extra_material, displacement);
 }
 
-// Sum over the integer offsets of a simple-cubic lattice within factor (units of dx).
-template <class F>
-double lattice_sum3(double factor, F&& term) {
-  const int r = static_cast<int>(std::ceil(factor));
-  double s = 0;
-  for (int a = -r; a <= r; ++a)
-    for (int b = -r; b <= r; ++b)
-      for (int c = -r; c <= r; ++c) {
-        const double d2 = a * a + b * b + c * c;
-        if (d2 == 0 || d2 > factor * factor) continue;
-        s += term(a, b, c, std::sqrt(d2));
-      }
-  return s;
-}
-
-template <class F>
-double lattice_sum2(double factor, F&& term) {
-  const int r = static_cast<int>(std::ceil(factor));
-  double s = 0;
-  for (int a = -r; a <= r; ++a)
-    for (int b = -r; b <= r; ++b) {
-      const double d2 = a * a + b * b;
-      if (d2 == 0 || d2 > factor * factor) continue;
-      s += term(a, b, std::sqrt(d2));
-    }
-  return s;
-}
-
 }  // namespace
 
 TEST(Lps, IsotropicExpansionAtBulkNode) {
@@ -110,7 +82,7 @@ TEST(Lps, PureShearAtBulkNode) {
   // W = K theta^2/2 + (15 G/2m) sum (e - theta |xi|/3)^2 V.
   const double V = kDx * kDx * kDx;
   const double mw =
-      lattice_sum3(kFactor, [&](int, int, int, double r) { return r * r; }) * kDx * kDx * V;
+      test::lattice_sum3(kFactor, [&](int, int, int, double r) { return r * r; }) * kDx * kDx * V;
   struct Sums {
     double theta, W;
   };
@@ -121,10 +93,10 @@ TEST(Lps, PureShearAtBulkNode) {
       return dy2 / (std::sqrt(ya * ya + yb * yb + c * c) + r) * kDx;
     };
     Sums out;
-    out.theta = 3 / mw * lattice_sum3(kFactor, [&](int a, int b, int c, double r) {
+    out.theta = 3 / mw * test::lattice_sum3(kFactor, [&](int a, int b, int c, double r) {
                   return r * kDx * ext(a, b, c, r) * V;
                 });
-    const double dev = lattice_sum3(kFactor, [&](int a, int b, int c, double r) {
+    const double dev = test::lattice_sum3(kFactor, [&](int a, int b, int c, double r) {
       const double ed = ext(a, b, c, r) - out.theta * r * kDx / 3;
       return ed * ed * V;
     });
@@ -183,8 +155,8 @@ TEST(Lps, PlaneStressAndPlaneStrainIsotropicExpansion) {
     EXPECT_NEAR(theta, 2 * s, 1e-10 * 2 * s) << plane;
     EXPECT_NEAR(W, 2 * kappa2 * s * s, 1e-10 * 2 * kappa2 * s * s) << plane;
     // And the 2D weighted volume is the lattice sum over the plane stencil with V = dx^2 h.
-    const double mw = lattice_sum2(kFactor, [](int, int, double r) { return r * r; }) * kDx * kDx *
-                      kDx * kDx * 1e-3;
+    const double mw = test::lattice_sum2(kFactor, [](int, int, double r) { return r * r; }) * kDx *
+                      kDx * kDx * kDx * 1e-3;
     EXPECT_NEAR(m.weighted_volume[i], mw, 1e-12 * mw) << plane;
   }
 }
@@ -285,7 +257,8 @@ TEST(Lps, AnalyticWeightedVolume) {
     const Model& m = prob->model;
     const std::size_t i = test::nearest_node(m, 7.5e-3, 7.5e-3, 7.5e-3);
     const double lattice =
-        lattice_sum3(kFactor, [](int, int, int, double r) { return r * r; }) * std::pow(kDx, 5);
+        test::lattice_sum3(kFactor, [](int, int, int, double r) { return r * r; }) *
+        std::pow(kDx, 5);
     const double expect = 3 * s * lattice / cases[0].m;
     std::printf("LPS analytic m: bulk theta/(3s) = %.5f (lattice m / continuum m)\n",
                 m.dilatation[i] / (3 * s));

@@ -27,21 +27,6 @@ std::string cube_deck(int n, const std::string& extra_material, const std::strin
          ic + "solver: {final_time: 1.0e-6}\n";
 }
 
-// Sum over the integer offsets of a simple-cubic lattice within the horizon, in units of dx.
-template <class F>
-double lattice_sum(F&& term) {
-  const int r = static_cast<int>(std::ceil(kFactor));
-  double s = 0;
-  for (int a = -r; a <= r; ++a)
-    for (int b = -r; b <= r; ++b)
-      for (int c = -r; c <= r; ++c) {
-        const double d2 = a * a + b * b + c * c;
-        if (d2 == 0 || d2 > kFactor * kFactor) continue;
-        s += term(a, b, c, std::sqrt(d2));
-      }
-  return s;
-}
-
 }  // namespace
 
 TEST(Pmb, IsotropicStretchEnergyMatchesLatticeSum) {
@@ -55,14 +40,16 @@ TEST(Pmb, IsotropicStretchEnergyMatchesLatticeSum) {
   const double c = 18 * kK / (std::numbers::pi * std::pow(delta, 4));
   // W = 1/2 sum_j w V_j with w = c s^2 |xi| / 2.
   const double expect =
-      lattice_sum([&](int, int, int, double r) { return 0.25 * c * s * s * r * kDx; }) * kDx * kDx *
-      kDx;
+      test::lattice_sum3(kFactor,
+                         [&](int, int, int, double r) { return 0.25 * c * s * s * r * kDx; }) *
+      kDx * kDx * kDx;
   EXPECT_NEAR(m.strain_energy_density[i], expect, 1e-10 * expect);
   // The lattice sum differs from the continuum (9/2) K s^2 by the discretisation error only.
   EXPECT_NEAR(expect / (4.5 * kK * s * s), 1.0, 0.25);
   // Zero net force at a bulk node, and over the whole body (bond forces are pairwise equal).
-  const double scale =
-      c * s * lattice_sum([](int, int, int, double) { return 1.0; }) * kDx * kDx * kDx * kDx;
+  const double scale = c * s *
+                       test::lattice_sum3(kFactor, [](int, int, int, double) { return 1.0; }) *
+                       kDx * kDx * kDx * kDx;
   for (int d = 0; d < 3; ++d) EXPECT_LT(std::abs(m.f[3 * i + d]), 1e-9 * scale);
   for (int d = 0; d < 3; ++d) {
     double total = 0;
@@ -81,12 +68,14 @@ TEST(Pmb, UniaxialStrainEnergyMatchesLatticeSum) {
   const double delta = kFactor * kDx;
   const double c = 18 * kK / (std::numbers::pi * std::pow(delta, 4));
   // Exact stretch of a bond under u = e x: s = sqrt((1+e)^2 a^2 + b^2 + c^2)/r - 1.
-  const double expect = lattice_sum([&](int a, int b, int cc, double r) {
-                          const double s =
-                              std::sqrt((1 + e) * (1 + e) * a * a + b * b + cc * cc) / r - 1;
-                          return 0.25 * c * s * s * r * kDx;
-                        }) *
-                        kDx * kDx * kDx;
+  const double expect =
+      test::lattice_sum3(kFactor,
+                         [&](int a, int b, int cc, double r) {
+                           const double s =
+                               std::sqrt((1 + e) * (1 + e) * a * a + b * b + cc * cc) / r - 1;
+                           return 0.25 * c * s * s * r * kDx;
+                         }) *
+      kDx * kDx * kDx;
   EXPECT_NEAR(m.strain_energy_density[i], expect, 1e-9 * expect);
 }
 
@@ -118,7 +107,8 @@ TEST(Pmb, StableTimeStepMatchesSillingAskariBound) {
   const double c = 18 * kK / (std::numbers::pi * std::pow(delta, 4));
   // A bulk node has the full family: the bound is set there.
   const double sum =
-      lattice_sum([&](int, int, int, double r) { return c / (r * kDx); }) * kDx * kDx * kDx;
+      test::lattice_sum3(kFactor, [&](int, int, int, double r) { return c / (r * kDx); }) * kDx *
+      kDx * kDx;
   EXPECT_NEAR(prob->stable_time_step, std::sqrt(2 * kRho / sum), 1e-12 * prob->stable_time_step);
   EXPECT_NEAR(prob->time_step, 0.8 * prob->stable_time_step, 1e-20);
 }

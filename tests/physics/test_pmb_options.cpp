@@ -18,33 +18,6 @@ namespace {
 
 constexpr double kDx = 1e-3, kH = 1e-3, kPi = std::numbers::pi;
 
-template <class F>
-double lattice_sum2(double factor, F&& term) {
-  const int r = static_cast<int>(std::ceil(factor));
-  double s = 0;
-  for (int a = -r; a <= r; ++a)
-    for (int b = -r; b <= r; ++b) {
-      const double d2 = a * a + b * b;
-      if (d2 == 0 || d2 > factor * factor) continue;
-      s += term(a, b, std::sqrt(d2));
-    }
-  return s;
-}
-
-template <class F>
-double lattice_sum3(double factor, F&& term) {
-  const int r = static_cast<int>(std::ceil(factor));
-  double s = 0;
-  for (int a = -r; a <= r; ++a)
-    for (int b = -r; b <= r; ++b)
-      for (int c = -r; c <= r; ++c) {
-        const double d2 = a * a + b * b + c * c;
-        if (d2 == 0 || d2 > factor * factor) continue;
-        s += term(a, b, c, std::sqrt(d2));
-      }
-  return s;
-}
-
 // The documented linear partial-volume ramp, in units of dx (h = dx/2): 1 up to factor - 1/2,
 // then factor + 1/2 - r; stored as float by the library.
 double ramp(double r, double factor, bool partial) {
@@ -107,7 +80,7 @@ TEST(PmbOptions, PlaneStressAndPlaneStrainConstants) {
     prob->compute_forces(true, nullptr);
     const Model& m = prob->model;
     const std::size_t i = test::nearest_node(m, 0, 0, 0);
-    const double W = lattice_sum2(
+    const double W = test::lattice_sum2(
         factor, [&](int, int, double r) { return 0.25 * c * s * s * r * kDx * kDx * kDx * kH; });
     const double kappa2 = strain ? 0.8 * E : 0.75 * E;
     std::printf(
@@ -145,7 +118,7 @@ TEST(PmbOptions, QuadraticFieldForce) {
     const std::size_t i = test::nearest_node(m, 0, 0, 0);
     const double c = prob->materials[0]->micromodulus();
     const double lattice =
-        a * c * kDx * kDx * kDx * kH * lattice_sum2(cf.factor, [&](int p, int, double r) {
+        a * c * kDx * kDx * kDx * kH * test::lattice_sum2(cf.factor, [&](int p, int, double r) {
           return ramp(r, cf.factor, cf.partial) * std::pow(p, 4) / (r * r * r);
         });
     const double theory = 9 * E / 8 * 2 * a;
@@ -182,12 +155,12 @@ TEST(PmbOptions, QuadraticFieldForce) {
     const Model& m = prob->model;
     const std::size_t i = test::nearest_node(m, 0, 0, 0);
     const double R =
-        lattice_sum2(cf.factor,
-                     [&](int p, int, double r) {
-                       return ramp(r, cf.factor, cf.partial) * std::pow(p, 4) / (r * r);
-                     }) /
-        lattice_sum2(cf.factor,
-                     [&](int, int, double r) { return ramp(r, cf.factor, cf.partial) * r * r; });
+        test::lattice_sum2(cf.factor,
+                           [&](int p, int, double r) {
+                             return ramp(r, cf.factor, cf.partial) * std::pow(p, 4) / (r * r);
+                           }) /
+        test::lattice_sum2(
+            cf.factor, [&](int, int, double r) { return ramp(r, cf.factor, cf.partial) * r * r; });
     const double lattice = (2 * kappa2 - 4 * G) * a + 16 * G * a * R;
     const double theory = E / (1 - nu * nu) * 2 * a;
     const double fx = m.f[3 * i], fy = m.f[3 * i + 1];
@@ -229,9 +202,9 @@ TEST(PmbOptions, WeightedVolumeConvergesWithPartialVolumes) {
       const double rc = std::cbrt(3 / (4 * kPi));  // the cell as a sphere, in spacings
       const double lattice =
           pv == "linear"
-              ? lattice_sum3(factor,
-                             [&](int, int, int, double r) { return ramp(r, factor, true) * r * r; })
-              : lattice_sum3(factor + rc, [&](int, int, int, double r) {
+              ? test::lattice_sum3(
+                    factor, [&](int, int, int, double r) { return ramp(r, factor, true) * r * r; })
+              : test::lattice_sum3(factor + rc, [&](int, int, int, double r) {
                   return lens_fraction(r, factor, rc) * r * r;
                 });
       const double err = m.weighted_volume[i] / continuum - 1;

@@ -26,6 +26,19 @@ double pmb_critical_stretch(double G0, double c, Influence w, const MaterialCont
   return std::sqrt(G0 / (ctx.thickness * c * influence_moment(w, 3, ctx.horizon)));
 }
 
+double critical_stretch_of(const FailureParams& failure, double c, Influence w,
+                           const MaterialContext& ctx) {
+  switch (failure.kind) {
+    case FailureParams::Kind::None:
+      return kNoFailure;
+    case FailureParams::Kind::CriticalStretch:
+      return failure.value;
+    case FailureParams::Kind::FractureEnergy:
+      return pmb_critical_stretch(failure.value, c, w, ctx);
+  }
+  return kNoFailure;
+}
+
 double analytic_weighted_volume(Influence w, const MaterialContext& ctx) {
   if (ctx.dimension == 3) return 4.0 * std::numbers::pi * influence_moment(w, 4, ctx.horizon);
   return ctx.thickness * 2.0 * std::numbers::pi * influence_moment(w, 3, ctx.horizon);

@@ -29,17 +29,7 @@ LpsMaterial::LpsMaterial(const MaterialParams& p, const MaterialContext& ctx)
     theta_factor_ = 2;
   }
   c_ = pmb_micromodulus(kappa_, influence_, ctx);
-  switch (p.failure.kind) {
-    case FailureParams::Kind::None:
-      s0_ = kNoFailure;
-      break;
-    case FailureParams::Kind::CriticalStretch:
-      s0_ = p.failure.value;
-      break;
-    case FailureParams::Kind::FractureEnergy:
-      s0_ = pmb_critical_stretch(p.failure.value, c_, influence_, ctx);
-      break;
-  }
+  s0_ = critical_stretch_of(p.failure, c_, influence_, ctx);
 }
 
 namespace {

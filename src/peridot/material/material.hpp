@@ -108,6 +108,10 @@ double pmb_micromodulus(double kappa, Influence w, const MaterialContext& ctx);
 // Critical stretch from G0 for a PMB bond of micromodulus c: the work to break every bond
 // across a plane equals G0. 3D G0 = (pi/2) c s0^2 I_4; 2D G0 = h c s0^2 I_3.
 double pmb_critical_stretch(double G0, double c, Influence w, const MaterialContext& ctx);
+// The critical stretch of a failure law: none (+infinity), given, or from G0 through
+// pmb_critical_stretch with the bond's micromodulus c.
+double critical_stretch_of(const FailureParams& failure, double c, Influence w,
+                           const MaterialContext& ctx);
 // Continuum weighted volume: 3D 4 pi I_4; 2D h 2 pi I_3.
 double analytic_weighted_volume(Influence w, const MaterialContext& ctx);
 

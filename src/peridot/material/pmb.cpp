@@ -39,17 +39,7 @@ PmbMaterial::PmbMaterial(const MaterialParams& p, const MaterialContext& ctx)
   bulk_ = E / (3.0 * (1.0 - 2.0 * nu));
   const double G = E / (2.0 * (1.0 + nu));
   c_ = pmb_micromodulus(plane_bulk_modulus(bulk_, G, ctx), influence_, ctx);
-  switch (p.failure.kind) {
-    case FailureParams::Kind::None:
-      s0_ = kNoFailure;
-      break;
-    case FailureParams::Kind::CriticalStretch:
-      s0_ = p.failure.value;
-      break;
-    case FailureParams::Kind::FractureEnergy:
-      s0_ = pmb_critical_stretch(p.failure.value, c_, influence_, ctx);
-      break;
-  }
+  s0_ = critical_stretch_of(p.failure, c_, influence_, ctx);
 }
 
 void PmbMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
