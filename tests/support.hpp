@@ -8,12 +8,21 @@
 
 #include "peridot/config/config.hpp"
 #include "peridot/problem/problem.hpp"
+#include "peridot/solver/explicit.hpp"
 
 namespace peridot::test {
 
 inline std::unique_ptr<Problem> problem_from_yaml(const std::string& yaml) {
   const config::Config cfg = config::parse_deck(yaml, "test.yaml", ".");
   return build_problem(cfg);
+}
+
+// The explicit solver of a problem, at the problem's time step.
+inline ExplicitSolver explicit_solver(Problem& prob) {
+  return ExplicitSolver(
+      prob.model, prob.loads,
+      [&prob](bool energy, const std::vector<double>* body) { prob.compute_forces(energy, body); },
+      prob.time_step);
 }
 
 // Index of the node nearest to p.

@@ -20,9 +20,7 @@ struct Balance {
 Balance run_balance(const std::string& deck, int steps) {
   auto prob = test::problem_from_yaml(deck);
   Model& m = prob->model;
-  ExplicitSolver solver(
-      m, prob->loads, [&](bool e, const std::vector<double>* b) { prob->compute_forces(e, b); },
-      prob->time_step);
+  ExplicitSolver solver = test::explicit_solver(*prob);
   solver.initialize(true);
   const double e0 = kinetic_energy(m) + strain_energy(m);
   Balance b{e0, 0, 0, 0};

@@ -176,9 +176,7 @@ TEST(Lps, EnergyConservation) {
       "solver: {final_time: 1.0e-3}\n";
   auto prob = test::problem_from_yaml(deck);
   Model& m = prob->model;
-  ExplicitSolver solver(
-      m, prob->loads, [&](bool e, const std::vector<double>* b) { prob->compute_forces(e, b); },
-      prob->time_step);
+  ExplicitSolver solver = test::explicit_solver(*prob);
   solver.initialize(true);
   const double e0 = kinetic_energy(m) + strain_energy(m);
   double worst = 0, max_strain = 0;

@@ -120,9 +120,7 @@ TEST(Pmb, BondFailureIsSymmetric) {
                 "  - {block: cube, velocity: [\"8e3*(x-0.006)\", \"6e3*(y-0.006)\", "
                 "\"4e3*(z-0.006)\"]}\n"));
   Model& m = prob->model;
-  ExplicitSolver solver(
-      m, prob->loads, [&](bool e, const std::vector<double>* b) { prob->compute_forces(e, b); },
-      prob->time_step);
+  ExplicitSolver solver = test::explicit_solver(*prob);
   solver.initialize(false);
   for (int s = 0; s < 150; ++s) solver.step(false);
   const std::size_t broken = count_broken(m);

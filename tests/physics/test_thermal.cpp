@@ -143,9 +143,7 @@ TEST(Thermal, FreeHeatedBlockOscillatesAboutThermalStrain) {
   // the time average of the mean strain over many periods is alpha dT.
   auto prob = test::problem_from_yaml(cube_deck(8, "pmb", true, 0.0));
   Model& m = prob->model;
-  ExplicitSolver solver(
-      m, prob->loads, [&](bool e, const std::vector<double>* b) { prob->compute_forces(e, b); },
-      prob->time_step);
+  ExplicitSolver solver = test::explicit_solver(*prob);
   solver.initialize(false);
   const int steps = 400;
   double sum = 0, lo = 1, hi = -1;

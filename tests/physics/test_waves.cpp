@@ -65,9 +65,7 @@ TEST(Waves, LongitudinalPulseTravelsAtLatticePWaveSpeed) {
   EXPECT_GT(ratio, 0.2);  // sanity: the thin bar is far from the bulk lattice
   EXPECT_LT(ratio, 1.0);
 
-  ExplicitSolver solver(
-      m, prob->loads, [&](bool e, const std::vector<double>* b) { prob->compute_forces(e, b); },
-      prob->time_step);
+  ExplicitSolver solver = test::explicit_solver(*prob);
   solver.initialize(false);
   auto run_until = [&](double t) {
     while (solver.time() + 0.5 * solver.dt() < t) solver.step(false);
