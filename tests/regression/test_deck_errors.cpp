@@ -421,6 +421,66 @@ TEST_F(DeckErrors, UnknownBlockNameInNodeSet) {
                     {"no block named 'plat'", "did you mean 'plate'"});
 }
 
+// --- fracture: failure criterion, no-fail regions, interfaces ------------------------------
+
+TEST_F(DeckErrors, UnknownFailureCriterion) {
+  const std::string text = replaced(kGood, "failure: {critical_stretch: 0.01}",
+                                    "failure: {fracture_energy: 2.0e4, criterion: energie}");
+  expect_deck_error(text, line_of(text, "criterion: energie"), "materials.steel.failure.criterion",
+                    {"expected 'stretch' or 'energy'", "did you mean 'energy'"});
+}
+
+TEST_F(DeckErrors, EnergyCriterionNeedsFractureEnergy) {
+  const std::string text = replaced(kGood, "failure: {critical_stretch: 0.01}",
+                                    "failure: {critical_stretch: 0.01, criterion: energy}");
+  expect_deck_error(text, line_of(text, "criterion: energy"), "materials.steel.failure.criterion",
+                    {"give fracture_energy"});
+}
+
+TEST_F(DeckErrors, NoFailNamesAnUnknownNodeSet) {
+  const std::string text =
+      replaced(kGood, "initial_conditions:\n", "no_fail: [lef]\ninitial_conditions:\n");
+  expect_deck_error(text, line_of(text, "no_fail: [lef]"), "no_fail[0]",
+                    {"no node set named 'lef'", "did you mean 'left'"});
+}
+
+TEST_F(DeckErrors, InterfaceNeedsTwoBlocks) {
+  const std::string text = replaced(kGood, "initial_conditions:\n",
+                                    "interfaces:\n  - {blocks: [plate], bonded: false}\n"
+                                    "initial_conditions:\n");
+  expect_deck_error(text, line_of(text, "blocks: [plate]"), "interfaces[0].blocks",
+                    {"expected a list of two block names"});
+}
+
+TEST_F(DeckErrors, InterfaceOfABlockWithItself) {
+  const std::string text = replaced(kGood, "initial_conditions:\n",
+                                    "interfaces:\n  - {blocks: [plate, plate], critical_stretch: "
+                                    "0.001}\ninitial_conditions:\n");
+  expect_deck_error(text, line_of(text, "blocks: [plate, plate]"), "interfaces[0].blocks",
+                    {"two different blocks"});
+}
+
+TEST_F(DeckErrors, InterfaceNamesAnUnknownBlock) {
+  const std::string text =
+      replaced(kGood, "initial_conditions:\n",
+               "interfaces:\n  - {blocks: [plate, plat], bonded: false}\ninitial_conditions:\n");
+  expect_deck_error(text, line_of(text, "blocks: [plate, plat]"), "interfaces[0].blocks",
+                    {"no block named 'plat'", "did you mean 'plate'"});
+}
+
+TEST_F(DeckErrors, UnbondedInterfaceWithACriticalStretch) {
+  const std::string text =
+      replaced(kGood, "initial_conditions:\n",
+               "interfaces:\n  - blocks: [plate, plate2]\n    bonded: false\n    "
+               "critical_stretch: 0.001\ninitial_conditions:\n");
+  const std::string two = replaced(
+      text, "materials:\n",
+      "  - name: plate2\n    material: steel\n    shape: {box: {min: [0.01, 0, 0], max: [0.02, "
+      "0.01, 0.002]}}\nmaterials:\n");
+  expect_deck_error(two, line_of(two, "critical_stretch: 0.001"), "interfaces[0].critical_stretch",
+                    {"unbonded interface has no bonds"});
+}
+
 // --- node files -----------------------------------------------------------------------------
 
 const std::string kShapeLine = "shape: {box: {min: [0, 0, 0], max: [0.01, 0.01, 0.002]}}";

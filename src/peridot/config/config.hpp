@@ -78,6 +78,18 @@ struct BoundaryCondition {
   SourceLoc loc;
 };
 
+// The bonds between two blocks: by default they take the weaker critical stretch of the two
+// materials (and the mean micromodulus); an interface entry gives them their own critical
+// stretch, or G0 (critical stretch from the PMB relation with the pair's micromodulus), or
+// removes them (bodies that touch without being bonded).
+struct Interface {
+  enum class Kind { CriticalStretch, FractureEnergy, Unbonded };
+  std::string a, b;  // block names
+  Kind kind = Kind::CriticalStretch;
+  double value = 0;
+  SourceLoc loc;
+};
+
 struct Solver {
   std::string type = "explicit";
   std::optional<double> final_time, time_step;
@@ -100,6 +112,8 @@ struct Config {
   std::vector<MaterialParams> materials;
   std::vector<Precrack> precracks;
   std::vector<NodeSet> node_sets;
+  std::vector<std::string> no_fail;  // node sets whose bonds never break
+  std::vector<Interface> interfaces;
   std::vector<InitialCondition> initial_conditions;
   std::vector<BoundaryCondition> boundary_conditions;
   Solver solver;

@@ -378,9 +378,10 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
     throw InputError(SourceLoc{file_name, 0, 0, ""}, "the deck is empty");
   YAML::Node out(YAML::NodeType::Map);
   const std::string* file = &c.file;
-  MapReader top(root, "", file, out,
-                {"title", "discretization", "blocks", "materials", "precracks", "node_sets",
-                 "initial_conditions", "boundary_conditions", "solver", "output"});
+  MapReader top(
+      root, "", file, out,
+      {"title", "discretization", "blocks", "materials", "precracks", "node_sets", "no_fail",
+       "interfaces", "initial_conditions", "boundary_conditions", "solver", "output"});
   if (top.has("title")) top.string("title");
 
   // discretization
@@ -477,7 +478,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
                                               did_you_mean(wv, {"numerical", "analytic"})));
       p.analytic_weighted_volume = wv == "analytic";
       if (m.has("failure")) {
-        MapReader f = m.map("failure", {"critical_stretch", "fracture_energy"});
+        MapReader f = m.map("failure", {"critical_stretch", "fracture_energy", "criterion"});
         const bool s = f.has("critical_stretch"), g = f.has("fracture_energy");
         if (s == g)
           throw InputError(f.loc(),
@@ -486,6 +487,15 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
         p.failure.kind =
             s ? FailureParams::Kind::CriticalStretch : FailureParams::Kind::FractureEnergy;
         p.failure.value = f.positive(s ? "critical_stretch" : "fracture_energy");
+        const std::string crit = f.string("criterion", "stretch");
+        if (crit != "stretch" && crit != "energy")
+          f.fail("criterion", fmt::format("expected 'stretch' or 'energy', got '{}'{}", crit,
+                                          did_you_mean(crit, {"stretch", "energy"})));
+        if (crit == "energy" && s)
+          f.fail("criterion",
+                 "the energy criterion derives the critical bond energy from G0: give "
+                 "fracture_energy instead of critical_stretch");
+        p.failure.energy_criterion = crit == "energy";
       }
       c.materials.push_back(std::move(p));
     }
@@ -604,6 +614,85 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       ns.region = optional_shape(r, c.discretization.dimension);
       c.node_sets.push_back(std::move(ns));
     }
+  }
+
+  // no-fail regions: node sets whose bonds never break
+  if (top.has("no_fail")) {
+    const YAML::Node& v = top.node()["no_fail"];
+    if (!v.IsSequence() || v.size() == 0)
+      top.fail("no_fail", "expected a list of node set names, e.g. [grips, load_point]");
+    const auto names = names_of(c.node_sets);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const std::string name = v[i].IsScalar() ? v[i].Scalar() : std::string();
+      if (std::find(names.begin(), names.end(), name) == names.end())
+        throw InputError(location_of(v[i], file, fmt::format("no_fail[{}]", i)),
+                         name.empty() ? std::string("expected a node set name")
+                                      : fmt::format("no node set named '{}'{}", name,
+                                                    did_you_mean(name, names)));
+      c.no_fail.push_back(name);
+    }
+    top.record("no_fail", v);
+  }
+
+  // interfaces: the bonds between two blocks
+  {
+    const YAML::Node ifs = sequence_at(top, "interfaces");
+    YAML::Node seq(YAML::NodeType::Sequence);
+    const auto names = names_of(c.blocks);
+    for (std::size_t i = 0; i < ifs.size(); ++i) {
+      YAML::Node o(YAML::NodeType::Map);
+      MapReader r(ifs[i], fmt::format("interfaces[{}]", i), file, o,
+                  {"blocks", "critical_stretch", "fracture_energy", "bonded"});
+      Interface in;
+      in.loc = r.loc();
+      if (!r.has("blocks")) r.fail("blocks", "required: the two blocks, e.g. [plate, insert]");
+      const YAML::Node& b = r.node()["blocks"];
+      if (!b.IsSequence() || b.size() != 2 || !b[0].IsScalar() || !b[1].IsScalar())
+        r.fail("blocks", "expected a list of two block names");
+      for (int e = 0; e < 2; ++e) {
+        const std::string name = b[e].Scalar();
+        if (std::find(names.begin(), names.end(), name) == names.end())
+          r.fail("blocks", fmt::format("no block named '{}'{}", name, did_you_mean(name, names)));
+        (e == 0 ? in.a : in.b) = name;
+      }
+      if (in.a == in.b)
+        r.fail("blocks",
+               "an interface joins two different blocks; a block's own bonds follow "
+               "its material's failure law");
+      r.record("blocks", b);
+      for (const auto& other : c.interfaces)
+        if ((other.a == in.a && other.b == in.b) || (other.a == in.b && other.b == in.a))
+          r.fail("blocks", fmt::format("blocks {} and {} already have an interface (at line {})",
+                                       in.a, in.b, other.loc.line));
+      bool bonded = true;
+      if (r.has("bonded")) {
+        const YAML::Node& v = r.node()["bonded"];
+        if (!v.IsScalar() || (v.Scalar() != "true" && v.Scalar() != "false"))
+          r.fail("bonded", "expected true or false");
+        bonded = v.Scalar() == "true";
+        r.record("bonded", YAML::Node(bonded));
+      }
+      const int given = (r.has("critical_stretch") ? 1 : 0) + (r.has("fracture_energy") ? 1 : 0);
+      if (!bonded) {
+        if (given)
+          r.fail(r.has("critical_stretch") ? "critical_stretch" : "fracture_energy",
+                 "an unbonded interface has no bonds to fail");
+        in.kind = Interface::Kind::Unbonded;
+      } else if (given != 1) {
+        throw InputError(r.loc(),
+                         "give one of critical_stretch or fracture_energy (or "
+                         "bonded: false)");
+      } else if (r.has("critical_stretch")) {
+        in.kind = Interface::Kind::CriticalStretch;
+        in.value = r.positive("critical_stretch");
+      } else {
+        in.kind = Interface::Kind::FractureEnergy;
+        in.value = r.positive("fracture_energy");
+      }
+      c.interfaces.push_back(in);
+      seq.push_back(o);
+    }
+    if (ifs.size()) top.record("interfaces", seq);
   }
 
   // initial conditions

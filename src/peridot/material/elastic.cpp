@@ -26,6 +26,11 @@ double pmb_critical_stretch(double G0, double c, Influence w, const MaterialCont
   return std::sqrt(G0 / (ctx.thickness * c * influence_moment(w, 3, ctx.horizon)));
 }
 
+double critical_bond_energy(double G0, const MaterialContext& ctx) {
+  if (ctx.dimension == 3) return 4.0 * G0 / (std::numbers::pi * std::pow(ctx.horizon, 4));
+  return 1.5 * G0 / (ctx.thickness * std::pow(ctx.horizon, 3));
+}
+
 double critical_stretch_of(const FailureParams& failure, double c, Influence w,
                            const MaterialContext& ctx) {
   switch (failure.kind) {

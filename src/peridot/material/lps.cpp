@@ -15,6 +15,10 @@ LpsMaterial::LpsMaterial(const MaterialParams& p, const MaterialContext& ctx)
       influence_(p.influence),
       analytic_m_(p.analytic_weighted_volume),
       dimension_(ctx.dimension) {
+  if (p.failure.energy_criterion)
+    throw InputError(p.loc,
+                     "failure.criterion 'energy' is implemented for the bond-based model (pmb); "
+                     "model 'lps' breaks bonds at the critical stretch (give criterion: stretch)");
   const IsotropicModuli mod = isotropic_moduli(p);
   K_ = mod.K;
   G_ = mod.G;
@@ -112,7 +116,7 @@ void break_bonds(const Args& g, std::size_t i) {
     const Bond b = bond_at<Mixed, Thermal>(g, i, j);
     const double w = Scaled ? g.S[k] : 1.0;
     const double s0 = Mixed ? g.pairs->s0_of(g.own, g.bk[j]) : g.s0;
-    const bool fails = !(b.e <= s0 * b.r0);
+    const bool fails = !(b.e <= s0 * b.r0) && g.intact[k] != kBondNoFail;
     if (is_state(j)) {
       sum_old += w * b.r0 * b.e * g.V[j];
       if (!fails) sum_new += w * b.r0 * b.e * g.V[j];
@@ -202,7 +206,7 @@ void dilatation_pass(const Args& g, std::size_t begin, std::size_t end) {
       const double e = (r - r0) - thermal_strain<Mixed, Thermal>(g, i, j) * r0;
       const double w = Scaled ? S[k] : 1.0;
       const int was = intact[k];
-      const int holds = e <= s0 * r0 ? 1 : 0;
+      const int holds = (e <= s0 * r0 ? 1 : 0) | (was >> 1);  // kBondNoFail (3) always holds
       any_break |= was & (1 - holds);
       sum += static_cast<double>(was & holds) * same * w * r0 * e * V[j];
     }
@@ -277,7 +281,7 @@ struct Lanes {
   __m256i j;  // neighbour indices (lanes past the family repeat its first bond)
   alignas(32) std::uint32_t jj[8];
   __m512d dx, dy, dz, ex, ey, ez, r0, r, e;
-  __mmask8 lanes, was;
+  __mmask8 lanes, was, keep;  // keep: kBondNoFail lanes
 };
 
 inline __attribute__((always_inline)) void load_bonds(const Args& g, std::uint64_t k,
@@ -304,6 +308,8 @@ inline __attribute__((always_inline)) void load_bonds(const Args& g, std::uint64
   b.e = _mm512_sub_pd(b.r, b.r0);  // bond(): (r - r0) - 0 r0, the same bits
   const __m128i state = _mm_maskz_loadu_epi8(b.lanes, g.intact + k);
   b.was = static_cast<__mmask8>(_mm_test_epi8_mask(state, state));
+  b.keep =
+      static_cast<__mmask8>(_mm_mask_cmpeq_epi8_mask(b.lanes, state, _mm_set1_epi8(kBondNoFail)));
 }
 
 template <bool Scaled>
@@ -322,7 +328,7 @@ void dilatation_avx512(const Args& g, std::size_t begin, std::size_t end) {
       Lanes b;
       load_bonds(g, k, k1, xi, yi, zi, ui, vi, wi, b);
       const __m512d Vj = _mm512_i32gather_pd(b.j, g.V, 8);
-      const __mmask8 holds = _mm512_cmp_pd_mask(b.e, _mm512_mul_pd(s0, b.r0), _CMP_LE_OQ);
+      const __mmask8 holds = _mm512_cmp_pd_mask(b.e, _mm512_mul_pd(s0, b.r0), _CMP_LE_OQ) | b.keep;
       any_break |= b.was & ~holds;
       __m512d term = b.r0;
       if constexpr (Scaled)

@@ -20,6 +20,9 @@ struct FailureParams {
   enum class Kind { None, CriticalStretch, FractureEnergy };
   Kind kind = Kind::None;
   double value = 0;  // critical stretch (-) or fracture energy G0 (J/m^2)
+  // FractureEnergy only: break a bond when its stored energy reaches the critical bond energy
+  // w_c implied by G0 (critical_bond_energy), instead of at the critical stretch.
+  bool energy_criterion = false;
 };
 
 // Influence function omega(|xi|) of a bond: constant 1, linear 1 - r/delta, inverse delta/r,
@@ -73,7 +76,9 @@ class Material {
   // Micromodulus of the PMB bond with this material's bulk modulus and horizon (used for the
   // Silling-Askari stable time step, and for bonds that cross into another block).
   virtual double micromodulus() const = 0;
-  // Critical stretch of the failure law; +infinity when bonds never break.
+  // Critical stretch of the failure law; +infinity when bonds never break. With the energy
+  // criterion, the critical stretch G0 implies for the stretch criterion (used for bonds to other
+  // blocks).
   virtual double critical_stretch() const = 0;
   virtual Influence influence_function() const = 0;
   virtual double thermal_expansion() const = 0;
@@ -108,6 +113,11 @@ double pmb_micromodulus(double kappa, Influence w, const MaterialContext& ctx);
 // Critical stretch from G0 for a PMB bond of micromodulus c: the work to break every bond
 // across a plane equals G0. 3D G0 = (pi/2) c s0^2 I_4; 2D G0 = h c s0^2 I_3.
 double pmb_critical_stretch(double G0, double c, Influence w, const MaterialContext& ctx);
+// Critical bond energy of the energy criterion (Foster, Silling & Chen 2011): a bond breaks when
+// its stored energy 1/2 c omega s^2 |xi| (per unit volume squared, tension only) reaches w_c.
+// A constant w_c takes G0 to break every bond across a plane when 3D G0 = pi w_c delta^4 / 4,
+// 2D G0 = 2 h w_c delta^3 / 3 (the same integral that gives pmb_critical_stretch).
+double critical_bond_energy(double G0, const MaterialContext& ctx);
 // The critical stretch of a failure law: none (+infinity), given, or from G0 through
 // pmb_critical_stretch with the bond's micromodulus c.
 double critical_stretch_of(const FailureParams& failure, double c, Influence w,

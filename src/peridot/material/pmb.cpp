@@ -40,14 +40,16 @@ PmbMaterial::PmbMaterial(const MaterialParams& p, const MaterialContext& ctx)
   const double G = E / (2.0 * (1.0 + nu));
   c_ = pmb_micromodulus(plane_bulk_modulus(bulk_, G, ctx), influence_, ctx);
   s0_ = critical_stretch_of(p.failure, c_, influence_, ctx);
+  if (p.failure.energy_criterion) wc_ = critical_bond_energy(p.failure.value, ctx);
 }
 
 void PmbMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
                                  bool energy, int pass) const {
   if (pass != 0) return;
   const BondPairs* mixed = pairs.num_blocks > 1 ? &pairs : nullptr;
-  if (!m.bond_scale.empty() || !m.temperature_change.empty())
-    pmb_forces_general(m, blk.begin, blk.end, c_, s0_, alpha_, mixed, energy);
+  if (!m.bond_scale.empty() || !m.temperature_change.empty() || wc_ > 0)
+    pmb_forces_general(m, blk.begin, blk.end, c_, s0_, alpha_, mixed, energy,
+                       {wc_, influence_, horizon_});
   else
     pmb_forces(m, blk.begin, blk.end, c_, s0_, mixed, energy);
 }
@@ -148,7 +150,7 @@ void pmb_scalar(const KernelArgs& a, std::size_t begin, std::size_t end) {
         s0 = a.pairs->s0_of(bi, a.blk[j]);
       }
       const double q = c * 0.25 * s * s * r0;
-      if (!(s <= s0)) {
+      if (!(s <= s0) && a.intact[k] != kBondNoFail) {
         a.intact[k] = 0;
         lost += q * V[j] * previous_stretch_ratio(a, i, j, ex, ey, ez, r, r0);
         continue;
@@ -256,7 +258,9 @@ void pmb_avx512(const KernelArgs& a, std::size_t begin, std::size_t end) {
           const __m512d s = _mm512_div_pd(_mm512_sub_pd(r, r0), r0);
           const __m128i state = _mm_maskz_loadu_epi8(lanes, a.intact + k);
           const __mmask8 was = static_cast<__mmask8>(_mm_test_epi8_mask(state, state));
-          const __mmask8 ok = was & _mm512_cmp_pd_mask(s, s0, _CMP_LE_OQ);
+          const __mmask8 keep = static_cast<__mmask8>(
+              _mm_mask_cmpeq_epi8_mask(lanes, state, _mm_set1_epi8(kBondNoFail)));
+          const __mmask8 ok = was & (_mm512_cmp_pd_mask(s, s0, _CMP_LE_OQ) | keep);
           const __mmask8 breaks = was & ~ok;
           _mm512_store_pd(tb + q,
                           _mm512_maskz_mul_pd(ok, _mm512_div_pd(_mm512_mul_pd(c, s), r), Vj));

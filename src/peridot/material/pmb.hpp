@@ -25,6 +25,7 @@ class PmbMaterial final : public Material {
 
  private:
   double density_, bulk_, horizon_, alpha_, c_, s0_;
+  double wc_ = 0;  // critical bond energy of the energy criterion; 0: stretch criterion
   Influence influence_;
 };
 
@@ -36,7 +37,17 @@ void pmb_forces(Model& m, std::size_t begin, std::size_t end, double c, double s
 
 // The same with per-bond weights (m.bond_scale) and thermal strain (m.temperature_change, alpha
 // the expansion coefficient; pairs->alpha across blocks). Scalar, in family order.
+// With crit.wc > 0, bonds within the block break by the energy criterion: 1/2 c omega s^2 |xi|
+// >= wc with s > 0, omega the influence function (not the partial-volume fraction, which weighs
+// the bond's energy and its critical energy alike); bonds to other blocks keep their pair's
+// critical stretch.
+struct EnergyCriterion {
+  double wc = 0;
+  Influence influence = Influence::Constant;
+  double horizon = 0;
+};
 void pmb_forces_general(Model& m, std::size_t begin, std::size_t end, double c, double s0,
-                        double alpha, const BondPairs* pairs, bool energy);
+                        double alpha, const BondPairs* pairs, bool energy,
+                        const EnergyCriterion& crit = {});
 
 }  // namespace peridot

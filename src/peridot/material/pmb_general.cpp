@@ -1,6 +1,7 @@
 // The PMB kernel with every option: per-bond weights (influence function, partial volumes,
 // surface correction) and thermal strain. The plain kernel in pmb.cpp serves the default case
 // (constant influence, no correction, no thermal load) at full speed.
+#include <algorithm>
 #include <cmath>
 
 #include "peridot/material/pmb.hpp"
@@ -8,7 +9,8 @@
 namespace peridot {
 
 void pmb_forces_general(Model& m, std::size_t begin, std::size_t end, double c_own, double s0_own,
-                        double alpha_own, const BondPairs* pairs, bool energy) {
+                        double alpha_own, const BondPairs* pairs, bool energy,
+                        const EnergyCriterion& crit) {
   const double* X = m.x.data();
   const double* U = m.u.data();
   const double* V = m.volume.data();
@@ -37,17 +39,29 @@ void pmb_forces_general(Model& m, std::size_t begin, std::size_t end, double c_o
       const double r0 = std::sqrt(dx * dx + dy * dy + dz * dz);
       const double r = std::sqrt(ex * ex + ey * ey + ez * ez);
       double c = c_own, s0 = s0_own, alpha = alpha_own;
+      bool by_energy = crit.wc > 0;
       if (pairs) {
         c = pairs->c_of(bk[i], bk[j]);
         s0 = pairs->s0_of(bk[i], bk[j]);
         alpha = 0.5 * (pairs->alpha[bk[i]] + pairs->alpha[bk[j]]);
+        by_energy = by_energy && bk[i] == bk[j];
       }
       // Mechanical stretch: the thermal strain alpha dT (mean of the ends) comes off.
       const double strain0 = dT ? alpha * 0.5 * (dT[i] + dT[j]) : 0.0;
       const double s = ((r - r0) - strain0 * r0) / r0;
       const double cw = S ? c * S[k] : c;
       const double q = 0.25 * cw * s * s * r0 * V[j];
-      if (!(s <= s0)) {
+      bool fails;
+      if (by_energy) {
+        const double omega =
+            crit.influence == Influence::Constant
+                ? 1.0
+                : influence(crit.influence, std::min(r0, crit.horizon), crit.horizon);
+        fails = s > 0 && !(0.5 * c * omega * s * s * r0 < crit.wc);
+      } else {
+        fails = !(s <= s0);
+      }
+      if (fails && intact[k] != kBondNoFail) {
         intact[k] = 0;
         // Energy that leaves with the bond, consistent with velocity Verlet's trapezoidal work:
         // 1/4 c s(n) s(n+1) |xi| V_j, where s(n) comes from u(n) = u(n+1) - dt v(n+1/2).

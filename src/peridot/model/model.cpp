@@ -39,3 +39,19 @@ std::size_t count_broken(const Model& m) {
 }
 
 }  // namespace peridot
+
+namespace peridot {
+
+std::vector<std::size_t> count_broken_per_block(const Model& m) {
+  std::vector<std::size_t> out;
+  for (const auto& b : m.blocks) {
+    std::size_t broken = 0;
+    const std::uint64_t k0 = m.families.offset[b.begin], k1 = m.families.offset[b.end];
+#pragma omp parallel for reduction(+ : broken) schedule(static)
+    for (std::uint64_t k = k0; k < k1; ++k) broken += m.intact[k] ? 0 : 1;
+    out.push_back(broken);
+  }
+  return out;
+}
+
+}  // namespace peridot

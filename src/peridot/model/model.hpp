@@ -12,6 +12,9 @@
 
 namespace peridot {
 
+// Bond states (Model::intact). Kernels may use 2 as scratch for "failing in this pass".
+inline constexpr std::uint8_t kBondBroken = 0, kBondIntact = 1, kBondNoFail = 3;
+
 struct BlockInfo {
   std::string name;
   std::size_t material = 0;  // index into the model's materials
@@ -44,7 +47,9 @@ struct Model {
   std::vector<double> state_rows;
   // Bonds.
   neighbor::Families families;
-  std::vector<std::uint8_t> intact;  // 1 intact, 0 broken; one per directed bond
+  // One per directed bond: kBondBroken (0), kBondIntact (1), or kBondNoFail (3: intact and
+  // never breaks, a no-fail region). Nonzero means the bond carries force.
+  std::vector<std::uint8_t> intact;
   // Per directed bond: influence function x partial-volume fraction x surface correction,
   // identical at both ends of a bond. Empty when all are 1 (constant influence, no correction).
   std::vector<float> bond_scale;
@@ -66,5 +71,7 @@ void compute_damage(const Model& m, std::vector<double>& damage);
 
 // Directed bonds currently broken (pre-cracks included).
 std::size_t count_broken(const Model& m);
+// The same per block (bonds counted at the node that owns them).
+std::vector<std::size_t> count_broken_per_block(const Model& m);
 
 }  // namespace peridot

@@ -257,6 +257,29 @@ void compute_weighted_volumes(Model& m, const std::vector<std::unique_ptr<Materi
     m.inverse_weighted_volume[i] = m.weighted_volume[i] > 0 ? 1.0 / m.weighted_volume[i] : 0.0;
 }
 
+// Removes the bonds between blocks a and b (both directions) from the families.
+std::size_t drop_bonds_between(Model& m, std::size_t a, std::size_t b) {
+  auto& fam = m.families;
+  std::vector<std::uint64_t> off(m.num_nodes + 1, 0);
+  std::size_t at = 0, dropped = 0;
+  for (std::size_t i = 0; i < m.num_nodes; ++i) {
+    const std::size_t bi = m.block[i];
+    for (std::uint64_t k = fam.offset[i]; k < fam.offset[i + 1]; ++k) {
+      const std::size_t bj = m.block[fam.neighbor[k]];
+      if ((bi == a && bj == b) || (bi == b && bj == a)) {
+        ++dropped;
+        continue;
+      }
+      fam.neighbor[at++] = fam.neighbor[k];
+    }
+    off[i + 1] = at;
+  }
+  fam.neighbor.resize(at);
+  fam.neighbor.shrink_to_fit();
+  fam.offset = std::move(off);
+  return dropped;
+}
+
 }  // namespace
 
 std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
@@ -354,7 +377,10 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
                                  : 0.0));
     m.families = neighbor::find_families(m.x, horizon);
   }
-  m.intact.assign(m.num_bonds(), 1);
+  for (const auto& in : cfg.interfaces)
+    if (in.kind == config::Interface::Kind::Unbonded)
+      drop_bonds_between(m, block_index(cfg, in.a), block_index(cfg, in.b));
+  m.intact.assign(m.num_bonds(), kBondIntact);
   m.u.assign(3 * total, 0.0);
   m.v.assign(3 * total, 0.0);
   m.f.assign(3 * total, 0.0);
@@ -381,6 +407,18 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
       prob->pairs.s0[a * nb + b] =
           std::min(prob->materials[a]->critical_stretch(), prob->materials[b]->critical_stretch());
     }
+  for (const auto& in : cfg.interfaces) {
+    if (in.kind == config::Interface::Kind::Unbonded) continue;
+    const std::size_t a = block_index(cfg, in.a), b = block_index(cfg, in.b);
+    double s0 = in.value;
+    if (in.kind == config::Interface::Kind::FractureEnergy) {
+      // The PMB relation with the pair's micromodulus, over the longer horizon of the two
+      // (the reach of the bonds between them).
+      MaterialContext ctx = context(cfg.blocks[a].horizon >= cfg.blocks[b].horizon ? a : b);
+      s0 = pmb_critical_stretch(in.value, prob->pairs.c[a * nb + b], Influence::Constant, ctx);
+    }
+    prob->pairs.s0[a * nb + b] = prob->pairs.s0[b * nb + a] = s0;
+  }
 
   // 5. Bond weights (influence function, partial volumes, surface correction), pre-cracks,
   //    weighted volumes.
@@ -404,6 +442,22 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
                                                        "blocks)"
                                                      : ""));
     prob->node_sets.push_back(std::move(data));
+  }
+
+  // No-fail regions: every bond with an end in one of these sets never breaks (pre-cracks
+  // still cut it).
+  if (!cfg.no_fail.empty()) {
+    std::vector<std::uint8_t> keep(total, 0);
+    for (const auto& name : cfg.no_fail)
+      for (const auto& ns : prob->node_sets)
+        if (ns.name == name)
+          for (std::uint32_t i : ns.nodes) keep[i] = 1;
+    const auto& off = m.families.offset;
+    const auto& nbr = m.families.neighbor;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < total; ++i)
+      for (std::uint64_t k = off[i]; k < off[i + 1]; ++k)
+        if (m.intact[k] && (keep[i] || keep[nbr[k]])) m.intact[k] = kBondNoFail;
   }
 
   // 7. Initial conditions, in deck order.

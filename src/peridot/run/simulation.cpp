@@ -145,6 +145,8 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
   std::vector<std::string> cols = {
       "step",          "time",        "kinetic_energy", "strain_energy", "dissipated_energy",
       "external_work", "broken_bonds"};
+  if (m.blocks.size() > 1)
+    for (const auto& b : m.blocks) cols.push_back(b.name + "_broken_bonds");
   for (const auto& ns : prob->node_sets)
     for (const char* q : {"force", "disp"})
       for (const char* c : {"x", "y", "z"}) cols.push_back(fmt::format("{}_{}_{}", ns.name, q, c));
@@ -162,6 +164,7 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
   auto due = [&](long s) { return s == steps || s % fields_every == 0 || s % history_every == 0; };
   std::vector<double> damage;
   const std::size_t broken_at_start = m.precracked_bonds;
+  const std::vector<std::size_t> block_broken_at_start = count_broken_per_block(m);
 
   // VTK has no UInt16 reader in every version: blocks are written as Int32.
   std::vector<std::int32_t> block32(m.block.begin(), m.block.end());
@@ -196,6 +199,11 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
                                dissipated_energy(m),
                                solver.external_work(),
                                static_cast<double>(count_broken(m) - broken_at_start)};
+    if (m.blocks.size() > 1) {
+      const auto per_block = count_broken_per_block(m);
+      for (std::size_t b = 0; b < per_block.size(); ++b)
+        row.push_back(static_cast<double>(per_block[b] - block_broken_at_start[b]));
+    }
     for (const auto& ns : prob->node_sets) {
       double fsum[3] = {0, 0, 0}, usum[3] = {0, 0, 0};
       for (std::uint32_t i : ns.nodes)
