@@ -81,16 +81,21 @@ def main():
         s = np.arctan2(pts[:, 1], pts[:, 0]) * rmean
         pts = np.column_stack([s, pts[:, 2], np.zeros(len(s))])
         labels = ("arc length at the mean radius (mm)", "z (mm)")
-    # Top view: the largest value over the nodes that share an (x, y) position.
-    key = np.round(pts[:, :2] / spacing).astype(np.int64)
-    uniq, inv = np.unique(key, axis=0, return_inverse=True)
-    inv = inv.reshape(-1)
-    top = np.full(len(uniq), -np.inf)
-    np.maximum.at(top, inv, val)
-    xy = uniq * spacing
-    fig, ax = plt.subplots(figsize=(8, 8 * np.ptp(xy[:, 1]) / max(np.ptp(xy[:, 0]), 1e-30) + 0.8))
-    sc = ax.scatter(xy[:, 0] * 1e3, xy[:, 1] * 1e3, c=top, s=(72 * spacing * 1e3 * 8 / max(np.ptp(xy[:, 0]) * 1e3, 1e-30)) ** 2,
-                    marker="s", cmap="viridis", vmin=0, vmax=1 if args.field == "damage" else None, linewidths=0)
+    # Top view: the largest value over the nodes that share an (x, y) cell of a grid of the
+    # lattice spacing anchored at the lowest node, drawn as an image (cells without a node
+    # stay blank).
+    lo = pts[:, :2].min(axis=0)
+    key = np.round((pts[:, :2] - lo) / spacing).astype(np.int64)
+    shape = key.max(axis=0) + 1
+    grid = np.full((shape[1], shape[0]), -np.inf)
+    np.maximum.at(grid, (key[:, 1], key[:, 0]), val)
+    grid[np.isneginf(grid)] = np.nan
+    extent = [(lo[0] - 0.5 * spacing) * 1e3, (lo[0] + (shape[0] - 0.5) * spacing) * 1e3,
+              (lo[1] - 0.5 * spacing) * 1e3, (lo[1] + (shape[1] - 0.5) * spacing) * 1e3]
+    width, height = extent[1] - extent[0], extent[3] - extent[2]
+    fig, ax = plt.subplots(figsize=(8, 8 * height / max(width, 1e-30) + 0.8))
+    sc = ax.imshow(grid, origin="lower", extent=extent, cmap="viridis", interpolation="nearest",
+                   vmin=0, vmax=1 if args.field == "damage" else None)
     ax.set_aspect("equal")
     ax.set_xlabel(labels[0])
     ax.set_ylabel(labels[1])
