@@ -2,7 +2,7 @@
 # Installs what Peridot needs from Debian 12's packages, if anything is missing.
 set -euo pipefail
 packages=(build-essential cmake ninja-build pkg-config clang-format
-  libyaml-cpp-dev libmuparser-dev libcli11-dev libfmt-dev nlohmann-json3-dev
+  libyaml-cpp-dev libmuparser-dev libcli11-dev libfmt-dev nlohmann-json3-dev libexpat1-dev
   libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib python3-numpy)
 missing=()
 for p in "${packages[@]}"; do

@@ -22,6 +22,7 @@ add_library(peridot_core
   peridot/solver/explicit.cpp
   peridot/output/vtu.cpp
   peridot/output/history.cpp
+  peridot/post/frames.cpp
   peridot/run/simulation.cpp
 )
 # The PMB kernel spells out its floating-point operations (fma where it wants one) so that its
@@ -34,4 +35,5 @@ target_include_directories(peridot_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(peridot_core PUBLIC
+  EXPAT::EXPAT
   OpenMP::OpenMP_CXX fmt::fmt yaml-cpp muparser::muparser nlohmann_json::nlohmann_json)

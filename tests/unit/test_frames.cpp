@@ -1,0 +1,196 @@
+// The reader of Peridot's output (post/frames.*): round trip with output/vtu.*, and the errors
+// for missing, corrupt and truncated files.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "peridot/core/error.hpp"
+#include "peridot/output/vtu.hpp"
+#include "peridot/post/frames.hpp"
+
+namespace fs = std::filesystem;
+using namespace peridot;
+
+namespace {
+
+class FramesTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           (std::string("peridot_frames_") +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "fields");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Writes a frame of n nodes whose values depend on `seed`, and returns what it wrote.
+  void write_frame(const std::string& name, std::size_t n, int seed) {
+    x_.resize(3 * n);
+    u_.resize(3 * n);
+    dmg_.resize(n);
+    blk_.resize(n);
+    id_.resize(n);
+    flag_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int c = 0; c < 3; ++c) {
+        x_[3 * i + c] = 0.001 * static_cast<double>(i) + c + 1e-17 * seed;
+        u_[3 * i + c] = -1.0 / (1.0 + static_cast<double>(i + c + seed));
+      }
+      dmg_[i] = static_cast<double>((i * 7 + static_cast<std::size_t>(seed)) % 11) / 10.0;
+      blk_[i] = static_cast<std::int32_t>(i % 3) - 1;
+      id_[i] = static_cast<std::int64_t>(i) * 4000000000LL + seed;
+      flag_[i] = static_cast<std::uint8_t>(i % 256);
+    }
+    output::write_vtu(dir_ / name, n, x_.data(),
+                      {{"displacement", 3, u_.data()},
+                       {"damage", 1, dmg_.data()},
+                       {"block", 1, blk_.data()},
+                       {"id", 1, id_.data()},
+                       {"flag", 1, flag_.data()}});
+  }
+
+  fs::path dir_;
+  std::vector<double> x_, u_, dmg_;
+  std::vector<std::int32_t> blk_;
+  std::vector<std::int64_t> id_;
+  std::vector<std::uint8_t> flag_;
+};
+
+// The message of the InputError that f throws (fails the test if none).
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no InputError";
+  return {};
+}
+
+}  // namespace
+
+TEST_F(FramesTest, RoundTripThroughTheWriter) {
+  output::PvdWriter pvd(dir_ / "fields.pvd");
+  const std::vector<double> times = {0.0, 1.25e-7, 3.0000000000000004e-5};
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    write_frame("fields/step_" + std::to_string(k) + ".vtu", 1000 + k, static_cast<int>(k));
+    pvd.add(times[k], "fields/step_" + std::to_string(k) + ".vtu");
+  }
+  const auto frames = post::read_pvd(dir_);  // the folder: reads fields.pvd
+  ASSERT_EQ(frames.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(frames[k].time, times[k]);  // written with 17 digits: exact
+    EXPECT_EQ(frames[k].file, dir_ / ("fields/step_" + std::to_string(k) + ".vtu"));
+  }
+  EXPECT_EQ(post::read_pvd(dir_ / "fields.pvd").size(), 3u);
+
+  // The last frame written is frame 2: its arrays are still in the fixture's vectors.
+  const post::Frame f = post::read_vtu(frames[2].file);
+  ASSERT_EQ(f.num_points, 1002u);
+  EXPECT_EQ(f.points, x_);
+  EXPECT_EQ(f.names(), (std::vector<std::string>{"displacement", "damage", "block", "id", "flag"}));
+  EXPECT_EQ(f.components("displacement"), 3);
+  EXPECT_EQ(f.doubles("displacement"), u_);
+  EXPECT_EQ(f.doubles("damage"), dmg_);
+  const auto blk = f.integers("block");
+  const auto id = f.integers("id");
+  const auto flag = f.integers("flag");
+  for (std::size_t i = 0; i < f.num_points; ++i) {
+    EXPECT_EQ(blk[i], blk_[i]);
+    EXPECT_EQ(id[i], id_[i]);
+    EXPECT_EQ(flag[i], flag_[i]);
+  }
+  EXPECT_EQ(f.doubles("block")[0], -1.0);
+
+  // Only some arrays.
+  const post::Frame g = post::read_vtu(frames[2].file, {"damage"});
+  EXPECT_EQ(g.names(), std::vector<std::string>{"damage"});
+  EXPECT_EQ(g.doubles("damage"), dmg_);
+  EXPECT_EQ(g.points, x_);
+}
+
+TEST_F(FramesTest, ReadsAnEmptyFrame) {
+  // A frame of zero points is legal.
+  write_frame("fields/empty.vtu", 0, 0);
+  const post::Frame f = post::read_vtu(dir_ / "fields/empty.vtu");
+  EXPECT_EQ(f.num_points, 0u);
+  EXPECT_TRUE(f.has("damage"));
+  EXPECT_TRUE(f.doubles("damage").empty());
+}
+
+TEST_F(FramesTest, ErrorsNameTheFileAndWhatWasExpected) {
+  // No index.
+  std::string msg = error_of([&] { post::read_pvd(dir_); });
+  EXPECT_NE(msg.find("fields.pvd"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("does not exist"), std::string::npos) << msg;
+
+  // An index that is not XML, and one that is not a collection.
+  output::write_atomically(dir_ / "fields.pvd", "<VTKFile type=\"Collection\">\n<Collection>\n");
+  msg = error_of([&] { post::read_pvd(dir_); });
+  EXPECT_NE(msg.find("fields.pvd:3: not valid XML"), std::string::npos) << msg;
+  output::write_atomically(dir_ / "fields.pvd", "<VTKFile type=\"UnstructuredGrid\"/>\n");
+  msg = error_of([&] { post::read_pvd(dir_); });
+  EXPECT_NE(msg.find("expected a <VTKFile type=\"Collection\">"), std::string::npos) << msg;
+  output::write_atomically(
+      dir_ / "fields.pvd",
+      "<VTKFile type=\"Collection\">\n<Collection>\n<DataSet timestep=\"1e-6x\" "
+      "file=\"a.vtu\"/>\n</Collection></VTKFile>\n");
+  msg = error_of([&] { post::read_pvd(dir_); });
+  EXPECT_NE(msg.find("fields.pvd:3: <DataSet timestep=\"1e-6x\">: expected a number"),
+            std::string::npos)
+      << msg;
+  output::write_atomically(dir_ / "fields.pvd",
+                           "<VTKFile type=\"Collection\">\n<Collection>\n<DataSet timestep=\"0\"/>"
+                           "\n</Collection></VTKFile>\n");
+  msg = error_of([&] { post::read_pvd(dir_); });
+  EXPECT_NE(msg.find("<DataSet> has no 'file' attribute"), std::string::npos) << msg;
+
+  // A frame that is missing.
+  msg = error_of([&] { post::read_vtu(dir_ / "fields/nope.vtu"); });
+  EXPECT_NE(msg.find("cannot open '" + (dir_ / "fields/nope.vtu").string() + "'"),
+            std::string::npos)
+      << msg;
+
+  // A truncated frame: every cut inside the binary data is caught, none crashes.
+  write_frame("fields/a.vtu", 50, 1);
+  const fs::path a = dir_ / "fields/a.vtu";
+  std::ifstream in(a, std::ios::binary);
+  const std::string whole((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t data_start = whole.find("_", whole.find("<AppendedData")) + 1;
+  for (std::size_t cut :
+       {whole.size() - 40, data_start + 100, data_start + 3, data_start - 1, std::size_t{20}}) {
+    std::ofstream(a, std::ios::binary | std::ios::trunc)
+        .write(whole.data(), static_cast<std::streamsize>(cut));
+    msg = error_of([&] { post::read_vtu(a); });
+    EXPECT_NE(msg.find(a.string()), std::string::npos) << msg;
+  }
+  std::ofstream(a, std::ios::binary | std::ios::trunc)
+      .write(whole.data(), static_cast<std::streamsize>(whole.size() - 40));
+  msg = error_of([&] { post::read_vtu(a); });
+  EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
+
+  // A block size that disagrees with the header.
+  std::string bad = whole;
+  bad[data_start] = static_cast<char>(bad[data_start] + 8);
+  std::ofstream(a, std::ios::binary | std::ios::trunc)
+      .write(bad.data(), static_cast<std::streamsize>(bad.size()));
+  msg = error_of([&] { post::read_vtu(a); });
+  EXPECT_NE(msg.find("DataArray 'displacement': its block holds"), std::string::npos) << msg;
+
+  // A missing array.
+  write_frame("fields/a.vtu", 50, 1);
+  msg = error_of([&] { post::read_vtu(a, {"damage", "velocity"}); });
+  EXPECT_NE(msg.find("no point array 'velocity' (it has: displacement, damage, block, id, flag)"),
+            std::string::npos)
+      << msg;
+  msg = error_of([&] { post::read_vtu(a).doubles("velocity"); });
+  EXPECT_NE(msg.find(a.string() + ": no point array 'velocity'"), std::string::npos) << msg;
+  msg = error_of([&] { post::read_vtu(a).integers("damage"); });
+  EXPECT_NE(msg.find("'damage' is Float64, expected an integer array"), std::string::npos) << msg;
+}
