@@ -7,6 +7,7 @@ add_executable(peridot_tests
   unit/test_pmb_kernel.cpp
   unit/test_geometry_2d.cpp
   unit/test_frames.cpp
+  unit/test_cracks.cpp
   physics/test_pmb.cpp
   physics/test_waves.cpp
   physics/test_energy.cpp

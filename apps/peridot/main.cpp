@@ -1,4 +1,4 @@
-// peridot: the command line. run, check; --help, --version.
+// peridot: the command line. run, check, post; --help, --version.
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
@@ -7,6 +7,7 @@
 #include "peridot/core/error.hpp"
 #include "peridot/run/simulation.hpp"
 #include "peridot/version.hpp"
+#include "post_commands.hpp"
 
 namespace {
 void on_signal(int) {
@@ -33,6 +34,12 @@ int main(int argc, char** argv) {
   check->add_option("deck", deck, "Input deck (YAML)")->required();
   check->add_option("-t,--threads", opts.threads, "OpenMP threads")->check(CLI::PositiveNumber);
 
+  // post: measurements of a run's output, one subcommand each (post_*.cpp).
+  auto* post = app.add_subcommand("post", "Measure a run's output");
+  post->require_subcommand(1);
+  std::function<int()> post_action;
+  peridot::cli::add_post_cracks(*post, post_action);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -43,6 +50,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*check) return peridot::check_deck(deck, opts);
+    if (*post) return post_action();
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     return peridot::run_deck(deck, opts);

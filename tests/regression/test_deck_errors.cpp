@@ -584,3 +584,37 @@ TEST_F(DeckCommandLine, MissingDeckArgument) {
 }
 
 }  // namespace
+
+// `peridot post cracks`: bad folders and options are input errors (exit 2) that say what was
+// expected.
+TEST_F(DeckCommandLine, PostCracksErrors) {
+  Result r = run_peridot({"post", "cracks", (dir_ / "no-such-run").string()}, dir_);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("no-such-run' does not exist: expected the output folder"),
+            std::string::npos)
+      << r.err;
+  fs::create_directories(dir_ / "run");
+  r = run_peridot({"post", "cracks", (dir_ / "run").string()}, dir_);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("fields.pvd' does not exist"), std::string::npos) << r.err;
+  std::ofstream(dir_ / "run" / "fields.pvd")
+      << "<VTKFile type=\"Collection\"><Collection>\n"
+         "<DataSet timestep=\"0\" file=\"fields/step_0.vtu\"/></Collection></VTKFile>\n";
+  r = run_peridot({"post", "cracks", (dir_ / "run").string()}, dir_);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot open '" + (dir_ / "run" / "fields/step_0.vtu").string()),
+            std::string::npos)
+      << r.err;
+  r = run_peridot({"post", "cracks", (dir_ / "run").string(), "--frames", "3"}, dir_);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("--frames '3': frame 3 does not exist"), std::string::npos) << r.err;
+  r = run_peridot({"post", "cracks", (dir_ / "run").string(), "--seed", "1,x"}, dir_);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("--seed '1,x': 'x' is not a number"), std::string::npos) << r.err;
+  r = run_peridot({"post"}, dir_);
+  EXPECT_EQ(r.status, 2) << r.err;
+  r = run_peridot({"post", "cracks", "--help"}, dir_);
+  EXPECT_EQ(r.status, 0) << r.err;
+  for (const char* s : {"--threshold", "--direction", "--seed", "--frames", "--output"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s << " missing from:\n" << r.out;
+}

@@ -109,12 +109,17 @@ std::size_t size_of(ScalarType t) {
 }  // namespace
 
 std::vector<FrameEntry> read_pvd(const fs::path& path) {
+  if (!fs::exists(path))
+    throw InputError(
+        fmt::format("'{}' does not exist: expected the output folder of `peridot "
+                    "run` (holding fields.pvd) or a .pvd file",
+                    path.string()));
   const fs::path pvd = fs::is_directory(path) ? path / "fields.pvd" : path;
   if (!fs::exists(pvd))
     throw InputError(fmt::format(
         "'{}' does not exist: expected the fields.pvd index that `peridot run` writes in its "
-        "output folder (is '{}' one, and did it write fields?)",
-        pvd.string(), path.string()));
+        "output folder (did the run write fields?)",
+        pvd.string()));
   const std::string text = read_all(pvd, "the frame index");
   const auto tags = parse_tags(pvd, text.data(), text.size(), true);
   if (tags.empty() || tags[0].name != "VTKFile" || attr_or(tags[0], "type", "") != "Collection")

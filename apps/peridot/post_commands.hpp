@@ -1,0 +1,11 @@
+#pragma once
+// `peridot post ...`: each subcommand registers itself on the `post` command and, when it is
+// the one given, sets `action` to the function that runs it (exit status 0, or an exception).
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace peridot::cli {
+
+void add_post_cracks(CLI::App& post, std::function<int()>& action);
+
+}  // namespace peridot::cli
