@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "../support.hpp"
+#include "peridot/post/cracks.hpp"
 
 using namespace peridot;
 
@@ -164,4 +165,140 @@ TEST(FractureExamples, RockFlawsCoalesceUnderTension) {
     if (std::abs(m.x[3 * i + 1]) > 0.047) {
       ASSERT_EQ(damage[i], 0.0) << "a grip is damaged";
     }
+}
+
+namespace {
+
+// Runs a problem to its end, keeping the damage every `every` steps (and at the end).
+struct Frames {
+  std::vector<std::vector<double>> damage;
+  std::vector<double> times;
+};
+Frames run_with_frames(Problem& prob, long every) {
+  Frames fr;
+  auto solver = test::explicit_solver(prob);
+  solver.initialize(false);
+  std::vector<double> d;
+  compute_damage(prob.model, d);
+  fr.damage.push_back(d);
+  fr.times.push_back(0);
+  for (long s = 1; s <= prob.steps; ++s) {
+    solver.step(false);
+    if (s % every == 0 || s == prob.steps) {
+      compute_damage(prob.model, d);
+      fr.damage.push_back(d);
+      fr.times.push_back(solver.time());
+    }
+  }
+  return fr;
+}
+
+// Rayleigh wave speed over the shear speed for a shear / longitudinal speed ratio k: the root
+// in (0, 1) of (2 - x^2)^2 = 4 sqrt(1 - k^2 x^2) sqrt(1 - x^2).
+double rayleigh_ratio(double k) {
+  auto f = [k](double x) {
+    return (2 - x * x) * (2 - x * x) - 4 * std::sqrt(1 - k * k * x * x) * std::sqrt(1 - x * x);
+  };
+  double lo = 0.5, hi = 1.0;  // f(lo) < 0 < f(hi) for 0 <= nu < 1/2
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (f(mid) < 0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+// The glass plate at a 0.5 mm spacing (delta = 1.5 mm; the example: 0.25 mm, 1 mm): the crack
+// runs from the pre-crack tip, stays below the Rayleigh speed of the model (plane stress,
+// nu = 1/3), branches, and the two branches are mirror images about the pre-crack line within
+// 2 spacings.
+TEST(FractureExamples, GlassCrackBranchesBelowTheRayleighSpeed) {
+  std::string deck = example_deck("glass-branching/glass-2d.yaml");
+  deck = edit(deck, "spacing: 0.25e-3", "spacing: 0.5e-3");
+  deck = edit(deck, "horizon_factor: 4.015", "horizon_factor: 3.015");
+  auto prob = test::problem_from_yaml(deck);
+  const Frames fr = run_with_frames(*prob, 10);
+  post::CrackOptions opt;
+  opt.seeds = {{0.05, 0, 0}};
+  opt.spacing = 0.5e-3;
+  opt.horizon = 3.015 * 0.5e-3;
+  const post::CrackHistory h = post::analyze_cracks(prob->model.x, fr.damage, fr.times, opt);
+  ASSERT_FALSE(h.frames.empty());
+  EXPECT_GE(h.events.size(), 1u) << "the crack did not branch";
+  const double E = 72e9, rho = 2440, nu = 1.0 / 3.0;
+  const double cs = std::sqrt(E / (2 * (1 + nu) * rho)), cl = std::sqrt(E / ((1 - nu * nu) * rho));
+  const double cr = cs * rayleigh_ratio(cs / cl);
+  EXPECT_NEAR(cr, 3058, 5);  // plane stress nu = 1/3: c_R = 0.9194 c_s
+  double fastest = 0;
+  for (const auto& f : h.frames)
+    for (const auto& t : f.tips) fastest = std::max(fastest, t.speed);
+  EXPECT_LT(fastest, cr);
+  EXPECT_GT(fastest, 0.3 * cr) << "the crack hardly ran";
+  // The last frame's tips: a mirror pair about y = 0.
+  const auto& tips = h.frames.back().tips;
+  ASSERT_GE(tips.size(), 2u);
+  const post::Tip* up = nullptr;
+  const post::Tip* down = nullptr;
+  for (const auto& t : tips) {
+    if (t.position.y > 0 && (!up || t.position.x > up->position.x)) up = &t;
+    if (t.position.y < 0 && (!down || t.position.x > down->position.x)) down = &t;
+  }
+  ASSERT_TRUE(up && down) << "no branch on each side of the pre-crack line";
+  EXPECT_LE(std::abs(up->position.x - down->position.x), 2 * 0.5e-3);
+  EXPECT_LE(std::abs(up->position.y + down->position.y), 2 * 0.5e-3);
+  EXPECT_GT(up->position.y, 5e-3) << "the branches did not spread";
+  std::printf(
+      "glass (reduced): %zu branching events, fastest tip %.0f m/s = %.2f c_R, tips (%.1f, "
+      "%.1f) and (%.1f, %.1f) mm\n",
+      h.events.size(), fastest, fastest / cr, up->position.x * 1e3, up->position.y * 1e3,
+      down->position.x * 1e3, down->position.y * 1e3);
+}
+
+// The Kalthoff-Winkler plate, 2D plane stress at a 1 mm spacing: from each notch tip a crack
+// leaves at 55-80 degrees to the notch (the least-squares line of its path, measured by the
+// crack extraction), symmetric about the centre line; and the run is bitwise the same on 1 and
+// 2 threads.
+TEST(FractureExamples, KalthoffWinklerCracksLeaveTheNotchTipsSteeply) {
+  const std::string deck = example_deck("kalthoff-winkler/kalthoff-winkler-2d.yaml");
+  const int threads = omp_get_max_threads();
+  std::vector<double> u1;
+  std::vector<std::uint8_t> intact1;
+  Frames fr;
+  std::unique_ptr<Problem> prob;
+  for (int t : {1, 2}) {
+    omp_set_num_threads(t);
+    prob = test::problem_from_yaml(deck);
+    fr = run_with_frames(*prob, 50);
+    if (t == 1) {
+      u1 = prob->model.u;
+      intact1 = prob->model.intact;
+    }
+  }
+  omp_set_num_threads(threads);
+  EXPECT_TRUE(prob->model.u == u1) << "displacements differ between 1 and 2 threads";
+  EXPECT_TRUE(prob->model.intact == intact1) << "bond states differ between 1 and 2 threads";
+
+  post::CrackOptions opt;
+  opt.seeds = {{0.05, 0.025, 0}, {0.05, 0.075, 0}};
+  opt.spacing = 1e-3;
+  opt.horizon = 3.015e-3;
+  const post::CrackHistory h = post::analyze_cracks(prob->model.x, fr.damage, fr.times, opt);
+  ASSERT_FALSE(h.frames.empty());
+  double angle[2] = {-1, -1}, length[2] = {0, 0};
+  for (const auto& b : h.frames.back().branches) {
+    if (b.parent != -1 || b.seed > 1 || b.length < length[b.seed]) continue;
+    length[b.seed] = b.length;
+    angle[b.seed] = std::min(b.angle_deg, 180 - b.angle_deg);
+  }
+  for (int s = 0; s < 2; ++s) {
+    EXPECT_GT(length[s], 0.015) << "no crack from notch tip " << s;
+    EXPECT_GE(angle[s], 55.0) << "notch tip " << s;
+    EXPECT_LE(angle[s], 80.0) << "notch tip " << s;
+  }
+  EXPECT_NEAR(angle[0], angle[1], 1.0);
+  std::printf(
+      "Kalthoff-Winkler 2D 1 mm: crack angles to the notch %.1f and %.1f degrees, lengths "
+      "%.1f and %.1f mm\n",
+      angle[0], angle[1], length[0] * 1e3, length[1] * 1e3);
 }
