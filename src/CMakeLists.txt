@@ -18,6 +18,8 @@ add_library(peridot_core
   peridot/loading/loads.cpp
   peridot/config/reader.cpp
   peridot/config/deck.cpp
+  peridot/contact/contact.cpp
+  peridot/rigid/rigid.cpp
   peridot/problem/problem.cpp
   peridot/solver/explicit.cpp
   peridot/output/vtu.cpp

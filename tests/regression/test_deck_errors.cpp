@@ -507,7 +507,9 @@ TEST_F(DeckCommandLine, RunGoodDeckWritesItsOutputs) {
   EXPECT_EQ(
       history.rfind("step,time,kinetic_energy,strain_energy,dissipated_energy,external_work,"
                     "broken_bonds,left_force_x,left_force_y,left_force_z,left_disp_x,left_disp_y,"
-                    "left_disp_z\n",
+                    "left_disp_z,plate_com_position_x,plate_com_position_y,plate_com_position_z,"
+                    "plate_com_velocity_x,plate_com_velocity_y,plate_com_velocity_z,"
+                    "plate_com_acceleration_x,plate_com_acceleration_y,plate_com_acceleration_z\n",
                     0),
       0u)
       << history;
@@ -584,3 +586,93 @@ TEST_F(DeckCommandLine, MissingDeckArgument) {
 }
 
 }  // namespace
+
+// --- contact, walls, indenters, rigid blocks ---------------------------------------------------
+
+namespace {
+const std::string kTwoBlocks = replaced(kGood, "materials:\n", R"(  - name: ball
+    material: steel
+    shape: {sphere: {center: [0.005, 0.005, 0.01], radius: 0.002}}
+materials:
+)");
+}  // namespace
+
+TEST_F(DeckErrors, ContactUnknownKey) {
+  const std::string text =
+      replaced(kTwoBlocks, "solver:", "contact: {radius: 1.0e-3, spring_constnat: 1.0e9}\nsolver:");
+  expect_deck_error(text, line_of(text, "contact:"), "contact.spring_constnat",
+                    {"unknown key", "did you mean 'spring_constant'"});
+}
+
+TEST_F(DeckErrors, ContactSearchRadiusBelowContactRadius) {
+  const std::string text =
+      replaced(kTwoBlocks, "solver:",
+               "contact: {radius: 1.0e-3, spring_constant: 1.0e9, search_radius: 5.0e-4}\nsolver:");
+  expect_deck_error(text, line_of(text, "contact:"), "contact.search_radius",
+                    {"larger than the contact radius"});
+}
+
+TEST_F(DeckErrors, ContactUnknownForm) {
+  const std::string text = replaced(
+      kTwoBlocks,
+      "solver:", "contact: {form: peridgm, radius: 1.0e-3, spring_constant: 1.0e9}\nsolver:");
+  expect_deck_error(text, line_of(text, "contact:"), "contact.form",
+                    {"expected 'peridigm' or 'pmb'", "did you mean 'peridigm'"});
+}
+
+TEST_F(DeckErrors, ContactPairNamesUnknownBlock) {
+  const std::string text = replaced(
+      kTwoBlocks, "solver:",
+      "contact:\n  radius: 1.0e-3\n  spring_constant: 1.0e9\n  pairs: [[plate, bal]]\nsolver:");
+  expect_deck_error(text, line_of(text, "pairs:"), "contact.pairs",
+                    {"no block named 'bal'", "did you mean 'ball'"});
+}
+
+TEST_F(DeckErrors, ContactPairIsNotAPair) {
+  const std::string text =
+      replaced(kTwoBlocks, "solver:",
+               "contact:\n  radius: 1.0e-3\n  spring_constant: 1.0e9\n  pairs: [[plate]]\nsolver:");
+  expect_deck_error(text, line_of(text, "pairs:"), "contact.pairs", {"expected two block names"});
+}
+
+TEST_F(DeckErrors, WallWithZeroNormal) {
+  const std::string text = replaced(
+      kTwoBlocks, "solver:",
+      "walls:\n  - {name: floor, point: [0, 0, 0], normal: [0, 0, 0], stiffness: 1.0e15}\nsolver:");
+  expect_deck_error(text, line_of(text, "name: floor"), "walls[0].normal", {"zero vector"});
+}
+
+TEST_F(DeckErrors, WallPositionDependsOnSpace) {
+  const std::string text = replaced(
+      kTwoBlocks, "solver:",
+      "walls:\n  - {name: floor, point: [0, 0, \"x\"], normal: [0, 0, 1], stiffness: 1.0e15}\n"
+      "solver:");
+  expect_deck_error(text, line_of(text, "name: floor"), "walls[0].point", {"depends on t only"});
+}
+
+TEST_F(DeckErrors, IndenterMissingRadius) {
+  const std::string text = replaced(
+      kTwoBlocks, "solver:",
+      "indenters:\n  - {name: tip, center: [0, 0, \"0.01 - t\"], stiffness: 1.0e15}\nsolver:");
+  expect_deck_error(text, line_of(text, "name: tip"), "indenters[0].radius", {"required"});
+}
+
+TEST_F(DeckErrors, IndenterNameClashesWithNodeSet) {
+  const std::string text = replaced(kTwoBlocks, "solver:",
+                                    "indenters:\n  - {name: left, center: [0, 0, 1], radius: "
+                                    "1.0e-3, stiffness: 1.0e15}\nsolver:");
+  expect_deck_error(text, line_of(text, "name: left"), "indenters[0].name", {"already used"});
+}
+
+TEST_F(DeckErrors, RigidIsNotABool) {
+  const std::string text = replaced(kTwoBlocks, "    material: steel\n    shape: {sphere",
+                                    "    material: steel\n    rigid: maybe\n    shape: {sphere");
+  expect_deck_error(text, line_of(text, "rigid: maybe"), "blocks[1].rigid", {"true or false"});
+}
+
+TEST_F(DeckErrors, RigidBlockWithPrescribedVelocity) {
+  std::string text = replaced(kGood, "    material: steel\n    shape: {box",
+                              "    material: steel\n    rigid: true\n    shape: {box");
+  expect_deck_error(text, line_of(text, "velocity: {x:"), "boundary_conditions[0].velocity",
+                    {"rigid", "prescribed velocity"});
+}

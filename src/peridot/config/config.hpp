@@ -40,6 +40,7 @@ struct Block {
   long node_file_block = -1;             // keep only this block column of the file; -1: all
   double spacing = 0;                    // resolved (block override or global)
   double horizon = 0;                    // resolved
+  bool rigid = false;                    // moves as one rigid body
   SourceLoc loc;
 };
 
@@ -92,6 +93,28 @@ struct Output {
   long history_every = 10;
 };
 
+// Short-range contact between nodes (docs/input-reference.md, `contact`).
+struct Contact {
+  bool enabled = false;
+  bool pmb_form = false;  // LAMMPS PMB short-range form; else Peridigm's
+  double radius = 0, spring_constant = 0, search_radius = 0;
+  std::optional<double> horizon;
+  long search_every = 10;
+  std::vector<std::array<std::string, 2>> pairs;  // resolved: every pair of distinct blocks
+  SourceLoc loc;
+};
+
+// A rigid plane (`walls`) or sphere indenter (`indenters`).
+struct Surface {
+  bool sphere = false;
+  std::string name;
+  std::array<std::string, 3> position;  // expressions of t: the plane's point, sphere's centre
+  Vec3 normal;                          // plane: unit normal out of the solid
+  double radius = 0, stiffness = 0;
+  std::vector<std::string> blocks;  // empty: every block
+  SourceLoc loc;
+};
+
 struct Config {
   std::string file;                // the deck's path as given
   std::filesystem::path base_dir;  // its folder: relative paths in the deck resolve here
@@ -104,6 +127,8 @@ struct Config {
   std::vector<BoundaryCondition> boundary_conditions;
   Solver solver;
   Output output;
+  Contact contact;
+  std::vector<Surface> surfaces;
   std::string resolved_yaml;  // the deck with every default filled in
 
   const MaterialParams& material(const std::string& name) const;

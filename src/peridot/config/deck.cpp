@@ -343,6 +343,118 @@ YAML::Node sequence_at(const MapReader& top, const std::string& key) {
   return v;
 }
 
+// contact, walls, indenters (after blocks: they name blocks).
+void parse_contact_and_surfaces(const MapReader& top, Config& c) {
+  const auto blocks = names_of(c.blocks);
+  auto check_block = [&](const MapReader& r, const std::string& key, const std::string& name) {
+    if (std::find(blocks.begin(), blocks.end(), name) == blocks.end())
+      r.fail(key, fmt::format("no block named '{}'{}", name, did_you_mean(name, blocks)));
+  };
+  if (top.has("contact")) {
+    MapReader r = top.map("contact", {"form", "radius", "spring_constant", "search_radius",
+                                      "search_every", "horizon", "pairs"});
+    Contact& k = c.contact;
+    k.enabled = true;
+    k.loc = r.loc();
+    const std::string form = r.string("form", "peridigm");
+    if (form != "peridigm" && form != "pmb")
+      r.fail("form", fmt::format("expected 'peridigm' or 'pmb', got '{}'{}", form,
+                                 did_you_mean(form, {"peridigm", "pmb"})));
+    k.pmb_form = form == "pmb";
+    k.radius = r.positive("radius");
+    k.spring_constant = r.positive("spring_constant");
+    k.search_radius = r.positive("search_radius", 1.5 * k.radius);
+    if (!(k.search_radius > k.radius))
+      r.fail("search_radius", fmt::format("expected a search radius larger than the contact "
+                                          "radius ({}), got {}",
+                                          k.radius, k.search_radius));
+    k.search_every = r.integer("search_every", 10, 1);
+    k.horizon = r.optional_positive("horizon");
+    YAML::Node rec(YAML::NodeType::Sequence);
+    if (r.has("pairs")) {
+      const YAML::Node p = r.node()["pairs"];
+      if (!p.IsSequence() || p.size() == 0)
+        r.fail("pairs", "expected a list of block pairs [[a, b], ...]");
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        if (!p[i].IsSequence() || p[i].size() != 2 || !p[i][0].IsScalar() || !p[i][1].IsScalar())
+          throw InputError(location_of(p[i], r.file(), r.key_path("pairs")),
+                           fmt::format("pair {}: expected two block names [a, b]", i));
+        k.pairs.push_back({p[i][0].Scalar(), p[i][1].Scalar()});
+        for (const auto& name : k.pairs.back())
+          if (std::find(blocks.begin(), blocks.end(), name) == blocks.end())
+            throw InputError(
+                location_of(p[i], r.file(), r.key_path("pairs")),
+                fmt::format("pair {}: no block named '{}'{}", i, name, did_you_mean(name, blocks)));
+        for (const auto& b : c.blocks)
+          if (b.rigid && k.pairs.back()[0] == b.name && k.pairs.back()[1] == b.name)
+            throw InputError(
+                location_of(p[i], r.file(), r.key_path("pairs")),
+                fmt::format("pair {}: block '{}' is rigid and has no self-contact", i, b.name));
+      }
+    } else {
+      for (std::size_t a = 0; a < c.blocks.size(); ++a)
+        for (std::size_t b = a + 1; b < c.blocks.size(); ++b)
+          k.pairs.push_back({c.blocks[a].name, c.blocks[b].name});
+    }
+    for (const auto& p : k.pairs) {
+      YAML::Node q(YAML::NodeType::Sequence);
+      q.SetStyle(YAML::EmitterStyle::Flow);
+      q.push_back(p[0]);
+      q.push_back(p[1]);
+      rec.push_back(q);
+    }
+    r.record("pairs", rec);
+  }
+  std::set<std::string> taken;
+  for (const auto& b : c.blocks) taken.insert(b.name);
+  for (const auto& n : c.node_sets) taken.insert(n.name);
+  for (const char* key : {"walls", "indenters"}) {
+    const bool sphere = std::string(key) == "indenters";
+    const YAML::Node list = sequence_at(top, key);
+    YAML::Node seq(YAML::NodeType::Sequence);
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      YAML::Node o(YAML::NodeType::Map);
+      MapReader r(list[i], fmt::format("{}[{}]", key, i), top.file(), o,
+                  sphere
+                      ? std::vector<std::string>{"name", "center", "radius", "stiffness", "blocks"}
+                      : std::vector<std::string>{"name", "point", "normal", "stiffness", "blocks"});
+      Surface sf;
+      sf.sphere = sphere;
+      sf.loc = r.loc();
+      sf.name = r.string("name");
+      if (!taken.insert(sf.name).second)
+        r.fail("name", fmt::format("the name '{}' is already used by a block, node set, wall or "
+                                   "indenter (history columns are named after it)",
+                                   sf.name));
+      const std::string pos = sphere ? "center" : "point";
+      if (!r.has(pos)) r.fail(pos, "required key is missing (expected [x, y, z] expressions of t)");
+      sf.position = expression_list(r, pos, c.discretization.dimension);
+      for (const auto& e : sf.position)
+        if (Expression(e).uses_space())
+          r.fail(pos, fmt::format("'{}': a surface's position depends on t only", e));
+      if (sphere) {
+        sf.radius = r.positive("radius");
+      } else {
+        const Vec3 n = r.vec3("normal", c.discretization.dimension);
+        if (norm(n) == 0) r.fail("normal", "the normal must not be the zero vector");
+        sf.normal = (1.0 / norm(n)) * n;
+      }
+      sf.stiffness = r.positive("stiffness");
+      if (r.has("blocks")) {
+        const YAML::Node b = r.node()["blocks"];
+        if (!b.IsSequence() || b.size() == 0) r.fail("blocks", "expected a list of block names");
+        for (const auto& x : b) {
+          check_block(r, "blocks", x.Scalar());
+          sf.blocks.push_back(x.Scalar());
+        }
+        r.record("blocks", b);
+      }
+      c.surfaces.push_back(std::move(sf));
+      seq.push_back(o);
+    }
+    if (list.size()) top.record(key, seq);
+  }
+}
 }  // namespace
 
 const MaterialParams& Config::material(const std::string& name) const {
@@ -380,7 +492,8 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
   const std::string* file = &c.file;
   MapReader top(root, "", file, out,
                 {"title", "discretization", "blocks", "materials", "precracks", "node_sets",
-                 "initial_conditions", "boundary_conditions", "solver", "output"});
+                 "initial_conditions", "boundary_conditions", "solver", "output", "contact",
+                 "walls", "indenters"});
   if (top.has("title")) top.string("title");
 
   // discretization
@@ -500,7 +613,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
     for (std::size_t i = 0; i < blocks.size(); ++i) {
       YAML::Node o(YAML::NodeType::Map);
       MapReader b(blocks[i], fmt::format("blocks[{}]", i), file, o,
-                  {"name", "material", "shape", "nodes", "spacing", "horizon"});
+                  {"name", "material", "shape", "nodes", "spacing", "horizon", "rigid"});
       Block blk;
       blk.loc = b.loc();
       blk.name = b.string("name");
@@ -532,6 +645,10 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       const double h = c.discretization.horizon ? *c.discretization.horizon
                                                 : c.discretization.horizon_factor * blk.spacing;
       blk.horizon = b.positive("horizon", h);
+      if (b.has("rigid") && (!b.value("rigid").IsScalar() ||
+                             !YAML::convert<bool>::decode(b.value("rigid"), blk.rigid)))
+        b.fail("rigid", "expected true or false");
+      b.record("rigid", YAML::Node(blk.rigid));
       c.blocks.push_back(std::move(blk));
       seq.push_back(o);
     }
@@ -709,6 +826,14 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
                        "final_time, time_step and steps together over-determine the "
                        "run: give two of them at most");
   }
+
+  parse_contact_and_surfaces(top, c);
+  for (const auto& bc : c.boundary_conditions)
+    for (const auto& b : c.blocks)
+      if (b.rigid && bc.target.block == b.name && bc.kind != BoundaryCondition::Kind::BodyForce)
+        throw InputError(bc.loc, fmt::format("block '{}' is rigid: it takes body forces but no "
+                                             "prescribed velocity, displacement or temperature",
+                                             b.name));
 
   // output
   {

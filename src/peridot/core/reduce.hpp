@@ -13,7 +13,7 @@ template <class F>
 double deterministic_sum(std::size_t n, F&& term) {
   const std::size_t chunks = (n + kReduceChunk - 1) / kReduceChunk;
   std::vector<double> partial(chunks, 0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (chunks > 1)
   for (std::size_t c = 0; c < chunks; ++c) {
     const std::size_t end = (c + 1) * kReduceChunk < n ? (c + 1) * kReduceChunk : n;
     double s = 0.0;

@@ -20,8 +20,17 @@ void Problem::compute_forces(bool energy, const std::vector<double>* body_force)
   // Between passes every node's state (dilatation) is complete: the ghost-exchange point.
   for (int pass = 0; pass < passes; ++pass)
     for (std::size_t b = 0; b < model.blocks.size(); ++b)
-      if (pass < materials[b]->passes())
+      if (pass < materials[b]->passes() && !is_rigid(b))
         materials[b]->compute_forces(model, model.blocks[b], pairs, energy, pass);
+  for (std::size_t b = 0; b < model.blocks.size(); ++b)
+    if (is_rigid(b)) {
+      const BlockInfo& blk = model.blocks[b];
+      std::fill(model.f.begin() + static_cast<std::ptrdiff_t>(3 * blk.begin),
+                model.f.begin() + static_cast<std::ptrdiff_t>(3 * blk.end), 0.0);
+      std::fill(model.strain_energy_density.begin() + static_cast<std::ptrdiff_t>(blk.begin),
+                model.strain_energy_density.begin() + static_cast<std::ptrdiff_t>(blk.end), 0.0);
+    }
+  if (contact) contact->add_forces(model, energy);
   if (body_force && !body_force->empty()) {
     const double* bf = body_force->data();
     double* f = model.f.data();
@@ -259,6 +268,83 @@ void compute_weighted_volumes(Model& m, const std::vector<std::unique_ptr<Materi
 
 }  // namespace
 
+bool Problem::is_rigid(std::size_t b) const {
+  return b < rigid_block.size() && rigid_block[b];
+}
+
+namespace {
+// Contact, surfaces and rigid blocks (after node sets and conditions).
+void build_contact(Problem& prob, const config::Config& cfg) {
+  Model& m = prob.model;
+  std::vector<std::size_t> rigid;
+  prob.rigid_block.assign(cfg.blocks.size(), 0);
+  for (std::size_t b = 0; b < cfg.blocks.size(); ++b)
+    if (cfg.blocks[b].rigid) {
+      rigid.push_back(b);
+      prob.rigid_block[b] = 1;
+      const BlockInfo& blk = m.blocks[b];
+      for (std::size_t i = blk.begin; i < blk.end; ++i)
+        for (std::uint64_t k = m.families.offset[i]; k < m.families.offset[i + 1]; ++k)
+          if (m.block[m.families.neighbor[k]] != b)
+            throw InputError(cfg.blocks[b].loc,
+                             fmt::format("rigid block '{}' is bonded to block '{}': keep rigid "
+                                         "blocks more than a horizon away from other blocks",
+                                         blk.name, m.blocks[m.block[m.families.neighbor[k]]].name));
+      if (blk.size() < 3)
+        throw InputError(cfg.blocks[b].loc, "a rigid block needs at least 3 nodes");
+    }
+  for (const auto& dof : prob.loads.dofs)
+    if (prob.rigid_block[m.block[dof.node]]) {
+      const config::BoundaryCondition* where = nullptr;
+      for (const auto& bc : cfg.boundary_conditions)
+        if (bc.kind == config::BoundaryCondition::Kind::Velocity ||
+            bc.kind == config::BoundaryCondition::Kind::Displacement)
+          where = &bc;
+      throw InputError(where ? where->loc : cfg.blocks[m.block[dof.node]].loc,
+                       fmt::format("a prescribed velocity or displacement acts on rigid block "
+                                   "'{}': rigid blocks move only by the forces on them",
+                                   m.blocks[m.block[dof.node]].name));
+    }
+  if (!rigid.empty()) {
+    prob.rigid = std::make_unique<rigid::RigidBodies>(rigid);
+    try {
+      prob.rigid->initialize(m);  // checks the inertia; the solver initialises again
+    } catch (const std::invalid_argument& e) {
+      throw InputError(cfg.blocks[rigid.front()].loc, e.what());
+    }
+  }
+  std::optional<contact::Settings> settings;
+  if (cfg.contact.enabled) {
+    contact::Settings s;
+    s.form =
+        cfg.contact.pmb_form ? contact::Settings::Form::Pmb : contact::Settings::Form::Peridigm;
+    s.radius = cfg.contact.radius;
+    s.spring_constant = cfg.contact.spring_constant;
+    s.search_radius = cfg.contact.search_radius;
+    s.horizon = cfg.contact.horizon;
+    s.search_every = cfg.contact.search_every;
+    for (const auto& p : cfg.contact.pairs)
+      s.pairs.push_back({block_index(cfg, p[0]), block_index(cfg, p[1])});
+    settings = s;
+  }
+  std::vector<contact::Surface> surfaces;
+  for (const auto& sc : cfg.surfaces) {
+    contact::Surface sf;
+    sf.kind = sc.sphere ? contact::Surface::Kind::Sphere : contact::Surface::Kind::Plane;
+    sf.name = sc.name;
+    for (const auto& e : sc.position) sf.position.emplace_back(e);
+    sf.normal = sc.normal;
+    sf.radius = sc.radius;
+    sf.stiffness = sc.stiffness;
+    sf.acts_on.assign(cfg.blocks.size(), sc.blocks.empty() ? 1 : 0);
+    for (const auto& b : sc.blocks) sf.acts_on[block_index(cfg, b)] = 1;
+    surfaces.push_back(std::move(sf));
+  }
+  if (settings || !surfaces.empty())
+    prob.contact = std::make_unique<contact::Contact>(m, settings, std::move(surfaces));
+}
+}  // namespace
+
 std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   auto prob = std::make_unique<Problem>();
   Model& m = prob->model;
@@ -448,6 +534,8 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
     L.finalize(m);
     if (!L.temperature.empty()) L.temperature_change(m, 0.0, m.temperature_change);
   }
+
+  build_contact(*prob, cfg);
 
   // 9. Time step and step count.
   prob->stable_time_step = stable_time_step(m, prob->pairs);

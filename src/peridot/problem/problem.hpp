@@ -7,9 +7,11 @@
 #include <vector>
 
 #include "peridot/config/config.hpp"
+#include "peridot/contact/contact.hpp"
 #include "peridot/loading/loads.hpp"
 #include "peridot/material/material.hpp"
 #include "peridot/model/model.hpp"
+#include "peridot/rigid/rigid.hpp"
 
 namespace peridot {
 
@@ -23,10 +25,22 @@ struct Problem {
   double time_step = 0;         // what the run uses
   long steps = 0;
   std::vector<std::string> warnings;
+  // Contact and rigid surfaces (null when the deck has none); rigid blocks (null when none).
+  std::unique_ptr<contact::Contact> contact;
+  std::unique_ptr<rigid::RigidBodies> rigid;
 
   // Internal force density of every node (materials), plus body forces at time t when given
-  // a body-force array b (added into m.f). energy: also fill strain_energy_density.
+  // a body-force array b (added into m.f), plus contact and surface forces. Rigid blocks take no
+  // material force. energy: also fill strain_energy_density (and the contact energy).
   void compute_forces(bool energy, const std::vector<double>* body_force);
+  std::vector<std::uint8_t> rigid_block;  // per block
+  bool is_rigid(std::size_t b) const;
+  std::vector<std::size_t> rigid_block_indices() const {
+    std::vector<std::size_t> out;
+    for (std::size_t b = 0; b < rigid_block.size(); ++b)
+      if (rigid_block[b]) out.push_back(b);
+    return out;
+  }
 };
 
 // Throws InputError for inputs that only show once the geometry exists (an empty block, a node

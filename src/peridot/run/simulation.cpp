@@ -104,6 +104,44 @@ void describe_model(Reporter& rep, const config::Config& cfg, const Problem& p) 
   for (const auto& w : p.warnings) rep.line("warning: " + w);
 }
 
+// History columns of contact and bodies: contact_energy (with contact or surfaces), per surface
+// the force the nodes exert on it, per block its centre-of-mass motion, per rigid block its
+// angular velocity and the resultant force on it.
+const char* const kXyz[] = {"x", "y", "z"};
+void append_motion_columns(std::vector<std::string>& cols, const Problem& p) {
+  if (p.contact) {
+    cols.push_back("contact_energy");
+    for (const auto& s : p.contact->surfaces())
+      for (const char* c : kXyz) cols.push_back(fmt::format("{}_force_{}", s.name, c));
+  }
+  for (const auto& b : p.model.blocks)
+    for (const char* q : {"position", "velocity", "acceleration"})
+      for (const char* c : kXyz) cols.push_back(fmt::format("{}_com_{}_{}", b.name, q, c));
+  if (p.rigid)
+    for (std::size_t b : p.rigid_block_indices())
+      for (const char* q : {"angular_velocity", "force"})
+        for (const char* c : kXyz)
+          cols.push_back(fmt::format("{}_{}_{}", p.model.blocks[b].name, q, c));
+}
+void append_motion_values(std::vector<double>& row, const Problem& p) {
+  if (p.contact) {
+    row.push_back(p.contact->energy());
+    for (const auto& s : p.contact->surfaces())
+      for (int c = 0; c < 3; ++c) row.push_back(s.force[c]);
+  }
+  for (const auto& b : p.model.blocks) {
+    const rigid::BlockMotion bm = rigid::block_motion(p.model, b);
+    for (const Vec3& q : {bm.position, bm.velocity, bm.acceleration})
+      for (int c = 0; c < 3; ++c) row.push_back(q[c]);
+  }
+  if (p.rigid)
+    for (const auto& body : p.rigid->bodies()) {
+      const Vec3 w = body.angular_velocity();
+      for (int c = 0; c < 3; ++c) row.push_back(w[c]);
+      for (int c = 0; c < 3; ++c) row.push_back(body.force[c]);
+    }
+}
+
 }  // namespace
 
 int check_deck(const std::string& deck_path, const RunOptions& opts) {
@@ -148,6 +186,7 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
   for (const auto& ns : prob->node_sets)
     for (const char* q : {"force", "disp"})
       for (const char* c : {"x", "y", "z"}) cols.push_back(fmt::format("{}_{}_{}", ns.name, q, c));
+  append_motion_columns(cols, *prob);
   output::HistoryWriter history(dir / "history.csv", cols);
   output::PvdWriter pvd(dir / "fields.pvd");
 
@@ -155,6 +194,7 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
       m, prob->loads,
       [&](bool energy, const std::vector<double>* b) { prob->compute_forces(energy, b); },
       prob->time_step);
+  solver.set_rigid(prob->rigid.get());
   const double setup_seconds = wall.seconds();
 
   const long steps = prob->steps;
@@ -189,13 +229,14 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
   };
 
   auto write_history = [&](long s) {
-    std::vector<double> row = {static_cast<double>(s),
-                               solver.time(),
-                               kinetic_energy(m),
-                               strain_energy(m),
-                               dissipated_energy(m),
-                               solver.external_work(),
-                               static_cast<double>(count_broken(m) - broken_at_start)};
+    std::vector<double> row = {
+        static_cast<double>(s),
+        solver.time(),
+        kinetic_energy(m),
+        strain_energy(m),
+        dissipated_energy(m),
+        solver.external_work() + (prob->contact ? prob->contact->surface_work() : 0.0),
+        static_cast<double>(count_broken(m) - broken_at_start)};
     for (const auto& ns : prob->node_sets) {
       double fsum[3] = {0, 0, 0}, usum[3] = {0, 0, 0};
       for (std::uint32_t i : ns.nodes)
@@ -206,6 +247,7 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
       for (int c = 0; c < 3; ++c) row.push_back(fsum[c]);
       for (int c = 0; c < 3; ++c) row.push_back(usum[c] / static_cast<double>(ns.nodes.size()));
     }
+    append_motion_values(row, *prob);
     history.row(row);
   };
 
@@ -274,6 +316,13 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
   j["bond_updates_per_second"] = rate;
   j["peak_memory_bytes"] = peak_memory_bytes();
   j["threads"] = threads;
+  if (prob->contact && prob->contact->node_contact()) {
+    const auto& st = prob->contact->stats();
+    j["contact_searches"] = st.searches;
+    j["contact_search_seconds"] = st.search_seconds;
+    j["contact_force_seconds"] = st.force_seconds;
+    j["contact_candidate_pairs"] = st.candidate_pairs;
+  }
   output::write_atomically(dir / "run.json", j.dump(2) + "\n");
 
   rep.log() << "\n# resolved deck (every default filled in)\n" << cfg.resolved_yaml << "\n";

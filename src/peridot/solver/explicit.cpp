@@ -56,7 +56,10 @@ void ExplicitSolver::initialize(bool energy) {
   loads_.body_force(m_, 0.0, body_);
   loads_.temperature_change(m_, 0.0, m_.temperature_change);
   m_.step_dt = 0;
+  m_.time = 0;
+  if (rigid_) rigid_->initialize(m_);
   forces_(energy, &body_);
+  if (rigid_) rigid_->kick(m_, 0.0);
 }
 
 void ExplicitSolver::step(bool energy) {
@@ -100,6 +103,7 @@ void ExplicitSolver::step(bool energy) {
   }
   time_ += dt;
   ++step_;
+  if (rigid_) rigid_->drift(m_, dt);
 
   if (body) {
     body_prev_.swap(body_);
@@ -107,6 +111,7 @@ void ExplicitSolver::step(bool energy) {
   }
   if (loads_.temperature_varies()) loads_.temperature_change(m_, time_, m_.temperature_change);
   m_.step_dt = dt;
+  m_.time = time_;
   forces_(energy, &body_);
 
 #pragma omp parallel for schedule(static)
@@ -114,6 +119,7 @@ void ExplicitSolver::step(bool energy) {
     const double inv = half / rho[i];
     for (int c = 0; c < 3; ++c) v[3 * i + c] += inv * f[3 * i + c];
   }
+  if (rigid_) rigid_->kick(m_, half);
 
   // Prescribed velocities at the end of the step; constraint work.
   internal_force_of_dofs(scratch_);

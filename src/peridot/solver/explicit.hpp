@@ -18,6 +18,7 @@
 
 #include "peridot/loading/loads.hpp"
 #include "peridot/model/model.hpp"
+#include "peridot/rigid/rigid.hpp"
 
 namespace peridot {
 
@@ -38,6 +39,8 @@ class ExplicitSolver {
   double dt() const { return dt_; }
   double external_work() const { return external_work_; }
   const std::vector<double>& body_force() const { return body_; }
+  // Rigid blocks: their nodes follow the bodies (set before initialize).
+  void set_rigid(rigid::RigidBodies* r) { rigid_ = r; }
 
  private:
   void internal_force_of_dofs(std::vector<double>& out) const;
@@ -51,6 +54,7 @@ class ExplicitSolver {
   // Per prescribed dof: state at the start of the step.
   std::vector<double> dof_u_, dof_v_, dof_fint_, dof_vhalf_, scratch_;
   std::vector<std::uint8_t> fixed_;  // 1 for prescribed dofs (only with body forces)
+  rigid::RigidBodies* rigid_ = nullptr;
 };
 
 // Kinetic energy sum 1/2 rho V |v|^2, and strain energy sum W V (deterministic sums).

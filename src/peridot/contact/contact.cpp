@@ -1,0 +1,339 @@
+#include "peridot/contact/contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "peridot/core/reduce.hpp"
+#include "peridot/core/timer.hpp"
+
+namespace peridot::contact {
+
+namespace {
+
+// A cell grid over the current positions of one block's nodes.
+struct BlockGrid {
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  double inv_cell = 1;
+  long n[3] = {1, 1, 1};
+  std::vector<std::uint32_t> start;  // ncells + 1
+  std::vector<std::uint32_t> nodes;  // node indices by cell
+  long cell_of(double x, int d) const {
+    const long c = static_cast<long>(std::floor((x - lo[d]) * inv_cell));
+    return std::clamp(c, 0L, n[d] - 1);
+  }
+  std::size_t index(long i, long j, long k) const {
+    return static_cast<std::size_t>((k * n[1] + j) * n[0] + i);
+  }
+};
+
+BlockGrid build_grid(const Model& m, const BlockInfo& b, double cell) {
+  BlockGrid g;
+  const std::size_t nn = b.size();
+  if (nn == 0) return g;
+  for (int d = 0; d < 3; ++d) g.lo[d] = g.hi[d] = m.x[3 * b.begin + d] + m.u[3 * b.begin + d];
+  for (std::size_t i = b.begin; i < b.end; ++i)
+    for (int d = 0; d < 3; ++d) {
+      const double y = m.x[3 * i + d] + m.u[3 * i + d];
+      g.lo[d] = std::min(g.lo[d], y);
+      g.hi[d] = std::max(g.hi[d], y);
+    }
+  // A block spread far (fragments) would need many empty cells: cells grow until their count
+  // is at most a few per node.
+  for (;;) {
+    g.inv_cell = 1.0 / cell;
+    double count = 1;
+    for (int d = 0; d < 3; ++d) {
+      g.n[d] = std::max(1L, static_cast<long>(std::floor((g.hi[d] - g.lo[d]) * g.inv_cell)) + 1);
+      count *= static_cast<double>(g.n[d]);
+    }
+    if (count <= 8.0 * static_cast<double>(nn) + 64) break;
+    cell *= 1.5;
+  }
+  const std::size_t ncells = static_cast<std::size_t>(g.n[0] * g.n[1] * g.n[2]);
+  g.start.assign(ncells + 1, 0);
+  std::vector<std::uint32_t> cell_of(nn);
+  for (std::size_t i = b.begin; i < b.end; ++i) {
+    const std::size_t c = g.index(g.cell_of(m.x[3 * i] + m.u[3 * i], 0),
+                                  g.cell_of(m.x[3 * i + 1] + m.u[3 * i + 1], 1),
+                                  g.cell_of(m.x[3 * i + 2] + m.u[3 * i + 2], 2));
+    cell_of[i - b.begin] = static_cast<std::uint32_t>(c);
+    ++g.start[c + 1];
+  }
+  for (std::size_t c = 0; c < ncells; ++c) g.start[c + 1] += g.start[c];
+  g.nodes.resize(nn);
+  std::vector<std::uint32_t> fill(g.start.begin(), g.start.end() - 1);
+  for (std::size_t i = b.begin; i < b.end; ++i)
+    g.nodes[fill[cell_of[i - b.begin]]++] = static_cast<std::uint32_t>(i);
+  return g;
+}
+
+// Position of bond i -> j in i's family (sorted), or kNoBond.
+std::uint64_t find_bond(const Model& m, std::size_t i, std::uint32_t j) {
+  const auto* b = m.families.neighbor.data() + m.families.offset[i];
+  const auto* e = m.families.neighbor.data() + m.families.offset[i + 1];
+  const auto* it = std::lower_bound(b, e, j);
+  if (it == e || *it != j) return kNoBond;
+  return static_cast<std::uint64_t>(it - m.families.neighbor.data());
+}
+
+}  // namespace
+
+Contact::Contact(const Model& m, std::optional<Settings> node_contact,
+                 std::vector<Surface> surfaces)
+    : settings_(std::move(node_contact)), surfaces_(std::move(surfaces)) {
+  nb_ = m.blocks.size();
+  if (settings_) {
+    const Settings& s = *settings_;
+    if (!(s.search_radius > s.radius) || !(s.radius > 0) || !(s.spring_constant > 0))
+      throw std::invalid_argument("contact: need 0 < radius < search_radius and k > 0");
+    active_.assign(nb_ * nb_, 0);
+    coef_.assign(nb_ * nb_, 0.0);
+    in_contact_.assign(nb_, 0);
+    for (const auto& p : s.pairs) {
+      active_[p[0] * nb_ + p[1]] = active_[p[1] * nb_ + p[0]] = 1;
+      in_contact_[p[0]] = in_contact_[p[1]] = 1;
+    }
+    for (std::size_t a = 0; a < nb_; ++a)
+      for (std::size_t b = 0; b < nb_; ++b) {
+        const double delta =
+            s.horizon ? *s.horizon : std::max(m.blocks[a].horizon, m.blocks[b].horizon);
+        const double factor = s.form == Settings::Form::Peridigm ? 9.0 : 15.0 * 18.0;
+        coef_[a * nb_ + b] = factor * s.spring_constant / (std::numbers::pi * std::pow(delta, 5));
+      }
+    off_.assign(m.num_nodes + 1, 0);
+  }
+  prev_at_.resize(surfaces_.size());
+  prev_force_.resize(surfaces_.size());
+}
+
+bool Contact::must_search(const Model& m) const {
+  const Settings& s = *settings_;
+  if (last_search_ < 0 || evaluations_ - last_search_ >= s.search_every) return true;
+  // Largest displacement per block since the search.
+  std::vector<double> moved(nb_, 0.0);
+  for (std::size_t b = 0; b < nb_; ++b) {
+    if (!in_contact_[b]) continue;
+    const BlockInfo& blk = m.blocks[b];
+    double mx = 0;
+#pragma omp parallel for reduction(max : mx) schedule(static)
+    for (std::size_t i = blk.begin; i < blk.end; ++i) {
+      double d2 = 0;
+      for (int c = 0; c < 3; ++c) {
+        const double d = m.x[3 * i + c] + m.u[3 * i + c] - y_search_[3 * i + c];
+        d2 += d * d;
+      }
+      mx = std::max(mx, d2);
+    }
+    moved[b] = std::sqrt(mx);
+  }
+  const double skin = s.search_radius - s.radius;
+  for (std::size_t a = 0; a < nb_; ++a)
+    for (std::size_t b = a; b < nb_; ++b)
+      if (active_[a * nb_ + b] && moved[a] + moved[b] >= skin) return true;
+  return false;
+}
+
+void Contact::search(const Model& m) {
+  const Settings& s = *settings_;
+  const double sr = s.search_radius, sr2 = sr * sr;
+  std::vector<BlockGrid> grids(nb_);
+  for (std::size_t b = 0; b < nb_; ++b)
+    if (in_contact_[b]) grids[b] = build_grid(m, m.blocks[b], sr);
+  const bool pmb = s.form == Settings::Form::Pmb;
+
+  auto visit = [&](std::size_t i, auto&& emit) {
+    const std::size_t a = m.block[i];
+    if (!in_contact_[a]) return;
+    const double y[3] = {m.x[3 * i] + m.u[3 * i], m.x[3 * i + 1] + m.u[3 * i + 1],
+                         m.x[3 * i + 2] + m.u[3 * i + 2]};
+    for (std::size_t b = 0; b < nb_; ++b) {
+      if (!active_[a * nb_ + b]) continue;
+      const BlockGrid& g = grids[b];
+      bool outside = false;
+      for (int d = 0; d < 3; ++d) outside |= y[d] < g.lo[d] - sr || y[d] > g.hi[d] + sr;
+      if (outside) continue;
+      const long ci = g.cell_of(y[0], 0), cj = g.cell_of(y[1], 1), ck = g.cell_of(y[2], 2);
+      for (long k = std::max(0L, ck - 1); k <= std::min(g.n[2] - 1, ck + 1); ++k)
+        for (long j = std::max(0L, cj - 1); j <= std::min(g.n[1] - 1, cj + 1); ++j)
+          for (long c = std::max(0L, ci - 1); c <= std::min(g.n[0] - 1, ci + 1); ++c) {
+            const std::size_t cell = g.index(c, j, k);
+            for (std::uint32_t q = g.start[cell]; q < g.start[cell + 1]; ++q) {
+              const std::uint32_t jn = g.nodes[q];
+              if (jn == i) continue;
+              double r2 = 0;
+              for (int d = 0; d < 3; ++d) {
+                const double e = m.x[3 * jn + d] + m.u[3 * jn + d] - y[d];
+                r2 += e * e;
+              }
+              if (r2 >= sr2) continue;
+              const std::uint64_t bond = find_bond(m, i, jn);
+              // Bonds within a block: only broken ones let contact act (checked per step).
+              double reach = s.radius;
+              if (pmb || a == b) {
+                double x2 = 0;
+                for (int d = 0; d < 3; ++d) {
+                  const double e = m.x[3 * jn + d] - m.x[3 * i + d];
+                  x2 += e * e;
+                }
+                reach = std::min(reach, 0.9 * std::sqrt(x2));
+              }
+              emit(jn, bond, reach);
+            }
+          }
+    }
+  };
+
+  const std::size_t n = m.num_nodes;
+  std::vector<std::uint64_t> count(n, 0);
+#pragma omp parallel for schedule(dynamic, 1024)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t c = 0;
+    visit(i, [&](std::uint32_t, std::uint64_t, double) { ++c; });
+    count[i] = c;
+  }
+  off_[0] = 0;
+  for (std::size_t i = 0; i < n; ++i) off_[i + 1] = off_[i] + count[i];
+  partner_.resize(off_[n]);
+  bond_.resize(off_[n]);
+  reach_.resize(off_[n]);
+#pragma omp parallel for schedule(dynamic, 1024)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t at = off_[i];
+    visit(i, [&](std::uint32_t j, std::uint64_t bond, double reach) {
+      partner_[at] = j;
+      bond_[at] = bond;
+      reach_[at] = reach;
+      ++at;
+    });
+  }
+  y_search_.resize(3 * n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < 3 * n; ++k) y_search_[k] = m.x[k] + m.u[k];
+  last_search_ = evaluations_;
+  ++stats_.searches;
+  stats_.candidate_pairs = off_[n];
+}
+
+double Contact::node_forces(Model& m, bool energy) {
+  const std::size_t n = m.num_nodes;
+  const double* x = m.x.data();
+  const double* u = m.u.data();
+  const double* vol = m.volume.data();
+  const std::uint8_t* intact = m.intact.data();
+  double* f = m.f.data();
+  std::vector<double>& e = scratch_;
+  if (energy) e.assign(n, 0.0);
+#pragma omp parallel for schedule(dynamic, 1024)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (off_[i] == off_[i + 1]) continue;
+    const std::size_t bi = m.block[i];
+    const double yi[3] = {x[3 * i] + u[3 * i], x[3 * i + 1] + u[3 * i + 1],
+                          x[3 * i + 2] + u[3 * i + 2]};
+    double fx = 0, fy = 0, fz = 0, w = 0;
+    for (std::uint64_t k = off_[i]; k < off_[i + 1]; ++k) {
+      if (bond_[k] != kNoBond && intact[bond_[k]]) continue;
+      const std::size_t j = partner_[k];
+      const double dx = x[3 * j] + u[3 * j] - yi[0], dy = x[3 * j + 1] + u[3 * j + 1] - yi[1],
+                   dz = x[3 * j + 2] + u[3 * j + 2] - yi[2];
+      const double r2 = dx * dx + dy * dy + dz * dz, reach = reach_[k];
+      if (r2 >= reach * reach || r2 == 0) continue;
+      const double r = std::sqrt(r2);
+      const double a = coef_[bi * nb_ + m.block[j]] * vol[j] * (reach - r);
+      const double s = a / r;
+      fx -= s * dx;
+      fy -= s * dy;
+      fz -= s * dz;
+      if (energy) w += 0.25 * a * (reach - r);  // half of the pair's A V_j (R - r)^2 / 2
+    }
+    f[3 * i] += fx;
+    f[3 * i + 1] += fy;
+    f[3 * i + 2] += fz;
+    if (energy) e[i] = w * vol[i];
+  }
+  return energy ? deterministic_sum(n, [&](std::size_t i) { return e[i]; }) : 0.0;
+}
+
+double Contact::surface_forces(Model& m, bool energy) {
+  const std::size_t n = m.num_nodes;
+  double potential = 0;
+  std::vector<double>& fe = scratch_;  // per node: force (x, y, z) and potential of a surface
+  fe.resize(4 * n);
+  for (std::size_t w = 0; w < surfaces_.size(); ++w) {
+    Surface& sf = surfaces_[w];
+    const Vec3 p{sf.position[0](0, 0, 0, m.time), sf.position[1](0, 0, 0, m.time),
+                 sf.position[2](0, 0, 0, m.time)};
+    const double K = sf.stiffness;
+    const bool plane = sf.kind == Surface::Kind::Plane;
+    double* f = m.f.data();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      double* out = &fe[4 * i];
+      out[0] = out[1] = out[2] = out[3] = 0;
+      if (!sf.acts_on[m.block[i]]) continue;
+      const double y[3] = {m.x[3 * i] + m.u[3 * i] - p.x, m.x[3 * i + 1] + m.u[3 * i + 1] - p.y,
+                           m.x[3 * i + 2] + m.u[3 * i + 2] - p.z};
+      double g[3] = {0, 0, 0}, pen = 0;
+      if (plane) {
+        const double d = y[0] * sf.normal.x + y[1] * sf.normal.y + y[2] * sf.normal.z;
+        if (d >= 0) continue;
+        pen = -d;
+        g[0] = sf.normal.x;
+        g[1] = sf.normal.y;
+        g[2] = sf.normal.z;
+      } else {
+        const double r = std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
+        if (r >= sf.radius || r == 0) continue;
+        pen = sf.radius - r;
+        for (int c = 0; c < 3; ++c) g[c] = y[c] / r;
+      }
+      const double mag = K * pen * pen;
+      for (int c = 0; c < 3; ++c) {
+        f[3 * i + c] += mag * g[c];
+        out[c] = mag * g[c] * m.volume[i];
+      }
+      out[3] = K * pen * pen * pen / 3.0 * m.volume[i];
+    }
+    // Force on the nodes and potential: one pass of fixed chunks (deterministic).
+    const std::size_t chunks = (n + kReduceChunk - 1) / kReduceChunk;
+    std::vector<double> partial(4 * chunks, 0.0);
+#pragma omp parallel for schedule(static) if (chunks > 1)
+    for (std::size_t c = 0; c < chunks; ++c)
+      for (std::size_t i = c * kReduceChunk; i < std::min(n, (c + 1) * kReduceChunk); ++i)
+        for (int q = 0; q < 4; ++q) partial[4 * c + q] += fe[4 * i + q];
+    Vec3 on_nodes;
+    double pot = 0;
+    for (std::size_t c = 0; c < chunks; ++c) {
+      for (int q = 0; q < 3; ++q) on_nodes[q] += partial[4 * c + q];
+      pot += partial[4 * c + 3];
+    }
+    if (energy) potential += pot;
+    // Work of the surface on the nodes: trapezoid of the force on them over its displacement.
+    if (have_prev_) work_ += 0.5 * dot(prev_force_[w] + on_nodes, p - prev_at_[w]);
+    prev_force_[w] = on_nodes;
+    prev_at_[w] = p;
+    sf.at = p;
+    sf.force = -1.0 * on_nodes;
+  }
+  have_prev_ = true;
+  return potential;
+}
+
+void Contact::add_forces(Model& m, bool energy) {
+  double e = 0;
+  if (settings_) {
+    Stopwatch sw;
+    if (must_search(m)) search(m);
+    stats_.search_seconds += sw.seconds();
+    Stopwatch fw;
+    e += node_forces(m, energy);
+    stats_.force_seconds += fw.seconds();
+  }
+  if (!surfaces_.empty()) e += surface_forces(m, energy);
+  if (energy) energy_ = e;
+  ++evaluations_;
+}
+
+}  // namespace peridot::contact

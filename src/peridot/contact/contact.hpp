@@ -1,0 +1,116 @@
+#pragma once
+// Short-range contact between nodes that share no intact bond, and rigid surfaces (planes and
+// sphere indenters) that push nodes with a penalty force.
+//
+// Node-node contact: a repulsive pair force density on node i from node j at current distance
+// r < R_ij,
+//   f_i = -A (R_ij - r) V_j (y_j - y_i) / r,
+//   A = 9k / (pi delta^5)          (form peridigm: 9k/(pi delta^4) (R_c - r)/delta V_j),
+//   A = 15 * 18k / (pi delta^5)    (form pmb: LAMMPS PERI's 15 c V_j (R - r)/delta, c = 18k/(pi
+//                                   delta^4)),
+// with potential A V_i V_j (R_ij - r)^2 / 2 per pair. R_ij is the contact radius R_c, or
+// min(R_c, 0.9 |X_j - X_i|) for form pmb and for pairs within one block (self-contact), so that
+// two nodes whose bond has broken feel no force at their reference distance.
+//
+// The candidate pairs come from a cell-list search over current positions within the search
+// radius, every search_every force evaluations and whenever the nodes have moved far enough
+// (per block pair, max displacement of a + max displacement of b since the search > skin =
+// search radius - contact radius) that a pair outside the list could have come into contact.
+// The list is full (each pair at both ends); each node sums its own partners in order, so the
+// forces do not depend on the thread count.
+//
+// Rigid surfaces: force density on a node of the blocks they act on,
+//   plane (point p(t), unit normal n, the solid half-space is (y - p).n < 0): d = (y - p).n,
+//     f = K d^2 n for d < 0, potential density K |d|^3 / 3;
+//   sphere indenter (centre c(t), radius R): r = |y - c|, f = K (R - r)^2 (y - c)/r for r < R,
+//     potential density K (R - r)^3 / 3 (LAMMPS fix indent's K (r - R)^2, per unit volume).
+// The work a moving surface does on the nodes, sum of F . dp by the trapezoidal rule over force
+// evaluations, is external work.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "peridot/core/vec3.hpp"
+#include "peridot/loading/expression.hpp"
+#include "peridot/model/model.hpp"
+
+namespace peridot::contact {
+
+struct Settings {
+  enum class Form { Peridigm, Pmb };
+  Form form = Form::Peridigm;
+  double radius = 0;              // contact radius R_c (m)
+  double spring_constant = 0;     // k (Pa)
+  double search_radius = 0;       // > radius; the skin is search_radius - radius
+  std::optional<double> horizon;  // delta of the formula; default: max of the pair's horizons
+  long search_every = 10;
+  // Block pairs in contact (a, b); a == b: self-contact of a block's nodes with no intact bond.
+  std::vector<std::array<std::size_t, 2>> pairs;
+};
+
+struct Surface {
+  enum class Kind { Plane, Sphere };
+  Kind kind = Kind::Plane;
+  std::string name;
+  std::vector<Expression> position;   // 3 expressions of t: the plane's point or sphere's centre
+  Vec3 normal{0, 0, 1};               // plane: unit normal pointing out of the solid
+  double radius = 0;                  // sphere
+  double stiffness = 0;               // K (N/m^5)
+  std::vector<std::uint8_t> acts_on;  // per block
+  // State after the last force evaluation.
+  Vec3 at{};     // position
+  Vec3 force{};  // force the nodes exert on the surface (minus the sum of the penalty forces)
+};
+
+struct Stats {
+  long searches = 0;
+  double search_seconds = 0, force_seconds = 0;
+  std::size_t candidate_pairs = 0;  // directed pairs in the list after the last search
+};
+
+class Contact {
+ public:
+  // node_contact: whether the settings apply (node-node contact is on).
+  Contact(const Model& m, std::optional<Settings> node_contact, std::vector<Surface> surfaces);
+
+  // Adds the contact and surface force densities at the current state (time m.time) into m.f.
+  // energy: also evaluate the potential energy.
+  void add_forces(Model& m, bool energy);
+
+  double energy() const { return energy_; }      // at the last energy evaluation (J)
+  double surface_work() const { return work_; }  // work of moving surfaces on the nodes (J)
+  const std::vector<Surface>& surfaces() const { return surfaces_; }
+  const Stats& stats() const { return stats_; }
+  bool node_contact() const { return settings_.has_value(); }
+
+ private:
+  void search(const Model& m);
+  bool must_search(const Model& m) const;
+  double node_forces(Model& m, bool energy);
+  double surface_forces(Model& m, bool energy);
+
+  std::optional<Settings> settings_;
+  std::vector<Surface> surfaces_;
+  std::size_t nb_ = 0;
+  std::vector<std::uint8_t> active_;      // nb x nb: pair in contact
+  std::vector<double> coef_;              // nb x nb: A
+  std::vector<std::uint8_t> in_contact_;  // per block: takes part in some pair
+  // Candidate list (full, CSR over all nodes).
+  std::vector<std::uint64_t> off_;
+  std::vector<std::uint32_t> partner_;
+  std::vector<std::uint64_t> bond_;  // bond index i->j, or kNoBond
+  std::vector<double> reach_;        // R_ij
+  std::vector<double> y_search_;     // positions at the last search, 3 n
+  long evaluations_ = 0, last_search_ = -1;
+  bool have_prev_ = false;
+  std::vector<Vec3> prev_at_, prev_force_;
+  double energy_ = 0, work_ = 0;
+  std::vector<double> scratch_;  // per node energies / surface forces
+  Stats stats_;
+};
+
+inline constexpr std::uint64_t kNoBond = ~std::uint64_t{0};
+
+}  // namespace peridot::contact
