@@ -26,6 +26,7 @@ add_library(peridot_core
   peridot/output/history.cpp
   peridot/post/frames.cpp
   peridot/post/cracks.cpp
+  peridot/post/impact.cpp
   peridot/run/simulation.cpp
 )
 # The PMB kernel spells out its floating-point operations (fma where it wants one) so that its

@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   post->require_subcommand(1);
   std::function<int()> post_action;
   peridot::cli::add_post_cracks(*post, post_action);
+  peridot::cli::add_post_impact(*post, post_action);
 
   try {
     app.parse(argc, argv);

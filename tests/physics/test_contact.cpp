@@ -136,7 +136,8 @@ blocks:
   - {name: cube, material: m, shape: {box: {min: [0, 0, 5.0e-4], max: [3.0e-3, 3.0e-3, 3.5e-3]}}}
 initial_conditions:
   - {block: cube, velocity: [0, 0, -10]}
-)" + surface + extra +
+)" + surface +
+         extra +
          R"(
 solver: {final_time: 4.0e-4}
 )";
@@ -166,7 +167,8 @@ TEST(Walls, BlockDroppedOnPlaneStopsAndRebounds) {
     const double on_nodes = -prob->contact->surfaces()[0].force.z;
     impulse += 0.5 * solver.dt() * (prev + on_nodes);
     prev = on_nodes;
-    for (std::size_t i = 0; i < m.num_nodes; ++i) lowest = std::min(lowest, m.x[3 * i + 2] + m.u[3 * i + 2]);
+    for (std::size_t i = 0; i < m.num_nodes; ++i)
+      lowest = std::min(lowest, m.x[3 * i + 2] + m.u[3 * i + 2]);
     slowest = std::min(slowest, std::abs(total_momentum(m, 2) / (1000 * 2.7e-8)));
     const double e = kinetic_energy(m) + strain_energy(m) + prob->contact->energy();
     worst_balance = std::max(worst_balance, std::abs(e - e0) / e0);
@@ -242,7 +244,8 @@ TEST(Walls, IndenterPushesWithItsPenaltyAndDoesWork) {
     const auto& tip = prob->contact->surfaces()[1];
     double fz = 0;
     for (std::size_t i = 0; i < m.num_nodes; ++i) {
-      const double d[3] = {m.x[3 * i] + m.u[3 * i] - tip.at.x, m.x[3 * i + 1] + m.u[3 * i + 1] - tip.at.y,
+      const double d[3] = {m.x[3 * i] + m.u[3 * i] - tip.at.x,
+                           m.x[3 * i + 1] + m.u[3 * i + 1] - tip.at.y,
                            m.x[3 * i + 2] + m.u[3 * i + 2] - tip.at.z};
       const double r = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
       if (r < 1.0e-3) fz -= 1.0e18 * (1.0e-3 - r) * (1.0e-3 - r) * d[2] / r * m.volume[i];

@@ -19,8 +19,8 @@ materials:
   m: {model: pmb, density: 2000, bulk_modulus: 1.0e10}
 blocks:
   - {name: body, material: m, rigid: true, shape: {box: {min: [-2.0e-3, -1.0e-3, -5.0e-4], max: [2.0e-3, 1.0e-3, 5.0e-4]}}}
-)" + extra + "solver: {" +
-         solver + "}\n";
+)" + extra +
+         "solver: {" + solver + "}\n";
 }
 
 TEST(Rigid, ConstantForceAcceleratesAsForceOverMass) {
@@ -50,16 +50,16 @@ TEST(Rigid, ConstantForceAcceleratesAsForceOverMass) {
       ASSERT_NEAR(m.v[3 * i + c], body.velocity[c], 1e-9 * norm(body.velocity));
 }
 
-// A force F along y on the nodes nearest the face x = 2 mm: the body's centre accelerates as F/M and
-// it spins about z as I_zz theta'' = T(theta), T = F sum_i (x_i cos theta - y_i sin theta) / n_face
-// for the face's nodes (the force keeps its direction while the lever turns).
+// A force F along y on the nodes nearest the face x = 2 mm: the body's centre accelerates as F/M
+// and it spins about z as I_zz theta'' = T(theta), T = F sum_i (x_i cos theta - y_i sin theta) /
+// n_face for the face's nodes (the force keeps its direction while the lever turns).
 TEST(Rigid, OffCentreForceRotatesAsTheRigidBodyEquationsSay) {
   const double b = 2.0e8;  // N/m^3 on the face nodes
-  auto prob = test::problem_from_yaml(box_deck(
-      "node_sets:\n  face: {block: body, box: {min: [1.7e-3, -2, -2], max: [3, 2, 2]}}\n"
-      "boundary_conditions:\n  - {node_set: face, body_force: [0, " +
-          std::to_string(b) + ", 0]}\n",
-      "final_time: 4.0e-4"));
+  auto prob = test::problem_from_yaml(
+      box_deck("node_sets:\n  face: {block: body, box: {min: [1.7e-3, -2, -2], max: [3, 2, 2]}}\n"
+               "boundary_conditions:\n  - {node_set: face, body_force: [0, " +
+                   std::to_string(b) + ", 0]}\n",
+               "final_time: 4.0e-4"));
   Model& m = prob->model;
   auto solver = test::explicit_solver(*prob);
   solver.set_rigid(prob->rigid.get());
