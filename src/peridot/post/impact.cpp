@@ -103,13 +103,13 @@ FaceMeasure measure_face(const std::vector<FaceNode>& nodes, double level, doubl
   }
   double area = 0;
   for (int s = 0; s < S; ++s) {
-    int r = 0;
-    for (; r < rings; ++r) {
+    double radius = 0;  // outer radius of the last ring that passes
+    for (int r = 0; r < rings; ++r) {
       const std::size_t k = static_cast<std::size_t>(s) * rings + r;
       if (total[k] == 0) continue;  // a ring too thin for this sector near the axis
       if (2 * hit[k] < total[k]) break;
+      radius = (r + 1) * dx;
     }
-    const double radius = r * dx;
     area += 0.5 * radius * radius * two_pi / S;
   }
   f.hole_radius = std::sqrt(area / std::numbers::pi);
