@@ -17,6 +17,7 @@ add_executable(peridot_tests
   physics/test_contact.cpp
   physics/test_rigid.cpp
   physics/test_impact.cpp
+  unit/test_post_impact.cpp
   regression/test_threads.cpp
 )
 # The kernel test's reference must perform exactly the floating-point operations it spells out.

@@ -101,16 +101,32 @@ FaceMeasure measure_face(const std::vector<FaceNode>& nodes, double level, doubl
     ++total[static_cast<std::size_t>(s) * rings + r];
     if (n.damage >= opt.threshold) ++hit[static_cast<std::size_t>(s) * rings + r];
   }
-  double area = 0;
+  // Per sector: the damaged fraction of each ring summed outward up to and including the first
+  // ring less than half damaged (a sharp edge at R gives R).
+  std::vector<double> radius(static_cast<std::size_t>(S), 0.0);
   for (int s = 0; s < S; ++s) {
-    double radius = 0;  // outer radius of the last ring that passes
+    double sum = 0;
+    int pending = 0;  // empty rings (too thin for this sector near the axis) take the next's
     for (int r = 0; r < rings; ++r) {
       const std::size_t k = static_cast<std::size_t>(s) * rings + r;
-      if (total[k] == 0) continue;  // a ring too thin for this sector near the axis
-      if (2 * hit[k] < total[k]) break;
-      radius = (r + 1) * dx;
+      if (total[k] == 0) {
+        ++pending;
+        continue;
+      }
+      const double frac = static_cast<double>(hit[k]) / total[k];
+      sum += frac * (pending + 1);
+      pending = 0;
+      if (frac < 0.5) break;
     }
-    area += 0.5 * radius * radius * two_pi / S;
+    radius[static_cast<std::size_t>(s)] = sum * dx;
+  }
+  // A radial crack fills a sector's rings: the median of 5 neighbouring sectors removes it.
+  double area = 0;
+  for (int s = 0; s < S; ++s) {
+    double w[5];
+    for (int k = -2; k <= 2; ++k) w[k + 2] = radius[static_cast<std::size_t>((s + k + S) % S)];
+    std::nth_element(w, w + 2, w + 5);
+    area += 0.5 * w[2] * w[2] * two_pi / S;
   }
   f.hole_radius = std::sqrt(area / std::numbers::pi);
   // Radial cracks on a circle.
