@@ -260,3 +260,69 @@ TEST(Walls, IndenterPushesWithItsPenaltyAndDoesWork) {
 
 }  // namespace
 }  // namespace peridot
+
+namespace peridot {
+namespace {
+
+// Self-contact: a PMB bar cut through by a pre-crack at x = 0 (no bond crosses it); its two
+// halves move towards each other. With [bar, bar] in the contact pairs the faces of the crack
+// push each other apart (nodes at rest at the crack, 1 spacing apart, feel no force: their
+// reach is min(R_c, 0.9 |xi|)); without, they pass through each other.
+double closest_across_crack(bool self_contact, double* balance) {
+  const std::string contact =
+      self_contact ? "contact: {radius: 4.0e-4, spring_constant: 2.0e10, search_radius: 6.0e-4, "
+                     "pairs: [[bar, bar]]}\n"
+                   : "";
+  auto prob = test::problem_from_yaml(R"(
+discretization: {spacing: 5.0e-4, horizon_factor: 3.015}
+materials:
+  m: {model: pmb, density: 1000, bulk_modulus: 1.0e10}
+blocks:
+  - {name: bar, material: m, shape: {box: {min: [-2.0e-3, 0, 0], max: [2.0e-3, 1.5e-3, 1.5e-3]}}}
+node_sets:
+  left: {block: bar, box: {min: [-3, -1, -1], max: [0, 1, 1]}}
+  right: {block: bar, box: {min: [0, -1, -1], max: [3, 1, 1]}}
+precracks:
+  - rectangle: {corner: [0, -1, -1], edge1: [0, 3, 0], edge2: [0, 0, 3]}
+initial_conditions:
+  - {node_set: left, velocity: [10, 0, 0]}
+  - {node_set: right, velocity: [-10, 0, 0]}
+)" + contact + "solver: {final_time: 6.0e-5}\n");
+  Model& m = prob->model;
+  auto solver = test::explicit_solver(*prob);
+  solver.initialize(true);
+  const double e0 = kinetic_energy(m);
+  double closest = INFINITY, worst = 0;
+  for (long s = 1; s <= prob->steps; ++s) {
+    solver.step(true);
+    const double e =
+        kinetic_energy(m) + strain_energy(m) + (prob->contact ? prob->contact->energy() : 0.0);
+    worst = std::max(worst, std::abs(e - e0) / e0);
+    for (std::size_t i = 0; i < m.num_nodes; ++i) {
+      if (m.x[3 * i] > 0) continue;
+      for (std::size_t j = 0; j < m.num_nodes; ++j) {
+        if (m.x[3 * j] < 0) continue;
+        double r2 = 0;
+        for (int c = 0; c < 3; ++c) {
+          const double d = m.x[3 * j + c] + m.u[3 * j + c] - m.x[3 * i + c] - m.u[3 * i + c];
+          r2 += d * d;
+        }
+        closest = std::min(closest, std::sqrt(r2));
+      }
+    }
+  }
+  *balance = worst;
+  return closest;
+}
+
+TEST(Contact, SelfContactAcrossABrokenPlane) {
+  double balance = 0;
+  const double with = closest_across_crack(true, &balance);
+  EXPECT_GT(with, 0.25e-3);  // half a spacing
+  EXPECT_LT(balance, 1e-2);
+  const double without = closest_across_crack(false, &balance);
+  EXPECT_LT(without, 0.1e-3);
+}
+
+}  // namespace
+}  // namespace peridot
