@@ -710,3 +710,14 @@ TEST_F(DeckCommandLine, PostCracksErrors) {
   for (const char* s : {"--threshold", "--direction", "--seed", "--frames", "--output"})
     EXPECT_NE(r.out.find(s), std::string::npos) << s << " missing from:\n" << r.out;
 }
+
+TEST_F(DeckErrors, RigidBlockBondedToAnotherBlock) {
+  const std::string text = replaced(kGood, "materials:\n", R"(  - name: ball
+    material: steel
+    rigid: true
+    shape: {sphere: {center: [0.005, 0.005, 0.0035], radius: 0.002}}
+materials:
+)");
+  expect_deck_error(text, line_of(text, "name: ball"), "blocks.ball",
+                    {"rigid block 'ball' is bonded to block 'plate'"});
+}

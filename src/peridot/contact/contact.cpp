@@ -13,6 +13,9 @@ namespace peridot::contact {
 
 namespace {
 
+// Loops over fewer nodes than this run on one thread: a parallel region costs more than they do.
+constexpr std::size_t kSerialBelow = 1024;
+
 // A cell grid over the current positions of one block's nodes.
 struct BlockGrid {
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
@@ -118,7 +121,7 @@ bool Contact::must_search(const Model& m) const {
     if (!in_contact_[b]) continue;
     const BlockInfo& blk = m.blocks[b];
     double mx = 0;
-#pragma omp parallel for reduction(max : mx) schedule(static)
+#pragma omp parallel for reduction(max : mx) schedule(static) if (blk.size() > kSerialBelow)
     for (std::size_t i = blk.begin; i < blk.end; ++i) {
       double d2 = 0;
       for (int c = 0; c < 3; ++c) {
@@ -188,7 +191,7 @@ void Contact::search(const Model& m) {
 
   const std::size_t n = m.num_nodes;
   std::vector<std::uint64_t> count(n, 0);
-#pragma omp parallel for schedule(dynamic, 1024)
+#pragma omp parallel for schedule(dynamic, 1024) if (n > kSerialBelow)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t c = 0;
     visit(i, [&](std::uint32_t, std::uint64_t, double) { ++c; });
@@ -199,7 +202,7 @@ void Contact::search(const Model& m) {
   partner_.resize(off_[n]);
   bond_.resize(off_[n]);
   reach_.resize(off_[n]);
-#pragma omp parallel for schedule(dynamic, 1024)
+#pragma omp parallel for schedule(dynamic, 1024) if (n > kSerialBelow)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t at = off_[i];
     visit(i, [&](std::uint32_t j, std::uint64_t bond, double reach) {
@@ -210,7 +213,7 @@ void Contact::search(const Model& m) {
     });
   }
   y_search_.resize(3 * n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
   for (std::size_t k = 0; k < 3 * n; ++k) y_search_[k] = m.x[k] + m.u[k];
   last_search_ = evaluations_;
   ++stats_.searches;
@@ -226,7 +229,7 @@ double Contact::node_forces(Model& m, bool energy) {
   double* f = m.f.data();
   std::vector<double>& e = scratch_;
   if (energy) e.assign(n, 0.0);
-#pragma omp parallel for schedule(dynamic, 1024)
+#pragma omp parallel for schedule(dynamic, 1024) if (n > kSerialBelow)
   for (std::size_t i = 0; i < n; ++i) {
     if (off_[i] == off_[i + 1]) continue;
     const std::size_t bi = m.block[i];
@@ -268,7 +271,7 @@ double Contact::surface_forces(Model& m, bool energy) {
     const double K = sf.stiffness;
     const bool plane = sf.kind == Surface::Kind::Plane;
     double* f = m.f.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
     for (std::size_t i = 0; i < n; ++i) {
       double* out = &fe[4 * i];
       out[0] = out[1] = out[2] = out[3] = 0;
