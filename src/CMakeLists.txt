@@ -18,12 +18,15 @@ add_library(peridot_core
   peridot/loading/loads.cpp
   peridot/config/reader.cpp
   peridot/config/deck.cpp
+  peridot/contact/contact.cpp
+  peridot/rigid/rigid.cpp
   peridot/problem/problem.cpp
   peridot/solver/explicit.cpp
   peridot/output/vtu.cpp
   peridot/output/history.cpp
   peridot/post/frames.cpp
   peridot/post/cracks.cpp
+  peridot/post/impact.cpp
   peridot/run/simulation.cpp
 )
 # The PMB kernel spells out its floating-point operations (fma where it wants one) so that its
