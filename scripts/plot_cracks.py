@@ -3,10 +3,13 @@
 drawn over it, and the crack-tip speed (and crack length) versus time.
 
 usage: scripts/plot_cracks.py OUT_DIR [--csv OUT_DIR/cracks] [--frame N|last] [-o PREFIX]
+                              [--all-tracks]
 
 Writes PREFIX-map.png and PREFIX-speed.png (PREFIX defaults to CSV_DIR/cracks). The damage map
 is the top view of plot_damage.py (the largest damage through the thickness); the paths are
-those of the same frame in paths.csv, one colour per seed, tips marked. Uses Debian's
+those of the same frame in paths.csv, one colour per seed, tips marked. The speed plot shows,
+for each seed given or taken from the deck, its longest-lived tip (all tips of all
+seeds, nucleation sites included, with --all-tracks). Uses Debian's
 python3-numpy and python3-matplotlib.
 """
 import argparse
@@ -33,6 +36,7 @@ def main():
     ap.add_argument("--csv", default=None, help="folder of the CSVs (default OUT_DIR/cracks)")
     ap.add_argument("--frame", default="last", help="frame index in fields.pvd, or 'last'")
     ap.add_argument("-o", "--output", default=None, help="prefix of the PNG files")
+    ap.add_argument("--all-tracks", action="store_true", help="speed of every tip of every seed")
     args = ap.parse_args()
     import matplotlib
 
@@ -90,8 +94,22 @@ def main():
 
     # Tip speed and crack length over time, one line per tip track.
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    for track in sorted({int(r["track"]) for r in tips}):
-        rr = sorted((r for r in tips if int(r["track"]) == track), key=lambda r: float(r["time"]))
+    seeds = read_csv(os.path.join(csv_dir, "seeds.csv"))
+    named = {int(r["seed"]) for r in seeds if r["origin"] != "nucleation"}
+    by_track = {}
+    for r in tips:
+        by_track.setdefault(int(r["track"]), []).append(r)
+    shown = set()
+    if args.all_tracks:
+        shown = set(by_track)
+    else:
+        for s in named:
+            own = [t for t, rr in by_track.items() if int(rr[0]["seed"]) == s]
+            if own:
+                shown.add(max(own, key=lambda t: (sum(float(r["length"]) > 0 for r in by_track[t]),
+                                                  max(float(r["length"]) for r in by_track[t]))))
+    for track in sorted(shown):
+        rr = sorted(by_track[track], key=lambda r: float(r["time"]))
         if max(float(r["length"]) for r in rr) == 0:
             continue
         tt = np.array([float(r["time"]) for r in rr]) * 1e6

@@ -313,7 +313,8 @@ TEST(Cracks, ReadsARunsOutputFolder) {
   ASSERT_EQ(hist.frames[1].branches.size(), 1u);
   EXPECT_NEAR(hist.frames[1].branches[0].angle_deg, 60, 1.0);
   post::write_crack_csv(hist, dir / "cracks");
-  for (const char* f : {"paths.csv", "branches.csv", "segments.csv", "tips.csv", "branching.csv"})
+  for (const char* f :
+       {"paths.csv", "branches.csv", "segments.csv", "tips.csv", "branching.csv", "seeds.csv"})
     EXPECT_TRUE(fs::exists(dir / "cracks" / f)) << f;
   // Frame selection and its errors.
   EXPECT_EQ(post::analyze_output(dir, CrackOptions{}, "last").frames.size(), 1u);

@@ -507,6 +507,38 @@ struct Extractor {
     };
     for (std::size_t s = 0; s < seeds->size(); ++s) add_source(s);
     dijkstra();
+    // Gaps: a component that no seed reached, at least the prune length long, whose nearest
+    // cell lies within the attach distance of the end of a reached path continues that path
+    // across the gap (a crack whose band dips below the threshold for a while). Nearest gaps
+    // first, until none is left.
+    while (true) {
+      std::vector<char> has_child(d.size(), 0);
+      for (int c : skel)
+        if (owner[c] >= 0 && parent[c] >= 0) has_child[parent[c]] = 1;
+      double best = opt.attach;
+      int from = -1, to = -1;
+      const int r = static_cast<int>(std::ceil(opt.attach / h));
+      for (int c : skel) {
+        if (owner[c] < 0 || has_child[c]) continue;  // the ends of reached paths
+        const int i = c % g.nx, j = c / g.nx;
+        for (int dj = -r; dj <= r; ++dj)
+          for (int di = -r; di <= r; ++di) {
+            const int ii = i + di, jj = j + dj;
+            if (ii < 0 || jj < 0 || ii >= g.nx || jj >= g.ny) continue;
+            const int e = g.idx(ii, jj);
+            if (!d[e] || owner[e] >= 0 || static_cast<double>(csize[label[e]]) * h < opt.prune)
+              continue;
+            const double gap = h * std::hypot(di, dj);
+            if (gap < best) best = gap, from = c, to = e;
+          }
+      }
+      if (to < 0) break;
+      dd[to] = dd[from] + best;
+      owner[to] = owner[from];
+      parent[to] = from;
+      pq.push({dd[to], to});
+      dijkstra();
+    }
     // Nucleation: skeleton parts that no seed reached and that are longer than the prune length.
     if (opt.nucleation) {
       std::vector<int> comp(d.size(), -1), stack;
@@ -821,14 +853,16 @@ CrackHistory analyze_cracks(const std::vector<double>& positions,
     hist.frames.push_back(
         ex.run(damage[k], k < times.size() ? times[k] : 0.0, static_cast<int>(k)));
 
-  // Tip tracks: greedy nearest matching to the previous frame's tips of the same seed.
+  // Tip tracks: greedy nearest matching to the previous frame's tips of the same seed, no
+  // further than the attach distance (a farther tip is another crack's).
   int tracks = 0;
   std::vector<Tip> prev;
   for (auto& fr : hist.frames) {
     std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
     for (std::size_t a = 0; a < fr.tips.size(); ++a)
       for (std::size_t b = 0; b < prev.size(); ++b)
-        if (fr.tips[a].seed == prev[b].seed)
+        if (fr.tips[a].seed == prev[b].seed &&
+            norm(fr.tips[a].position - prev[b].position) <= opt.attach)
           pairs.emplace_back(norm(fr.tips[a].position - prev[b].position), a, b);
     std::sort(pairs.begin(), pairs.end());
     std::vector<char> used_a(fr.tips.size(), 0), used_b(prev.size(), 0);
@@ -1048,6 +1082,9 @@ void write_crack_csv(const CrackHistory& h, const fs::path& dir) {
       "frame,time,seed,branch,segment,x0,y0,z0,x1,y1,z1,length,angle_deg,signed_angle_deg\n";
   std::string tips = "frame,time,seed,track,x,y,z,length,speed\n";
   std::string events = "frame,time,seed,x,y,z\n";
+  std::string seeds = "seed,origin,x,y,z\n";
+  for (std::size_t q = 0; q < h.seeds.size(); ++q)
+    seeds += fmt::format("{},{},{}\n", q, h.seed_origin[q], p3(h.seeds[q]));
   for (const auto& fr : h.frames) {
     for (const auto& b : fr.branches) {
       for (std::size_t q = 0; q < b.points.size(); ++q)
@@ -1075,6 +1112,7 @@ void write_crack_csv(const CrackHistory& h, const fs::path& dir) {
   output::write_atomically(dir / "segments.csv", segments);
   output::write_atomically(dir / "tips.csv", tips);
   output::write_atomically(dir / "branching.csv", events);
+  output::write_atomically(dir / "seeds.csv", seeds);
 }
 
 }  // namespace peridot::post

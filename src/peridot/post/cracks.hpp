@@ -126,7 +126,7 @@ std::vector<int> select_frames(const std::string& spec, int count);
 CrackHistory analyze_output(const std::filesystem::path& out_dir, CrackOptions options,
                             const std::string& frames = "all");
 
-// Writes paths.csv, branches.csv, segments.csv, tips.csv and branching.csv into dir.
+// Writes paths.csv, branches.csv, segments.csv, tips.csv, branching.csv and seeds.csv into dir.
 void write_crack_csv(const CrackHistory& h, const std::filesystem::path& dir);
 
 }  // namespace peridot::post
