@@ -53,7 +53,8 @@ void add_post_cracks(CLI::App& post, std::function<int()>& action) {
   c->add_option("--direction", a->direction,
                 "Angles are measured to this direction: x,y,z (1,0,0)");
   c->add_option("--seed", a->seeds,
-                "Crack start x,y,z (repeatable); default: the deck's pre-crack tips (log.txt)");
+                "Crack start x,y,z (repeatable); default: the deck's pre-crack tips (log.txt)")
+      ->allow_extra_args(false);
   c->add_option("--frames", a->frames, "Frames: all, last, or indices/ranges: 0,4,10-20 (all)");
   c->add_option("-o,--output", a->csv_dir, "Folder for the CSV files (OUT_DIR/cracks)");
   c->add_option("--plane", a->plane, "Analysis plane of a 3D model: xy, yz or xz (the thin one)");
