@@ -68,6 +68,8 @@ void add_post_cracks(CLI::App& post, std::function<int()>& action) {
       "--zone", a->opt.zone,
       "Band parts holding a disc of this radius are damage zones, not cracks (2 horizons; "
       "negative: keep)");
+  c->add_option("--initial-length", a->opt.initial_length,
+                "A branch's initial angle is fitted over this length from its start (5 horizons)");
   c->add_option("--fit-frames", a->opt.fit_frames, "Frames in each tip-speed fit (5)");
   c->add_flag("--keep-initial", a->keep_initial, "Keep the first frame's damage (the pre-cracks')");
   c->add_flag("--no-nucleation", a->no_nucleation, "Only cracks that reach a seed");
@@ -107,9 +109,9 @@ void add_post_cracks(CLI::App& post, std::function<int()>& action) {
         for (const auto& b : fr.branches)
           fmt::print(
               "  seed {} branch {} (from {}): length {:.4g}, angle {:.1f}° (signed {:.1f}°), "
-              "first segment {:.1f}°\n",
+              "initial {:.1f}°\n",
               b.seed, b.id, b.parent, b.length, b.angle_deg, b.signed_angle_deg,
-              b.segments.empty() ? 0.0 : b.segments.front().angle_deg);
+              b.initial_angle_deg);
         for (const auto& t : fr.tips)
           fmt::print("  seed {} tip {}: ({:.6g}, {:.6g}, {:.6g}), length {:.4g}, speed {:.4g}\n",
                      t.seed, t.track, t.position.x, t.position.y, t.position.z, t.length, t.speed);

@@ -126,6 +126,8 @@ TEST(Cracks, KinkedCrack) {
   ASSERT_EQ(b.segments.size(), 2u);
   EXPECT_NEAR(b.segments[0].signed_angle_deg, -10, 1.0);
   EXPECT_NEAR(b.segments[1].signed_angle_deg, -55, 1.0);
+  EXPECT_NEAR(b.initial_signed_angle_deg, -10, 1.0);  // over the first 5δ = 15 spacings
+  EXPECT_NEAR(b.chord_angle_deg, 32.5, 1.0);          // tip to end
   EXPECT_NEAR(b.segments[0].length, 30 * h, h);
   EXPECT_NEAR(b.segments[1].length, 30 * h, h);
   EXPECT_LT(norm(b.segments[0].b - kink), 1.5 * h);

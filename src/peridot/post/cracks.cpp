@@ -750,6 +750,17 @@ struct Extractor {
           double dummy;
           angles(g, b.points.back() - b.points.front(), opt.direction, b.chord_angle_deg, dummy);
           if (norm(b.points.back() - b.points.front()) == 0) b.chord_angle_deg = 0;
+          // Initial angle: the points within initial_length of the start (along the path).
+          std::size_t last = first + 1;
+          double along = 0;
+          for (std::size_t k = 1; k < b.points.size(); ++k) {
+            along += norm(b.points[k] - b.points[k - 1]);
+            if (along > opt.initial_length) break;
+            last = std::max(last, k);
+          }
+          last = std::min(last, b.points.size() - 1);
+          angles(g, fit_direction(g, b.points, last > first ? first : 0, last), opt.direction,
+                 b.initial_angle_deg, b.initial_signed_angle_deg);
         }
         if (b.parent >= 0) base[q] = base[b.parent] + br[b.parent].length;
         if (b.tip)
@@ -800,6 +811,7 @@ CrackHistory analyze_cracks(const std::vector<double>& positions,
   if (!(opt.attach > 0)) opt.attach = 2 * opt.horizon + 2 * opt.spacing;
   if (!(opt.simplify > 0)) opt.simplify = 2 * opt.spacing;
   if (opt.zone == 0) opt.zone = 2 * opt.horizon;
+  if (!(opt.initial_length > 0)) opt.initial_length = 5 * opt.horizon;
 
   Extractor ex{g, opt, std::vector<std::uint8_t>(g.count.size(), 0), &hist.seeds, &hist.seed_origin,
                0};
@@ -1077,7 +1089,7 @@ void write_crack_csv(const CrackHistory& h, const fs::path& dir) {
   std::string paths = "frame,time,seed,branch,parent,point,x,y,z\n";
   std::string branches =
       "frame,time,seed,branch,parent,x0,y0,z0,x1,y1,z1,length,angle_deg,signed_angle_deg,"
-      "chord_angle_deg,tip\n";
+      "chord_angle_deg,tip,initial_angle_deg,initial_signed_angle_deg\n";
   std::string segments =
       "frame,time,seed,branch,segment,x0,y0,z0,x1,y1,z1,length,angle_deg,signed_angle_deg\n";
   std::string tips = "frame,time,seed,track,x,y,z,length,speed\n";
@@ -1090,10 +1102,11 @@ void write_crack_csv(const CrackHistory& h, const fs::path& dir) {
       for (std::size_t q = 0; q < b.points.size(); ++q)
         paths += fmt::format("{},{:.9g},{},{},{},{},{}\n", fr.frame, fr.time, b.seed, b.id,
                              b.parent, q, p3(b.points[q]));
-      branches +=
-          fmt::format("{},{:.9g},{},{},{},{},{},{:.9g},{:.6f},{:.6f},{:.6f},{}\n", fr.frame,
-                      fr.time, b.seed, b.id, b.parent, p3(b.points.front()), p3(b.points.back()),
-                      b.length, b.angle_deg, b.signed_angle_deg, b.chord_angle_deg, b.tip ? 1 : 0);
+      branches += fmt::format(
+          "{},{:.9g},{},{},{},{},{},{:.9g},{:.6f},{:.6f},{:.6f},{},{:.6f},{:.6f}\n", fr.frame,
+          fr.time, b.seed, b.id, b.parent, p3(b.points.front()), p3(b.points.back()), b.length,
+          b.angle_deg, b.signed_angle_deg, b.chord_angle_deg, b.tip ? 1 : 0, b.initial_angle_deg,
+          b.initial_signed_angle_deg);
       for (std::size_t q = 0; q < b.segments.size(); ++q) {
         const auto& s = b.segments[q];
         segments += fmt::format("{},{:.9g},{},{},{},{},{},{:.9g},{:.6f},{:.6f}\n", fr.frame,

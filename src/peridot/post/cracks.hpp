@@ -35,6 +35,7 @@ struct CrackOptions {
   double simplify = 0;          // polyline simplification tolerance; 0: 2Δx
   double zone = 0;              // parts of the band holding a disc of this radius are damage
                                 // zones, not cracks; 0: 2δ; negative: keep them
+  double initial_length = 0;    // a branch's initial angle is fitted over this; 0: 5δ
   int fit_frames = 5;           // frames in the tip-speed fit
   bool exclude_initial = true;  // leave out the damage of the first frame
   bool nucleation = true;       // skeleton parts that no seed reaches become new seeds
@@ -56,8 +57,10 @@ struct Branch {
   double length = 0;              // of the simplified polyline
   double angle_deg = 0;           // least-squares line through all its points
   double signed_angle_deg = 0;
-  double chord_angle_deg = 0;  // start -> end
-  bool tip = false;            // ends at a crack tip (no branch leaves its end)
+  double chord_angle_deg = 0;    // start -> end
+  double initial_angle_deg = 0;  // least-squares line through its first initial_length
+  double initial_signed_angle_deg = 0;
+  bool tip = false;  // ends at a crack tip (no branch leaves its end)
 };
 
 struct Tip {
