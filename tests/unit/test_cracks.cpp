@@ -319,7 +319,12 @@ TEST(Cracks, ReadsARunsOutputFolder) {
        {"paths.csv", "branches.csv", "segments.csv", "tips.csv", "branching.csv", "seeds.csv"})
     EXPECT_TRUE(fs::exists(dir / "cracks" / f)) << f;
   // Frame selection and its errors.
-  EXPECT_EQ(post::analyze_output(dir, CrackOptions{}, "last").frames.size(), 1u);
+  // The last frame alone: the notch is still the first frame's damage.
+  const CrackHistory last = post::analyze_output(dir, CrackOptions{}, "last");
+  ASSERT_EQ(last.frames.size(), 1u);
+  EXPECT_EQ(last.frames[0].frame, 1);
+  ASSERT_EQ(last.frames[0].branches.size(), 1u);
+  EXPECT_NEAR(last.frames[0].branches[0].angle_deg, 60, 1.0);
   EXPECT_EQ(post::select_frames("0,2-4,-1", 8), (std::vector<int>{0, 2, 3, 4, 7}));
   EXPECT_THROW(post::select_frames("3-1", 8), InputError);
   EXPECT_THROW(post::select_frames("9", 8), InputError);

@@ -789,7 +789,8 @@ void check_options(const CrackOptions& o) {
 
 CrackHistory analyze_cracks(const std::vector<double>& positions,
                             const std::vector<std::vector<double>>& damage,
-                            const std::vector<double>& times, const CrackOptions& options) {
+                            const std::vector<double>& times, const CrackOptions& options,
+                            const std::vector<double>* initial) {
   check_options(options);
   CrackOptions opt = options;
   CrackHistory hist;
@@ -815,8 +816,10 @@ CrackHistory analyze_cracks(const std::vector<double>& positions,
 
   Extractor ex{g, opt, std::vector<std::uint8_t>(g.count.size(), 0), &hist.seeds, &hist.seed_origin,
                0};
-  if (opt.exclude_initial && !damage.empty()) {
-    const auto m0 = cell_mean(g, damage[0]);
+  if (initial && initial->size() != n)
+    throw InputError(fmt::format("initial damage: {} values for {} nodes", initial->size(), n));
+  if (opt.exclude_initial && (initial || !damage.empty())) {
+    const auto m0 = cell_mean(g, initial ? *initial : damage[0]);
     for (std::size_t c = 0; c < m0.size(); ++c) ex.excluded[c] = g.body[c] && m0[c] > 0;
   }
   // Holes: up to a disc of the horizon's radius.
@@ -1059,6 +1062,16 @@ CrackHistory analyze_output(const fs::path& out_dir, CrackOptions opt, const std
     damage.push_back(f.doubles("damage"));
     times.push_back(index[k].time);
   }
+  // The initial damage is the first frame's, whichever frames are analysed.
+  std::vector<double> initial;
+  if (opt.exclude_initial && chosen.front() != 0) {
+    const Frame f = read_vtu(index[0].file, {"damage"});
+    if (f.points.size() != positions.size())
+      throw InputError(fmt::format("{}: {} points, frame {} has {}: frames of different models",
+                                   f.file.string(), f.num_points, chosen.front(),
+                                   positions.size() / 3));
+    initial = f.doubles("damage");
+  }
   const auto hints = read_deck_hints(out_dir / "log.txt");
   if (hints) {
     if (!(opt.spacing > 0)) opt.spacing = hints->spacing;
@@ -1072,7 +1085,8 @@ CrackHistory analyze_output(const fs::path& out_dir, CrackOptions opt, const std
     opt.seeds = precrack_tips(positions, hints->precracks, w, h);
     extra_origin.assign(opt.seeds.size(), "deck");
   }
-  CrackHistory h = analyze_cracks(positions, damage, times, opt);
+  CrackHistory h =
+      analyze_cracks(positions, damage, times, opt, initial.empty() ? nullptr : &initial);
   for (std::size_t s = 0; s < extra_origin.size() && s < h.seed_origin.size(); ++s)
     h.seed_origin[s] = extra_origin[s];
   for (auto& fr : h.frames) fr.frame = chosen[static_cast<std::size_t>(fr.frame)];

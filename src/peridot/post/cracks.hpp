@@ -102,10 +102,12 @@ struct CrackHistory {
 };
 
 // The analysis of a set of frames of one model (the same nodes in every frame).
-// positions: 3 n reference positions; damage[k]: n values of frame k.
+// positions: 3 n reference positions; damage[k]: n values of frame k. initial: the damage left
+// out as the pre-cracks' own (exclude_initial); null: damage[0].
 CrackHistory analyze_cracks(const std::vector<double>& positions,
                             const std::vector<std::vector<double>>& damage,
-                            const std::vector<double>& times, const CrackOptions& options);
+                            const std::vector<double>& times, const CrackOptions& options,
+                            const std::vector<double>* initial = nullptr);
 
 // What the deck in an output folder's log.txt says (absent when there is no log.txt).
 struct DeckHints {
