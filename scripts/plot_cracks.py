@@ -61,8 +61,12 @@ def main():
     w = int(np.argmin(ext)) if ext.min() > 0 else 2
     u, v = [a for a in range(3) if a != w]
     xy = pts[:, [u, v]]
-    uniq_u = np.unique(np.round(xy[:, 0], 12))
-    spacing = float(np.median(np.diff(uniq_u))) if len(uniq_u) > 1 else 1.0
+    # The lattice spacing: the median distance to the nearest other column of nodes (a sample
+    # of nodes; robust to jittered lattices and to the layers of a 3D plate).
+    sample = xy[:: max(1, len(xy) // 300)]
+    d = np.linalg.norm(sample[:, None, :] - xy[None, :, :], axis=2)
+    d[d < 1e-9 * max(np.ptp(xy), 1e-300)] = np.inf
+    spacing = float(np.median(d.min(axis=1))) if len(xy) > 1 else 1.0
     key = np.round((xy - xy.min(axis=0)) / spacing).astype(np.int64)
     cells, inv = np.unique(key, axis=0, return_inverse=True)
     top = np.full(len(cells), -np.inf)
@@ -87,7 +91,7 @@ def main():
     ax.set_aspect("equal")
     ax.set_xlabel(f"{'xyz'[u]} (mm)")
     ax.set_ylabel(f"{'xyz'[v]} (mm)")
-    ax.set_title(f"damage (largest through the thickness) and crack paths, t = {t * 1e6:.1f} µs")
+    ax.set_title(f"damage (top view) and crack paths, t = {t * 1e6:.1f} µs")
     fig.colorbar(sc, ax=ax, shrink=0.8, label="damage")
     fig.savefig(prefix + "-map.png", dpi=120, bbox_inches="tight")
     print(prefix + "-map.png")
