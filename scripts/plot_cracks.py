@@ -3,10 +3,13 @@
 drawn over it, and the crack-tip speed (and crack length) versus time.
 
 usage: scripts/plot_cracks.py OUT_DIR [--csv OUT_DIR/cracks] [--frame N|last] [-o PREFIX]
+                              [--all-tracks]
 
 Writes PREFIX-map.png and PREFIX-speed.png (PREFIX defaults to CSV_DIR/cracks). The damage map
 is the top view of plot_damage.py (the largest damage through the thickness); the paths are
-those of the same frame in paths.csv, one colour per seed, tips marked. Uses Debian's
+those of the same frame in paths.csv, one colour per seed, tips marked. The speed plot shows,
+for each seed given or taken from the deck, its longest-lived tip (all tips of all
+seeds, nucleation sites included, with --all-tracks). Uses Debian's
 python3-numpy and python3-matplotlib.
 """
 import argparse
@@ -33,6 +36,7 @@ def main():
     ap.add_argument("--csv", default=None, help="folder of the CSVs (default OUT_DIR/cracks)")
     ap.add_argument("--frame", default="last", help="frame index in fields.pvd, or 'last'")
     ap.add_argument("-o", "--output", default=None, help="prefix of the PNG files")
+    ap.add_argument("--all-tracks", action="store_true", help="speed of every tip of every seed")
     args = ap.parse_args()
     import matplotlib
 
@@ -57,8 +61,12 @@ def main():
     w = int(np.argmin(ext)) if ext.min() > 0 else 2
     u, v = [a for a in range(3) if a != w]
     xy = pts[:, [u, v]]
-    uniq_u = np.unique(np.round(xy[:, 0], 12))
-    spacing = float(np.median(np.diff(uniq_u))) if len(uniq_u) > 1 else 1.0
+    # The lattice spacing: the median distance to the nearest other column of nodes (a sample
+    # of nodes; robust to jittered lattices and to the layers of a 3D plate).
+    sample = xy[:: max(1, len(xy) // 300)]
+    d = np.linalg.norm(sample[:, None, :] - xy[None, :, :], axis=2)
+    d[d < 1e-9 * max(np.ptp(xy), 1e-300)] = np.inf
+    spacing = float(np.median(d.min(axis=1))) if len(xy) > 1 else 1.0
     key = np.round((xy - xy.min(axis=0)) / spacing).astype(np.int64)
     cells, inv = np.unique(key, axis=0, return_inverse=True)
     top = np.full(len(cells), -np.inf)
@@ -83,15 +91,29 @@ def main():
     ax.set_aspect("equal")
     ax.set_xlabel(f"{'xyz'[u]} (mm)")
     ax.set_ylabel(f"{'xyz'[v]} (mm)")
-    ax.set_title(f"damage (largest through the thickness) and crack paths, t = {t * 1e6:.1f} µs")
+    ax.set_title(f"damage (top view) and crack paths, t = {t * 1e6:.1f} µs")
     fig.colorbar(sc, ax=ax, shrink=0.8, label="damage")
     fig.savefig(prefix + "-map.png", dpi=120, bbox_inches="tight")
     print(prefix + "-map.png")
 
     # Tip speed and crack length over time, one line per tip track.
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    for track in sorted({int(r["track"]) for r in tips}):
-        rr = sorted((r for r in tips if int(r["track"]) == track), key=lambda r: float(r["time"]))
+    seeds = read_csv(os.path.join(csv_dir, "seeds.csv"))
+    named = {int(r["seed"]) for r in seeds if r["origin"] != "nucleation"}
+    by_track = {}
+    for r in tips:
+        by_track.setdefault(int(r["track"]), []).append(r)
+    shown = set()
+    if args.all_tracks:
+        shown = set(by_track)
+    else:
+        for s in named:
+            own = [t for t, rr in by_track.items() if int(rr[0]["seed"]) == s]
+            if own:
+                shown.add(max(own, key=lambda t: (sum(float(r["length"]) > 0 for r in by_track[t]),
+                                                  max(float(r["length"]) for r in by_track[t]))))
+    for track in sorted(shown):
+        rr = sorted(by_track[track], key=lambda r: float(r["time"]))
         if max(float(r["length"]) for r in rr) == 0:
             continue
         tt = np.array([float(r["time"]) for r in rr]) * 1e6

@@ -53,7 +53,8 @@ void add_post_cracks(CLI::App& post, std::function<int()>& action) {
   c->add_option("--direction", a->direction,
                 "Angles are measured to this direction: x,y,z (1,0,0)");
   c->add_option("--seed", a->seeds,
-                "Crack start x,y,z (repeatable); default: the deck's pre-crack tips (log.txt)");
+                "Crack start x,y,z (repeatable); default: the deck's pre-crack tips (log.txt)")
+      ->allow_extra_args(false);
   c->add_option("--frames", a->frames, "Frames: all, last, or indices/ranges: 0,4,10-20 (all)");
   c->add_option("-o,--output", a->csv_dir, "Folder for the CSV files (OUT_DIR/cracks)");
   c->add_option("--plane", a->plane, "Analysis plane of a 3D model: xy, yz or xz (the thin one)");
@@ -67,6 +68,8 @@ void add_post_cracks(CLI::App& post, std::function<int()>& action) {
       "--zone", a->opt.zone,
       "Band parts holding a disc of this radius are damage zones, not cracks (2 horizons; "
       "negative: keep)");
+  c->add_option("--initial-length", a->opt.initial_length,
+                "A branch's initial angle is fitted over this length from its start (5 horizons)");
   c->add_option("--fit-frames", a->opt.fit_frames, "Frames in each tip-speed fit (5)");
   c->add_flag("--keep-initial", a->keep_initial, "Keep the first frame's damage (the pre-cracks')");
   c->add_flag("--no-nucleation", a->no_nucleation, "Only cracks that reach a seed");
@@ -106,9 +109,9 @@ void add_post_cracks(CLI::App& post, std::function<int()>& action) {
         for (const auto& b : fr.branches)
           fmt::print(
               "  seed {} branch {} (from {}): length {:.4g}, angle {:.1f}° (signed {:.1f}°), "
-              "first segment {:.1f}°\n",
+              "initial {:.1f}°\n",
               b.seed, b.id, b.parent, b.length, b.angle_deg, b.signed_angle_deg,
-              b.segments.empty() ? 0.0 : b.segments.front().angle_deg);
+              b.initial_angle_deg);
         for (const auto& t : fr.tips)
           fmt::print("  seed {} tip {}: ({:.6g}, {:.6g}, {:.6g}), length {:.4g}, speed {:.4g}\n",
                      t.seed, t.track, t.position.x, t.position.y, t.position.z, t.length, t.speed);

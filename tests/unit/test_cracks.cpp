@@ -126,6 +126,8 @@ TEST(Cracks, KinkedCrack) {
   ASSERT_EQ(b.segments.size(), 2u);
   EXPECT_NEAR(b.segments[0].signed_angle_deg, -10, 1.0);
   EXPECT_NEAR(b.segments[1].signed_angle_deg, -55, 1.0);
+  EXPECT_NEAR(b.initial_signed_angle_deg, -10, 1.0);  // over the first 5δ = 15 spacings
+  EXPECT_NEAR(b.chord_angle_deg, 32.5, 1.0);          // tip to end
   EXPECT_NEAR(b.segments[0].length, 30 * h, h);
   EXPECT_NEAR(b.segments[1].length, 30 * h, h);
   EXPECT_LT(norm(b.segments[0].b - kink), 1.5 * h);
@@ -313,10 +315,16 @@ TEST(Cracks, ReadsARunsOutputFolder) {
   ASSERT_EQ(hist.frames[1].branches.size(), 1u);
   EXPECT_NEAR(hist.frames[1].branches[0].angle_deg, 60, 1.0);
   post::write_crack_csv(hist, dir / "cracks");
-  for (const char* f : {"paths.csv", "branches.csv", "segments.csv", "tips.csv", "branching.csv"})
+  for (const char* f :
+       {"paths.csv", "branches.csv", "segments.csv", "tips.csv", "branching.csv", "seeds.csv"})
     EXPECT_TRUE(fs::exists(dir / "cracks" / f)) << f;
   // Frame selection and its errors.
-  EXPECT_EQ(post::analyze_output(dir, CrackOptions{}, "last").frames.size(), 1u);
+  // The last frame alone: the notch is still the first frame's damage.
+  const CrackHistory last = post::analyze_output(dir, CrackOptions{}, "last");
+  ASSERT_EQ(last.frames.size(), 1u);
+  EXPECT_EQ(last.frames[0].frame, 1);
+  ASSERT_EQ(last.frames[0].branches.size(), 1u);
+  EXPECT_NEAR(last.frames[0].branches[0].angle_deg, 60, 1.0);
   EXPECT_EQ(post::select_frames("0,2-4,-1", 8), (std::vector<int>{0, 2, 3, 4, 7}));
   EXPECT_THROW(post::select_frames("3-1", 8), InputError);
   EXPECT_THROW(post::select_frames("9", 8), InputError);

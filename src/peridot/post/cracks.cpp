@@ -507,6 +507,38 @@ struct Extractor {
     };
     for (std::size_t s = 0; s < seeds->size(); ++s) add_source(s);
     dijkstra();
+    // Gaps: a component that no seed reached, at least the prune length long, whose nearest
+    // cell lies within the attach distance of the end of a reached path continues that path
+    // across the gap (a crack whose band dips below the threshold for a while). Nearest gaps
+    // first, until none is left.
+    while (true) {
+      std::vector<char> has_child(d.size(), 0);
+      for (int c : skel)
+        if (owner[c] >= 0 && parent[c] >= 0) has_child[parent[c]] = 1;
+      double best = opt.attach;
+      int from = -1, to = -1;
+      const int r = static_cast<int>(std::ceil(opt.attach / h));
+      for (int c : skel) {
+        if (owner[c] < 0 || has_child[c]) continue;  // the ends of reached paths
+        const int i = c % g.nx, j = c / g.nx;
+        for (int dj = -r; dj <= r; ++dj)
+          for (int di = -r; di <= r; ++di) {
+            const int ii = i + di, jj = j + dj;
+            if (ii < 0 || jj < 0 || ii >= g.nx || jj >= g.ny) continue;
+            const int e = g.idx(ii, jj);
+            if (!d[e] || owner[e] >= 0 || static_cast<double>(csize[label[e]]) * h < opt.prune)
+              continue;
+            const double gap = h * std::hypot(di, dj);
+            if (gap < best) best = gap, from = c, to = e;
+          }
+      }
+      if (to < 0) break;
+      dd[to] = dd[from] + best;
+      owner[to] = owner[from];
+      parent[to] = from;
+      pq.push({dd[to], to});
+      dijkstra();
+    }
     // Nucleation: skeleton parts that no seed reached and that are longer than the prune length.
     if (opt.nucleation) {
       std::vector<int> comp(d.size(), -1), stack;
@@ -718,6 +750,17 @@ struct Extractor {
           double dummy;
           angles(g, b.points.back() - b.points.front(), opt.direction, b.chord_angle_deg, dummy);
           if (norm(b.points.back() - b.points.front()) == 0) b.chord_angle_deg = 0;
+          // Initial angle: the points within initial_length of the start (along the path).
+          std::size_t last = first + 1;
+          double along = 0;
+          for (std::size_t k = 1; k < b.points.size(); ++k) {
+            along += norm(b.points[k] - b.points[k - 1]);
+            if (along > opt.initial_length) break;
+            last = std::max(last, k);
+          }
+          last = std::min(last, b.points.size() - 1);
+          angles(g, fit_direction(g, b.points, last > first ? first : 0, last), opt.direction,
+                 b.initial_angle_deg, b.initial_signed_angle_deg);
         }
         if (b.parent >= 0) base[q] = base[b.parent] + br[b.parent].length;
         if (b.tip)
@@ -746,7 +789,8 @@ void check_options(const CrackOptions& o) {
 
 CrackHistory analyze_cracks(const std::vector<double>& positions,
                             const std::vector<std::vector<double>>& damage,
-                            const std::vector<double>& times, const CrackOptions& options) {
+                            const std::vector<double>& times, const CrackOptions& options,
+                            const std::vector<double>* initial) {
   check_options(options);
   CrackOptions opt = options;
   CrackHistory hist;
@@ -768,11 +812,14 @@ CrackHistory analyze_cracks(const std::vector<double>& positions,
   if (!(opt.attach > 0)) opt.attach = 2 * opt.horizon + 2 * opt.spacing;
   if (!(opt.simplify > 0)) opt.simplify = 2 * opt.spacing;
   if (opt.zone == 0) opt.zone = 2 * opt.horizon;
+  if (!(opt.initial_length > 0)) opt.initial_length = 5 * opt.horizon;
 
   Extractor ex{g, opt, std::vector<std::uint8_t>(g.count.size(), 0), &hist.seeds, &hist.seed_origin,
                0};
-  if (opt.exclude_initial && !damage.empty()) {
-    const auto m0 = cell_mean(g, damage[0]);
+  if (initial && initial->size() != n)
+    throw InputError(fmt::format("initial damage: {} values for {} nodes", initial->size(), n));
+  if (opt.exclude_initial && (initial || !damage.empty())) {
+    const auto m0 = cell_mean(g, initial ? *initial : damage[0]);
     for (std::size_t c = 0; c < m0.size(); ++c) ex.excluded[c] = g.body[c] && m0[c] > 0;
   }
   // Holes: up to a disc of the horizon's radius.
@@ -821,14 +868,16 @@ CrackHistory analyze_cracks(const std::vector<double>& positions,
     hist.frames.push_back(
         ex.run(damage[k], k < times.size() ? times[k] : 0.0, static_cast<int>(k)));
 
-  // Tip tracks: greedy nearest matching to the previous frame's tips of the same seed.
+  // Tip tracks: greedy nearest matching to the previous frame's tips of the same seed, no
+  // further than the attach distance (a farther tip is another crack's).
   int tracks = 0;
   std::vector<Tip> prev;
   for (auto& fr : hist.frames) {
     std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
     for (std::size_t a = 0; a < fr.tips.size(); ++a)
       for (std::size_t b = 0; b < prev.size(); ++b)
-        if (fr.tips[a].seed == prev[b].seed)
+        if (fr.tips[a].seed == prev[b].seed &&
+            norm(fr.tips[a].position - prev[b].position) <= opt.attach)
           pairs.emplace_back(norm(fr.tips[a].position - prev[b].position), a, b);
     std::sort(pairs.begin(), pairs.end());
     std::vector<char> used_a(fr.tips.size(), 0), used_b(prev.size(), 0);
@@ -1013,6 +1062,16 @@ CrackHistory analyze_output(const fs::path& out_dir, CrackOptions opt, const std
     damage.push_back(f.doubles("damage"));
     times.push_back(index[k].time);
   }
+  // The initial damage is the first frame's, whichever frames are analysed.
+  std::vector<double> initial;
+  if (opt.exclude_initial && chosen.front() != 0) {
+    const Frame f = read_vtu(index[0].file, {"damage"});
+    if (f.points.size() != positions.size())
+      throw InputError(fmt::format("{}: {} points, frame {} has {}: frames of different models",
+                                   f.file.string(), f.num_points, chosen.front(),
+                                   positions.size() / 3));
+    initial = f.doubles("damage");
+  }
   const auto hints = read_deck_hints(out_dir / "log.txt");
   if (hints) {
     if (!(opt.spacing > 0)) opt.spacing = hints->spacing;
@@ -1026,7 +1085,8 @@ CrackHistory analyze_output(const fs::path& out_dir, CrackOptions opt, const std
     opt.seeds = precrack_tips(positions, hints->precracks, w, h);
     extra_origin.assign(opt.seeds.size(), "deck");
   }
-  CrackHistory h = analyze_cracks(positions, damage, times, opt);
+  CrackHistory h =
+      analyze_cracks(positions, damage, times, opt, initial.empty() ? nullptr : &initial);
   for (std::size_t s = 0; s < extra_origin.size() && s < h.seed_origin.size(); ++s)
     h.seed_origin[s] = extra_origin[s];
   for (auto& fr : h.frames) fr.frame = chosen[static_cast<std::size_t>(fr.frame)];
@@ -1043,20 +1103,24 @@ void write_crack_csv(const CrackHistory& h, const fs::path& dir) {
   std::string paths = "frame,time,seed,branch,parent,point,x,y,z\n";
   std::string branches =
       "frame,time,seed,branch,parent,x0,y0,z0,x1,y1,z1,length,angle_deg,signed_angle_deg,"
-      "chord_angle_deg,tip\n";
+      "chord_angle_deg,tip,initial_angle_deg,initial_signed_angle_deg\n";
   std::string segments =
       "frame,time,seed,branch,segment,x0,y0,z0,x1,y1,z1,length,angle_deg,signed_angle_deg\n";
   std::string tips = "frame,time,seed,track,x,y,z,length,speed\n";
   std::string events = "frame,time,seed,x,y,z\n";
+  std::string seeds = "seed,origin,x,y,z\n";
+  for (std::size_t q = 0; q < h.seeds.size(); ++q)
+    seeds += fmt::format("{},{},{}\n", q, h.seed_origin[q], p3(h.seeds[q]));
   for (const auto& fr : h.frames) {
     for (const auto& b : fr.branches) {
       for (std::size_t q = 0; q < b.points.size(); ++q)
         paths += fmt::format("{},{:.9g},{},{},{},{},{}\n", fr.frame, fr.time, b.seed, b.id,
                              b.parent, q, p3(b.points[q]));
-      branches +=
-          fmt::format("{},{:.9g},{},{},{},{},{},{:.9g},{:.6f},{:.6f},{:.6f},{}\n", fr.frame,
-                      fr.time, b.seed, b.id, b.parent, p3(b.points.front()), p3(b.points.back()),
-                      b.length, b.angle_deg, b.signed_angle_deg, b.chord_angle_deg, b.tip ? 1 : 0);
+      branches += fmt::format(
+          "{},{:.9g},{},{},{},{},{},{:.9g},{:.6f},{:.6f},{:.6f},{},{:.6f},{:.6f}\n", fr.frame,
+          fr.time, b.seed, b.id, b.parent, p3(b.points.front()), p3(b.points.back()), b.length,
+          b.angle_deg, b.signed_angle_deg, b.chord_angle_deg, b.tip ? 1 : 0, b.initial_angle_deg,
+          b.initial_signed_angle_deg);
       for (std::size_t q = 0; q < b.segments.size(); ++q) {
         const auto& s = b.segments[q];
         segments += fmt::format("{},{:.9g},{},{},{},{},{},{:.9g},{:.6f},{:.6f}\n", fr.frame,
@@ -1075,6 +1139,7 @@ void write_crack_csv(const CrackHistory& h, const fs::path& dir) {
   output::write_atomically(dir / "segments.csv", segments);
   output::write_atomically(dir / "tips.csv", tips);
   output::write_atomically(dir / "branching.csv", events);
+  output::write_atomically(dir / "seeds.csv", seeds);
 }
 
 }  // namespace peridot::post

@@ -35,6 +35,7 @@ struct CrackOptions {
   double simplify = 0;          // polyline simplification tolerance; 0: 2Δx
   double zone = 0;              // parts of the band holding a disc of this radius are damage
                                 // zones, not cracks; 0: 2δ; negative: keep them
+  double initial_length = 0;    // a branch's initial angle is fitted over this; 0: 5δ
   int fit_frames = 5;           // frames in the tip-speed fit
   bool exclude_initial = true;  // leave out the damage of the first frame
   bool nucleation = true;       // skeleton parts that no seed reaches become new seeds
@@ -56,8 +57,10 @@ struct Branch {
   double length = 0;              // of the simplified polyline
   double angle_deg = 0;           // least-squares line through all its points
   double signed_angle_deg = 0;
-  double chord_angle_deg = 0;  // start -> end
-  bool tip = false;            // ends at a crack tip (no branch leaves its end)
+  double chord_angle_deg = 0;    // start -> end
+  double initial_angle_deg = 0;  // least-squares line through its first initial_length
+  double initial_signed_angle_deg = 0;
+  bool tip = false;  // ends at a crack tip (no branch leaves its end)
 };
 
 struct Tip {
@@ -99,10 +102,12 @@ struct CrackHistory {
 };
 
 // The analysis of a set of frames of one model (the same nodes in every frame).
-// positions: 3 n reference positions; damage[k]: n values of frame k.
+// positions: 3 n reference positions; damage[k]: n values of frame k. initial: the damage left
+// out as the pre-cracks' own (exclude_initial); null: damage[0].
 CrackHistory analyze_cracks(const std::vector<double>& positions,
                             const std::vector<std::vector<double>>& damage,
-                            const std::vector<double>& times, const CrackOptions& options);
+                            const std::vector<double>& times, const CrackOptions& options,
+                            const std::vector<double>* initial = nullptr);
 
 // What the deck in an output folder's log.txt says (absent when there is no log.txt).
 struct DeckHints {
@@ -126,7 +131,7 @@ std::vector<int> select_frames(const std::string& spec, int count);
 CrackHistory analyze_output(const std::filesystem::path& out_dir, CrackOptions options,
                             const std::string& frames = "all");
 
-// Writes paths.csv, branches.csv, segments.csv, tips.csv and branching.csv into dir.
+// Writes paths.csv, branches.csv, segments.csv, tips.csv, branching.csv and seeds.csv into dir.
 void write_crack_csv(const CrackHistory& h, const std::filesystem::path& dir);
 
 }  // namespace peridot::post
