@@ -20,9 +20,12 @@ add_library(peridot_core
   peridot/config/deck.cpp
   peridot/problem/problem.cpp
   peridot/solver/explicit.cpp
+  peridot/solver/quasi_static.cpp
+  peridot/solver/tangent.cpp
   peridot/output/vtu.cpp
   peridot/output/history.cpp
   peridot/run/simulation.cpp
+  peridot/run/quasi_static_run.cpp
 )
 # The PMB kernel spells out its floating-point operations (fma where it wants one) so that its
 # vector and scalar paths agree bit for bit: no contraction by the compiler. It reads no errno,
@@ -34,4 +37,8 @@ target_include_directories(peridot_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(peridot_core PUBLIC
-  OpenMP::OpenMP_CXX fmt::fmt yaml-cpp muparser::muparser nlohmann_json::nlohmann_json)
+  OpenMP::OpenMP_CXX Eigen3::Eigen fmt::fmt yaml-cpp muparser::muparser nlohmann_json::nlohmann_json)
+# GCC 12 reports a false -Wmaybe-uninitialized inside its AVX-512 intrinsics as Eigen's sparse
+# solvers use them (avx512fintrin.h, _mm512_undefined_pd).
+set_source_files_properties(peridot/solver/quasi_static.cpp peridot/solver/tangent.cpp PROPERTIES
+  COMPILE_OPTIONS "-Wno-maybe-uninitialized")

@@ -584,3 +584,118 @@ TEST_F(DeckCommandLine, MissingDeckArgument) {
 }
 
 }  // namespace
+
+// --- quasi-static solver settings -----------------------------------------------------------
+
+namespace {
+// The good deck as a quasi-static run: the left edge held, the right edge pulled over 3 load
+// steps.
+std::string quasi_static_deck(const std::string& solver_extra = "") {
+  std::string t = kGood;
+  t = replaced(t, "initial_conditions:\n  - node_set: left\n    velocity: [1, 0, 0]\n", "");
+  t = replaced(t, "node_sets:\n",
+               "node_sets:\n  right: {block: plate, box: {min: [0.009, 0, 0], max: "
+               "[0.01, 0.01, 0.002]}}\n");
+  t = replaced(t, "  - node_set: left\n    velocity: {x: \"1\"}\n",
+               "  - node_set: left\n    displacement: [0, 0, 0]\n"
+               "  - node_set: right\n    displacement: {x: \"2.0e-5 * t\"}\n");
+  t = replaced(t, "  type: explicit\n  time_step: 1.0e-8\n  steps: 5\n",
+               "  type: quasi_static\n  steps: 3\n" + solver_extra);
+  return t;
+}
+}  // namespace
+
+TEST_F(DeckErrors, QuasiStaticZeroSteps) {
+  const std::string text = replaced(quasi_static_deck(), "steps: 3", "steps: 0");
+  expect_deck_error(text, line_of(text, "steps:"), "solver.steps",
+                    {"expected an integer >= 1", "got 0"});
+}
+
+TEST_F(DeckErrors, QuasiStaticWithoutSteps) {
+  const std::string text = replaced(quasi_static_deck(), "  steps: 3\n", "");
+  expect_deck_error(text, line_of(text, "type: quasi_static"), "solver.steps",
+                    {"required key is missing", "number of load steps"});
+}
+
+TEST_F(DeckErrors, QuasiStaticWithoutPrescribedDisplacement) {
+  std::string text = quasi_static_deck();
+  text = replaced(text, "    displacement: [0, 0, 0]\n", "    body_force: [0, 0, 0]\n");
+  text =
+      replaced(text, "    displacement: {x: \"2.0e-5 * t\"}\n", "    body_force: {x: \"1e6\"}\n");
+  expect_deck_error(text, line_of(text, "type: quasi_static"), "solver",
+                    {"at least one prescribed displacement", "rigid body"});
+}
+
+TEST_F(DeckErrors, QuasiStaticWithVelocityCondition) {
+  const std::string text =
+      replaced(quasi_static_deck(), "    displacement: [0, 0, 0]\n", "    velocity: [0, 0, 0]\n");
+  expect_deck_error(text, line_of(text, "velocity: [0, 0, 0]"), "boundary_conditions[0].velocity",
+                    {"prescribes displacements, not velocities"});
+}
+
+TEST_F(DeckErrors, QuasiStaticTakesNoTimeStep) {
+  const std::string text = quasi_static_deck("  time_step: 1.0e-6\n");
+  expect_deck_error(text, line_of(text, "time_step:"), "solver.time_step", {"no time step"});
+}
+
+TEST_F(DeckErrors, QuasiStaticUnknownMethod) {
+  const std::string text = quasi_static_deck("  method: newtn\n");
+  expect_deck_error(text, line_of(text, "method:"), "solver.method",
+                    {"expected 'relaxation' or 'newton'", "did you mean 'newton'"});
+}
+
+TEST_F(DeckErrors, QuasiStaticKeyOnExplicitSolver) {
+  const std::string text = replaced(kGood, "steps: 5", "steps: 5\n  method: newton");
+  expect_deck_error(text, line_of(text, "method:"), "solver.method",
+                    {"applies to solver type quasi_static only"});
+}
+
+TEST_F(DeckCommandLine, QuasiStaticRunWritesConvergenceAndReactions) {
+  const std::string deck = write("deck.yaml", quasi_static_deck());
+  const Result r = run_peridot({"run", deck, "-o", (dir_ / "out").string(), "-q"}, dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string history = slurp(dir_ / "out" / "history.csv");
+  EXPECT_EQ(history.rfind("step,time,strain_energy,dissipated_energy,external_work,broken_bonds,"
+                          "iterations,residual,converged,break_passes,right_force_x",
+                          0),
+            0u)
+      << history;
+  EXPECT_NE(history.find("right_reaction_x,right_reaction_y,right_reaction_z"), std::string::npos);
+  EXPECT_EQ(std::count(history.begin(), history.end(), '\n'), 5) << "header + load steps 0..3";
+  const std::string log = slurp(dir_ / "out" / "log.txt");
+  EXPECT_NE(log.find("load step 3/3  t = 1  iterations"), std::string::npos) << log;
+  EXPECT_NE(slurp(dir_ / "out" / "run.json").find("\"status\": \"complete\""), std::string::npos);
+}
+
+// A load step that does not converge stops the run with status 3, a message, and a history
+// row marked converged = 0.
+TEST_F(DeckCommandLine, QuasiStaticUnconvergedStepIsReported) {
+  const std::string deck = write("deck.yaml", quasi_static_deck("  max_iterations: 3\n"));
+  const Result r = run_peridot({"run", deck, "-o", (dir_ / "out").string()}, dir_);
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_NE(r.err.find("error: load step 1 did not converge"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("relaxation did not converge in 3 iterations"), std::string::npos) << r.err;
+  const std::string history = slurp(dir_ / "out" / "history.csv");
+  const std::string last = history.substr(history.rfind('\n', history.size() - 2) + 1);
+  EXPECT_EQ(last.rfind("1,", 0), 0u) << history;
+  EXPECT_NE(last.find(",0,0,"), std::string::npos) << "converged = 0, break passes 0: " << last;
+  EXPECT_NE(slurp(dir_ / "out" / "run.json").find("\"status\": \"not_converged\""),
+            std::string::npos);
+  // on_failure: continue runs every step and warns.
+  const std::string deck2 =
+      write("deck2.yaml", quasi_static_deck("  max_iterations: 3\n  on_failure: continue\n"));
+  const Result r2 = run_peridot({"run", deck2, "-o", (dir_ / "out2").string()}, dir_);
+  EXPECT_EQ(r2.status, 0) << r2.err;
+  EXPECT_NE(r2.err.find("warning: 3 load step(s) did not converge"), std::string::npos) << r2.err;
+}
+
+// A fictitious density far below the stability bound makes relaxation diverge: it is detected,
+// reported, and the solve restarts with a heavier density and converges.
+TEST_F(DeckCommandLine, QuasiStaticDivergenceIsDetectedAndRecovered) {
+  const std::string deck = write("deck.yaml", quasi_static_deck("  density_factor: 0.02\n"));
+  const Result r = run_peridot({"run", deck, "-o", (dir_ / "out").string()}, dir_);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("relaxation diverged"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("restarted with a 4x heavier fictitious density"), std::string::npos)
+      << r.err;
+}

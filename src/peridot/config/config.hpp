@@ -83,6 +83,15 @@ struct Solver {
   std::optional<double> final_time, time_step;
   std::optional<long> steps;
   double safety_factor = 0.8;
+  // type quasi_static: load steps over the load parameter t in (0, final_time], equilibrium by
+  // relaxation or newton, bonds broken between equilibrium solves (solver/quasi_static.hpp).
+  std::string method = "relaxation";
+  std::string linear_solver = "ldlt";
+  double tolerance = 1e-6;
+  long max_iterations = 0;  // per equilibrium solve; 0: the method's default
+  long max_break_passes = 100;
+  double density_factor = 1.5;
+  bool stop_on_failure = true;  // on_failure: stop | continue
   SourceLoc loc;
 };
 

@@ -343,6 +343,57 @@ YAML::Node sequence_at(const MapReader& top, const std::string& key) {
   return v;
 }
 
+// solver type quasi_static: load steps over the load parameter t, equilibrium solves, bond
+// failure between them. Needs displacement conditions (a load to follow and no rigid motion),
+// takes no velocity.
+void parse_quasi_static(const MapReader& s, Config& c) {
+  Solver& q = c.solver;
+  for (const char* k : {"time_step", "safety_factor"})
+    if (s.has(k))
+      s.fail(k,
+             "a quasi-static run has no time step: give steps (load steps) and optionally "
+             "final_time (the last value of the load parameter t)");
+  if (!s.has("steps"))
+    s.fail("steps", "required key is missing (expected the number of load steps, an integer >= 1)");
+  q.steps = s.optional_integer("steps", 1);
+  q.final_time = s.positive("final_time", 1.0);
+  q.method = s.string("method", "relaxation");
+  if (q.method != "relaxation" && q.method != "newton")
+    s.fail("method", fmt::format("expected 'relaxation' or 'newton', got '{}'{}", q.method,
+                                 did_you_mean(q.method, {"relaxation", "newton"})));
+  q.linear_solver = s.string("linear_solver", "ldlt");
+  if (q.linear_solver != "ldlt" && q.linear_solver != "cg")
+    s.fail("linear_solver", fmt::format("expected 'ldlt' or 'cg', got '{}'{}", q.linear_solver,
+                                        did_you_mean(q.linear_solver, {"ldlt", "cg"})));
+  q.tolerance = s.positive("tolerance", 1e-6);
+  if (q.tolerance >= 1)
+    s.fail("tolerance", fmt::format("expected a value < 1, got {}", q.tolerance));
+  q.max_iterations = s.integer("max_iterations", 0, 1);
+  q.max_break_passes = s.integer("max_break_passes", 100, 0);
+  q.density_factor = s.positive("density_factor", 1.5);
+  const std::string on_failure = s.string("on_failure", "stop");
+  if (on_failure != "stop" && on_failure != "continue")
+    s.fail("on_failure", fmt::format("expected 'stop' or 'continue', got '{}'{}", on_failure,
+                                     did_you_mean(on_failure, {"stop", "continue"})));
+  q.stop_on_failure = on_failure == "stop";
+  bool displacement = false;
+  for (const auto& bc : c.boundary_conditions) {
+    if (bc.kind == BoundaryCondition::Kind::Velocity)
+      throw InputError(bc.loc,
+                       "a quasi-static run prescribes displacements, not velocities: give "
+                       "'displacement' as a function of the load parameter t");
+    displacement |= bc.kind == BoundaryCondition::Kind::Displacement;
+  }
+  for (const auto& ic : c.initial_conditions)
+    if (ic.kind == InitialCondition::Kind::Velocity)
+      throw InputError(ic.loc, "a quasi-static run has no velocity: give no initial velocity");
+  if (!displacement)
+    throw InputError(s.loc(),
+                     "a quasi-static run needs at least one prescribed displacement "
+                     "(boundary_conditions with 'displacement'): without one the body is free "
+                     "to move as a rigid body and no load is applied");
+}
+
 }  // namespace
 
 const MaterialParams& Config::material(const std::string& name) const {
@@ -685,44 +736,59 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
 
   // solver
   {
-    MapReader s = top.map("solver", {"type", "final_time", "time_step", "steps", "safety_factor"});
+    MapReader s = top.map("solver", {"type", "final_time", "time_step", "steps", "safety_factor",
+                                     "method", "tolerance", "max_iterations", "max_break_passes",
+                                     "linear_solver", "density_factor", "on_failure"});
     c.solver.loc = s.loc();
     c.solver.type = s.string("type", "explicit");
-    if (c.solver.type != "explicit")
-      s.fail("type", fmt::format("unknown solver type '{}'{}; known: explicit", c.solver.type,
-                                 did_you_mean(c.solver.type, {"explicit"})));
-    c.solver.final_time = s.optional_positive("final_time");
-    c.solver.time_step = s.optional_positive("time_step");
-    c.solver.steps = s.optional_integer("steps", 1);
-    c.solver.safety_factor = s.positive("safety_factor", 0.8);
-    if (c.solver.safety_factor > 1.0)
-      s.fail("safety_factor",
-             fmt::format("expected a value in (0, 1], got {}", c.solver.safety_factor));
-    const int given =
-        (c.solver.final_time ? 1 : 0) + (c.solver.time_step ? 1 : 0) + (c.solver.steps ? 1 : 0);
-    if (!c.solver.final_time && !(c.solver.time_step && c.solver.steps))
-      throw InputError(s.loc(),
-                       "give final_time (with optional time_step or steps), or "
-                       "time_step and steps");
-    if (given == 3)
-      throw InputError(s.loc(),
-                       "final_time, time_step and steps together over-determine the "
-                       "run: give two of them at most");
+    if (c.solver.type != "explicit" && c.solver.type != "quasi_static")
+      s.fail("type",
+             fmt::format("unknown solver type '{}'{}; known: explicit, quasi_static", c.solver.type,
+                         did_you_mean(c.solver.type, {"explicit", "quasi_static"})));
+    if (c.solver.type == "quasi_static") {
+      parse_quasi_static(s, c);
+    } else {
+      for (const char* k : {"method", "tolerance", "max_iterations", "max_break_passes",
+                            "linear_solver", "density_factor", "on_failure"})
+        if (s.has(k)) s.fail(k, "applies to solver type quasi_static only");
+      c.solver.final_time = s.optional_positive("final_time");
+      c.solver.time_step = s.optional_positive("time_step");
+      c.solver.steps = s.optional_integer("steps", 1);
+      c.solver.safety_factor = s.positive("safety_factor", 0.8);
+      if (c.solver.safety_factor > 1.0)
+        s.fail("safety_factor",
+               fmt::format("expected a value in (0, 1], got {}", c.solver.safety_factor));
+      const int given =
+          (c.solver.final_time ? 1 : 0) + (c.solver.time_step ? 1 : 0) + (c.solver.steps ? 1 : 0);
+      if (!c.solver.final_time && !(c.solver.time_step && c.solver.steps))
+        throw InputError(s.loc(),
+                         "give final_time (with optional time_step or steps), or "
+                         "time_step and steps");
+      if (given == 3)
+        throw InputError(s.loc(),
+                         "final_time, time_step and steps together over-determine the "
+                         "run: give two of them at most");
+    }
   }
 
   // output
   {
     Output& o = c.output;
+    const bool qs = c.solver.type == "quasi_static";  // per load step: every step, every 10th
+    if (qs) {
+      o.fields_every = 10;
+      o.history_every = 1;
+    }
     if (top.has("output")) {
       MapReader r = top.map("output", {"directory", "fields", "history"});
       o.directory = r.string("directory", "out");
       if (r.has("fields")) {
         MapReader f = r.map("fields", {"every"});
-        o.fields_every = f.integer("every", 100, 1);
+        o.fields_every = f.integer("every", qs ? 10 : 100, 1);
       }
       if (r.has("history")) {
         MapReader h = r.map("history", {"every"});
-        o.history_every = h.integer("every", 10, 1);
+        o.history_every = h.integer("every", qs ? 1 : 10, 1);
       }
     }
     YAML::Node rec(YAML::NodeType::Map);

@@ -437,7 +437,7 @@ void LpsMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
          b_,
          kappa_,
          theta_factor_,
-         s0_,
+         m.hold_bonds ? kNoFailure : s0_,
          alpha_};
   const bool mixed = pairs.num_blocks > 1, scaled = g.S != nullptr, thermal = g.dT != nullptr;
 #ifdef PERIDOT_SIMD_AVX512

@@ -46,10 +46,11 @@ void PmbMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
                                  bool energy, int pass) const {
   if (pass != 0) return;
   const BondPairs* mixed = pairs.num_blocks > 1 ? &pairs : nullptr;
+  const double s0 = m.hold_bonds ? kNoFailure : s0_;
   if (!m.bond_scale.empty() || !m.temperature_change.empty())
-    pmb_forces_general(m, blk.begin, blk.end, c_, s0_, alpha_, mixed, energy);
+    pmb_forces_general(m, blk.begin, blk.end, c_, s0, alpha_, mixed, energy);
   else
-    pmb_forces(m, blk.begin, blk.end, c_, s0_, mixed, energy);
+    pmb_forces(m, blk.begin, blk.end, c_, s0, mixed, energy);
 }
 
 namespace {

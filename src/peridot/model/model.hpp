@@ -55,6 +55,9 @@ struct Model {
   // v holds the mid-step velocity, so u(n) = u(n+1) - step_dt v: kernels use it to apportion
   // the energy of bonds that break during the step consistently with the integrator.
   double step_dt = 0;
+  // Quasi-static equilibrium iterations: bonds hold whatever their stretch (no failure test);
+  // bonds break only between solves. Set through Problem::hold_bonds.
+  bool hold_bonds = false;
 
   std::size_t num_bonds() const { return families.num_bonds(); }
   // Bytes held by the arrays above (what `peridot check` reports).

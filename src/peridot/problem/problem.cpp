@@ -31,6 +31,17 @@ void Problem::compute_forces(bool energy, const std::vector<double>* body_force)
   }
 }
 
+void Problem::hold_bonds(bool hold) {
+  if (hold == model.hold_bonds) return;
+  model.hold_bonds = hold;
+  if (hold) {
+    held_s0_ = pairs.s0;
+    std::fill(pairs.s0.begin(), pairs.s0.end(), kNoFailure);
+  } else {
+    pairs.s0 = held_s0_;
+  }
+}
+
 double stable_time_step(const Model& m, const BondPairs& pairs) {
   double dt = std::numeric_limits<double>::infinity();
   const auto& off = m.families.offset;
@@ -456,7 +467,11 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
     throw InputError(s.loc,
                      "no node has a bond: the horizon is smaller than the spacing, so "
                      "no stable time step exists");
-  if (s.time_step) {
+  if (s.type == "quasi_static") {
+    // Load steps: time_step is the increment of the load parameter t.
+    prob->steps = *s.steps;
+    prob->time_step = *s.final_time / static_cast<double>(prob->steps);
+  } else if (s.time_step) {
     prob->time_step = *s.time_step;
     prob->steps =
         s.steps ? *s.steps

@@ -27,6 +27,12 @@ struct Problem {
   // Internal force density of every node (materials), plus body forces at time t when given
   // a body-force array b (added into m.f). energy: also fill strain_energy_density.
   void compute_forces(bool energy, const std::vector<double>* body_force);
+  // Quasi-static solves: while hold is set no bond fails (the materials' and the pairs'
+  // critical stretches read as +infinity); bonds break when forces are computed without it.
+  void hold_bonds(bool hold);
+
+ private:
+  std::vector<double> held_s0_;  // the pairs' critical stretches while bonds are held
 };
 
 // Throws InputError for inputs that only show once the geometry exists (an empty block, a node

@@ -11,6 +11,7 @@
 #include "peridot/core/timer.hpp"
 #include "peridot/output/history.hpp"
 #include "peridot/output/vtu.hpp"
+#include "peridot/run/quasi_static_run.hpp"
 #include "peridot/solver/explicit.hpp"
 #include "peridot/version.hpp"
 
@@ -97,10 +98,14 @@ void describe_model(Reporter& rep, const config::Config& cfg, const Problem& p) 
   for (const auto& ns : p.node_sets)
     rep.line(fmt::format("  node set {}: {} nodes", ns.name, ns.nodes.size()));
   rep.line(fmt::format("  memory (model arrays): {}", human_bytes(double(m.memory_bytes()))));
-  rep.line(fmt::format(
-      "  stable time step {:.6g} s, time step {:.6g} s, steps {}, final time "
-      "{:.6g} s",
-      p.stable_time_step, p.time_step, p.steps, p.time_step * static_cast<double>(p.steps)));
+  if (cfg.solver.type == "quasi_static")
+    rep.line(fmt::format("  quasi-static ({}): {} load steps, load parameter t to {:.6g}",
+                         cfg.solver.method, p.steps, *cfg.solver.final_time));
+  else
+    rep.line(fmt::format(
+        "  stable time step {:.6g} s, time step {:.6g} s, steps {}, final time "
+        "{:.6g} s",
+        p.stable_time_step, p.time_step, p.steps, p.time_step * static_cast<double>(p.steps)));
   for (const auto& w : p.warnings) rep.line("warning: " + w);
 }
 
@@ -140,6 +145,17 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
   for (const char* f : {"fields.pvd", "history.csv", "run.json", "log.txt"}) fs::remove(dir / f);
   rep.open_log(dir / "log.txt");
   rep.line(fmt::format("output: {}", dir.string()));
+  if (cfg.solver.type == "quasi_static") {
+    const int status =
+        run_quasi_static(cfg, *prob, dir,
+                         {[&](const std::string& s) { rep.line(s); },
+                          [&](const std::string& s, bool milestone) { rep.progress(s, milestone); },
+                          [&](const std::string& s) { rep.log() << s << '\n'; }},
+                         wall.seconds());
+    rep.end_progress();
+    rep.log() << "\n# resolved deck (every default filled in)\n" << cfg.resolved_yaml << "\n";
+    return status;
+  }
 
   // History columns.
   std::vector<std::string> cols = {

@@ -1,0 +1,210 @@
+#include "peridot/run/quasi_static_run.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <nlohmann/json.hpp>
+
+#include "peridot/core/timer.hpp"
+#include "peridot/output/history.hpp"
+#include "peridot/output/vtu.hpp"
+#include "peridot/run/simulation.hpp"
+#include "peridot/solver/explicit.hpp"
+#include "peridot/solver/quasi_static.hpp"
+#include "peridot/version.hpp"
+
+namespace peridot {
+
+QuasiStaticOptions quasi_static_options(const config::Solver& sc, long steps) {
+  QuasiStaticOptions opts;
+  opts.method = sc.method == "newton" ? QuasiStaticOptions::Method::Newton
+                                      : QuasiStaticOptions::Method::Relaxation;
+  opts.linear =
+      sc.linear_solver == "cg" ? QuasiStaticOptions::Linear::Cg : QuasiStaticOptions::Linear::Ldlt;
+  opts.steps = steps;
+  opts.final_time = sc.final_time.value_or(1.0);
+  opts.tolerance = sc.tolerance;
+  opts.max_iterations = sc.max_iterations;
+  opts.max_break_passes = sc.max_break_passes;
+  opts.density_factor = sc.density_factor;
+  return opts;
+}
+
+QuasiStaticSolver quasi_static_solver(Problem& prob, const QuasiStaticOptions& opts) {
+  return QuasiStaticSolver(
+      prob.model, prob.loads, prob.pairs,
+      [&prob](bool energy, const std::vector<double>* b) { prob.compute_forces(energy, b); },
+      [&prob](bool hold) { prob.hold_bonds(hold); }, opts);
+}
+
+int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesystem::path& dir,
+                     const RunMessages& msg, double setup_seconds) {
+  Stopwatch wall;
+  Model& m = prob.model;
+  const auto& sc = cfg.solver;
+  QuasiStaticSolver solver = quasi_static_solver(prob, quasi_static_options(sc, prob.steps));
+  const QuasiStaticOptions& opts = solver.options();
+  msg.line(fmt::format("quasi-static: {} load steps to t = {:.6g}, {} (tolerance {:.3g})",
+                       opts.steps, opts.final_time, sc.method, opts.tolerance));
+
+  // Per node set: the prescribed dofs among its nodes (for the reactions).
+  std::vector<std::int64_t> dof_of(3 * m.num_nodes, -1);
+  for (std::size_t k = 0; k < prob.loads.dofs.size(); ++k)
+    dof_of[3 * prob.loads.dofs[k].node + prob.loads.dofs[k].component] =
+        static_cast<std::int64_t>(k);
+  std::vector<std::string> cols = {
+      "step",         "time",       "strain_energy", "dissipated_energy", "external_work",
+      "broken_bonds", "iterations", "residual",      "converged",         "break_passes"};
+  for (const auto& ns : prob.node_sets)
+    for (const char* q : {"force", "disp", "reaction"})
+      for (const char* c : {"x", "y", "z"}) cols.push_back(fmt::format("{}_{}_{}", ns.name, q, c));
+  output::HistoryWriter history(dir / "history.csv", cols);
+  output::PvdWriter pvd(dir / "fields.pvd");
+  const std::size_t broken_at_start = m.precracked_bonds;
+
+  std::vector<double> damage;
+  std::vector<std::int32_t> block32(m.block.begin(), m.block.end());
+  auto write_frame = [&](long s) {
+    compute_damage(m, damage);
+    const std::string name = fmt::format("fields/step_{:08}.vtu", s);
+    std::vector<output::PointArray> arrays = {
+        {"displacement", 3, m.u.data()},
+        {"force_density", 3, m.f.data()},
+        {"damage", 1, damage.data()},
+        {"strain_energy_density", 1, m.strain_energy_density.data()},
+        {"volume", 1, m.volume.data()},
+        {"block", 1, block32.data()},
+        {"id", 1, m.id.data()}};
+    if (!m.dilatation.empty()) arrays.push_back({"dilatation", 1, m.dilatation.data()});
+    if (!m.temperature_change.empty())
+      arrays.push_back({"temperature_change", 1, m.temperature_change.data()});
+    output::write_vtu(dir / name, m.num_nodes, m.x.data(), arrays);
+    pvd.add(solver.time(), name);
+  };
+  auto write_history = [&](long s, const LoadStepReport& rep) {
+    std::vector<double> row = {static_cast<double>(s),
+                               solver.time(),
+                               strain_energy(m),
+                               dissipated_energy(m),
+                               solver.external_work(),
+                               static_cast<double>(count_broken(m) - broken_at_start),
+                               static_cast<double>(rep.iterations),
+                               rep.residual,
+                               rep.converged ? 1.0 : 0.0,
+                               static_cast<double>(rep.break_passes)};
+    const std::vector<double>& R = solver.reaction();
+    for (const auto& ns : prob.node_sets) {
+      double fsum[3] = {0, 0, 0}, usum[3] = {0, 0, 0}, rsum[3] = {0, 0, 0};
+      for (std::uint32_t i : ns.nodes)
+        for (int c = 0; c < 3; ++c) {
+          fsum[c] += m.f[3 * i + c] * m.volume[i];
+          usum[c] += m.u[3 * i + c];
+          if (dof_of[3 * i + c] >= 0) rsum[c] += R[static_cast<std::size_t>(dof_of[3 * i + c])];
+        }
+      for (int c = 0; c < 3; ++c) row.push_back(fsum[c]);
+      for (int c = 0; c < 3; ++c) row.push_back(usum[c] / static_cast<double>(ns.nodes.size()));
+      for (int c = 0; c < 3; ++c) row.push_back(rsum[c]);
+    }
+    history.row(row);
+  };
+  auto describe = [&](long s, const LoadStepReport& rep) {
+    return fmt::format(
+        "load step {}/{}  t = {:.6g}  iterations {}  residual {:.3g}{}  break passes {}{}  "
+        "broken bonds {}",
+        s, opts.steps, solver.time(), rep.iterations, rep.residual,
+        rep.converged ? "" : " (NOT CONVERGED)", rep.break_passes,
+        rep.break_capped ? " (capped)" : "", count_broken(m) - broken_at_start);
+  };
+
+  const long steps = prob.steps;
+  const long fields_every = cfg.output.fields_every, history_every = cfg.output.history_every;
+  std::vector<long> failed;
+  long total_iterations = 0, fallbacks = 0;
+  auto report = [&](long s, const LoadStepReport& rep) {
+    msg.log(describe(s, rep));
+    total_iterations += rep.iterations;
+    fallbacks += rep.fallbacks;
+    if (!rep.message.empty()) msg.line(fmt::format("note: load step {}: {}", s, rep.message));
+    if (rep.break_capped)
+      msg.line(
+          fmt::format("warning: load step {}: bonds were still breaking after "
+                      "max_break_passes = {} re-solves",
+                      s, opts.max_break_passes));
+    if (!rep.converged) {
+      failed.push_back(s);
+      msg.line(
+          fmt::format("{}: load step {} did not converge (relative residual {:.3g}, "
+                      "tolerance {:.3g}){}",
+                      sc.stop_on_failure ? "error" : "warning", s, rep.residual, opts.tolerance,
+                      sc.stop_on_failure ? "; the run stops here (on_failure: stop)" : ""));
+    }
+  };
+
+  LoadStepReport rep = solver.initialize(true);
+  report(0, rep);
+  write_frame(0);
+  write_history(0, rep);
+
+  Stopwatch loop;
+  long done = 0;
+  bool interrupted = false, stopped = !rep.converged && sc.stop_on_failure;
+  long next_milestone = std::max(1L, steps / 10);
+  for (long s = 1; s <= steps && !stopped; ++s) {
+    const bool fields_due = s % fields_every == 0 || s == steps;
+    const bool history_due = s % history_every == 0 || s == steps;
+    rep = solver.step(true);
+    done = s;
+    report(s, rep);
+    stopped = !rep.converged && sc.stop_on_failure;
+    if (fields_due || stopped) write_frame(s);
+    if (history_due || !rep.converged) write_history(s, rep);
+    const bool milestone = s >= next_milestone || s == steps;
+    if (milestone) next_milestone += std::max(1L, steps / 10);
+    msg.progress(describe(s, rep) + fmt::format("  wall {:.1f} s", loop.seconds()), milestone);
+    if (g_stop_requested.load() && !stopped) {
+      interrupted = s != steps;
+      if (interrupted) {
+        if (!fields_due) write_frame(s);
+        if (!history_due) write_history(s, rep);
+      }
+      break;
+    }
+  }
+  const double loop_seconds = loop.seconds();
+  msg.line(fmt::format("{} {} load steps in {:.1f} s ({} solver iterations{})",
+                       interrupted ? "interrupted after"
+                       : stopped   ? "stopped after"
+                                   : "done:",
+                       done, loop_seconds, total_iterations,
+                       fallbacks ? fmt::format(", {} Newton fallbacks", fallbacks) : ""));
+  if (!failed.empty() && !sc.stop_on_failure)
+    msg.line(
+        fmt::format("warning: {} load step(s) did not converge (history column converged = "
+                    "0); first: step {}",
+                    failed.size(), failed.front()));
+
+  nlohmann::ordered_json j;
+  j["status"] = interrupted ? "interrupted" : stopped ? "not_converged" : "complete";
+  j["version"] = kVersion;
+  j["deck"] = cfg.file;
+  j["solver"] = "quasi_static";
+  j["method"] = sc.method;
+  j["nodes"] = m.num_nodes;
+  j["bonds"] = m.num_bonds();
+  j["precracked_bonds"] = m.precracked_bonds;
+  j["broken_bonds"] = count_broken(m) - broken_at_start;
+  j["steps"] = done;
+  j["final_time"] = solver.time();
+  j["solver_iterations"] = total_iterations;
+  j["newton_fallbacks"] = fallbacks;
+  j["unconverged_steps"] = failed;
+  j["setup_seconds"] = setup_seconds;
+  j["loop_seconds"] = loop_seconds;
+  j["wall_seconds"] = setup_seconds + wall.seconds();
+  j["peak_memory_bytes"] = peak_memory_bytes();
+  j["threads"] = omp_get_max_threads();
+  output::write_atomically(dir / "run.json", j.dump(2) + "\n");
+  return interrupted ? 130 : stopped ? 3 : 0;
+}
+
+}  // namespace peridot

@@ -1,0 +1,123 @@
+#pragma once
+// Quasi-static loading: the prescribed displacements g(x, y, z, t) are applied over load
+// steps t_k = k T / N (T = final_time, the last value of the load parameter t). At each step:
+//
+//   1. prescribed dofs take g(t_k); free dofs start from the last equilibrium plus the last
+//      step's increment (a linear predictor);
+//   2. equilibrium with every bond held (no failure test): find u with f(u) = 0 on the free
+//      dofs, by adaptive dynamic relaxation or by Newton's method;
+//   3. bonds whose stretch passes their critical stretch break (all at once, at the
+//      equilibrium state), and step 2 is repeated, until no bond breaks or max_break_passes;
+//   4. reactions R = -(f - b) V on the prescribed dofs, and the work they did.
+//
+// Convergence: ||f V||_2 over the free dofs <= tolerance x the reference force, the larger of
+// ||R||_2 now and the largest ||R||_2 of the run so far (and ||b V||_2 under body forces).
+//
+// Adaptive dynamic relaxation (Kilic & Madenci 2010), with a fictitious step of 1:
+//   v(n+1/2) = [(2 - c_n) v(n-1/2) + 2 f(n) / L] / (2 + c_n),  u(n+1) = u(n) + v(n+1/2),
+//   c_n = 2 sqrt(u^T K1 u / u^T u), K1_ii = -(f_i(n) - f_i(n-1)) / (L_i v_i(n-1/2)),
+// with a diagonal fictitious density L_i = D lambda Sum_j c_ij w_ij V_j / |xi_ij|, where
+// lambda/4 is the largest eigenvalue of (Sum c w V/|xi|)^-1 K estimated by power iteration
+// (so that L K^-1 has its eigenvalues below 4, the stability limit) and D = density_factor.
+// A relaxation whose residual grows a thousandfold restarts from the solve's start with
+// L four times heavier (up to 4 times), and reports it.
+//
+// Newton: K du = f V with K = -d(f V)/du assembled analytically (solver/tangent.hpp), solved
+// by Eigen's SimplicialLDLT or conjugate gradients; a backtracking line search on ||f V||
+// (halving, up to 10 times); a failed factorisation, line search or iteration limit falls
+// back to relaxation from the last iterate.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "peridot/loading/loads.hpp"
+#include "peridot/material/material.hpp"
+#include "peridot/model/model.hpp"
+
+namespace peridot {
+
+struct QuasiStaticOptions {
+  enum class Method { Relaxation, Newton };
+  enum class Linear { Ldlt, Cg };
+  Method method = Method::Relaxation;
+  Linear linear = Linear::Ldlt;
+  long steps = 1;
+  double final_time = 1;
+  double tolerance = 1e-6;
+  long max_iterations = 0;  // per solve; 0: 200000 (relaxation), 30 (Newton)
+  long max_break_passes = 100;
+  double density_factor = 1.5;
+};
+
+struct LoadStepReport {
+  long iterations = 0;        // summed over the step's equilibrium solves
+  double residual = 0;        // relative residual of the last solve
+  bool converged = true;      // every solve of the step converged
+  long break_passes = 0;      // re-solves after bonds broke
+  bool break_capped = false;  // bonds were still breaking at max_break_passes
+  long fallbacks = 0;         // Newton solves that fell back to relaxation
+  long restarts = 0;          // relaxations restarted with a heavier density
+  std::string message;        // why a solve failed, or what was done about it
+};
+
+class QuasiStaticSolver {
+ public:
+  // forces(energy, body_force): fills m.f (internal + body force density).
+  using ForceFn = std::function<void(bool energy, const std::vector<double>* body_force)>;
+  // hold(true): bonds hold whatever their stretch; hold(false): forces break failing bonds.
+  using HoldFn = std::function<void(bool hold)>;
+
+  QuasiStaticSolver(Model& m, const Loads& loads, const BondPairs& pairs, ForceFn forces,
+                    HoldFn hold, QuasiStaticOptions opts);
+
+  // Load parameter t = 0: prescribed values at 0 and the equilibrium there.
+  LoadStepReport initialize(bool energy);
+  // The next load step; energy: strain energy densities at the final state.
+  LoadStepReport step(bool energy);
+
+  double time() const { return time_; }
+  long step_count() const { return step_; }
+  double external_work() const { return external_work_; }
+  // Per prescribed dof (Loads::dofs order): the force the constraint applies, -(f - b) V (N).
+  const std::vector<double>& reaction() const { return reaction_; }
+  const std::vector<double>& body_force() const { return body_; }
+  const QuasiStaticOptions& options() const { return opts_; }
+
+ private:
+  struct Solve {
+    long iterations = 0;
+    double residual = 0;
+    bool converged = false, diverged = false;
+    std::string message;
+  };
+  LoadStepReport equilibrate(bool energy);
+  Solve solve(LoadStepReport& rep);
+  Solve relax(LoadStepReport& rep);
+  Solve relax_once(long max_iterations);
+  Solve newton();
+  void forces();                 // held bonds, into m.f
+  double residual_norm() const;  // ||f V|| over free dofs
+  double reference_norm();       // the force the tolerance is relative to
+  void compute_reaction(std::vector<double>& out) const;
+  void estimate_density();
+  void update_body_norm();
+
+  Model& m_;
+  const Loads& loads_;
+  const BondPairs& pairs_;
+  ForceFn forces_;
+  HoldFn hold_;
+  QuasiStaticOptions opts_;
+  double time_ = 0;
+  long step_ = 0;
+  double external_work_ = 0;
+  double peak_reaction_ = 0, body_norm_ = 0;
+  std::vector<std::uint8_t> fixed_;  // per dof: 1 when prescribed
+  std::vector<std::int64_t> free_index_;
+  std::int64_t n_free_ = 0;
+  std::vector<double> lambda_;  // fictitious density per node
+  std::vector<double> body_, body_prev_, reaction_, reaction_prev_, u_prev_, u_last_;
+};
+
+}  // namespace peridot

@@ -1,0 +1,28 @@
+#pragma once
+// The tangent stiffness of the peridynamic force, assembled analytically for the quasi-static
+// Newton solver: K = -d(f V)/du over the free degrees of freedom, f the force density of the
+// intact bonds at the current displacement (bond failure held off), V the node volume.
+//
+// Bond-based (PMB) bond i-j, deformed bond y, n = y/|y|, s its stretch, c w the weighted
+// micromodulus:      d f_i / d u_j = c w V_j [ n n^T / |xi| + s (I - n n^T) / |y| ] = -d f_i/d u_i.
+// State-based (LPS): f_i = sum_j V_j t_ij n_ij with
+//   t_ij = w_ij [ |xi| (a_i theta_i / m_i + a_j theta_j / m_j) + e_ij (b_i / m_i + b_j / m_j) ],
+//   theta_i = q sum_k w_ik |xi_ik| e_ik V_k / m_i  (q = 3 in 3D, 2 in 2D),
+// so d f_i/du = sum_j V_j [ n_ij dt_ij/du + t_ij (I - n n^T)/|y| d(u_j - u_i)/du ], and the
+// dilatation terms couple node i with its neighbours' neighbours (a stencil of radius 2 delta).
+// The matrix is symmetric (the forces derive from an energy); it is assembled row by row.
+#include <Eigen/SparseCore>
+#include <cstdint>
+#include <vector>
+
+#include "peridot/material/material.hpp"
+#include "peridot/model/model.hpp"
+
+namespace peridot {
+
+// free_index[3 i + c]: the row of dof (i, c), or -1 when prescribed; n_free rows in all.
+void assemble_tangent(const Model& m, const BondPairs& pairs,
+                      const std::vector<std::int64_t>& free_index, std::int64_t n_free,
+                      Eigen::SparseMatrix<double>& K);
+
+}  // namespace peridot
