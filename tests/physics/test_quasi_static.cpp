@@ -12,6 +12,7 @@
 #include "../support.hpp"
 #include "peridot/config/config.hpp"
 #include "peridot/run/quasi_static_run.hpp"
+#include "peridot/solver/tangent.hpp"
 
 namespace peridot {
 namespace {
@@ -77,8 +78,8 @@ double middle_strain(const Model& m) {
 Built solve_quasi_static(const std::string& material, bool correction, const std::string& method,
                          double tolerance, double W, int steps = 2) {
   Built b = build(bar_deck(material,
-                           "{type: quasi_static, steps: " + std::to_string(steps) + ", method: " + method +
-                               ", tolerance: " + fmt::format("{:g}", tolerance) + "}",
+                           "{type: quasi_static, steps: " + std::to_string(steps) + ", method: " +
+                               method + ", tolerance: " + fmt::format("{:g}", tolerance) + "}",
                            correction, "t", W));
   QuasiStaticSolver qs =
       quasi_static_solver(*b.prob, quasi_static_options(b.cfg.solver, b.prob->steps));
@@ -159,5 +160,108 @@ TEST(QuasiStatic, LpsBarMatchesExplicitAtRest) {
   EXPECT_LT(diff, 0.01 * max_abs(m.u));
 }
 
+// Newton and relaxation reach the same equilibrium, to their tolerances; Newton in a few
+// iterations per load step (the problem is nearly linear: quadratic convergence from the
+// predictor).
+void expect_newton_matches_relaxation(const std::string& material, const std::string& linear) {
+  Built relax = solve_quasi_static(material, false, "relaxation", 1e-9, 0.006);
+  Built b = build(bar_deck(
+      material,
+      "{type: quasi_static, steps: 2, method: newton, tolerance: 1e-10, linear_solver: " + linear +
+          "}",
+      false, "t", 0.006));
+  QuasiStaticSolver qs =
+      quasi_static_solver(*b.prob, quasi_static_options(b.cfg.solver, b.prob->steps));
+  qs.initialize(false);
+  for (int s = 0; s < 2; ++s) {
+    const LoadStepReport rep = qs.step(false);
+    EXPECT_TRUE(rep.converged) << rep.message;
+    EXPECT_EQ(rep.fallbacks, 0) << rep.message;
+    EXPECT_LE(rep.iterations, 4) << "Newton iterations at load step " << s + 1;
+    EXPECT_LE(rep.residual, 1e-10);
+  }
+  const Model& m = b.prob->model;
+  double diff = 0;
+  for (std::size_t d = 0; d < m.u.size(); ++d)
+    diff = std::max(diff, std::abs(m.u[d] - relax.prob->model.u[d]));
+  EXPECT_LT(diff, 1e-6 * max_abs(m.u));
+}
+
+TEST(QuasiStatic, NewtonMatchesRelaxationPmb) {
+  expect_newton_matches_relaxation(kPmb, "ldlt");
+}
+TEST(QuasiStatic, NewtonMatchesRelaxationLps) {
+  expect_newton_matches_relaxation(kLps, "cg");
+}
+
+// The assembled tangent against differences of forces at a deformed state: K v = -(f(u + h v)
+// - f(u - h v)) V / 2h, for PMB and LPS, 3D and 2D, constant and linear influence, and a
+// broken bond or two.
+void expect_tangent_matches_forces(const std::string& yaml) {
+  auto prob = test::problem_from_yaml(yaml);
+  Model& m = prob->model;
+  const std::size_t n3 = 3 * m.num_nodes;
+  for (std::size_t d = 0; d < n3; ++d) {
+    if (m.dimension == 2 && d % 3 == 2) continue;
+    m.u[d] = 2e-5 * std::sin(1.7 * static_cast<double>(d) + 0.3);
+  }
+  m.intact[5] = 0;  // a broken bond (both ends)
+  m.intact[test::reverse_bond(m, test::nearest_node(m, m.x[0], m.x[1], m.x[2]),
+                              m.families.neighbor[5])] = 0;
+  prob->hold_bonds(true);
+  prob->compute_forces(false, nullptr);
+  std::vector<std::int64_t> free_index(n3);
+  std::int64_t nf = 0;
+  for (std::size_t d = 0; d < n3; ++d) free_index[d] = nf++;
+  Eigen::SparseMatrix<double> K;
+  assemble_tangent(m, prob->pairs, free_index, nf, K);
+  Eigen::VectorXd v(nf);
+  for (std::int64_t d = 0; d < nf; ++d)
+    v[d] = (m.dimension == 2 && d % 3 == 2) ? 0.0 : std::cos(0.9 * static_cast<double>(d));
+  const Eigen::VectorXd Kv = K * v;
+  const double h = 1e-9;
+  const std::vector<double> u0 = m.u;
+  for (std::size_t d = 0; d < n3; ++d) m.u[d] = u0[d] + h * v[static_cast<Eigen::Index>(d)];
+  prob->compute_forces(false, nullptr);
+  const std::vector<double> fp = m.f;
+  for (std::size_t d = 0; d < n3; ++d) m.u[d] = u0[d] - h * v[static_cast<Eigen::Index>(d)];
+  prob->compute_forces(false, nullptr);
+  double err = 0, scale = 0;
+  for (std::size_t d = 0; d < n3; ++d) {
+    const double fd = -(fp[d] - m.f[d]) * m.volume[d / 3] / (2 * h);
+    err = std::max(err, std::abs(fd - Kv[static_cast<Eigen::Index>(d)]));
+    scale = std::max(scale, std::abs(fd));
+  }
+  EXPECT_GT(scale, 0);
+  EXPECT_LT(err, 1e-5 * scale);
+  // Symmetric (the forces derive from an energy).
+  const Eigen::SparseMatrix<double> Kt = K.transpose();
+  EXPECT_LT((K - Kt).norm(), 1e-10 * K.norm());
+}
+
+const std::string kBlock3 =
+    "discretization: {spacing: 1.0e-3, horizon_factor: 3.015}\n"
+    "blocks:\n  - {name: b, material: m, shape: {box: {min: [0, 0, 0], max: [0.006, 0.005, "
+    "0.004]}}}\n"
+    "solver: {type: explicit, final_time: 1.0e-6}\n";
+const std::string kBlock2 =
+    "discretization: {dimension: 2, thickness: 1.0e-3, spacing: 1.0e-3, horizon_factor: 3.015}\n"
+    "blocks:\n  - {name: b, material: m, shape: {rectangle: {min: [0, 0], max: [0.008, "
+    "0.006]}}}\n"
+    "solver: {type: explicit, final_time: 1.0e-6}\n";
+
+TEST(Tangent, PmbMatchesForceDifferences) {
+  expect_tangent_matches_forces(kBlock3 + "materials:\n  m: " + kPmb + "\n");
+  expect_tangent_matches_forces(kBlock2 + "materials:\n  m: " + kPmb + "\n");
+}
+
+TEST(Tangent, LpsMatchesForceDifferences) {
+  expect_tangent_matches_forces(kBlock3 + "materials:\n  m: " + kLps + "\n");
+  expect_tangent_matches_forces(kBlock2 + "materials:\n  m: " + kLps + "\n");
+  expect_tangent_matches_forces(
+      kBlock3 +
+      "materials:\n  m: {model: lps, density: 8000, bulk_modulus: 1.0e11, shear_modulus: 6.0e10, "
+      "influence_function: linear}\n");
+}
 }  // namespace
 }  // namespace peridot
