@@ -13,6 +13,7 @@ add_executable(peridot_tests
   physics/test_pmb_options.cpp
   physics/test_thermal.cpp
   physics/test_quasi_static.cpp
+  physics/test_senb.cpp
   regression/test_threads.cpp
 )
 # The kernel test's reference must perform exactly the floating-point operations it spells out.

@@ -150,7 +150,7 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
         run_quasi_static(cfg, *prob, dir,
                          {[&](const std::string& s) { rep.line(s); },
                           [&](const std::string& s, bool milestone) { rep.progress(s, milestone); },
-                          [&](const std::string& s) { rep.log() << s << '\n'; }},
+                          [&](const std::string& s) { rep.log() << s << std::endl; }},
                          wall.seconds());
     rep.end_progress();
     rep.log() << "\n# resolved deck (every default filled in)\n" << cfg.resolved_yaml << "\n";

@@ -25,6 +25,9 @@ QuasiStaticSolver::QuasiStaticSolver(Model& m, const Loads& loads, const BondPai
     opts_.max_iterations = opts_.method == QuasiStaticOptions::Method::Newton ? 30 : 100000;
   fixed_.assign(3 * m_.num_nodes, 0);
   for (const auto& dof : loads_.dofs) fixed_[3 * dof.node + dof.component] = 1;
+  // 2D models: z stays 0 (not an unknown: its stiffness would be the geometric part alone).
+  if (m_.dimension == 2)
+    for (std::size_t i = 0; i < m_.num_nodes; ++i) fixed_[3 * i + 2] = 1;
   free_index_.assign(3 * m_.num_nodes, -1);
   for (std::size_t d = 0; d < fixed_.size(); ++d)
     if (!fixed_[d]) free_index_[d] = n_free_++;
@@ -225,13 +228,22 @@ QuasiStaticSolver::Solve QuasiStaticSolver::relax(LoadStepReport& rep) {
   return s;
 }
 
+struct QuasiStaticSolver::Factor {
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  bool valid = false;
+};
+
 QuasiStaticSolver::Solve QuasiStaticSolver::newton() {
   Solve out;
   const std::size_t n = m_.num_nodes;
+  const bool direct = opts_.linear == QuasiStaticOptions::Linear::Ldlt;
+  if (!factor_) factor_ = std::make_shared<Factor>();
+  Factor& F = *factor_;
   Eigen::SparseMatrix<double> K;
   Eigen::VectorXd rhs(n_free_), du(n_free_);
   forces();
   double res = residual_norm();
+  bool stale = false;  // the factorisation in use was computed at an earlier iterate
   for (long it = 0;; ++it) {
     const double ref = reference_norm();
     out.iterations = it;
@@ -251,19 +263,29 @@ QuasiStaticSolver::Solve QuasiStaticSolver::newton() {
           it, out.residual);
       return out;
     }
-    assemble_tangent(m_, pairs_, free_index_, n_free_, K);
-    // A small diagonal shift keeps rigid-body modes of unconstrained directions solvable.
-    double diag = 0;
-    for (Eigen::Index k = 0; k < K.rows(); ++k) diag += std::abs(K.coeff(k, k));
-    diag = K.rows() ? diag / static_cast<double>(K.rows()) : 1.0;
-    for (Eigen::Index k = 0; k < K.rows(); ++k) K.coeffRef(k, k) += 1e-9 * diag;
     for (std::size_t d = 0; d < 3 * n; ++d)
       if (free_index_[d] >= 0) rhs[free_index_[d]] = m_.f[d] * m_.volume[d / 3];
+    // The LDLT factorisation is kept while it keeps cutting the residual tenfold per
+    // iteration (modified Newton; also across load steps and bond breaks); otherwise the
+    // tangent is assembled anew.
+    const bool reuse = direct && F.valid;
     bool ok = true;
-    if (opts_.linear == QuasiStaticOptions::Linear::Ldlt) {
-      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(K);
-      ok = ldlt.info() == Eigen::Success;
-      if (ok) du = ldlt.solve(rhs);
+    if (!reuse) {
+      assemble_tangent(m_, pairs_, free_index_, n_free_, K);
+      // A small diagonal shift keeps rigid-body modes of unconstrained directions solvable.
+      double diag = 0;
+      for (Eigen::Index k = 0; k < K.rows(); ++k) diag += std::abs(K.coeff(k, k));
+      diag = K.rows() ? diag / static_cast<double>(K.rows()) : 1.0;
+      for (Eigen::Index k = 0; k < K.rows(); ++k) K.coeffRef(k, k) += 1e-9 * diag;
+    }
+    if (direct) {
+      if (!reuse) {
+        F.ldlt.compute(K);
+        F.valid = F.ldlt.info() == Eigen::Success;
+        ok = F.valid;
+      }
+      stale = reuse;
+      if (ok) du = F.ldlt.solve(rhs);
     } else {
       Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg;
       cg.setTolerance(std::min(1e-3 * opts_.tolerance, 1e-8));
@@ -273,6 +295,7 @@ QuasiStaticSolver::Solve QuasiStaticSolver::newton() {
       ok = cg.info() == Eigen::Success;
     }
     if (!ok || !du.allFinite()) {
+      F.valid = false;
       out.message = "Newton: the tangent system could not be solved";
       return out;
     }
@@ -286,6 +309,8 @@ QuasiStaticSolver::Solve QuasiStaticSolver::newton() {
       forces();
       const double r = residual_norm();
       if (std::isfinite(r) && r <= (1 - 1e-4 * alpha) * res) {
+        // A kept factorisation that no longer converges fast is dropped.
+        if (stale && r > 0.1 * res) F.valid = false;
         res = r;
         accepted = true;
         break;
@@ -294,6 +319,10 @@ QuasiStaticSolver::Solve QuasiStaticSolver::newton() {
     if (!accepted) {
       m_.u = u0;
       forces();
+      if (stale) {  // retry with a fresh tangent before giving up
+        F.valid = false;
+        continue;
+      }
       out.message = "Newton: the line search found no decrease of the residual";
       return out;
     }

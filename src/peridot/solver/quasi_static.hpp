@@ -25,9 +25,12 @@
 // Newton: K du = f V with K = -d(f V)/du assembled analytically (solver/tangent.hpp), solved
 // by Eigen's SimplicialLDLT or conjugate gradients; a backtracking line search on ||f V||
 // (halving, up to 10 times); a failed factorisation, line search or iteration limit falls
-// back to relaxation from the last iterate.
+// back to relaxation from the last iterate. The LDLT factorisation is kept across iterations,
+// bond breaks and load steps while each iteration with it cuts the residual at least tenfold
+// (modified Newton); otherwise the tangent is assembled and factorised anew.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -117,6 +120,8 @@ class QuasiStaticSolver {
   std::vector<std::int64_t> free_index_;
   std::int64_t n_free_ = 0;
   std::vector<double> lambda_;  // fictitious density per node
+  struct Factor;                // Newton's kept LDLT factorisation
+  std::shared_ptr<Factor> factor_;
   std::vector<double> body_, body_prev_, reaction_, reaction_prev_, u_prev_, u_last_;
 };
 

@@ -1,0 +1,60 @@
+#!/usr/bin/env python3
+"""Load-displacement curve of a SEN(B) run and K_IC from its peak (ASTM E399 / ISO 13586).
+
+usage: senb_plot.py OUT_DIR [--W 0.008] [--B 0.004] [--a 0.0024] [--scale 1]
+Reads OUT_DIR/history.csv (columns load_pin_reaction_y, load_pin_disp_y), writes
+OUT_DIR/load_displacement.csv and OUT_DIR/load_displacement.png, prints the peak load and K_IC.
+--scale multiplies the load (2 for a half-thickness model with a symmetry plane).
+"""
+import argparse
+import csv
+import math
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def f_senb(alpha):
+    """Geometry factor of SEN(B) with S/W = 4: K = P/(B sqrt(W)) f(a/W)."""
+    return (6 * math.sqrt(alpha) * (1.99 - alpha * (1 - alpha) * (2.15 - 3.93 * alpha + 2.7 * alpha**2))
+            / ((1 + 2 * alpha) * (1 - alpha) ** 1.5))
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("out")
+    ap.add_argument("--W", type=float, default=0.008)
+    ap.add_argument("--B", type=float, default=0.004)
+    ap.add_argument("--a", type=float, default=0.0024)
+    ap.add_argument("--scale", type=float, default=1.0)
+    ap.add_argument("--title", default="PMMA SEN(B)")
+    args = ap.parse_args()
+    rows = list(csv.DictReader(open(os.path.join(args.out, "history.csv"))))
+    d = [-float(r["load_pin_disp_y"]) for r in rows]
+    P = [-args.scale * float(r["load_pin_reaction_y"]) for r in rows]
+    with open(os.path.join(args.out, "load_displacement.csv"), "w") as f:
+        f.write("displacement_m,load_N\n")
+        for x, y in zip(d, P):
+            f.write(f"{x:.9g},{y:.9g}\n")
+    k = max(range(len(P)), key=lambda i: P[i])
+    alpha = args.a / args.W
+    K = P[k] / (args.B * math.sqrt(args.W)) * f_senb(alpha)
+    print(f"peak load {P[k]:.4g} N at {d[k] * 1e3:.4g} mm; f(a/W = {alpha:.3g}) = {f_senb(alpha):.4g}; "
+          f"K_IC = {K / 1e6:.4g} MPa m^0.5")
+    plt.figure(figsize=(5, 3.6))
+    plt.plot([x * 1e3 for x in d], P, "o-", ms=2.5)
+    plt.plot([d[k] * 1e3], [P[k]], "r*", ms=10, label=f"peak {P[k]:.1f} N: K_IC = {K / 1e6:.3g} MPa√m")
+    plt.xlabel("load-pin displacement (mm)")
+    plt.ylabel("load (N)")
+    plt.title(args.title)
+    plt.legend()
+    plt.grid(alpha=0.3)
+    plt.tight_layout()
+    plt.savefig(os.path.join(args.out, "load_displacement.png"), dpi=120)
+
+
+if __name__ == "__main__":
+    main()

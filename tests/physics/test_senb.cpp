@@ -1,0 +1,83 @@
+// Reduced SEN(B): examples/pmma-senb/senb-2d.yaml (PMMA, LPS in 2D plane strain, W = 8 mm,
+// B = 4 mm, S = 32 mm, a/W = 0.3, s_c = 1.3e-2) coarsened to dx = 0.5 mm (delta = 3.015 dx =
+// 1.51 mm; the example has 0.25 mm), loaded quasi-statically by Newton in 40 steps to 0.4 mm of
+// load-pin travel: the load rises linearly, peaks and drops as the crack runs; K_IC from the
+// peak load by ASTM E399 / ISO 13586 is compared with sqrt(E' G0), G0 the fracture energy that
+// the critical stretch implies for this model at this horizon.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "peridot/config/config.hpp"
+#include "peridot/run/quasi_static_run.hpp"
+
+namespace peridot {
+namespace {
+
+// f(a/W) of SEN(B) with S/W = 4: K = P / (B sqrt(W)) f(a/W).
+double f_senb(double a) {
+  return 6 * std::sqrt(a) * (1.99 - a * (1 - a) * (2.15 - 3.93 * a + 2.7 * a * a)) /
+         ((1 + 2 * a) * std::pow(1 - a, 1.5));
+}
+
+TEST(SenB, LoadPeaksAndKicMatchesFractureEnergy) {
+  config::Config cfg =
+      config::load_deck(std::string(PERIDOT_SOURCE_DIR) + "/examples/pmma-senb/senb-2d.yaml");
+  const double dx = 5.0e-4;
+  cfg.discretization.spacing = dx;
+  cfg.blocks.at(0).spacing = dx;
+  cfg.blocks.at(0).horizon = 3.015 * dx;
+  const long steps = 40;  // 10 um each: past the peak and well into the drop
+  cfg.solver.steps = steps;
+  auto prob = build_problem(cfg);
+  QuasiStaticSolver qs = quasi_static_solver(*prob, quasi_static_options(cfg.solver, steps));
+  const NodeSetData* pin = nullptr;
+  for (const auto& ns : prob->node_sets)
+    if (ns.name == "load_pin") pin = &ns;
+  ASSERT_NE(pin, nullptr);
+  std::vector<double> load, disp;
+  qs.initialize(false);
+  for (long s = 0; s < steps; ++s) {
+    const LoadStepReport rep = qs.step(false);
+    ASSERT_TRUE(rep.converged) << "load step " << s + 1 << ": " << rep.message;
+    double P = 0;
+    for (std::size_t k = 0; k < prob->loads.dofs.size(); ++k) {
+      const auto& dof = prob->loads.dofs[k];
+      if (dof.component == 1 && std::binary_search(pin->nodes.begin(), pin->nodes.end(), dof.node))
+        P -= qs.reaction()[k];  // the pin pushes down (-y) on the beam
+    }
+    load.push_back(P);
+    disp.push_back(4.0e-4 * qs.time());
+  }
+  // Linear rise: the stiffness P/d is the same (2%) over the first 15 steps.
+  const double k0 = load[2] / disp[2];
+  for (int s = 3; s < 15; ++s) EXPECT_NEAR(load[s] / disp[s], k0, 0.02 * k0) << "step " << s + 1;
+  // A peak, then a drop as the crack runs.
+  std::size_t peak = 0;
+  for (std::size_t s = 0; s < load.size(); ++s)
+    if (load[s] > load[peak]) peak = s;
+  EXPECT_GT(peak, 15u);
+  EXPECT_LT(peak, load.size() - 10);
+  EXPECT_LT(load.back(), 0.6 * load[peak]);
+  EXPECT_GT(count_broken(prob->model) - prob->model.precracked_bonds, 150u);
+
+  // K_IC from the peak against sqrt(E' G0). The model: 2D plane-strain LPS with K, G; its
+  // in-plane moduli are those of the isotropic solid in plane strain, E' = E / (1 - nu^2) =
+  // 4G (3K + G) / (3K + 4G). The critical stretch fixes G0 through the bond-based calibration
+  // of the plane bulk modulus kappa2 = K + G/3 (constant influence): G0 = 3 kappa2 s0^2 delta/pi.
+  const double K = 3.9e9, G = 0.93e9, s0 = 1.3e-2, delta = 3.015 * dx;
+  const double E_prime = 4 * G * (3 * K + G) / (3 * K + 4 * G);
+  const double G0 = 3 * (K + G / 3) * s0 * s0 * delta / std::numbers::pi;
+  const double W = 0.008, B = 0.004;
+  const double K_ic = load[peak] / (B * std::sqrt(W)) * f_senb(0.3);
+  const double K_g = std::sqrt(E_prime * G0);
+  EXPECT_NEAR(K_ic, K_g, 0.15 * K_g) << "peak load " << load[peak] << " N";
+  std::printf(
+      "SEN(B): peak %.4g N at %.4g mm, K_IC %.4g MPa m^0.5, sqrt(E'G0) %.4g (G0 %.4g J/m^2)\n",
+      load[peak], disp[peak] * 1e3, K_ic / 1e6, K_g / 1e6, G0);
+}
+
+}  // namespace
+}  // namespace peridot
