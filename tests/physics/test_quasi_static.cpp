@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 
@@ -140,6 +141,9 @@ TEST(QuasiStatic, PmbBarMatchesClassicalWithSurfaceCorrection) {
   EXPECT_NEAR(middle_strain(b.prob->model), kSigma / E, 0.01 * kSigma / E);
   Built plain = solve_quasi_static(kPmb, false, "relaxation", 1e-6, 0.01, 1);
   EXPECT_GT(middle_strain(plain.prob->model), 1.1 * kSigma / E);
+  std::printf("middle strain / (sigma/E): %.5f with the surface correction, %.5f without\n",
+              middle_strain(b.prob->model) * E / kSigma,
+              middle_strain(plain.prob->model) * E / kSigma);
 }
 
 TEST(QuasiStatic, PmbBarMatchesExplicitAtRest) {
@@ -149,6 +153,7 @@ TEST(QuasiStatic, PmbBarMatchesExplicitAtRest) {
   double diff = 0;
   for (std::size_t d = 0; d < m.u.size(); ++d) diff = std::max(diff, std::abs(m.u[d] - ue[d]));
   EXPECT_LT(diff, 0.01 * max_abs(m.u));
+  std::printf("max |u_qs - u_explicit| / max |u| = %.3g\n", diff / max_abs(m.u));
 }
 
 TEST(QuasiStatic, LpsBarMatchesExplicitAtRest) {
@@ -158,6 +163,7 @@ TEST(QuasiStatic, LpsBarMatchesExplicitAtRest) {
   double diff = 0;
   for (std::size_t d = 0; d < m.u.size(); ++d) diff = std::max(diff, std::abs(m.u[d] - ue[d]));
   EXPECT_LT(diff, 0.01 * max_abs(m.u));
+  std::printf("max |u_qs - u_explicit| / max |u| = %.3g\n", diff / max_abs(m.u));
 }
 
 // Newton and relaxation reach the same equilibrium, to their tolerances; Newton in a few
@@ -178,6 +184,8 @@ void expect_newton_matches_relaxation(const std::string& material, const std::st
     EXPECT_TRUE(rep.converged) << rep.message;
     EXPECT_EQ(rep.fallbacks, 0) << rep.message;
     EXPECT_LE(rep.iterations, 4) << "Newton iterations at load step " << s + 1;
+    std::printf("Newton load step %d: %ld iterations, relative residual %.3g\n", s + 1,
+                rep.iterations, rep.residual);
     EXPECT_LE(rep.residual, 1e-10);
   }
   const Model& m = b.prob->model;
@@ -185,6 +193,7 @@ void expect_newton_matches_relaxation(const std::string& material, const std::st
   for (std::size_t d = 0; d < m.u.size(); ++d)
     diff = std::max(diff, std::abs(m.u[d] - relax.prob->model.u[d]));
   EXPECT_LT(diff, 1e-6 * max_abs(m.u));
+  std::printf("max |u_newton - u_relaxation| / max |u| = %.3g\n", diff / max_abs(m.u));
 }
 
 TEST(QuasiStatic, NewtonMatchesRelaxationPmb) {
@@ -234,6 +243,7 @@ void expect_tangent_matches_forces(const std::string& yaml) {
   }
   EXPECT_GT(scale, 0);
   EXPECT_LT(err, 1e-5 * scale);
+  std::printf("tangent: max |K v - force difference| / max = %.3g\n", err / scale);
   // Symmetric (the forces derive from an energy).
   const Eigen::SparseMatrix<double> Kt = K.transpose();
   EXPECT_LT((K - Kt).norm(), 1e-10 * K.norm());
