@@ -39,6 +39,7 @@ def main():
     ap.add_argument("--a", type=float, default=0.0024)
     ap.add_argument("--scale", type=float, default=1.0)
     ap.add_argument("--title", default="PMMA SEN(B)")
+    ap.add_argument("--no-kic", action="store_true", help="not a SEN(B): report no K_IC")
     args = ap.parse_args()
     rows = list(csv.DictReader(open(os.path.join(args.out, "history.csv"))))
     d = [-float(r["load_pin_disp_y"]) for r in rows]
@@ -50,11 +51,15 @@ def main():
     k = max(range(len(P)), key=lambda i: P[i])
     alpha = args.a / args.W
     K = P[k] / (args.B * math.sqrt(args.W)) * f_senb(alpha)
-    print(f"peak load {P[k]:.4g} N at {d[k] * 1e3:.4g} mm; f(a/W = {alpha:.3g}) = {f_senb(alpha):.4g}; "
-          f"K_IC = {K / 1e6:.4g} MPa m^0.5")
+    if args.no_kic:
+        print(f"peak load {P[k]:.4g} N at {d[k] * 1e3:.4g} mm")
+    else:
+        print(f"peak load {P[k]:.4g} N at {d[k] * 1e3:.4g} mm; f(a/W = {alpha:.3g}) = "
+              f"{f_senb(alpha):.4g}; K_IC = {K / 1e6:.4g} MPa m^0.5")
     plt.figure(figsize=(5, 3.6))
     plt.plot([x * 1e3 for x in d], P, "o-", ms=2.5)
-    plt.plot([d[k] * 1e3], [P[k]], "r*", ms=10, label=f"peak {P[k]:.1f} N: K_IC = {K / 1e6:.3g} MPa√m")
+    label = f"peak {P[k]:.1f} N" + ("" if args.no_kic else f": K_IC = {K / 1e6:.3g} MPa√m")
+    plt.plot([d[k] * 1e3], [P[k]], "r*", ms=10, label=label)
     plt.xlabel("load-pin displacement (mm)")
     plt.ylabel("load (N)")
     plt.title(args.title)
