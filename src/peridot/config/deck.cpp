@@ -369,7 +369,7 @@ void parse_quasi_static(const MapReader& s, Config& c) {
   if (q.tolerance >= 1)
     s.fail("tolerance", fmt::format("expected a value < 1, got {}", q.tolerance));
   q.max_iterations = s.integer("max_iterations", 0, 1);
-  q.max_break_passes = s.integer("max_break_passes", 100, 0);
+  q.max_break_passes = s.integer("max_break_passes", 100, 1);
   q.density_factor = s.positive("density_factor", 1.5);
   const std::string on_failure = s.string("on_failure", "stop");
   if (on_failure != "stop" && on_failure != "continue")

@@ -216,7 +216,9 @@ QuasiStaticSolver::Solve QuasiStaticSolver::relax(LoadStepReport& rep) {
   long iterations = 0;
   Solve s;
   for (int attempt = 0;; ++attempt) {
-    s = relax_once(opts_.max_iterations);
+    // As the fallback of Newton, relaxation gets its own default limit.
+    s = relax_once(opts_.method == QuasiStaticOptions::Method::Newton ? 100000
+                                                                      : opts_.max_iterations);
     iterations += s.iterations;
     if (!s.diverged || attempt == 4) break;
     m_.u = u_start;
