@@ -20,6 +20,8 @@ add_executable(peridot_tests
   physics/test_rigid.cpp
   physics/test_impact.cpp
   unit/test_post_impact.cpp
+  physics/test_quasi_static.cpp
+  physics/test_senb.cpp
   regression/test_threads.cpp
 )
 # The kernel test's reference must perform exactly the floating-point operations it spells out.

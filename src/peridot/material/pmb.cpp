@@ -47,11 +47,14 @@ void PmbMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
                                  bool energy, int pass) const {
   if (pass != 0) return;
   const BondPairs* mixed = pairs.num_blocks > 1 ? &pairs : nullptr;
+  // Quasi-static equilibrium iterations hold every bond (no failure law).
+  const double s0 = m.hold_bonds ? kNoFailure : s0_;
+  const double wc = m.hold_bonds ? 0.0 : wc_;
   if (!m.bond_scale.empty() || !m.temperature_change.empty() || wc_ > 0)
-    pmb_forces_general(m, blk.begin, blk.end, c_, s0_, alpha_, mixed, energy,
-                       {wc_, influence_, horizon_});
+    pmb_forces_general(m, blk.begin, blk.end, c_, s0, alpha_, mixed, energy,
+                       {wc, influence_, horizon_});
   else
-    pmb_forces(m, blk.begin, blk.end, c_, s0_, mixed, energy);
+    pmb_forces(m, blk.begin, blk.end, c_, s0, mixed, energy);
 }
 
 namespace {

@@ -61,6 +61,9 @@ struct Model {
   // the energy of bonds that break during the step consistently with the integrator.
   double step_dt = 0;
   double time = 0;  // time of the current force evaluation (moving contact surfaces)
+  // Quasi-static equilibrium iterations: bonds hold whatever their stretch (no failure test);
+  // bonds break only between solves. Set through Problem::hold_bonds.
+  bool hold_bonds = false;
 
   std::size_t num_bonds() const { return families.num_bonds(); }
   // Bytes held by the arrays above (what `peridot check` reports).

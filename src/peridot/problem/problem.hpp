@@ -41,6 +41,12 @@ struct Problem {
       if (rigid_block[b]) out.push_back(b);
     return out;
   }
+  // Quasi-static solves: while hold is set no bond fails (the materials' and the pairs'
+  // critical stretches read as +infinity); bonds break when forces are computed without it.
+  void hold_bonds(bool hold);
+
+ private:
+  std::vector<double> held_s0_;  // the pairs' critical stretches while bonds are held
 };
 
 // Throws InputError for inputs that only show once the geometry exists (an empty block, a node
