@@ -8,6 +8,7 @@
 #include "peridot/core/timer.hpp"
 #include "peridot/output/history.hpp"
 #include "peridot/output/vtu.hpp"
+#include "peridot/run/frame.hpp"
 #include "peridot/run/simulation.hpp"
 #include "peridot/solver/explicit.hpp"
 #include "peridot/solver/quasi_static.hpp"
@@ -67,17 +68,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
   auto write_frame = [&](long s) {
     compute_damage(m, damage);
     const std::string name = fmt::format("fields/step_{:08}.vtu", s);
-    std::vector<output::PointArray> arrays = {
-        {"displacement", 3, m.u.data()},
-        {"force_density", 3, m.f.data()},
-        {"damage", 1, damage.data()},
-        {"strain_energy_density", 1, m.strain_energy_density.data()},
-        {"volume", 1, m.volume.data()},
-        {"block", 1, block32.data()},
-        {"id", 1, m.id.data()}};
-    if (!m.dilatation.empty()) arrays.push_back({"dilatation", 1, m.dilatation.data()});
-    if (!m.temperature_change.empty())
-      arrays.push_back({"temperature_change", 1, m.temperature_change.data()});
+    const auto arrays = frame_arrays(m, damage, block32, false);
     output::write_vtu(dir / name, m.num_nodes, m.x.data(), arrays);
     pvd.add(solver.time(), name);
   };
