@@ -1,9 +1,9 @@
-# MMB (mixed-mode bending) of PMMA: the 2D plane-strain SEN(B) slice of examples/pmma-
-# senb/senb-2d.yaml with its notch moved d = 8 mm off the load line (mixed mode I + II); the
-# specimen of examples/pmma-senb/senb.yaml. W = 8 mm, S = 32 mm, length 36 mm, a/W = 0.3, LPS K =
-# 3.9 GPa, G = 0.93 GPa, delta = 0.754 mm (3.015 dx), dx = 0.25 mm, critical stretch 1.3e-2.
-# Three-point bending under displacement control: the load pin at the top centre moves down 0.8 mm
-# over 80 load steps; the support pins at x = +-16 mm hold the bottom edge.
+# MMB (mixed-mode bending) of PMMA: the 2D plane-strain SEN(B) slice of
+# examples/pmma-senb/senb-2d.yaml with its notch moved d = 8 mm off the load line (mixed mode I +
+# II); the specimen of examples/pmma-senb/senb.yaml. W = 8 mm, S = 32 mm, length 36 mm, a/W = 0.3,
+# LPS K = 3.9 GPa, G = 0.93 GPa, delta = 0.754 mm (3.015 dx), dx = 0.25 mm, critical stretch
+# 1.3e-2. Three-point bending under displacement control: the load pin at the top centre moves
+# down 0.8 mm over 80 load steps; the support pins at x = +-16 mm hold the bottom edge.
 title: PMMA MMB, 2D plane strain, W = 8 mm, a/W = 0.3, crack offset d = 8 mm
 discretization:
   dimension: 2
