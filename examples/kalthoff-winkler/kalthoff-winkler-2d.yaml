@@ -1,8 +1,9 @@
 # Kalthoff-Winkler experiment as a 2D plane-stress model (the plate's 9 mm thickness as h):
 # a maraging-steel plate with two parallel edge notches is struck between the notches at
 # 32 m/s; cracks leave the notch tips at about 70 degrees to the notch. PMB (plane stress,
-# nu = 1/3), fracture energy from shared/REFERENCE.md. 1 mm spacing; for the 0.5 mm run
-# change spacing to 0.5e-3 and the impact zone's max x to 0.0015. Lengths in m.
+# nu = 1/3), fracture energy from shared/REFERENCE.md. 1 mm spacing; for the 0.5 mm and
+# 0.25 mm runs change spacing to 0.5e-3 or 0.25e-3 and the impact zone's max x to 0.0015 or
+# 0.00075 (three rows). Lengths in m.
 title: Kalthoff-Winkler plate, 2D plane stress PMB, 1 mm spacing
 discretization: {dimension: 2, thickness: 0.009, spacing: 1.0e-3, horizon_factor: 3.015}
 blocks:
