@@ -20,7 +20,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from plot_damage import frames, read_vtu  # noqa: E402
+from plot_damage import frames, quasi_static, read_vtu, time_label  # noqa: E402
 
 
 def read_csv(path):
@@ -91,12 +91,14 @@ def main():
     ax.set_aspect("equal")
     ax.set_xlabel(f"{'xyz'[u]} (mm)")
     ax.set_ylabel(f"{'xyz'[v]} (mm)")
-    ax.set_title(f"damage (top view) and crack paths, t = {t * 1e6:.1f} µs")
+    ax.set_title(f"damage (top view) and crack paths, {time_label(args.out_dir, t)}")
     fig.colorbar(sc, ax=ax, shrink=0.8, label="damage")
     fig.savefig(prefix + "-map.png", dpi=120, bbox_inches="tight")
     print(prefix + "-map.png")
 
-    # Tip speed and crack length over time, one line per tip track.
+    # Tip speed and crack length over time (over the load parameter in a quasi-static run),
+    # one line per tip track.
+    qs = quasi_static(args.out_dir)
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
     seeds = read_csv(os.path.join(csv_dir, "seeds.csv"))
     named = {int(r["seed"]) for r in seeds if r["origin"] != "nucleation"}
@@ -116,16 +118,16 @@ def main():
         rr = sorted(by_track[track], key=lambda r: float(r["time"]))
         if max(float(r["length"]) for r in rr) == 0:
             continue
-        tt = np.array([float(r["time"]) for r in rr]) * 1e6
+        tt = np.array([float(r["time"]) for r in rr]) * (1.0 if qs else 1e6)
         seed = int(rr[0]["seed"])
         col = colours[seed % len(colours)]
         a1.plot(tt, [float(r["speed"]) for r in rr], "o-", color=col, ms=3,
                 label=f"seed {seed}, tip {track}")
         a2.plot(tt, [float(r["length"]) * 1e3 for r in rr], "o-", color=col, ms=3)
-    a1.set_ylabel("tip speed (m/s)")
+    a1.set_ylabel("tip speed (m per unit load)" if qs else "tip speed (m/s)")
     a1.legend(fontsize=7, ncol=2)
     a2.set_ylabel("crack length from seed (mm)")
-    a2.set_xlabel("time (µs)")
+    a2.set_xlabel("load parameter t" if qs else "time (µs)")
     fig.savefig(prefix + "-speed.png", dpi=120, bbox_inches="tight")
     print(prefix + "-speed.png")
 

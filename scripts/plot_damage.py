@@ -35,6 +35,19 @@ def read_vtu(path):
     return arrays.pop("Points"), arrays
 
 
+def quasi_static(out_dir):
+    """True when the run in out_dir was quasi-static (its resolved deck in log.txt says so):
+    its frame times are then values of the load parameter, not seconds."""
+    try:
+        return "type: quasi_static" in open(os.path.join(out_dir, "log.txt")).read()
+    except OSError:
+        return False
+
+
+def time_label(out_dir, t):
+    return f"load t = {t:.4g}" if quasi_static(out_dir) else f"t = {t * 1e6:.1f} µs"
+
+
 def frames(out_dir):
     pvd = ET.parse(os.path.join(out_dir, "fields.pvd")).getroot()
     return [(float(d.get("timestep")), os.path.join(out_dir, d.get("file"))) for d in pvd.iter("DataSet")]
@@ -99,7 +112,7 @@ def main():
     ax.set_aspect("equal")
     ax.set_xlabel(labels[0])
     ax.set_ylabel(labels[1])
-    ax.set_title(f"{args.field}, t = {t * 1e6:.1f} µs")
+    ax.set_title(f"{args.field}, {time_label(args.out_dir, t)}")
     fig.colorbar(sc, ax=ax, shrink=0.8)
     out = args.output or os.path.join(args.out_dir, f"{args.field}.png")
     fig.savefig(out, dpi=120, bbox_inches="tight")
