@@ -60,18 +60,11 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     for (const char* q : {"force", "disp", "reaction"})
       for (const char* c : {"x", "y", "z"}) cols.push_back(fmt::format("{}_{}_{}", ns.name, q, c));
   output::HistoryWriter history(dir / "history.csv", cols);
-  output::PvdWriter pvd(dir / "fields.pvd");
+  FrameWriter frames(m, dir, false);
   const std::size_t broken_at_start = m.precracked_bonds;
 
-  std::vector<double> damage;
-  std::vector<std::int32_t> block32(m.block.begin(), m.block.end());
-  auto write_frame = [&](long s) {
-    compute_damage(m, damage);
-    const std::string name = fmt::format("fields/step_{:08}.vtu", s);
-    const auto arrays = frame_arrays(m, damage, block32, false);
-    output::write_vtu(dir / name, m.num_nodes, m.x.data(), arrays);
-    pvd.add(solver.time(), name);
-  };
+  auto write_frame = [&](long s) { frames.write(s, solver.time()); };
+
   auto write_history = [&](long s, const LoadStepReport& rep) {
     std::vector<double> row = {static_cast<double>(s),
                                solver.time(),

@@ -207,7 +207,7 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
       for (const char* c : {"x", "y", "z"}) cols.push_back(fmt::format("{}_{}_{}", ns.name, q, c));
   append_motion_columns(cols, *prob);
   output::HistoryWriter history(dir / "history.csv", cols);
-  output::PvdWriter pvd(dir / "fields.pvd");
+  FrameWriter frames(m, dir, true);
 
   ExplicitSolver solver(
       m, prob->loads,
@@ -219,19 +219,10 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
   const long steps = prob->steps;
   const long fields_every = cfg.output.fields_every, history_every = cfg.output.history_every;
   auto due = [&](long s) { return s == steps || s % fields_every == 0 || s % history_every == 0; };
-  std::vector<double> damage;
   const std::size_t broken_at_start = m.precracked_bonds;
   const std::vector<std::size_t> block_broken_at_start = count_broken_per_block(m);
 
-  // VTK has no UInt16 reader in every version: blocks are written as Int32.
-  std::vector<std::int32_t> block32(m.block.begin(), m.block.end());
-  auto write_frame = [&](long s) {
-    compute_damage(m, damage);
-    const std::string name = fmt::format("fields/step_{:08}.vtu", s);
-    const auto arrays = frame_arrays(m, damage, block32, true);
-    output::write_vtu(dir / name, m.num_nodes, m.x.data(), arrays);
-    pvd.add(solver.time(), name);
-  };
+  auto write_frame = [&](long s) { frames.write(s, solver.time()); };
 
   auto write_history = [&](long s) {
     std::vector<double> row = {
