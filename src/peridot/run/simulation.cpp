@@ -225,6 +225,10 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
   auto write_frame = [&](long s) { frames.write(s, solver.time()); };
 
   auto write_history = [&](long s) {
+    // One scan of the bonds gives the per-block counts and their total (blocks cover the nodes).
+    const auto per_block = count_broken_per_block(m);
+    std::size_t broken = 0;
+    for (std::size_t n : per_block) broken += n;
     std::vector<double> row = {
         static_cast<double>(s),
         solver.time(),
@@ -232,12 +236,10 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
         strain_energy(m),
         dissipated_energy(m),
         solver.external_work() + (prob->contact ? prob->contact->surface_work() : 0.0),
-        static_cast<double>(count_broken(m) - broken_at_start)};
-    if (m.blocks.size() > 1) {
-      const auto per_block = count_broken_per_block(m);
+        static_cast<double>(broken - broken_at_start)};
+    if (m.blocks.size() > 1)
       for (std::size_t b = 0; b < per_block.size(); ++b)
         row.push_back(static_cast<double>(per_block[b] - block_broken_at_start[b]));
-    }
     for (const auto& ns : prob->node_sets) {
       double fsum[3] = {0, 0, 0}, usum[3] = {0, 0, 0};
       for (std::uint32_t i : ns.nodes)
