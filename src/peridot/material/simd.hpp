@@ -28,40 +28,40 @@ inline double madd(double a, double b, double c) {
 
 namespace peridot::simd {
 
-// Rows (a[3j], a[3j+1], a[3j+2]) of the 8 nodes j[0..7] -> three 8-lane columns, lanes in
-// order (masked 3-wide loads: the row of the last node has no fourth value to read). Gathers
-// (vgatherdpd) are slow on some CPUs; 8 row loads and a transpose are not.
-inline __attribute__((always_inline)) void load_columns(const double* a, const std::uint32_t* j,
-                                                        __m512d& cx, __m512d& cy, __m512d& cz) {
-  auto row = [&](int l) {
-    return _mm256_maskz_loadu_pd(0x7, a + 3 * static_cast<std::size_t>(j[l]));
-  };
-  const __m512d a0 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(0)), row(2), 1);
-  const __m512d a1 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(1)), row(3), 1);
-  const __m512d a2 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(4)), row(6), 1);
-  const __m512d a3 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(5)), row(7), 1);
-  const __m512d t0 = _mm512_unpacklo_pd(a0, a1), t1 = _mm512_unpackhi_pd(a0, a1);
-  const __m512d t2 = _mm512_unpacklo_pd(a2, a3), t3 = _mm512_unpackhi_pd(a2, a3);
-  cx = _mm512_shuffle_f64x2(t0, t2, 0x88);
-  cy = _mm512_shuffle_f64x2(t1, t3, 0x88);
-  cz = _mm512_shuffle_f64x2(t0, t2, 0xdd);
-}
-
-// Rows (a[4j], .., a[4j+3]) of the 8 nodes j[0..7] -> four 8-lane columns.
-inline __attribute__((always_inline)) void load_columns4(const double* a, const std::uint32_t* j,
-                                                         __m512d& c0, __m512d& c1, __m512d& c2,
-                                                         __m512d& c3) {
-  auto row = [&](int l) { return _mm256_loadu_pd(a + 4 * static_cast<std::size_t>(j[l])); };
-  const __m512d a0 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(0)), row(2), 1);
-  const __m512d a1 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(1)), row(3), 1);
-  const __m512d a2 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(4)), row(6), 1);
-  const __m512d a3 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(5)), row(7), 1);
+// Eight rows r[0..7] of up to four values -> four 8-lane columns, lanes in row order.
+inline __attribute__((always_inline)) void transpose_rows(const __m256d (&r)[8], __m512d& c0,
+                                                          __m512d& c1, __m512d& c2, __m512d& c3) {
+  const __m512d a0 = _mm512_insertf64x4(_mm512_castpd256_pd512(r[0]), r[2], 1);
+  const __m512d a1 = _mm512_insertf64x4(_mm512_castpd256_pd512(r[1]), r[3], 1);
+  const __m512d a2 = _mm512_insertf64x4(_mm512_castpd256_pd512(r[4]), r[6], 1);
+  const __m512d a3 = _mm512_insertf64x4(_mm512_castpd256_pd512(r[5]), r[7], 1);
   const __m512d t0 = _mm512_unpacklo_pd(a0, a1), t1 = _mm512_unpackhi_pd(a0, a1);
   const __m512d t2 = _mm512_unpacklo_pd(a2, a3), t3 = _mm512_unpackhi_pd(a2, a3);
   c0 = _mm512_shuffle_f64x2(t0, t2, 0x88);
   c1 = _mm512_shuffle_f64x2(t1, t3, 0x88);
   c2 = _mm512_shuffle_f64x2(t0, t2, 0xdd);
   c3 = _mm512_shuffle_f64x2(t1, t3, 0xdd);
+}
+
+// Rows (a[3j], a[3j+1], a[3j+2]) of the 8 nodes j[0..7] -> three 8-lane columns, lanes in
+// order (masked 3-wide loads: the row of the last node has no fourth value to read). Gathers
+// (vgatherdpd) are slow on some CPUs; 8 row loads and a transpose are not.
+inline __attribute__((always_inline)) void load_columns(const double* a, const std::uint32_t* j,
+                                                        __m512d& cx, __m512d& cy, __m512d& cz) {
+  __m256d r[8];
+  for (int l = 0; l < 8; ++l)
+    r[l] = _mm256_maskz_loadu_pd(0x7, a + 3 * static_cast<std::size_t>(j[l]));
+  __m512d unused;  // the fourth column, all zeros (the compiler drops it)
+  transpose_rows(r, cx, cy, cz, unused);
+}
+
+// Rows (a[4j], .., a[4j+3]) of the 8 nodes j[0..7] -> four 8-lane columns.
+inline __attribute__((always_inline)) void load_columns4(const double* a, const std::uint32_t* j,
+                                                         __m512d& c0, __m512d& c1, __m512d& c2,
+                                                         __m512d& c3) {
+  __m256d r[8];
+  for (int l = 0; l < 8; ++l) r[l] = _mm256_loadu_pd(a + 4 * static_cast<std::size_t>(j[l]));
+  transpose_rows(r, c0, c1, c2, c3);
 }
 
 }  // namespace peridot::simd
