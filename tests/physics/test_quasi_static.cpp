@@ -146,24 +146,25 @@ TEST(QuasiStatic, PmbBarMatchesClassicalWithSurfaceCorrection) {
               middle_strain(plain.prob->model) * E / kSigma);
 }
 
-TEST(QuasiStatic, PmbBarMatchesExplicitAtRest) {
-  Built b = solve_quasi_static(kPmb, true, "relaxation", 1e-8, 0.006);
-  const std::vector<double> ue = explicit_at_rest(kPmb, true);
+namespace {
+// The quasi-static field against the explicit solution brought to rest: within 1% of max |u|.
+void expect_quasi_static_matches_explicit(const std::string& material, bool correction) {
+  Built b = solve_quasi_static(material, correction, "relaxation", 1e-8, 0.006);
+  const std::vector<double> ue = explicit_at_rest(material, correction);
   const Model& m = b.prob->model;
   double diff = 0;
   for (std::size_t d = 0; d < m.u.size(); ++d) diff = std::max(diff, std::abs(m.u[d] - ue[d]));
   EXPECT_LT(diff, 0.01 * max_abs(m.u));
   std::printf("max |u_qs - u_explicit| / max |u| = %.3g\n", diff / max_abs(m.u));
 }
+}  // namespace
+
+TEST(QuasiStatic, PmbBarMatchesExplicitAtRest) {
+  expect_quasi_static_matches_explicit(kPmb, true);
+}
 
 TEST(QuasiStatic, LpsBarMatchesExplicitAtRest) {
-  Built b = solve_quasi_static(kLps, false, "relaxation", 1e-8, 0.006);
-  const std::vector<double> ue = explicit_at_rest(kLps, false);
-  const Model& m = b.prob->model;
-  double diff = 0;
-  for (std::size_t d = 0; d < m.u.size(); ++d) diff = std::max(diff, std::abs(m.u[d] - ue[d]));
-  EXPECT_LT(diff, 0.01 * max_abs(m.u));
-  std::printf("max |u_qs - u_explicit| / max |u| = %.3g\n", diff / max_abs(m.u));
+  expect_quasi_static_matches_explicit(kLps, false);
 }
 
 // Newton and relaxation reach the same equilibrium, to their tolerances; Newton in a few
