@@ -657,6 +657,44 @@ materials:
 )");
 }  // namespace
 
+// With several blocks, history.csv has a broken-bond count per block, and the counts add up to
+// broken_bonds in every row (each directed bond is owned by one node).
+TEST_F(DeckCommandLine, PerBlockBrokenBondColumnsAddUpToTheTotal) {
+  // The left edge pulls away (at -1 m/s) from a plate of tiny critical stretch: bonds break.
+  std::string text = replaced(kTwoBlocks, "failure: {critical_stretch: 0.01}",
+                              "failure: {critical_stretch: 1.0e-6}");
+  text = replaced(text, "velocity: [1, 0, 0]", "velocity: [-1, 0, 0]");
+  text = replaced(text, "velocity: {x: \"1\"}", "velocity: {x: \"-1\"}");
+  const std::string deck = write("deck.yaml", text);
+  const Result r = run_peridot({"run", deck, "-o", (dir_ / "out").string(), "-q"}, dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream in(slurp(dir_ / "out" / "history.csv"));
+  std::string line;
+  std::getline(in, line);
+  auto split = [](const std::string& l) {
+    std::vector<std::string> v;
+    std::stringstream ss(l);
+    for (std::string x; std::getline(ss, x, ',');) v.push_back(x);
+    return v;
+  };
+  const auto header = split(line);
+  auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(it, header.end()) << "no column " << name << " in: " << line;
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t total = column("broken_bonds"), plate = column("plate_broken_bonds"),
+                    ball = column("ball_broken_bonds");
+  double last = 0;
+  while (std::getline(in, line)) {
+    const auto row = split(line);
+    ASSERT_GT(row.size(), std::max({total, plate, ball}));
+    EXPECT_EQ(std::stod(row[plate]) + std::stod(row[ball]), std::stod(row[total])) << line;
+    last = std::stod(row[plate]);
+  }
+  EXPECT_GT(last, 0) << "no bond broke in the plate";
+}
+
 TEST_F(DeckErrors, ContactUnknownKey) {
   const std::string text =
       replaced(kTwoBlocks, "solver:", "contact: {radius: 1.0e-3, spring_constnat: 1.0e9}\nsolver:");
