@@ -4,8 +4,8 @@
 # tile 150 x 150 x 19 nodes (dx = 0.672 mm, delta = 2.017 mm, jitter +-5% of dx), rod dx = 0.4 mm,
 # delta = 1.201 mm. Experiment: exit velocity 682 m/s, 17 / 19 radial cracks, hole radii 22 / 29 mm
 # (front / back); Peridigm: 730 m/s, 14 / 12, 17 / 25 mm.
-# REDUCED: dx and delta doubled (the contact parameters kept; s0 from G0 at the doubled
-# horizon): 75 x 75 x 9
+# REDUCED: dx and delta doubled (s0 from G0 at the doubled horizon, the contact radii
+# doubled too): 75 x 75 x 9
 # tile nodes, rod dx = 0.8 mm. Runs in minutes on 2 cores.
 title: ceramic tile, reduced resolution (dx doubled)
 discretization:
@@ -39,12 +39,12 @@ initial_conditions:
   - {block: rod, velocity: [0, 0, -903.9]}
 contact:
   form: peridigm
-  radius: 1.0e-3
-  # The study's 0.9e10 in Peridigm's formula cannot stop a tile node within the contact radius
-  # at 900 m/s (measured: the rod passes through the tile at 901.6 m/s); see README.md.
-  spring_constant: 1.0e12
-  horizon: 2.017e-3
-  search_radius: 1.5e-3
+  # The study's spring constant; the contact and search radii doubled with the spacing (the
+  # study's 1 mm radius is 1.5 tile spacings), so that a tile node meets as many rod nodes
+  # within the radius as at full resolution.
+  radius: 2.0e-3
+  spring_constant: 0.9e10
+  search_radius: 3.0e-3
   search_every: 10
   pairs: [[tile, rod]]
 solver:

@@ -36,11 +36,10 @@ initial_conditions:
   - {block: rod, velocity: [0, 0, -903.9]}
 contact:
   form: peridigm
+  # The study's parameters. As in Peridigm, each pair takes 9k/(pi delta^5) once with the tile's
+  # horizon and once with the rod's (see docs/theory.md, Contact).
   radius: 1.0e-3
-  # The study's 0.9e10 in Peridigm's formula cannot stop a tile node within the contact radius
-  # at 900 m/s (measured: the rod passes through the tile at 901.6 m/s); see README.md.
-  spring_constant: 1.0e12
-  horizon: 2.017e-3
+  spring_constant: 0.9e10
   search_radius: 1.5e-3
   search_every: 10
   pairs: [[tile, rod]]

@@ -26,8 +26,8 @@ blocks:
      shape: {cylinder: {base: [0, 0, 0.0178], axis: [0, 0, 1], radius: 3.0e-3, length: 0.02}}}
 initial_conditions:
   - {block: rod, velocity: [0, 0, -903.9]}
-contact: {radius: 1.0e-3, spring_constant: 1.0e12, horizon: 2.017e-3, search_radius: 1.5e-3,
-          search_every: 10, pairs: [[tile, rod]]}
+contact: {radius: 3.0e-3, spring_constant: 0.9e10, search_radius: 4.5e-3, search_every: 10,
+          pairs: [[tile, rod]]}
 solver: {final_time: 2.5e-5}
 )";
 
@@ -98,9 +98,11 @@ TEST(Impact, CoarseTileSlowsTheRodAndIsDamagedUnderIt) {
   EXPECT_LT(one.rod_v, 0.0);            // still going through
   EXPECT_GT(one.rod_v, -0.95 * 903.9);  // but slower
   EXPECT_GT(one.damage_under, 0.5);     // the tile under the rod is broken
-  // Nothing gets through the rod. At this resolution the nose (no failure, flattened by the
-  // impact) embeds tile nodes a few mm deep; none gets past the front quarter of the rod.
-  EXPECT_LT(one.depth, 5.0e-3);
+  // Nothing gets through the rod. With the study's spring constant and a contact radius of two
+  // tile spacings (three rod spacings) a few tile nodes embed in the nose for a while (7.6 mm
+  // deep at most, measured); none gets past the middle of the 20 mm rod. With a radius of 2 mm
+  // (1.3 tile spacings) they tunnel 15 mm in: the contact radius must span the lattice.
+  EXPECT_LT(one.depth, 10.0e-3);
   EXPECT_LT(one.worst_balance, 2e-2);  // energy: kinetic + strain + contact + dissipated
   // Contact, like the bonds, gives the same result for any thread count.
   ASSERT_EQ(one.u.size(), two.u.size());

@@ -101,10 +101,15 @@ Contact::Contact(const Model& m, std::optional<Settings> node_contact,
     }
     for (std::size_t a = 0; a < nb_; ++a)
       for (std::size_t b = 0; b < nb_; ++b) {
-        const double delta =
-            s.horizon ? *s.horizon : std::max(m.blocks[a].horizon, m.blocks[b].horizon);
-        const double factor = s.form == Settings::Form::Peridigm ? 9.0 : 15.0 * 18.0;
-        coef_[a * nb_ + b] = factor * s.spring_constant / (std::numbers::pi * std::pow(delta, 5));
+        const double da = s.horizon ? *s.horizon : m.blocks[a].horizon;
+        const double db = s.horizon ? *s.horizon : m.blocks[b].horizon;
+        const double k_pi = s.spring_constant / std::numbers::pi;
+        // Peridigm visits a pair from both ends, each with its own block's horizon, and applies
+        // the force to both nodes each time: A = 9k/pi (da^-5 + db^-5). LAMMPS: 15 c / delta
+        // once per pair, c = 18k/(pi delta^4) with the pair's (larger) horizon.
+        coef_[a * nb_ + b] = s.form == Settings::Form::Peridigm
+                                 ? 9.0 * k_pi * (std::pow(da, -5) + std::pow(db, -5))
+                                 : 15.0 * 18.0 * k_pi / std::pow(std::max(da, db), 5);
       }
     off_.assign(m.num_nodes + 1, 0);
   }

@@ -44,7 +44,7 @@ struct Settings {
   double radius = 0;              // contact radius R_c (m)
   double spring_constant = 0;     // k (Pa)
   double search_radius = 0;       // > radius; the skin is search_radius - radius
-  std::optional<double> horizon;  // delta of the formula; default: max of the pair's horizons
+  std::optional<double> horizon;  // delta of the formulas; default: each block's own horizon
   long search_every = 10;
   // Block pairs in contact (a, b); a == b: self-contact of a block's nodes with no intact bond.
   std::vector<std::array<std::size_t, 2>> pairs;
