@@ -6,6 +6,7 @@
 // the critical stretch implies for this model at this horizon.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -77,6 +78,68 @@ TEST(SenB, LoadPeaksAndKicMatchesFractureEnergy) {
   std::printf(
       "SEN(B): peak %.4g N at %.4g mm, K_IC %.4g MPa m^0.5, sqrt(E'G0) %.4g (G0 %.4g J/m^2)\n",
       load[peak], disp[peak] * 1e3, K_ic / 1e6, K_g / 1e6, G0);
+}
+
+// The same reduced SEN(B) by relaxation, with bonds breaking only at equilibrium (one re-solve
+// per row of bonds the crack crosses) and with break_during_relaxation: the peak and the
+// crack agree, and the running crack costs fewer iterations.
+struct SenbRun {
+  std::vector<double> load;
+  long iterations = 0;
+  std::size_t broken = 0;
+};
+
+SenbRun relax_senb(double break_during_relaxation) {
+  config::Config cfg =
+      config::load_deck(std::string(PERIDOT_SOURCE_DIR) + "/examples/pmma-senb/senb-2d.yaml");
+  const double dx = 5.0e-4;
+  cfg.discretization.spacing = dx;
+  cfg.blocks.at(0).spacing = dx;
+  cfg.blocks.at(0).horizon = 3.015 * dx;
+  const long steps = 40;
+  cfg.solver.steps = steps;
+  cfg.solver.method = "relaxation";
+  cfg.solver.tolerance = 1e-5;
+  cfg.solver.break_during_relaxation = break_during_relaxation;
+  auto prob = build_problem(cfg);
+  QuasiStaticSolver qs = quasi_static_solver(*prob, quasi_static_options(cfg.solver, steps));
+  const NodeSetData* pin = nullptr;
+  for (const auto& ns : prob->node_sets)
+    if (ns.name == "load_pin") pin = &ns;
+  SenbRun out;
+  qs.initialize(false);
+  for (long s = 0; s < steps; ++s) {
+    const LoadStepReport rep = qs.step(false);
+    EXPECT_TRUE(rep.converged) << "load step " << s + 1 << ": " << rep.message;
+    out.iterations += rep.iterations;
+    double P = 0;
+    for (std::size_t k = 0; k < prob->loads.dofs.size(); ++k) {
+      const auto& dof = prob->loads.dofs[k];
+      if (dof.component == 1 && std::binary_search(pin->nodes.begin(), pin->nodes.end(), dof.node))
+        P -= qs.reaction()[k];
+    }
+    out.load.push_back(P);
+  }
+  out.broken = count_broken(prob->model) - prob->model.precracked_bonds;
+  return out;
+}
+
+TEST(SenB, BreakingDuringRelaxationKeepsThePeakWithFewerIterations) {
+  // At 1e-4 the crack is the same as with breaking at equilibrium only (measured: 284 broken
+  // bonds both, 32.6k against 41.0k iterations); at 1e-3 the relaxation's overshoot breaks 10%
+  // more bonds.
+  const SenbRun at_rest = relax_senb(0), during = relax_senb(1e-4);
+  const double p0 = *std::max_element(at_rest.load.begin(), at_rest.load.end());
+  const double p1 = *std::max_element(during.load.begin(), during.load.end());
+  EXPECT_NEAR(p1, p0, 0.02 * p0);
+  EXPECT_NEAR(static_cast<double>(during.broken), static_cast<double>(at_rest.broken),
+              0.05 * static_cast<double>(at_rest.broken));
+  EXPECT_LT(during.load.back(), 0.6 * p1);  // the crack ran in both
+  EXPECT_LT(during.iterations, at_rest.iterations);
+  std::printf(
+      "SEN(B) by relaxation: peak %.4g N / %.4g N, broken %zu / %zu, iterations %ld / %ld "
+      "(breaking at equilibrium only / during relaxation)\n",
+      p0, p1, at_rest.broken, during.broken, at_rest.iterations, during.iterations);
 }
 
 }  // namespace

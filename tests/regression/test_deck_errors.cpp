@@ -879,6 +879,15 @@ TEST_F(DeckErrors, QuasiStaticUnknownMethod) {
                     {"expected 'relaxation' or 'newton'", "did you mean 'newton'"});
 }
 
+TEST_F(DeckErrors, QuasiStaticBreakDuringRelaxation) {
+  std::string text = quasi_static_deck("  break_during_relaxation: 2\n");
+  expect_deck_error(text, line_of(text, "break_during_relaxation:"),
+                    "solver.break_during_relaxation", {"expected a relative residual < 1, got 2"});
+  text = quasi_static_deck("  method: newton\n  break_during_relaxation: 1.0e-4\n");
+  expect_deck_error(text, line_of(text, "break_during_relaxation:"),
+                    "solver.break_during_relaxation", {"applies to method relaxation only"});
+}
+
 TEST_F(DeckErrors, QuasiStaticKeyOnExplicitSolver) {
   const std::string text = replaced(kGood, "steps: 5", "steps: 5\n  method: newton");
   expect_deck_error(text, line_of(text, "method:"), "solver.method",

@@ -104,7 +104,8 @@ struct Solver {
   long max_iterations = 0;  // per equilibrium solve; 0: the method's default
   long max_break_passes = 100;
   double density_factor = 1.5;
-  bool stop_on_failure = true;  // on_failure: stop | continue
+  double break_during_relaxation = 0;  // relative residual below which relaxation breaks bonds
+  bool stop_on_failure = true;         // on_failure: stop | continue
   SourceLoc loc;
 };
 

@@ -484,6 +484,14 @@ void parse_quasi_static(const MapReader& s, Config& c) {
   q.max_iterations = s.integer("max_iterations", 0, 1);
   q.max_break_passes = s.integer("max_break_passes", 100, 1);
   q.density_factor = s.positive("density_factor", 1.5);
+  if (s.has("break_during_relaxation")) {
+    q.break_during_relaxation = s.positive("break_during_relaxation", 1e-3);
+    if (q.break_during_relaxation >= 1)
+      s.fail("break_during_relaxation",
+             fmt::format("expected a relative residual < 1, got {}", q.break_during_relaxation));
+    if (q.method != "relaxation")
+      s.fail("break_during_relaxation", "applies to method relaxation only");
+  }
   const std::string on_failure = s.string("on_failure", "stop");
   if (on_failure != "stop" && on_failure != "continue")
     s.fail("on_failure", fmt::format("expected 'stop' or 'continue', got '{}'{}", on_failure,
@@ -942,9 +950,10 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
 
   // solver
   {
-    MapReader s = top.map("solver", {"type", "final_time", "time_step", "steps", "safety_factor",
-                                     "method", "tolerance", "max_iterations", "max_break_passes",
-                                     "linear_solver", "density_factor", "on_failure"});
+    MapReader s =
+        top.map("solver", {"type", "final_time", "time_step", "steps", "safety_factor", "method",
+                           "tolerance", "max_iterations", "max_break_passes", "linear_solver",
+                           "density_factor", "on_failure", "break_during_relaxation"});
     c.solver.loc = s.loc();
     c.solver.type = s.string("type", "explicit");
     if (c.solver.type != "explicit" && c.solver.type != "quasi_static")
@@ -954,8 +963,9 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
     if (c.solver.type == "quasi_static") {
       parse_quasi_static(s, c);
     } else {
-      for (const char* k : {"method", "tolerance", "max_iterations", "max_break_passes",
-                            "linear_solver", "density_factor", "on_failure"})
+      for (const char* k :
+           {"method", "tolerance", "max_iterations", "max_break_passes", "linear_solver",
+            "density_factor", "on_failure", "break_during_relaxation"})
         if (s.has(k)) s.fail(k, "applies to solver type quasi_static only");
       c.solver.final_time = s.optional_positive("final_time");
       c.solver.time_step = s.optional_positive("time_step");

@@ -27,6 +27,7 @@ QuasiStaticOptions quasi_static_options(const config::Solver& sc, long steps) {
   opts.tolerance = sc.tolerance;
   opts.max_iterations = sc.max_iterations;
   opts.max_break_passes = sc.max_break_passes;
+  opts.break_during_relaxation = sc.break_during_relaxation;
   opts.density_factor = sc.density_factor;
   return opts;
 }

@@ -146,8 +146,11 @@ QuasiStaticSolver::Solve QuasiStaticSolver::relax_once(long max_iterations) {
     out.converged = true;
     return out;
   }
-  const double res0 = res;
+  double res0 = res;
   std::vector<double> vh(3 * n, 0.0), fprev(3 * n);
+  // break_during_relaxation: bonds are released (may break) while the residual is small.
+  const double release_below = opts_.break_during_relaxation;
+  bool released = false;
   const std::vector<std::uint8_t>& fixed = fixed_;
   for (std::size_t d = 0; d < 3 * n; ++d)
     if (!fixed[d]) {
@@ -156,6 +159,10 @@ QuasiStaticSolver::Solve QuasiStaticSolver::relax_once(long max_iterations) {
     }
   for (long it = 1; it <= max_iterations; ++it) {
     std::copy(m_.f.begin(), m_.f.end(), fprev.begin());
+    if (release_below > 0 && (out.residual < release_below) != released) {
+      released = !released;
+      hold_(!released);
+    }
     forces();
     res = residual_norm();
     ref = reference_norm();
@@ -163,10 +170,14 @@ QuasiStaticSolver::Solve QuasiStaticSolver::relax_once(long max_iterations) {
     out.residual = ref > 0 ? res / ref : 0.0;
     if (res <= opts_.tolerance * ref || res == 0) {
       out.converged = true;
+      if (released) hold_(true);
       return out;
     }
+    // Bonds broken in this iteration raise the residual: that is not divergence.
+    if (released) res0 = std::max(res0, res);
     if (!std::isfinite(res) || res > 1e3 * std::max(res0, opts_.tolerance * ref)) {
       out.diverged = true;
+      if (released) hold_(true);
       out.message =
           fmt::format("relaxation diverged (residual grew from {:.3g} N to {:.3g} N)", res0, res);
       return out;
@@ -202,6 +213,7 @@ QuasiStaticSolver::Solve QuasiStaticSolver::relax_once(long max_iterations) {
         u[d] += vh[d];
       }
   }
+  if (released) hold_(true);
   forces();
   out.message = fmt::format(
       "relaxation did not converge in {} iterations (relative residual "

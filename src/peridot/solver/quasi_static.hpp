@@ -8,6 +8,10 @@
 //      dofs, by adaptive dynamic relaxation or by Newton's method;
 //   3. bonds whose stretch passes their critical stretch break (all at once, at the
 //      equilibrium state), and step 2 is repeated, until no bond breaks or max_break_passes;
+//      with break_during_relaxation = r > 0, relaxation also breaks them at every iteration
+//      whose relative residual is below r, so that a running crack advances within one solve
+//      instead of one re-solve per row of bonds (the end state is still an equilibrium in
+//      which no intact bond is past its critical stretch);
 //   4. reactions R = -(f - b) V on the prescribed dofs, and the work they did.
 //
 // Convergence: ||f V||_2 over the free dofs <= tolerance x the reference force, the larger of
@@ -51,6 +55,9 @@ struct QuasiStaticOptions {
   long max_iterations = 0;  // per solve; 0: 200000 (relaxation), 30 (Newton)
   long max_break_passes = 100;
   double density_factor = 1.5;
+  // Relaxation: > 0 lets bonds break during the iterations once the relative residual is
+  // below this value (the break passes at equilibrium still follow); 0: only at equilibrium.
+  double break_during_relaxation = 0;
 };
 
 struct LoadStepReport {
