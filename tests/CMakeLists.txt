@@ -5,6 +5,7 @@ add_executable(peridot_tests
   unit/test_neighbor.cpp
   unit/test_geometry.cpp
   unit/test_pmb_kernel.cpp
+  unit/test_silling_askari.cpp
   unit/test_geometry_2d.cpp
   unit/test_frames.cpp
   unit/test_cracks.cpp

@@ -437,6 +437,31 @@ TEST_F(DeckErrors, EnergyCriterionNeedsFractureEnergy) {
                     {"give fracture_energy"});
 }
 
+TEST_F(DeckErrors, SillingAskariAlphaMustNotBeNegative) {
+  const std::string text = replaced(kGood, "failure: {critical_stretch: 0.01}",
+                                    "failure: {critical_stretch: 0.01, alpha: -0.25}");
+  expect_deck_error(text, line_of(text, "alpha: -0.25"), "materials.steel.failure.alpha",
+                    {"expected alpha >= 0", "-0.25"});
+}
+
+TEST_F(DeckErrors, SillingAskariAlphaIsForPmbOnly) {
+  std::string text = replaced(kGood, "failure: {critical_stretch: 0.01}",
+                              "failure: {critical_stretch: 0.01, alpha: 0.25}");
+  text = replaced(text, "model: pmb\n    density: 8000\n    youngs_modulus: 191.0e9",
+                  "model: lps\n    density: 8000\n    youngs_modulus: 191.0e9\n"
+                  "    poissons_ratio: 0.3");
+  expect_deck_error(text, line_of(text, "alpha: 0.25"), "materials.steel.failure.alpha",
+                    {"model 'pmb' only", "'lps'"});
+}
+
+TEST_F(DeckErrors, SillingAskariAlphaNeedsTheStretchCriterion) {
+  const std::string text = replaced(kGood, "failure: {critical_stretch: 0.01}",
+                                    "failure: {fracture_energy: 2.0e4, criterion: energy, "
+                                    "alpha: 0.25}");
+  expect_deck_error(text, line_of(text, "alpha: 0.25"), "materials.steel.failure.alpha",
+                    {"stretch criterion"});
+}
+
 TEST_F(DeckErrors, NoFailNamesAnUnknownNodeSet) {
   const std::string text =
       replaced(kGood, "initial_conditions:\n", "no_fail: [lef]\ninitial_conditions:\n");

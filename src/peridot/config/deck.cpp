@@ -642,7 +642,8 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
                                               did_you_mean(wv, {"numerical", "analytic"})));
       p.analytic_weighted_volume = wv == "analytic";
       if (m.has("failure")) {
-        MapReader f = m.map("failure", {"critical_stretch", "fracture_energy", "criterion"});
+        MapReader f =
+            m.map("failure", {"critical_stretch", "fracture_energy", "criterion", "alpha"});
         const bool s = f.has("critical_stretch"), g = f.has("fracture_energy");
         if (s == g)
           throw InputError(f.loc(),
@@ -660,6 +661,16 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
                  "the energy criterion derives the critical bond energy from G0: give "
                  "fracture_energy instead of critical_stretch");
         p.failure.energy_criterion = crit == "energy";
+        p.failure.alpha = f.number("alpha", 0.0);
+        if (!(p.failure.alpha >= 0))
+          f.fail("alpha", fmt::format("expected alpha >= 0 (s0 = s00 - alpha s_min), got {}",
+                                      p.failure.alpha));
+        if (p.failure.alpha > 0 && p.model != "pmb")
+          f.fail("alpha", fmt::format("the Silling-Askari alpha is implemented for model 'pmb' "
+                                      "only, not '{}' (give alpha: 0 or leave it out)",
+                                      p.model));
+        if (p.failure.alpha > 0 && p.failure.energy_criterion)
+          f.fail("alpha", "alpha applies to the stretch criterion, not to criterion: energy");
       }
       c.materials.push_back(std::move(p));
     }

@@ -23,6 +23,10 @@ struct FailureParams {
   // FractureEnergy only: break a bond when its stored energy reaches the critical bond energy
   // w_c implied by G0 (critical_bond_energy), instead of at the critical stretch.
   bool energy_criterion = false;
+  // Silling-Askari (LAMMPS peri/pmb): s0_i = s0 - alpha s_min_i, s_min_i the least stretch of
+  // node i's intact bonds at the previous evaluation; a bond breaks when s > min(s0_i, s0_j).
+  // PMB, stretch criterion only; 0: the constant critical stretch.
+  double alpha = 0;
 };
 
 // Influence function omega(|xi|) of a bond: constant 1, linear 1 - r/delta, inverse delta/r,

@@ -41,6 +41,7 @@ PmbMaterial::PmbMaterial(const MaterialParams& p, const MaterialContext& ctx)
   c_ = pmb_micromodulus(plane_bulk_modulus(bulk_, G, ctx), influence_, ctx);
   s0_ = critical_stretch_of(p.failure, c_, influence_, ctx);
   if (p.failure.energy_criterion) wc_ = critical_bond_energy(p.failure.value, ctx);
+  sa_alpha_ = p.failure.alpha;
 }
 
 void PmbMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
@@ -50,7 +51,17 @@ void PmbMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
   // Quasi-static equilibrium iterations hold every bond (no failure law).
   const double s0 = m.hold_bonds ? kNoFailure : s0_;
   const double wc = m.hold_bonds ? 0.0 : wc_;
-  if (!m.bond_scale.empty() || !m.temperature_change.empty() || wc_ > 0)
+  if (sa_alpha_ > 0 && !m.hold_bonds) {
+    // Silling-Askari: s0 per node from the previous evaluation (s00 before the first).
+    if (sa_prev_.size() != blk.size()) {
+      sa_prev_.assign(blk.size(), s0_);
+      sa_next_.assign(blk.size(), s0_);
+    }
+    const SillingAskari sa{s0_, sa_alpha_, blk.begin, sa_prev_.data(), sa_next_.data()};
+    pmb_forces_general(m, blk.begin, blk.end, c_, s0, alpha_, mixed, energy,
+                       {wc, influence_, horizon_}, &sa);
+    sa_prev_.swap(sa_next_);
+  } else if (!m.bond_scale.empty() || !m.temperature_change.empty() || wc_ > 0)
     pmb_forces_general(m, blk.begin, blk.end, c_, s0, alpha_, mixed, energy,
                        {wc, influence_, horizon_});
   else

@@ -6,6 +6,8 @@
 // delta^4), plane stress c = 9E/(pi h delta^3), plane strain c = 48E/(5 pi h delta^3).
 // Critical stretch given, or from G0 (pmb_critical_stretch): 3D s0 = sqrt(5 G0/(9 K delta)),
 // plane stress sqrt(4 pi G0/(9 E delta)), plane strain sqrt(5 pi G0/(12 E delta)).
+#include <vector>
+
 #include "peridot/material/material.hpp"
 
 namespace peridot {
@@ -22,10 +24,15 @@ class PmbMaterial final : public Material {
   double thermal_expansion() const override { return alpha_; }
   void compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs, bool energy,
                       int pass) const override;
+  // Silling-Askari: s0 of each node of the block for the next evaluation (empty before the
+  // first, or with alpha = 0).
+  const std::vector<double>& silling_askari_s0() const { return sa_prev_; }
 
  private:
   double density_, bulk_, horizon_, alpha_, c_, s0_;
-  double wc_ = 0;  // critical bond energy of the energy criterion; 0: stretch criterion
+  double wc_ = 0;        // critical bond energy of the energy criterion; 0: stretch criterion
+  double sa_alpha_ = 0;  // Silling-Askari alpha (failure.alpha); 0: constant critical stretch
+  mutable std::vector<double> sa_prev_, sa_next_;  // per node of the block: s0 (previous, next)
   Influence influence_;
 };
 
@@ -46,8 +53,18 @@ struct EnergyCriterion {
   Influence influence = Influence::Constant;
   double horizon = 0;
 };
+// Silling-Askari critical stretch (LAMMPS peri/pmb): a bond i-j within the block breaks when
+// s > min(s0_i, s0_j), s0 of the previous evaluation (s0_prev, indexed from node `base`); this
+// pass writes s0_next[i] = s00 - alpha min_k s_ik over the bonds of i intact at its start
+// (+infinity for a node without intact bonds). alpha = 0 and s0_prev = s00 give the plain test.
+struct SillingAskari {
+  double s00 = 0, alpha = 0;
+  std::size_t base = 0;
+  const double* s0_prev = nullptr;
+  double* s0_next = nullptr;
+};
 void pmb_forces_general(Model& m, std::size_t begin, std::size_t end, double c, double s0,
                         double alpha, const BondPairs* pairs, bool energy,
-                        const EnergyCriterion& crit = {});
+                        const EnergyCriterion& crit = {}, const SillingAskari* sa = nullptr);
 
 }  // namespace peridot

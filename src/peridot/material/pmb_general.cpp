@@ -3,6 +3,7 @@
 // (constant influence, no correction, no thermal load) at full speed.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "peridot/material/pmb.hpp"
 
@@ -10,7 +11,7 @@ namespace peridot {
 
 void pmb_forces_general(Model& m, std::size_t begin, std::size_t end, double c_own, double s0_own,
                         double alpha_own, const BondPairs* pairs, bool energy,
-                        const EnergyCriterion& crit) {
+                        const EnergyCriterion& crit, const SillingAskari* sa) {
   const double* X = m.x.data();
   const double* U = m.u.data();
   const double* V = m.volume.data();
@@ -29,6 +30,8 @@ void pmb_forces_general(Model& m, std::size_t begin, std::size_t end, double c_o
 #pragma omp parallel for schedule(static)
   for (std::size_t i = begin; i < end; ++i) {
     double fx = 0, fy = 0, fz = 0, w = 0, lost = 0;
+    double smin = std::numeric_limits<double>::infinity();
+    bool any = false;
     for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
       if (!intact[k]) continue;
       const std::size_t j = nb[k];
@@ -51,6 +54,12 @@ void pmb_forces_general(Model& m, std::size_t begin, std::size_t end, double c_o
       const double s = ((r - r0) - strain0 * r0) / r0;
       const double cw = S ? c * S[k] : c;
       const double q = 0.25 * cw * s * s * r0 * V[j];
+      if (sa) {
+        smin = any ? std::min(smin, s) : s;
+        any = true;
+        if (!pairs || bk[i] == bk[j])
+          s0 = std::min(sa->s0_prev[i - sa->base], sa->s0_prev[j - sa->base]);
+      }
       bool fails;
       if (by_energy) {
         const double omega =
@@ -83,6 +92,9 @@ void pmb_forces_general(Model& m, std::size_t begin, std::size_t end, double c_o
     F[3 * i + 2] = fz;
     if (energy) W[i] = w;
     D[i] += lost;
+    if (sa)
+      sa->s0_next[i - sa->base] =
+          any ? sa->s00 - sa->alpha * smin : std::numeric_limits<double>::infinity();
   }
 }
 
