@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 #include <omp.h>
+#include <cstdlib>
 
 #include <map>
 #include <memory>
@@ -63,11 +64,15 @@ void bm_forces(benchmark::State& state, std::string model, int cells, int thread
 }  // namespace
 
 int main(int argc, char** argv) {
-  // 22^3 nodes: 1.11e6 bonds.
+  // 22^3 nodes: 1.11e6 bonds; BENCH_LPS_CELLS=56 (2.0e7 bonds) sets another edge.
+  const char* env = std::getenv("BENCH_LPS_CELLS");
+  const int cells = env ? std::atoi(env) : 22;
+  const std::string size = env ? fmt::format("cells{}", cells) : "1M";
   for (const char* model : {"pmb", "lps"})
     for (int threads : {1, 2})
-      benchmark::RegisterBenchmark(fmt::format("{}_forces/1M/threads:{}", model, threads).c_str(),
-                                   bm_forces, std::string(model), 22, threads)
+      benchmark::RegisterBenchmark(
+          fmt::format("{}_forces/{}/threads:{}", model, size, threads).c_str(), bm_forces,
+          std::string(model), cells, threads)
           ->UseRealTime()
           ->Unit(benchmark::kMillisecond);
   benchmark::Initialize(&argc, argv);

@@ -13,12 +13,15 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "peridot/config/config.hpp"
 #include "peridot/material/pmb.hpp"
@@ -142,8 +145,20 @@ int main(int argc, char** argv) {
     const char* name;
     int cells;
   };
-  // 22^3 nodes: 1.11e6 bonds; 56^3 nodes: 2.01e7 bonds.
-  const Size sizes[] = {{"1M", 22}, {"20M", 56}};
+  // 22^3 nodes: 1.11e6 bonds; 56^3 nodes: 2.01e7 bonds. BENCH_PMB_CELLS="10,47" replaces them
+  // by cubes of those edges, named cells<N> (bench/limits/scaling.sh).
+  std::vector<Size> sizes = {{"1M", 22}, {"20M", 56}};
+  std::vector<std::string> names;
+  if (const char* env = std::getenv("BENCH_PMB_CELLS")) {
+    sizes.clear();
+    std::string list = env;
+    for (std::size_t at = 0; at < list.size();) {
+      const std::size_t comma = std::min(list.find(',', at), list.size());
+      names.push_back("cells" + list.substr(at, comma - at));
+      at = comma + 1;
+    }
+    for (const std::string& n : names) sizes.push_back({n.c_str(), std::stoi(n.substr(5))});
+  }
   for (const Size& s : sizes)
     for (int threads : {1, 2}) {
       const int cells = s.cells;

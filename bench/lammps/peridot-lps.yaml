@@ -1,0 +1,15 @@
+title: LAMMPS examples/peri (lps) on LAMMPS's own lattice
+discretization: {spacing: 0.0005, horizon: 0.0015001, partial_volume: linear}
+blocks:
+  - {name: target, material: glass, nodes: {file: nodes.txt}}
+materials:
+  glass: {model: lps, density: 2200.0, bulk_modulus: 14900000000.0, shear_modulus: 14900000000.0,
+           influence_function: inverse,
+           failure: {critical_stretch: 0.0005}}
+# LAMMPS's short-range force: 15 c V_j (R - r)/delta, R = min(0.9 |xi|, 1.35 lc)
+contact: {form: pmb, radius: 0.000675, spring_constant: 14900000000.0, horizon: 0.0015001,
+          pairs: [[target, target]]}
+indenters:
+  - {name: ball, center: [0, "0.00155 + (-100.0) * t", 0], radius: 0.0015, stiffness: 1e+17}
+solver: {type: explicit, time_step: 1e-07, steps: 1000}
+output: {fields: {every: 1000}, history: {every: 100}}
