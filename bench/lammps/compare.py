@@ -81,7 +81,8 @@ def peridot_deck(model, alpha, steps):
     k_pmb = PMB_C * math.pi * DELTA**4 / 18.0
     if model == "pmb":
         mat = (f"{{model: pmb, density: {RHO}, bulk_modulus: {k_pmb!r},\n"
-               f"           failure: {{critical_stretch: {S00}, alpha: {alpha}}}}}")
+               f"           failure: {{critical_stretch: {S00}, alpha: {alpha},\n"
+               f"                     force_on_breaking_step: true}}}}")
         spring = k_pmb
     else:
         # LAMMPS peri/lps: omega = 1/r (Peridot's 'inverse' delta/r: the constant cancels in

@@ -4,7 +4,8 @@ blocks:
   - {name: target, material: glass, nodes: {file: nodes.txt}}
 materials:
   glass: {model: pmb, density: 2200.0, bulk_modulus: 14903664031.154118,
-           failure: {critical_stretch: 0.0005, alpha: 0.25}}
+           failure: {critical_stretch: 0.0005, alpha: 0.25,
+                     force_on_breaking_step: true}}
 # LAMMPS's short-range force: 15 c V_j (R - r)/delta, R = min(0.9 |xi|, 1.35 lc)
 contact: {form: pmb, radius: 0.000675, spring_constant: 14903664031.154118, horizon: 0.0015001,
           pairs: [[target, target]]}

@@ -462,6 +462,13 @@ TEST_F(DeckErrors, SillingAskariAlphaNeedsTheStretchCriterion) {
                     {"stretch criterion"});
 }
 
+TEST_F(DeckErrors, ForceOnBreakingStepIsABool) {
+  const std::string text = replaced(kGood, "failure: {critical_stretch: 0.01}",
+                                    "failure: {critical_stretch: 0.01, force_on_breaking_step: 2}");
+  expect_deck_error(text, line_of(text, "force_on_breaking_step: 2"),
+                    "materials.steel.failure.force_on_breaking_step", {"expected true or false"});
+}
+
 TEST_F(DeckErrors, NoFailNamesAnUnknownNodeSet) {
   const std::string text =
       replaced(kGood, "initial_conditions:\n", "no_fail: [lef]\ninitial_conditions:\n");

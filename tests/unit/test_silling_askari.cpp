@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cmath>
 #include <cstring>
 #include <random>
 #include <string>
@@ -17,14 +18,14 @@ using namespace peridot;
 namespace {
 
 // Three nodes on a line, dx = 1 mm, horizon 2.5 dx: bonds 0-1 and 1-2 (|xi| = dx), 0-2 (2 dx).
-std::string three_nodes(double alpha) {
+std::string three_nodes(double alpha, const std::string& extra = "") {
   return "discretization: {spacing: 1.0e-3, horizon_factor: 2.5}\n"
          "blocks:\n"
          "  - {name: a, material: m, shape: {box: {min: [0, 0, 0], max: [0.003, 0.001, 0.001]}}}\n"
          "materials:\n"
          "  m: {model: pmb, density: 2200, bulk_modulus: 1.0e10,\n"
          "      failure: {critical_stretch: 0.01, alpha: " +
-         std::to_string(alpha) +
+         std::to_string(alpha) + extra +
          "}}\n"
          "solver: {final_time: 1.0e-6}\n";
 }
@@ -51,8 +52,8 @@ struct Line {
   }
 };
 
-Line make_line(double alpha) {
-  Line l{test::problem_from_yaml(three_nodes(alpha)), {}};
+Line make_line(double alpha, const std::string& extra = "") {
+  Line l{test::problem_from_yaml(three_nodes(alpha, extra)), {}};
   const Model& m = l.prob->model;
   EXPECT_EQ(m.num_nodes, 3u);
   for (int a = 0; a < 3; ++a) l.n[a] = test::nearest_node(m, 0.5e-3 + a * 1.0e-3, 0.5e-3, 0.5e-3);
@@ -109,6 +110,31 @@ TEST(SillingAskari, ThreeNodesByHand) {
   p.set(0.012, 0.0232);
   p.prob->compute_forces(false, nullptr);
   EXPECT_FALSE(p.intact(0, 1) || p.intact(1, 2) || p.intact(0, 2));
+}
+
+// failure.force_on_breaking_step (LAMMPS's order): a bond that breaks still pushes in the
+// evaluation in which it breaks, and only then.
+TEST(SillingAskari, ForceOnBreakingStepKeepsTheBreakingBondOnce) {
+  Line a = make_line(0.0, ", force_on_breaking_step: true");
+  Line b = make_line(0.0);
+  // s01 = 0.005, s12 = 0.0112 > s00 = 0.01, s02 = 0.0081: bond 1-2 breaks in both.
+  for (Line* l : {&a, &b}) {
+    l->set(0.005, 0.0162);
+    l->prob->compute_forces(false, nullptr);
+    EXPECT_TRUE(l->intact(0, 1) && l->intact(0, 2));
+    EXPECT_FALSE(l->intact(1, 2));
+  }
+  const double c = a.prob->materials[0]->micromodulus(), V = 1.0e-9;
+  const Model &ma = a.prob->model, &mb = b.prob->model;
+  // Node 2 still takes bond 2->1's force c s V along -x in a, not in b.
+  const double bond = -c * 0.0112 * V;
+  EXPECT_NEAR(ma.f[3 * a.n[2]] - mb.f[3 * b.n[2]], bond, 1e-9 * std::abs(bond));
+  EXPECT_NEAR(ma.f[3 * a.n[1]] - mb.f[3 * b.n[1]], -bond, 1e-9 * std::abs(bond));
+  EXPECT_NEAR(ma.f[3 * a.n[0]], mb.f[3 * b.n[0]], 1e-9 * std::abs(bond));
+  // The next evaluation: the bond is gone in both.
+  for (Line* l : {&a, &b}) l->prob->compute_forces(false, nullptr);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(ma.f[3 * a.n[k]], mb.f[3 * b.n[k]], 1e-9 * std::abs(bond));
 }
 
 namespace {

@@ -642,8 +642,8 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
                                               did_you_mean(wv, {"numerical", "analytic"})));
       p.analytic_weighted_volume = wv == "analytic";
       if (m.has("failure")) {
-        MapReader f =
-            m.map("failure", {"critical_stretch", "fracture_energy", "criterion", "alpha"});
+        MapReader f = m.map("failure", {"critical_stretch", "fracture_energy", "criterion", "alpha",
+                                        "force_on_breaking_step"});
         const bool s = f.has("critical_stretch"), g = f.has("fracture_energy");
         if (s == g)
           throw InputError(f.loc(),
@@ -671,6 +671,17 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
                                       p.model));
         if (p.failure.alpha > 0 && p.failure.energy_criterion)
           f.fail("alpha", "alpha applies to the stretch criterion, not to criterion: energy");
+        if (f.has("force_on_breaking_step")) {
+          const YAML::Node v = f.value("force_on_breaking_step");
+          if (!v.IsScalar() || !YAML::convert<bool>::decode(v, p.failure.force_on_breaking_step))
+            f.fail("force_on_breaking_step", "expected true or false");
+          f.record("force_on_breaking_step", YAML::Node(p.failure.force_on_breaking_step));
+        }
+        if (p.failure.force_on_breaking_step && p.model != "pmb")
+          f.fail("force_on_breaking_step",
+                 fmt::format("force_on_breaking_step is implemented for model 'pmb' only, not "
+                             "'{}'",
+                             p.model));
       }
       c.materials.push_back(std::move(p));
     }

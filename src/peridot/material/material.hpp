@@ -27,6 +27,8 @@ struct FailureParams {
   // node i's intact bonds at the previous evaluation; a bond breaks when s > min(s0_i, s0_j).
   // PMB, stretch criterion only; 0: the constant critical stretch.
   double alpha = 0;
+  // LAMMPS PERI's order: a bond that breaks still applies its force in that evaluation (PMB).
+  bool force_on_breaking_step = false;
 };
 
 // Influence function omega(|xi|) of a bond: constant 1, linear 1 - r/delta, inverse delta/r,

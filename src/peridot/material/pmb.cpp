@@ -42,6 +42,7 @@ PmbMaterial::PmbMaterial(const MaterialParams& p, const MaterialContext& ctx)
   s0_ = critical_stretch_of(p.failure, c_, influence_, ctx);
   if (p.failure.energy_criterion) wc_ = critical_bond_energy(p.failure.value, ctx);
   sa_alpha_ = p.failure.alpha;
+  force_on_break_ = p.failure.force_on_breaking_step;
 }
 
 void PmbMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
@@ -51,13 +52,14 @@ void PmbMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
   // Quasi-static equilibrium iterations hold every bond (no failure law).
   const double s0 = m.hold_bonds ? kNoFailure : s0_;
   const double wc = m.hold_bonds ? 0.0 : wc_;
-  if (sa_alpha_ > 0 && !m.hold_bonds) {
+  if ((sa_alpha_ > 0 || force_on_break_) && !m.hold_bonds) {
     // Silling-Askari: s0 per node from the previous evaluation (s00 before the first).
     if (sa_prev_.size() != blk.size()) {
       sa_prev_.assign(blk.size(), s0_);
       sa_next_.assign(blk.size(), s0_);
     }
-    const SillingAskari sa{s0_, sa_alpha_, blk.begin, sa_prev_.data(), sa_next_.data()};
+    const SillingAskari sa{
+        s0_, sa_alpha_, blk.begin, sa_prev_.data(), sa_next_.data(), force_on_break_};
     pmb_forces_general(m, blk.begin, blk.end, c_, s0, alpha_, mixed, energy,
                        {wc, influence_, horizon_}, &sa);
     sa_prev_.swap(sa_next_);

@@ -32,6 +32,7 @@ class PmbMaterial final : public Material {
   double density_, bulk_, horizon_, alpha_, c_, s0_;
   double wc_ = 0;        // critical bond energy of the energy criterion; 0: stretch criterion
   double sa_alpha_ = 0;  // Silling-Askari alpha (failure.alpha); 0: constant critical stretch
+  bool force_on_break_ = false;                    // failure.force_on_breaking_step
   mutable std::vector<double> sa_prev_, sa_next_;  // per node of the block: s0 (previous, next)
   Influence influence_;
 };
@@ -57,11 +58,14 @@ struct EnergyCriterion {
 // s > min(s0_i, s0_j), s0 of the previous evaluation (s0_prev, indexed from node `base`); this
 // pass writes s0_next[i] = s00 - alpha min_k s_ik over the bonds of i intact at its start
 // (+infinity for a node without intact bonds). alpha = 0 and s0_prev = s00 give the plain test.
+// With force_on_breaking_step (LAMMPS's order: force, then the failure test), a bond that
+// breaks in this pass still adds its force (not its strain energy, which goes to dissipation).
 struct SillingAskari {
   double s00 = 0, alpha = 0;
   std::size_t base = 0;
   const double* s0_prev = nullptr;
   double* s0_next = nullptr;
+  bool force_on_breaking_step = false;
 };
 void pmb_forces_general(Model& m, std::size_t begin, std::size_t end, double c, double s0,
                         double alpha, const BondPairs* pairs, bool energy,

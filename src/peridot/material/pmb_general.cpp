@@ -79,13 +79,13 @@ void pmb_forces_general(Model& m, std::size_t begin, std::size_t end, double c_o
                            (Vel[3 * j + 2] - Vel[3 * i + 2]) * ez) /
                           r;
         lost += q * (s - de / r0) / s;
-        continue;
+        if (!sa || !sa->force_on_breaking_step) continue;
       }
       const double t = cw * s / r * V[j];
       fx += t * ex;
       fy += t * ey;
       fz += t * ez;
-      if (energy) w += q;
+      if (energy && intact[k]) w += q;
     }
     F[3 * i] = fx;
     F[3 * i + 1] = fy;
