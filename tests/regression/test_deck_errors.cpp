@@ -469,6 +469,17 @@ TEST_F(DeckErrors, ForceOnBreakingStepIsABool) {
                     "materials.steel.failure.force_on_breaking_step", {"expected true or false"});
 }
 
+TEST_F(DeckErrors, ForceOnBreakingStepIsForPmbOnly) {
+  std::string text = replaced(kGood, "failure: {critical_stretch: 0.01}",
+                              "failure: {critical_stretch: 0.01, force_on_breaking_step: true}");
+  text = replaced(text, "model: pmb\n    density: 8000\n    youngs_modulus: 191.0e9",
+                  "model: lps\n    density: 8000\n    youngs_modulus: 191.0e9\n"
+                  "    poissons_ratio: 0.3");
+  expect_deck_error(text, line_of(text, "force_on_breaking_step: true"),
+                    "materials.steel.failure.force_on_breaking_step",
+                    {"model 'pmb' only", "'lps'"});
+}
+
 TEST_F(DeckErrors, NoFailNamesAnUnknownNodeSet) {
   const std::string text =
       replaced(kGood, "initial_conditions:\n", "no_fail: [lef]\ninitial_conditions:\n");
