@@ -650,7 +650,8 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
                                               did_you_mean(wv, {"numerical", "analytic"})));
       p.analytic_weighted_volume = wv == "analytic";
       if (m.has("failure")) {
-        MapReader f = m.map("failure", {"critical_stretch", "fracture_energy", "criterion"});
+        MapReader f = m.map("failure", {"critical_stretch", "fracture_energy", "criterion", "alpha",
+                                        "force_on_breaking_step"});
         const bool s = f.has("critical_stretch"), g = f.has("fracture_energy");
         if (s == g)
           throw InputError(f.loc(),
@@ -668,6 +669,27 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
                  "the energy criterion derives the critical bond energy from G0: give "
                  "fracture_energy instead of critical_stretch");
         p.failure.energy_criterion = crit == "energy";
+        p.failure.alpha = f.number("alpha", 0.0);
+        if (!(p.failure.alpha >= 0))
+          f.fail("alpha", fmt::format("expected alpha >= 0 (s0 = s00 - alpha s_min), got {}",
+                                      p.failure.alpha));
+        if (p.failure.alpha > 0 && p.model != "pmb")
+          f.fail("alpha", fmt::format("the Silling-Askari alpha is implemented for model 'pmb' "
+                                      "only, not '{}' (give alpha: 0 or leave it out)",
+                                      p.model));
+        if (p.failure.alpha > 0 && p.failure.energy_criterion)
+          f.fail("alpha", "alpha applies to the stretch criterion, not to criterion: energy");
+        if (f.has("force_on_breaking_step")) {
+          const YAML::Node v = f.value("force_on_breaking_step");
+          if (!v.IsScalar() || !YAML::convert<bool>::decode(v, p.failure.force_on_breaking_step))
+            f.fail("force_on_breaking_step", "expected true or false");
+          f.record("force_on_breaking_step", YAML::Node(p.failure.force_on_breaking_step));
+        }
+        if (p.failure.force_on_breaking_step && p.model != "pmb")
+          f.fail("force_on_breaking_step",
+                 fmt::format("force_on_breaking_step is implemented for model 'pmb' only, not "
+                             "'{}'",
+                             p.model));
       }
       c.materials.push_back(std::move(p));
     }
