@@ -36,10 +36,11 @@ def read_vtu(path):
 
 
 def quasi_static(out_dir):
-    """True when the run in out_dir was quasi-static (its resolved deck in log.txt says so):
-    its frame times are then values of the load parameter, not seconds."""
+    """True when the run in out_dir was quasi-static (log.txt says so at the start, and its
+    resolved deck at the end): its frame times are then values of the load parameter."""
     try:
-        return "type: quasi_static" in open(os.path.join(out_dir, "log.txt")).read()
+        log = open(os.path.join(out_dir, "log.txt")).read()
+        return "type: quasi_static" in log or "\nquasi-static: " in log
     except OSError:
         return False
 

@@ -4,7 +4,7 @@
 # (0 <= z <= 2 mm): the layer of nodes next to the mid-plane z = 0 is held in z (the symmetry
 # condition, applied on the first layer at z = dx/2). Three-point bending through node sets at
 # the pins; the load of the whole specimen is twice the load_pin reaction.
-# 36,864 nodes, 4.4 million bonds: relaxation (Newton's LPS tangent in 3D is too large).
+# 36,864 nodes, 3.7 million bonds: relaxation (Newton's LPS tangent in 3D is too large).
 title: PMMA SEN(B), 3D half thickness, W = 8 mm, a/W = 0.3
 discretization:
   spacing: 2.5e-4
@@ -38,6 +38,10 @@ solver:
   method: relaxation
   tolerance: 1.0e-5
   on_failure: continue
+  # A running crack breaks its bonds within the relaxation (one re-solve per row of bonds would
+  # cost about a thousand iterations each), and a solve stops at 30,000 iterations.
+  break_during_relaxation: 1.0e-4
+  max_iterations: 30000
 output:
   directory: out/senb
   fields: {every: 5}
