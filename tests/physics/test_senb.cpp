@@ -23,15 +23,24 @@ double f_senb(double a) {
          ((1 + 2 * a) * std::pow(1 - a, 1.5));
 }
 
-TEST(SenB, LoadPeaksAndKicMatchesFractureEnergy) {
+// The example's 2D deck coarsened to dx = 0.5 mm (delta = 3.015 dx), 40 load steps to 0.4 mm
+// (10 um each: past the peak and well into the drop).
+constexpr long kSteps = 40;
+config::Config coarse_senb() {
   config::Config cfg =
       config::load_deck(std::string(PERIDOT_SOURCE_DIR) + "/examples/pmma-senb/senb-2d.yaml");
   const double dx = 5.0e-4;
   cfg.discretization.spacing = dx;
   cfg.blocks.at(0).spacing = dx;
   cfg.blocks.at(0).horizon = 3.015 * dx;
-  const long steps = 40;  // 10 um each: past the peak and well into the drop
-  cfg.solver.steps = steps;
+  cfg.solver.steps = kSteps;
+  return cfg;
+}
+
+TEST(SenB, LoadPeaksAndKicMatchesFractureEnergy) {
+  config::Config cfg = coarse_senb();
+  const double dx = 5.0e-4;
+  const long steps = kSteps;
   auto prob = build_problem(cfg);
   QuasiStaticSolver qs = quasi_static_solver(*prob, quasi_static_options(cfg.solver, steps));
   const NodeSetData* pin = nullptr;
@@ -90,14 +99,8 @@ struct SenbRun {
 };
 
 SenbRun relax_senb(double break_during_relaxation) {
-  config::Config cfg =
-      config::load_deck(std::string(PERIDOT_SOURCE_DIR) + "/examples/pmma-senb/senb-2d.yaml");
-  const double dx = 5.0e-4;
-  cfg.discretization.spacing = dx;
-  cfg.blocks.at(0).spacing = dx;
-  cfg.blocks.at(0).horizon = 3.015 * dx;
-  const long steps = 40;
-  cfg.solver.steps = steps;
+  config::Config cfg = coarse_senb();
+  const long steps = kSteps;
   cfg.solver.method = "relaxation";
   cfg.solver.tolerance = 1e-5;
   cfg.solver.break_during_relaxation = break_during_relaxation;
