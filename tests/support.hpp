@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <memory>
+#include <random>
 #include <string>
 
 #include "peridot/config/config.hpp"
@@ -37,6 +38,17 @@ inline std::size_t nearest_node(const Model& m, double x, double y, double z) {
     }
   }
   return best;
+}
+
+// A small random state for kernel comparisons: displacements within +-1.5 um, mid-step
+// velocities within +-2 m/s (a breaking bond's energy uses s(n) from u - dt v), dt = 0.1 us.
+inline void randomize_state(Model& m) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> du(-1.5e-6, 1.5e-6);
+  for (double& u : m.u) u = du(rng);
+  std::uniform_real_distribution<double> dv(-2.0, 2.0);
+  for (double& v : m.v) v = dv(rng);
+  m.step_dt = 1.0e-7;
 }
 
 // Position in the bond arrays of bond j -> i (families are sorted), or npos.

@@ -444,12 +444,16 @@ TEST_F(DeckErrors, SillingAskariAlphaMustNotBeNegative) {
                     {"expected alpha >= 0", "-0.25"});
 }
 
-TEST_F(DeckErrors, SillingAskariAlphaIsForPmbOnly) {
-  std::string text = replaced(kGood, "failure: {critical_stretch: 0.01}",
-                              "failure: {critical_stretch: 0.01, alpha: 0.25}");
-  text = replaced(text, "model: pmb\n    density: 8000\n    youngs_modulus: 191.0e9",
+// The good deck with its steel as an LPS material with the given failure map.
+std::string lps_with_failure(const std::string& failure) {
+  const std::string text = replaced(kGood, "failure: {critical_stretch: 0.01}", failure);
+  return replaced(text, "model: pmb\n    density: 8000\n    youngs_modulus: 191.0e9",
                   "model: lps\n    density: 8000\n    youngs_modulus: 191.0e9\n"
                   "    poissons_ratio: 0.3");
+}
+
+TEST_F(DeckErrors, SillingAskariAlphaIsForPmbOnly) {
+  const std::string text = lps_with_failure("failure: {critical_stretch: 0.01, alpha: 0.25}");
   expect_deck_error(text, line_of(text, "alpha: 0.25"), "materials.steel.failure.alpha",
                     {"model 'pmb' only", "'lps'"});
 }
@@ -470,11 +474,8 @@ TEST_F(DeckErrors, ForceOnBreakingStepIsABool) {
 }
 
 TEST_F(DeckErrors, ForceOnBreakingStepIsForPmbOnly) {
-  std::string text = replaced(kGood, "failure: {critical_stretch: 0.01}",
-                              "failure: {critical_stretch: 0.01, force_on_breaking_step: true}");
-  text = replaced(text, "model: pmb\n    density: 8000\n    youngs_modulus: 191.0e9",
-                  "model: lps\n    density: 8000\n    youngs_modulus: 191.0e9\n"
-                  "    poissons_ratio: 0.3");
+  const std::string text =
+      lps_with_failure("failure: {critical_stretch: 0.01, force_on_breaking_step: true}");
   expect_deck_error(text, line_of(text, "force_on_breaking_step: true"),
                     "materials.steel.failure.force_on_breaking_step",
                     {"model 'pmb' only", "'lps'"});

@@ -9,7 +9,6 @@
 
 #include <cmath>
 #include <cstring>
-#include <random>
 
 #include "../support.hpp"
 #include "peridot/material/pmb.hpp"
@@ -108,13 +107,7 @@ TEST(PmbKernel, MatchesReferenceBitwise) {
         const BondPairs* pairs = mixed ? &prob->pairs : nullptr;
         const double c = prob->materials[0]->micromodulus();
         const double s0 = prob->materials[0]->critical_stretch();
-        std::mt19937_64 rng(11);
-        std::uniform_real_distribution<double> du(-1.5e-6, 1.5e-6);
-        for (double& u : m.u) u = du(rng);
-        // Mid-step velocities and step: a breaking bond's energy uses s(n) from u - dt v.
-        std::uniform_real_distribution<double> dv(-2.0, 2.0);
-        for (double& v : m.v) v = dv(rng);
-        m.step_dt = 1.0e-7;
+        test::randomize_state(m);
         Model ref = m;
         omp_set_num_threads(threads);
         // Twice: the second pass starts from the bond states the first one left.

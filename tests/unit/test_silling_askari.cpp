@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <cstring>
-#include <random>
 #include <string>
 
 #include "../support.hpp"
@@ -147,15 +146,6 @@ const char* kBlock =
     "materials:\n"
     "  m: {model: pmb, density: 8000, bulk_modulus: 1.6e11, failure: {critical_stretch: 8.0e-4}}\n"
     "solver: {final_time: 1.0e-6}\n";
-
-void randomize(Model& m) {
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> du(-1.5e-6, 1.5e-6);
-  for (double& u : m.u) u = du(rng);
-  std::uniform_real_distribution<double> dv(-2.0, 2.0);
-  for (double& v : m.v) v = dv(rng);
-  m.step_dt = 1.0e-7;
-}
 }  // namespace
 
 TEST(SillingAskari, AlphaZeroIsThePlainCriterionBitwise) {
@@ -167,7 +157,7 @@ TEST(SillingAskari, AlphaZeroIsThePlainCriterionBitwise) {
     ASSERT_FALSE(m.bond_scale.empty());
     const double c = prob->materials[0]->micromodulus();
     const double s00 = prob->materials[0]->critical_stretch();
-    randomize(m);
+    test::randomize_state(m);
     Model ref = m;
     std::vector<double> prev(m.num_nodes, s00), next(m.num_nodes, 0.0);
     for (int pass = 0; pass < 3; ++pass) {
@@ -198,7 +188,7 @@ TEST(SillingAskari, AlphaBreaksDifferentlyAndIndependentlyOfThreads) {
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
     auto prob = test::problem_from_yaml(deck);
-    randomize(prob->model);
+    test::randomize_state(prob->model);
     for (int pass = 0; pass < 3; ++pass) {
       prob->compute_forces(false, nullptr);
       for (double& u : prob->model.u) u *= 1.2;
@@ -210,7 +200,7 @@ TEST(SillingAskari, AlphaBreaksDifferentlyAndIndependentlyOfThreads) {
   EXPECT_TRUE(same_bits(f[0], f[1]));
   // The same passes with alpha = 0 break a different set of bonds.
   auto plain = test::problem_from_yaml(kBlock);
-  randomize(plain->model);
+  test::randomize_state(plain->model);
   for (int pass = 0; pass < 3; ++pass) {
     plain->compute_forces(false, nullptr);
     for (double& u : plain->model.u) u *= 1.2;
