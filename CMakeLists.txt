@@ -22,6 +22,13 @@ find_package(nlohmann_json REQUIRED)
 find_package(EXPAT REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# MPI: on by default when an MPI library is found; a build without it runs on one process.
+find_package(MPI COMPONENTS CXX QUIET)
+option(PERIDOT_MPI "Build with MPI (distributed runs: mpirun -np P peridot run deck.yaml)" ${MPI_CXX_FOUND})
+if(PERIDOT_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "PERIDOT_MPI is ON but no MPI was found (Debian: libopenmpi-dev)")
+endif()
+message(STATUS "Peridot MPI: ${PERIDOT_MPI}")
 
 add_compile_options(-Wall -Wextra -Wpedantic -Werror)
 # Nothing reads errno after a math call; without this, sqrt is a call that blocks vectorisation.

@@ -3,6 +3,7 @@ configure_file(peridot/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/peri
 add_library(peridot_core
   peridot/core/error.cpp
   peridot/core/timer.cpp
+  peridot/parallel/comm.cpp
   peridot/geometry/shape.cpp
   peridot/geometry/lattice.cpp
   peridot/neighbor/families.cpp
@@ -44,6 +45,10 @@ target_include_directories(peridot_core PUBLIC
 target_link_libraries(peridot_core PUBLIC
   EXPAT::EXPAT
   OpenMP::OpenMP_CXX Eigen3::Eigen fmt::fmt yaml-cpp muparser::muparser nlohmann_json::nlohmann_json)
+if(PERIDOT_MPI)
+  target_link_libraries(peridot_core PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(peridot_core PUBLIC PERIDOT_HAVE_MPI=1)
+endif()
 # GCC 12 reports a false -Wmaybe-uninitialized inside its AVX-512 intrinsics as Eigen's sparse
 # solvers use them (avx512fintrin.h, _mm512_undefined_pd).
 set_source_files_properties(peridot/solver/quasi_static.cpp peridot/solver/tangent.cpp PROPERTIES

@@ -5,6 +5,7 @@
 #include <exception>
 
 #include "peridot/core/error.hpp"
+#include "peridot/parallel/comm.hpp"
 #include "peridot/run/simulation.hpp"
 #include "peridot/version.hpp"
 #include "post_commands.hpp"
@@ -15,7 +16,19 @@ void on_signal(int) {
 }
 }  // namespace
 
+namespace {
+int run_cli(int argc, char** argv);
+}  // namespace
+
 int main(int argc, char** argv) {
+  peridot::par::init(&argc, &argv);
+  const int code = run_cli(argc, argv);
+  peridot::par::finalize();
+  return code;
+}
+
+namespace {
+int run_cli(int argc, char** argv) {
   CLI::App app{"Peridot: peridynamics for fracture, fragmentation and impact"};
   app.set_version_flag("--version", std::string("peridot ") + peridot::kVersion);
   app.require_subcommand(1);
@@ -63,3 +76,4 @@ int main(int argc, char** argv) {
     return 1;
   }
 }
+}  // namespace

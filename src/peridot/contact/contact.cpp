@@ -304,19 +304,10 @@ double Contact::surface_forces(Model& m, bool energy) {
       }
       out[3] = K * pen * pen * pen / 3.0 * m.volume[i];
     }
-    // Force on the nodes and potential: one pass of fixed chunks (deterministic).
-    const std::size_t chunks = (n + kReduceChunk - 1) / kReduceChunk;
-    std::vector<double> partial(4 * chunks, 0.0);
-#pragma omp parallel for schedule(static) if (chunks > 1)
-    for (std::size_t c = 0; c < chunks; ++c)
-      for (std::size_t i = c * kReduceChunk; i < std::min(n, (c + 1) * kReduceChunk); ++i)
-        for (int q = 0; q < 4; ++q) partial[4 * c + q] += fe[4 * i + q];
-    Vec3 on_nodes;
-    double pot = 0;
-    for (std::size_t c = 0; c < chunks; ++c) {
-      for (int q = 0; q < 3; ++q) on_nodes[q] += partial[4 * c + q];
-      pot += partial[4 * c + 3];
-    }
+    // Force on the nodes and potential, summed over every rank (reproducible).
+    const std::vector<double> sums = par::reproducible_sums(fe.data(), n, 4);
+    const Vec3 on_nodes{sums[0], sums[1], sums[2]};
+    const double pot = sums[3];
     if (energy) potential += pot;
     // Work of the surface on the nodes: trapezoid of the force on them over its displacement.
     if (have_prev_) work_ += 0.5 * dot(prev_force_[w] + on_nodes, p - prev_at_[w]);

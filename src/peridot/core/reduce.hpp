@@ -1,28 +1,20 @@
 #pragma once
-// Deterministic parallel reductions: the sum is formed over fixed chunks of the index range
-// (independent of the thread count), then the chunk sums are added in order. The result is
-// bitwise identical for any number of threads.
+// Deterministic reductions over the owned nodes of every rank: the terms are formed in parallel,
+// then added by par::reproducible_sum, whose result does not depend on the number of threads or
+// ranks, or on the order of the nodes. A collective: every rank calls it.
 #include <cstddef>
 #include <vector>
 
-namespace peridot {
+#include "peridot/parallel/comm.hpp"
 
-inline constexpr std::size_t kReduceChunk = 4096;
+namespace peridot {
 
 template <class F>
 double deterministic_sum(std::size_t n, F&& term) {
-  const std::size_t chunks = (n + kReduceChunk - 1) / kReduceChunk;
-  std::vector<double> partial(chunks, 0.0);
-#pragma omp parallel for schedule(static) if (chunks > 1)
-  for (std::size_t c = 0; c < chunks; ++c) {
-    const std::size_t end = (c + 1) * kReduceChunk < n ? (c + 1) * kReduceChunk : n;
-    double s = 0.0;
-    for (std::size_t i = c * kReduceChunk; i < end; ++i) s += term(i);
-    partial[c] = s;
-  }
-  double total = 0.0;
-  for (double p : partial) total += p;
-  return total;
+  std::vector<double> terms(n);
+#pragma omp parallel for schedule(static) if (n > 4096)
+  for (std::size_t i = 0; i < n; ++i) terms[i] = term(i);
+  return par::reproducible_sum(terms.data(), n);
 }
 
 }  // namespace peridot

@@ -1,0 +1,272 @@
+#include "peridot/parallel/comm.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#ifdef PERIDOT_HAVE_MPI
+#include <mpi.h>
+#endif
+
+namespace peridot::par {
+
+namespace {
+__extension__ typedef __int128 i128;
+__extension__ typedef unsigned __int128 u128;
+#ifdef PERIDOT_HAVE_MPI
+bool active() {
+  int init = 0, fin = 0;
+  MPI_Initialized(&init);
+  MPI_Finalized(&fin);
+  return init && !fin;
+}
+template <class T>
+MPI_Datatype type();
+template <>
+MPI_Datatype type<double>() {
+  return MPI_DOUBLE;
+}
+template <>
+MPI_Datatype type<std::uint32_t>() {
+  return MPI_UINT32_T;
+}
+template <>
+MPI_Datatype type<std::int64_t>() {
+  return MPI_INT64_T;
+}
+
+template <class T>
+std::vector<T> gather_any(const std::vector<T>& mine, bool all) {
+  const int p = size();
+  if (p == 1) return mine;
+  int count = static_cast<int>(mine.size());
+  std::vector<int> counts(static_cast<std::size_t>(p)), displs(static_cast<std::size_t>(p));
+  if (all)
+    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  else
+    MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::size_t total = 0;
+  for (int r = 0; r < p; ++r) {
+    displs[static_cast<std::size_t>(r)] = static_cast<int>(total);
+    total += static_cast<std::size_t>(counts[static_cast<std::size_t>(r)]);
+  }
+  std::vector<T> out(all || rank() == 0 ? total : 0);
+  if (all)
+    MPI_Allgatherv(mine.data(), count, type<T>(), out.data(), counts.data(), displs.data(),
+                   type<T>(), MPI_COMM_WORLD);
+  else
+    MPI_Gatherv(mine.data(), count, type<T>(), out.data(), counts.data(), displs.data(), type<T>(),
+                0, MPI_COMM_WORLD);
+  return out;
+}
+#else
+template <class T>
+std::vector<T> gather_any(const std::vector<T>& mine, bool) {
+  return mine;
+}
+#endif
+}  // namespace
+
+void init(int* argc, char*** argv) {
+#ifdef PERIDOT_HAVE_MPI
+  int provided = 0;
+  MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+#else
+  (void)argc;
+  (void)argv;
+#endif
+}
+
+void finalize() {
+#ifdef PERIDOT_HAVE_MPI
+  if (active()) MPI_Finalize();
+#endif
+}
+
+int rank() {
+#ifdef PERIDOT_HAVE_MPI
+  if (!active()) return 0;
+  int r = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+#else
+  return 0;
+#endif
+}
+
+int size() {
+#ifdef PERIDOT_HAVE_MPI
+  if (!active()) return 1;
+  int s = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &s);
+  return s;
+#else
+  return 1;
+#endif
+}
+
+bool distributed() {
+  return size() > 1;
+}
+
+void barrier() {
+#ifdef PERIDOT_HAVE_MPI
+  if (size() > 1) MPI_Barrier(MPI_COMM_WORLD);
+#endif
+}
+
+void abort(int code) {
+#ifdef PERIDOT_HAVE_MPI
+  if (size() > 1) MPI_Abort(MPI_COMM_WORLD, code);
+#endif
+  std::exit(code);
+}
+
+double max(double v) {
+#ifdef PERIDOT_HAVE_MPI
+  if (size() > 1) MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+#endif
+  return v;
+}
+
+double min(double v) {
+#ifdef PERIDOT_HAVE_MPI
+  if (size() > 1) MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+#endif
+  return v;
+}
+
+std::vector<std::uint64_t> sum(std::vector<std::uint64_t> v) {
+#ifdef PERIDOT_HAVE_MPI
+  if (size() > 1 && !v.empty())
+    MPI_Allreduce(MPI_IN_PLACE, v.data(), static_cast<int>(v.size()), MPI_UINT64_T, MPI_SUM,
+                  MPI_COMM_WORLD);
+#endif
+  return v;
+}
+
+std::uint64_t sum(std::uint64_t v) {
+  return sum(std::vector<std::uint64_t>{v})[0];
+}
+
+bool any(bool v) {
+  return sum(std::uint64_t{v ? 1u : 0u}) > 0;
+}
+
+std::vector<double> reproducible_sums(const double* terms, std::size_t n, std::size_t k) {
+  // Largest magnitude of each sum's terms, over every rank (exact), and whether all are finite.
+  std::vector<double> big(2 * k, 0.0);  // [max |t|, 1 if some term is not finite]
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < k; ++j) {
+      const double t = terms[i * k + j];
+      if (!std::isfinite(t))
+        big[k + j] = 1;
+      else
+        big[j] = std::max(big[j], std::abs(t));
+    }
+#ifdef PERIDOT_HAVE_MPI
+  if (size() > 1)
+    MPI_Allreduce(MPI_IN_PLACE, big.data(), static_cast<int>(2 * k), MPI_DOUBLE, MPI_MAX,
+                  MPI_COMM_WORLD);
+#endif
+  constexpr int kBits = 80;
+  std::vector<int> scale(k, 0);
+  for (std::size_t j = 0; j < k; ++j)
+    scale[j] = big[j] > 0 ? kBits - std::ilogb(big[j]) - 1 : 0;  // |t| 2^scale < 2^kBits
+  // 128-bit integer sums, as (low, high) words so that MPI can add them.
+  std::vector<u128> acc(k, 0);
+  std::vector<double> plain(k, 0.0);  // for sums with non-finite terms
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < k; ++j) {
+      const double t = terms[i * k + j];
+      if (big[k + j] != 0) {
+        plain[j] += t;
+        continue;
+      }
+      const double scaled = std::ldexp(t, scale[j]);  // exact: a power of two
+      const auto q = static_cast<i128>(scaled);       // truncated toward zero
+      acc[j] += static_cast<u128>(q);                 // two's complement: wraps exactly
+    }
+#ifdef PERIDOT_HAVE_MPI
+  if (size() > 1) {
+    std::vector<std::uint64_t> words(2 * k);
+    for (std::size_t j = 0; j < k; ++j) {
+      words[2 * j] = static_cast<std::uint64_t>(acc[j]);
+      words[2 * j + 1] = static_cast<std::uint64_t>(acc[j] >> 64);
+    }
+    const int p = size();
+    std::vector<std::uint64_t> all(words.size() * static_cast<std::size_t>(p));
+    MPI_Allgather(words.data(), static_cast<int>(words.size()), MPI_UINT64_T, all.data(),
+                  static_cast<int>(words.size()), MPI_UINT64_T, MPI_COMM_WORLD);
+    for (std::size_t j = 0; j < k; ++j) {
+      u128 s = 0;
+      for (int r = 0; r < p; ++r) {
+        const std::size_t o = static_cast<std::size_t>(r) * words.size() + 2 * j;
+        s += (static_cast<u128>(all[o + 1]) << 64) | all[o];
+      }
+      acc[j] = s;
+    }
+    // Non-finite sums: NaN or infinity whatever the order; add the ranks' plain sums.
+    std::vector<double> gathered(plain.size() * static_cast<std::size_t>(p));
+    MPI_Allgather(plain.data(), static_cast<int>(k), MPI_DOUBLE, gathered.data(),
+                  static_cast<int>(k), MPI_DOUBLE, MPI_COMM_WORLD);
+    for (std::size_t j = 0; j < k; ++j) {
+      plain[j] = 0;
+      for (int r = 0; r < p; ++r) plain[j] += gathered[static_cast<std::size_t>(r) * k + j];
+    }
+  }
+#endif
+  std::vector<double> out(k);
+  for (std::size_t j = 0; j < k; ++j)
+    out[j] = big[k + j] != 0
+                 ? plain[j]
+                 : std::ldexp(static_cast<double>(static_cast<i128>(acc[j])), -scale[j]);
+  return out;
+}
+
+double reproducible_sum(const double* terms, std::size_t n) {
+  return reproducible_sums(terms, n, 1)[0];
+}
+
+std::vector<double> allgatherv(const std::vector<double>& mine) {
+  return gather_any(mine, true);
+}
+std::vector<std::uint32_t> allgatherv(const std::vector<std::uint32_t>& mine) {
+  return gather_any(mine, true);
+}
+std::vector<std::int64_t> allgatherv(const std::vector<std::int64_t>& mine) {
+  return gather_any(mine, true);
+}
+std::vector<double> gatherv(const std::vector<double>& mine) {
+  return gather_any(mine, false);
+}
+std::vector<std::int64_t> gatherv(const std::vector<std::int64_t>& mine) {
+  return gather_any(mine, false);
+}
+
+void broadcast(std::vector<double>& v) {
+#ifdef PERIDOT_HAVE_MPI
+  if (size() == 1) return;
+  std::uint64_t n = v.size();
+  MPI_Bcast(&n, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+  v.resize(n);
+  MPI_Bcast(v.data(), static_cast<int>(n), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+#else
+  (void)v;
+#endif
+}
+
+void broadcast(std::string& s) {
+#ifdef PERIDOT_HAVE_MPI
+  if (size() == 1) return;
+  std::uint64_t n = s.size();
+  MPI_Bcast(&n, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+  s.resize(n);
+  MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, 0, MPI_COMM_WORLD);
+#else
+  (void)s;
+#endif
+}
+
+}  // namespace peridot::par

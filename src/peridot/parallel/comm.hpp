@@ -1,0 +1,58 @@
+#pragma once
+// The process group of a run: MPI_COMM_WORLD in a build with MPI (PERIDOT_HAVE_MPI), a group of
+// one otherwise. Every function is safe to call in a serial run and in a test binary that never
+// initialised MPI (they then act on a group of one).
+//
+// Collectives (everything but rank/size/is_root) must be called by every rank in the same order.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace peridot::par {
+
+// Initialises MPI when the build has it (main calls this first); finalize at exit.
+void init(int* argc, char*** argv);
+void finalize();
+
+int rank();
+int size();
+inline bool is_root() {
+  return rank() == 0;
+}
+bool distributed();  // size() > 1
+
+void barrier();
+// Aborts every rank (an error on one rank that the others cannot see).
+[[noreturn]] void abort(int code);
+
+// Exact collectives on plain values.
+double max(double v);
+double min(double v);
+std::uint64_t sum(std::uint64_t v);
+std::vector<std::uint64_t> sum(std::vector<std::uint64_t> v);
+bool any(bool v);
+
+// Reproducible sums of per-node terms: the result does not depend on how the terms are split
+// among ranks and threads, or on their order. Each term is rounded to a multiple of
+// 2^(e - 80), e the exponent of the largest |term| over all ranks, and the multiples are added
+// as 128-bit integers (exact), then converted to double once. The error is at most
+// n 2^(e - 81): far below a double's rounding of the largest term. Non-finite terms give the
+// plain sum's NaN or infinity.
+//
+// terms: k sums at once, term j of node i at terms[i * k + j].
+std::vector<double> reproducible_sums(const double* terms, std::size_t n, std::size_t k);
+double reproducible_sum(const double* terms, std::size_t n);
+
+// Gathers variable-length blocks to every rank, in rank order.
+std::vector<double> allgatherv(const std::vector<double>& mine);
+std::vector<std::uint32_t> allgatherv(const std::vector<std::uint32_t>& mine);
+std::vector<std::int64_t> allgatherv(const std::vector<std::int64_t>& mine);
+// To rank 0 only (others get an empty vector).
+std::vector<double> gatherv(const std::vector<double>& mine);
+std::vector<std::int64_t> gatherv(const std::vector<std::int64_t>& mine);
+// Broadcast from rank 0.
+void broadcast(std::vector<double>& v);
+void broadcast(std::string& s);
+
+}  // namespace peridot::par
