@@ -4,6 +4,7 @@ add_library(peridot_core
   peridot/core/error.cpp
   peridot/core/timer.cpp
   peridot/parallel/comm.cpp
+  peridot/parallel/decomposition.cpp
   peridot/geometry/shape.cpp
   peridot/geometry/lattice.cpp
   peridot/neighbor/families.cpp
@@ -22,6 +23,7 @@ add_library(peridot_core
   peridot/contact/contact.cpp
   peridot/rigid/rigid.cpp
   peridot/problem/problem.cpp
+  peridot/problem/distribute.cpp
   peridot/solver/explicit.cpp
   peridot/solver/quasi_static.cpp
   peridot/solver/tangent.cpp

@@ -37,3 +37,35 @@ gtest_discover_tests(peridot_tests DISCOVERY_TIMEOUT 60)
 # members of its NFA states) when optimising with the sanitizers on; the test uses std::regex.
 set_source_files_properties(regression/test_deck_errors.cpp PROPERTIES
   COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+
+# Distributed runs (tests/mpi): the in-process checks on 1 to 4 ranks, and decks whose outputs
+# must be bitwise identical on 1 to 4 ranks (more ranks than this machine's cores: mpirun
+# oversubscribes). Under the sanitizers LeakSanitizer is off for them: Open MPI keeps its
+# allocations to the end of the process.
+if(PERIDOT_MPI)
+  add_executable(peridot_mpi_tests mpi/test_mpi.cpp)
+  target_link_libraries(peridot_mpi_tests PRIVATE peridot_core GTest::gtest)
+  set(mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
+  foreach(np 1 2 3 4)
+    add_test(NAME Mpi.InProcess.ranks${np}
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np}
+                     $<TARGET_FILE:peridot_mpi_tests>)
+    set_tests_properties(Mpi.InProcess.ranks${np} PROPERTIES ENVIRONMENT "${mpi_env}"
+                         TIMEOUT 300 PROCESSORS 2)
+  endforeach()
+  foreach(deck pmb_precrack lps_thermal quasi_static surfaces_rigid contact)
+    add_test(NAME Mpi.SameAnswers.${deck}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/compare_ranks.sh $<TARGET_FILE:peridot>
+                     ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/${deck}.yaml
+                     ${CMAKE_CURRENT_BINARY_DIR}/mpi_out/${deck} 4)
+    set_tests_properties(Mpi.SameAnswers.${deck} PROPERTIES ENVIRONMENT "${mpi_env}"
+                         TIMEOUT 600 PROCESSORS 2)
+  endforeach()
+  # Three nodes on five ranks: ranks that own nothing take part and finish.
+  add_test(NAME Mpi.SameAnswers.empty_ranks
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/compare_ranks.sh $<TARGET_FILE:peridot>
+                   ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/tiny.yaml
+                   ${CMAKE_CURRENT_BINARY_DIR}/mpi_out/tiny 5)
+  set_tests_properties(Mpi.SameAnswers.empty_ranks PROPERTIES ENVIRONMENT "${mpi_env}"
+                       TIMEOUT 300 PROCESSORS 2)
+endif()

@@ -46,6 +46,11 @@ int run_cli(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "Validate a deck and print the model's size");
   check->add_option("deck", deck, "Input deck (YAML)")->required();
   check->add_option("-t,--threads", opts.threads, "OpenMP threads")->check(CLI::PositiveNumber);
+  check
+      ->add_option("--partition", opts.partitions,
+                   "Describe the decomposition into this many ranks (repeatable): ghosts and "
+                   "bytes exchanged per step")
+      ->check(CLI::PositiveNumber);
 
   // post: measurements of a run's output, one subcommand each (post_*.cpp).
   auto* post = app.add_subcommand("post", "Measure a run's output");
@@ -69,9 +74,15 @@ int run_cli(int argc, char** argv) {
     std::signal(SIGTERM, on_signal);
     return peridot::run_deck(deck, opts);
   } catch (const peridot::InputError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
+    // Every rank reads the same deck and meets the same error: rank 0 reports it.
+    if (peridot::par::is_root()) std::fprintf(stderr, "%s\n", e.what());
     return 2;
   } catch (const std::exception& e) {
+    if (peridot::par::distributed()) {
+      // One rank's failure (a file it cannot write): the others would wait for it forever.
+      std::fprintf(stderr, "peridot: error on rank %d: %s\n", peridot::par::rank(), e.what());
+      peridot::par::abort(1);
+    }
     std::fprintf(stderr, "peridot: error: %s\n", e.what());
     return 1;
   }

@@ -8,6 +8,7 @@
 
 #include "peridot/core/reduce.hpp"
 #include "peridot/core/timer.hpp"
+#include "peridot/parallel/comm.hpp"
 
 namespace peridot::contact {
 
@@ -32,16 +33,17 @@ struct BlockGrid {
   }
 };
 
-BlockGrid build_grid(const Model& m, const BlockInfo& b, double cell) {
+// A grid over the current positions y (3 per node) of the given nodes.
+BlockGrid build_grid(const std::vector<double>& y, const std::vector<std::uint32_t>& list,
+                     double cell) {
   BlockGrid g;
-  const std::size_t nn = b.size();
+  const std::size_t nn = list.size();
   if (nn == 0) return g;
-  for (int d = 0; d < 3; ++d) g.lo[d] = g.hi[d] = m.x[3 * b.begin + d] + m.u[3 * b.begin + d];
-  for (std::size_t i = b.begin; i < b.end; ++i)
+  for (int d = 0; d < 3; ++d) g.lo[d] = g.hi[d] = y[3 * list[0] + d];
+  for (std::uint32_t i : list)
     for (int d = 0; d < 3; ++d) {
-      const double y = m.x[3 * i + d] + m.u[3 * i + d];
-      g.lo[d] = std::min(g.lo[d], y);
-      g.hi[d] = std::max(g.hi[d], y);
+      g.lo[d] = std::min(g.lo[d], y[3 * i + d]);
+      g.hi[d] = std::max(g.hi[d], y[3 * i + d]);
     }
   // A block spread far (fragments) would need many empty cells: cells grow until their count
   // is at most a few per node.
@@ -58,27 +60,32 @@ BlockGrid build_grid(const Model& m, const BlockInfo& b, double cell) {
   const std::size_t ncells = static_cast<std::size_t>(g.n[0] * g.n[1] * g.n[2]);
   g.start.assign(ncells + 1, 0);
   std::vector<std::uint32_t> cell_of(nn);
-  for (std::size_t i = b.begin; i < b.end; ++i) {
-    const std::size_t c = g.index(g.cell_of(m.x[3 * i] + m.u[3 * i], 0),
-                                  g.cell_of(m.x[3 * i + 1] + m.u[3 * i + 1], 1),
-                                  g.cell_of(m.x[3 * i + 2] + m.u[3 * i + 2], 2));
-    cell_of[i - b.begin] = static_cast<std::uint32_t>(c);
+  for (std::size_t k = 0; k < nn; ++k) {
+    const std::uint32_t i = list[k];
+    const std::size_t c =
+        g.index(g.cell_of(y[3 * i], 0), g.cell_of(y[3 * i + 1], 1), g.cell_of(y[3 * i + 2], 2));
+    cell_of[k] = static_cast<std::uint32_t>(c);
     ++g.start[c + 1];
   }
   for (std::size_t c = 0; c < ncells; ++c) g.start[c + 1] += g.start[c];
   g.nodes.resize(nn);
   std::vector<std::uint32_t> fill(g.start.begin(), g.start.end() - 1);
-  for (std::size_t i = b.begin; i < b.end; ++i)
-    g.nodes[fill[cell_of[i - b.begin]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t k = 0; k < nn; ++k) g.nodes[fill[cell_of[k]]++] = list[k];
   return g;
 }
 
-// Position of bond i -> j in i's family (sorted), or kNoBond.
-std::uint64_t find_bond(const Model& m, std::size_t i, std::uint32_t j) {
+// Serial index of a local node (families are listed in ascending serial index).
+inline std::uint32_t serial_index(const Model& m, std::size_t i) {
+  return m.global_index.empty() ? static_cast<std::uint32_t>(i) : m.global_index[i];
+}
+
+// Position of bond i -> (the node of serial index gj) in i's family, or kNoBond.
+std::uint64_t find_bond(const Model& m, std::size_t i, std::uint32_t gj) {
   const auto* b = m.families.neighbor.data() + m.families.offset[i];
   const auto* e = m.families.neighbor.data() + m.families.offset[i + 1];
-  const auto* it = std::lower_bound(b, e, j);
-  if (it == e || *it != j) return kNoBond;
+  const auto* it = std::lower_bound(
+      b, e, gj, [&](std::uint32_t local, std::uint32_t g) { return serial_index(m, local) < g; });
+  if (it == e || serial_index(m, *it) != gj) return kNoBond;
   return static_cast<std::uint64_t>(it - m.families.neighbor.data());
 }
 
@@ -137,6 +144,7 @@ bool Contact::must_search(const Model& m) const {
     }
     moved[b] = std::sqrt(mx);
   }
+  moved = par::max(std::move(moved));  // every rank decides alike
   const double skin = s.search_radius - s.radius;
   for (std::size_t a = 0; a < nb_; ++a)
     for (std::size_t b = a; b < nb_; ++b)
@@ -144,26 +152,122 @@ bool Contact::must_search(const Model& m) const {
   return false;
 }
 
+void Contact::refresh_view(const Model& m) {
+  const std::size_t n = m.num_nodes;
+  double* y = view_y_.data();
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
+  for (std::size_t k = 0; k < 3 * n; ++k) y[k] = m.x[k] + m.u[k];
+  remote_.exchange(view_y_, 3);
+}
+
+void Contact::build_view(const Model& m) {
+  const Settings& s = *settings_;
+  const std::size_t n = m.num_nodes;
+  // Owned nodes first.
+  view_y_.resize(3 * n);
+  view_x_.assign(m.x.begin(), m.x.begin() + static_cast<std::ptrdiff_t>(3 * n));
+  view_vol_.assign(m.volume.begin(), m.volume.begin() + static_cast<std::ptrdiff_t>(n));
+  view_block_.assign(m.block.begin(), m.block.begin() + static_cast<std::ptrdiff_t>(n));
+  view_serial_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) view_serial_[i] = serial_index(m, i);
+  for (std::size_t k = 0; k < 3 * n; ++k) view_y_[k] = m.x[k] + m.u[k];
+  remote_.links.clear();
+  if (!par::distributed()) return;
+  // Remote nodes: every other rank's contact nodes within the search radius of the box of this
+  // rank's (current positions). Each rank sends what falls in the others' boxes.
+  const double sr = s.search_radius;
+  std::vector<double> box = {
+      std::numeric_limits<double>::infinity(),  std::numeric_limits<double>::infinity(),
+      std::numeric_limits<double>::infinity(),  -std::numeric_limits<double>::infinity(),
+      -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  for (std::size_t i = 0; i < n; ++i)
+    if (in_contact_[m.block[i]])
+      for (int d = 0; d < 3; ++d) {
+        box[static_cast<std::size_t>(d)] =
+            std::min(box[static_cast<std::size_t>(d)], view_y_[3 * i + d]);
+        box[static_cast<std::size_t>(3 + d)] =
+            std::max(box[static_cast<std::size_t>(3 + d)], view_y_[3 * i + d]);
+      }
+  const std::vector<double> boxes = par::allgatherv(box);
+  const auto p = static_cast<std::size_t>(par::size()), me = static_cast<std::size_t>(par::rank());
+  std::vector<std::vector<double>> out(p);
+  std::vector<std::vector<std::uint32_t>> send(p);
+  constexpr std::size_t kPack = 9;  // serial index, block, volume, x (3), y (3)
+  for (std::size_t r = 0; r < p; ++r) {
+    if (r == me) continue;
+    const double* b = &boxes[6 * r];
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!in_contact_[m.block[i]]) continue;
+      bool inside = true;
+      for (int d = 0; d < 3; ++d)
+        inside &= view_y_[3 * i + d] >= b[d] - sr && view_y_[3 * i + d] <= b[3 + d] + sr;
+      if (!inside) continue;
+      send[r].push_back(static_cast<std::uint32_t>(i));
+      out[r].insert(out[r].end(),
+                    {static_cast<double>(view_serial_[i]), static_cast<double>(m.block[i]),
+                     m.volume[i], m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], view_y_[3 * i],
+                     view_y_[3 * i + 1], view_y_[3 * i + 2]});
+    }
+  }
+  const auto in = par::alltoallv(out);
+  for (std::size_t r = 0; r < p; ++r) {
+    const std::size_t count = in[r].size() / kPack;
+    if (count == 0 && send[r].empty()) continue;
+    par::Halo::Link link;
+    link.rank = static_cast<int>(r);
+    link.send = std::move(send[r]);
+    link.recv_begin = view_serial_.size();
+    for (std::size_t k = 0; k < count; ++k) {
+      const double* q = &in[r][kPack * k];
+      view_serial_.push_back(static_cast<std::uint32_t>(q[0]));
+      view_block_.push_back(static_cast<std::uint16_t>(q[1]));
+      view_vol_.push_back(q[2]);
+      view_x_.insert(view_x_.end(), {q[3], q[4], q[5]});
+      view_y_.insert(view_y_.end(), {q[6], q[7], q[8]});
+    }
+    link.recv_end = view_serial_.size();
+    remote_.links.push_back(std::move(link));
+  }
+}
+
 void Contact::search(const Model& m) {
   const Settings& s = *settings_;
   const double sr = s.search_radius, sr2 = sr * sr;
+  build_view(m);
+  const std::size_t nv = view_serial_.size();
   std::vector<BlockGrid> grids(nb_);
-  for (std::size_t b = 0; b < nb_; ++b)
-    if (in_contact_[b]) grids[b] = build_grid(m, m.blocks[b], sr);
+  {
+    std::vector<std::vector<std::uint32_t>> members(nb_);
+    for (std::size_t v = 0; v < nv; ++v)
+      if (in_contact_[view_block_[v]])
+        members[view_block_[v]].push_back(static_cast<std::uint32_t>(v));
+    for (std::size_t b = 0; b < nb_; ++b)
+      if (in_contact_[b]) grids[b] = build_grid(view_y_, members[b], sr);
+  }
   const bool pmb = s.form == Settings::Form::Pmb;
+  const double* y = view_y_.data();
+  const double* x0 = view_x_.data();
 
-  auto visit = [&](std::size_t i, auto&& emit) {
-    const std::size_t a = m.block[i];
+  struct Candidate {
+    std::uint32_t serial, j;
+    std::uint64_t bond;
+    double reach;
+  };
+  // Node i's candidates, in ascending serial index (so that its sum has one order on any
+  // number of ranks).
+  auto collect = [&](std::size_t i, std::vector<Candidate>& list) {
+    list.clear();
+    const std::size_t a = view_block_[i];
     if (!in_contact_[a]) return;
-    const double y[3] = {m.x[3 * i] + m.u[3 * i], m.x[3 * i + 1] + m.u[3 * i + 1],
-                         m.x[3 * i + 2] + m.u[3 * i + 2]};
+    const double* yi = y + 3 * i;
     for (std::size_t b = 0; b < nb_; ++b) {
       if (!active_[a * nb_ + b]) continue;
       const BlockGrid& g = grids[b];
+      if (g.nodes.empty()) continue;
       bool outside = false;
-      for (int d = 0; d < 3; ++d) outside |= y[d] < g.lo[d] - sr || y[d] > g.hi[d] + sr;
+      for (int d = 0; d < 3; ++d) outside |= yi[d] < g.lo[d] - sr || yi[d] > g.hi[d] + sr;
       if (outside) continue;
-      const long ci = g.cell_of(y[0], 0), cj = g.cell_of(y[1], 1), ck = g.cell_of(y[2], 2);
+      const long ci = g.cell_of(yi[0], 0), cj = g.cell_of(yi[1], 1), ck = g.cell_of(yi[2], 2);
       for (long k = std::max(0L, ck - 1); k <= std::min(g.n[2] - 1, ck + 1); ++k)
         for (long j = std::max(0L, cj - 1); j <= std::min(g.n[1] - 1, cj + 1); ++j)
           for (long c = std::max(0L, ci - 1); c <= std::min(g.n[0] - 1, ci + 1); ++c) {
@@ -173,53 +277,61 @@ void Contact::search(const Model& m) {
               if (jn == i) continue;
               double r2 = 0;
               for (int d = 0; d < 3; ++d) {
-                const double e = m.x[3 * jn + d] + m.u[3 * jn + d] - y[d];
+                const double e = y[3 * jn + d] - yi[d];
                 r2 += e * e;
               }
               if (r2 >= sr2) continue;
-              const std::uint64_t bond = find_bond(m, i, jn);
+              const std::uint64_t bond = find_bond(m, i, view_serial_[jn]);
               // Bonds within a block: only broken ones let contact act (checked per step).
               double reach = s.radius;
               if (pmb || a == b) {
                 double x2 = 0;
                 for (int d = 0; d < 3; ++d) {
-                  const double e = m.x[3 * jn + d] - m.x[3 * i + d];
+                  const double e = x0[3 * jn + d] - x0[3 * i + d];
                   x2 += e * e;
                 }
                 reach = std::min(reach, 0.9 * std::sqrt(x2));
               }
-              emit(jn, bond, reach);
+              list.push_back({view_serial_[jn], jn, bond, reach});
             }
           }
     }
+    std::sort(list.begin(), list.end(),
+              [](const Candidate& p, const Candidate& q) { return p.serial < q.serial; });
   };
 
   const std::size_t n = m.num_nodes;
   std::vector<std::uint64_t> count(n, 0);
-#pragma omp parallel for schedule(dynamic, 1024) if (n > kSerialBelow)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint64_t c = 0;
-    visit(i, [&](std::uint32_t, std::uint64_t, double) { ++c; });
-    count[i] = c;
+#pragma omp parallel if (n > kSerialBelow)
+  {
+    std::vector<Candidate> list;
+#pragma omp for schedule(dynamic, 1024)
+    for (std::size_t i = 0; i < n; ++i) {
+      collect(i, list);
+      count[i] = list.size();
+    }
   }
-  off_[0] = 0;
+  off_.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) off_[i + 1] = off_[i] + count[i];
   partner_.resize(off_[n]);
   bond_.resize(off_[n]);
   reach_.resize(off_[n]);
-#pragma omp parallel for schedule(dynamic, 1024) if (n > kSerialBelow)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint64_t at = off_[i];
-    visit(i, [&](std::uint32_t j, std::uint64_t bond, double reach) {
-      partner_[at] = j;
-      bond_[at] = bond;
-      reach_[at] = reach;
-      ++at;
-    });
+#pragma omp parallel if (n > kSerialBelow)
+  {
+    std::vector<Candidate> list;
+#pragma omp for schedule(dynamic, 1024)
+    for (std::size_t i = 0; i < n; ++i) {
+      collect(i, list);
+      std::uint64_t at = off_[i];
+      for (const Candidate& c : list) {
+        partner_[at] = c.j;
+        bond_[at] = c.bond;
+        reach_[at] = c.reach;
+        ++at;
+      }
+    }
   }
-  y_search_.resize(3 * n);
-#pragma omp parallel for schedule(static) if (n > kSerialBelow)
-  for (std::size_t k = 0; k < 3 * n; ++k) y_search_[k] = m.x[k] + m.u[k];
+  y_search_.assign(view_y_.begin(), view_y_.begin() + static_cast<std::ptrdiff_t>(3 * n));
   last_search_ = evaluations_;
   ++stats_.searches;
   stats_.candidate_pairs = off_[n];
@@ -227,9 +339,9 @@ void Contact::search(const Model& m) {
 
 double Contact::node_forces(Model& m, bool energy) {
   const std::size_t n = m.num_nodes;
-  const double* x = m.x.data();
-  const double* u = m.u.data();
-  const double* vol = m.volume.data();
+  const double* y = view_y_.data();  // current positions: owned nodes, then remote ones
+  const double* vol = view_vol_.data();
+  const std::uint16_t* blk = view_block_.data();
   const std::uint8_t* intact = m.intact.data();
   double* f = m.f.data();
   std::vector<double>& e = scratch_;
@@ -238,18 +350,16 @@ double Contact::node_forces(Model& m, bool energy) {
   for (std::size_t i = 0; i < n; ++i) {
     if (off_[i] == off_[i + 1]) continue;
     const std::size_t bi = m.block[i];
-    const double yi[3] = {x[3 * i] + u[3 * i], x[3 * i + 1] + u[3 * i + 1],
-                          x[3 * i + 2] + u[3 * i + 2]};
+    const double yi[3] = {y[3 * i], y[3 * i + 1], y[3 * i + 2]};
     double fx = 0, fy = 0, fz = 0, w = 0;
     for (std::uint64_t k = off_[i]; k < off_[i + 1]; ++k) {
       if (bond_[k] != kNoBond && intact[bond_[k]]) continue;
       const std::size_t j = partner_[k];
-      const double dx = x[3 * j] + u[3 * j] - yi[0], dy = x[3 * j + 1] + u[3 * j + 1] - yi[1],
-                   dz = x[3 * j + 2] + u[3 * j + 2] - yi[2];
+      const double dx = y[3 * j] - yi[0], dy = y[3 * j + 1] - yi[1], dz = y[3 * j + 2] - yi[2];
       const double r2 = dx * dx + dy * dy + dz * dz, reach = reach_[k];
       if (r2 >= reach * reach || r2 == 0) continue;
       const double r = std::sqrt(r2);
-      const double a = coef_[bi * nb_ + m.block[j]] * vol[j] * (reach - r);
+      const double a = coef_[bi * nb_ + blk[j]] * vol[j] * (reach - r);
       const double s = a / r;
       fx -= s * dx;
       fy -= s * dy;
@@ -324,7 +434,10 @@ void Contact::add_forces(Model& m, bool energy) {
   double e = 0;
   if (settings_) {
     Stopwatch sw;
-    if (must_search(m)) search(m);
+    if (must_search(m))
+      search(m);
+    else
+      refresh_view(m);
     stats_.search_seconds += sw.seconds();
     Stopwatch fw;
     e += node_forces(m, energy);

@@ -35,6 +35,7 @@
 #include "peridot/core/vec3.hpp"
 #include "peridot/loading/expression.hpp"
 #include "peridot/model/model.hpp"
+#include "peridot/parallel/decomposition.hpp"
 
 namespace peridot::contact {
 
@@ -87,6 +88,10 @@ class Contact {
 
  private:
   void search(const Model& m);
+  // The nodes contact sees: this rank's, then (distributed runs) other ranks' contact nodes
+  // near them, with the plan that refreshes the latter's positions at each evaluation.
+  void build_view(const Model& m);
+  void refresh_view(const Model& m);
   bool must_search(const Model& m) const;
   double node_forces(Model& m, bool energy);
   double surface_forces(Model& m, bool energy);
@@ -103,6 +108,11 @@ class Contact {
   std::vector<std::uint64_t> bond_;  // bond index i->j, or kNoBond
   std::vector<double> reach_;        // R_ij
   std::vector<double> y_search_;     // positions at the last search, 3 n
+  // The view (see build_view); partner_ indexes it.
+  std::vector<double> view_y_, view_x_, view_vol_;
+  std::vector<std::uint16_t> view_block_;
+  std::vector<std::uint32_t> view_serial_;
+  par::Halo remote_;
   long evaluations_ = 0, last_search_ = -1;
   bool have_prev_ = false;
   std::vector<Vec3> prev_at_, prev_force_;

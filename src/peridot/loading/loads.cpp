@@ -42,7 +42,7 @@ namespace peridot {
 
 void Loads::temperature_change(const Model& m, double t, std::vector<double>& dT) const {
   if (temperature.empty()) return;
-  dT.assign(m.num_nodes, 0.0);
+  dT.assign(m.num_local(), 0.0);  // ghosts' values come by the exchange
   for (const TemperatureTerm& term : temperature)
     for (std::uint32_t i : term.nodes)
       dT[i] = term.expr(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], t);

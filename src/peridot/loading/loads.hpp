@@ -15,7 +15,8 @@ namespace peridot {
 
 struct NodeSetData {
   std::string name;
-  std::vector<std::uint32_t> nodes;  // ascending local indices
+  std::vector<std::uint32_t> nodes;  // ascending local indices (owned nodes)
+  std::size_t global_size = 0;       // nodes in the set over every rank
 };
 
 struct Prescription {

@@ -450,10 +450,10 @@ void LpsMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
   // The vector path (one block, no thermal load) gathers with signed 32-bit indices and hands
   // pass 1 each node's theta/m, 1/m and V as a row of Model::state_rows, written by pass 0.
   if (!mixed && !thermal &&
-      m.num_nodes <= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
-    if (pass == 0 && m.state_rows.size() != 4 * m.num_nodes)
-      m.state_rows.assign(4 * m.num_nodes, 0.0);
-    if (m.state_rows.size() == 4 * m.num_nodes) g.rows = m.state_rows.data();
+      m.num_local() <= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
+    if (pass == 0 && m.state_rows.size() != 4 * m.num_local())
+      m.state_rows.assign(4 * m.num_local(), 0.0);
+    if (m.state_rows.size() == 4 * m.num_local()) g.rows = m.state_rows.data();
   }
 #endif
   const int key = (mixed ? 4 : 0) + (scaled ? 2 : 0) + (thermal ? 1 : 0);

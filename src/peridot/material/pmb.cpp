@@ -342,7 +342,7 @@ void pmb_kernel(Model& m, std::size_t begin, std::size_t end, double c, double s
   const KernelArgs a = kernel_args(m, c, s0, pairs);
 #ifdef PERIDOT_SIMD_AVX512
   // The vector path gathers volumes with signed 32-bit indices.
-  if (m.num_nodes <= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
+  if (m.num_local() <= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
     pmb_avx512<Energy, Mixed>(a, begin, end);
     return;
   }

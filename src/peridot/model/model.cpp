@@ -1,5 +1,7 @@
 #include "peridot/model/model.hpp"
 
+#include "peridot/parallel/comm.hpp"
+
 namespace peridot {
 
 template <class T>
@@ -12,7 +14,7 @@ std::size_t Model::memory_bytes() const {
          bytes(id) + bytes(strain_energy_density) + bytes(dissipated) + bytes(families.offset) +
          bytes(families.neighbor) + bytes(intact) + bytes(bond_scale) + bytes(temperature_change) +
          bytes(weighted_volume) + bytes(inverse_weighted_volume) + bytes(dilatation) +
-         bytes(state_rows);
+         bytes(state_rows) + bytes(global_index);
 }
 
 void compute_damage(const Model& m, std::vector<double>& damage) {
@@ -35,7 +37,7 @@ std::size_t count_broken(const Model& m) {
   std::size_t broken = 0;
 #pragma omp parallel for reduction(+ : broken) schedule(static)
   for (std::size_t k = 0; k < m.intact.size(); ++k) broken += m.intact[k] ? 0 : 1;
-  return broken;
+  return par::sum(std::uint64_t{broken});
 }
 
 }  // namespace peridot
@@ -51,7 +53,9 @@ std::vector<std::size_t> count_broken_per_block(const Model& m) {
     for (std::uint64_t k = k0; k < k1; ++k) broken += m.intact[k] ? 0 : 1;
     out.push_back(broken);
   }
-  return out;
+  std::vector<std::uint64_t> all(out.begin(), out.end());
+  all = par::sum(std::move(all));
+  return {all.begin(), all.end()};
 }
 
 }  // namespace peridot

@@ -25,9 +25,18 @@ struct BlockInfo {
 };
 
 struct Model {
+  // Nodes this process owns: kernels, integrators and sums run over [0, num_nodes). In a
+  // distributed run the node arrays are longer: num_ghosts ghost nodes (owned by other ranks,
+  // reached by this rank's families) follow, and the halo exchange fills their entries.
   std::size_t num_nodes = 0;
+  std::size_t num_ghosts = 0;
+  std::size_t num_local() const { return num_nodes + num_ghosts; }
+  // Distributed runs: the serial index of each local node (its place in a one-process run's
+  // order); families are listed in ascending serial index, so that every node sums its bonds in
+  // the same order on any number of ranks. Empty in a one-process run (the identity).
+  std::vector<std::uint32_t> global_index;
   // Node fields.
-  std::vector<double> x;  // reference position, 3 n
+  std::vector<double> x;  // reference position, 3 n (n = num_local())
   std::vector<double> u;  // displacement, 3 n
   std::vector<double> v;  // velocity, 3 n
   std::vector<double> f;  // force density (internal + body), 3 n
@@ -73,9 +82,9 @@ struct Model {
 // phi_i = 1 - sum(intact V_j) / sum(V_j) over the family.
 void compute_damage(const Model& m, std::vector<double>& damage);
 
-// Directed bonds currently broken (pre-cracks included).
+// Directed bonds currently broken (pre-cracks included), over every rank (a collective).
 std::size_t count_broken(const Model& m);
-// The same per block (bonds counted at the node that owns them).
+// The same per block (bonds counted at the node that owns them), over every rank.
 std::vector<std::size_t> count_broken_per_block(const Model& m);
 
 }  // namespace peridot

@@ -25,80 +25,121 @@ struct Grid {
 
 }  // namespace
 
-Families find_families(std::span<const double> x, std::span<const double> horizon) {
-  const std::size_t n = horizon.size();
-  if (x.size() != 3 * n) throw std::invalid_argument("find_families: size mismatch");
-  if (n > std::numeric_limits<std::uint32_t>::max())
-    throw std::length_error("find_families: more than 2^32 nodes on one rank");
-  Families fam;
-  fam.offset.assign(n + 1, 0);
-  if (n == 0) return fam;
+namespace {
 
-  double hmax = 0, lo[3], hi[3];
-  for (int d = 0; d < 3; ++d) lo[d] = hi[d] = x[d];
-  for (std::size_t i = 0; i < n; ++i) {
-    hmax = std::max(hmax, horizon[i]);
-    for (int d = 0; d < 3; ++d) {
-      lo[d] = std::min(lo[d], x[3 * i + d]);
-      hi[d] = std::max(hi[d], x[3 * i + d]);
+// Cell lists over every point (cell size max(horizon)) and a visitor of one node's neighbours.
+class Search {
+ public:
+  Search(std::span<const double> x, std::span<const double> horizon) : x_(x), h_(horizon) {
+    const std::size_t n = horizon.size();
+    if (x.size() != 3 * n) throw std::invalid_argument("find_families: size mismatch");
+    if (n > std::numeric_limits<std::uint32_t>::max())
+      throw std::length_error("find_families: more than 2^32 nodes");
+    if (n == 0) return;
+    double hmax = 0, lo[3], hi[3];
+    for (int d = 0; d < 3; ++d) lo[d] = hi[d] = x[d];
+    for (std::size_t i = 0; i < n; ++i) {
+      hmax = std::max(hmax, horizon[i]);
+      for (int d = 0; d < 3; ++d) {
+        lo[d] = std::min(lo[d], x[3 * i + d]);
+        hi[d] = std::max(hi[d], x[3 * i + d]);
+      }
     }
-  }
-  Grid g{};
-  g.inv_cell = 1.0 / hmax;
-  for (int d = 0; d < 3; ++d) {
-    g.lo[d] = lo[d];
-    g.n[d] = std::max(1L, static_cast<long>(std::floor((hi[d] - lo[d]) * g.inv_cell)) + 1);
-  }
-  const std::size_t ncells = static_cast<std::size_t>(g.n[0] * g.n[1] * g.n[2]);
-  // Counting sort of nodes into cells: cell_start[c] .. cell_start[c+1] in cell_nodes.
-  std::vector<std::size_t> cell_of(n), cell_start(ncells + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    cell_of[i] =
-        g.index(g.cell_of(x[3 * i], 0), g.cell_of(x[3 * i + 1], 1), g.cell_of(x[3 * i + 2], 2));
-    ++cell_start[cell_of[i] + 1];
-  }
-  std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
-  std::vector<std::uint32_t> cell_nodes(n);
-  {
-    std::vector<std::size_t> fill(cell_start.begin(), cell_start.end() - 1);
+    g_.inv_cell = 1.0 / hmax;
+    for (int d = 0; d < 3; ++d) {
+      g_.lo[d] = lo[d];
+      g_.n[d] = std::max(1L, static_cast<long>(std::floor((hi[d] - lo[d]) * g_.inv_cell)) + 1);
+    }
+    const std::size_t ncells = static_cast<std::size_t>(g_.n[0] * g_.n[1] * g_.n[2]);
+    // Counting sort of nodes into cells: cell_start[c] .. cell_start[c+1] in cell_nodes.
+    std::vector<std::size_t> cell_of(n);
+    cell_start_.assign(ncells + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      cell_of[i] = g_.index(g_.cell_of(x[3 * i], 0), g_.cell_of(x[3 * i + 1], 1),
+                            g_.cell_of(x[3 * i + 2], 2));
+      ++cell_start_[cell_of[i] + 1];
+    }
+    std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
+    cell_nodes_.resize(n);
+    std::vector<std::size_t> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
-      cell_nodes[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+      cell_nodes_[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
   }
 
-  // Two passes: count, then fill. Each node's list is sorted by neighbour index.
-  auto visit = [&](std::size_t i, auto&& emit) {
-    const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2];
-    const long ci = g.cell_of(xi, 0), cj = g.cell_of(yi, 1), ck = g.cell_of(zi, 2);
-    for (long k = std::max(0L, ck - 1); k <= std::min(g.n[2] - 1, ck + 1); ++k)
-      for (long j = std::max(0L, cj - 1); j <= std::min(g.n[1] - 1, cj + 1); ++j)
-        for (long c = std::max(0L, ci - 1); c <= std::min(g.n[0] - 1, ci + 1); ++c) {
-          const std::size_t cell = g.index(c, j, k);
-          for (std::size_t s = cell_start[cell]; s < cell_start[cell + 1]; ++s) {
-            const std::uint32_t m = cell_nodes[s];
+  template <class Emit>
+  void visit(std::size_t i, Emit&& emit) const {
+    const double xi = x_[3 * i], yi = x_[3 * i + 1], zi = x_[3 * i + 2];
+    const long ci = g_.cell_of(xi, 0), cj = g_.cell_of(yi, 1), ck = g_.cell_of(zi, 2);
+    for (long k = std::max(0L, ck - 1); k <= std::min(g_.n[2] - 1, ck + 1); ++k)
+      for (long j = std::max(0L, cj - 1); j <= std::min(g_.n[1] - 1, cj + 1); ++j)
+        for (long c = std::max(0L, ci - 1); c <= std::min(g_.n[0] - 1, ci + 1); ++c) {
+          const std::size_t cell = g_.index(c, j, k);
+          for (std::size_t s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s) {
+            const std::uint32_t m = cell_nodes_[s];
             if (m == i) continue;
-            const double dx = x[3 * m] - xi, dy = x[3 * m + 1] - yi, dz = x[3 * m + 2] - zi;
-            const double h = std::max(horizon[i], horizon[m]);
+            const double dx = x_[3 * m] - xi, dy = x_[3 * m + 1] - yi, dz = x_[3 * m + 2] - zi;
+            const double h = std::max(h_[i], h_[m]);
             if (dx * dx + dy * dy + dz * dz <= h * h) emit(m);
           }
         }
-  };
-  std::vector<std::uint64_t> count(n);
-#pragma omp parallel for schedule(dynamic, 1024)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint64_t c = 0;
-    visit(i, [&](std::uint32_t) { ++c; });
-    count[i] = c;
   }
-  for (std::size_t i = 0; i < n; ++i) fam.offset[i + 1] = fam.offset[i] + count[i];
-  fam.neighbor.resize(fam.offset[n]);
+
+ private:
+  std::span<const double> x_, h_;
+  Grid g_{};
+  std::vector<std::size_t> cell_start_;
+  std::vector<std::uint32_t> cell_nodes_;
+};
+
+// Rows of the nodes query(r), r < rows (two passes: count, then fill; each row ascending).
+template <class Query>
+Families families_of(const Search& search, std::size_t rows, Query&& query) {
+  Families fam;
+  fam.offset.assign(rows + 1, 0);
+  std::vector<std::uint64_t> count(rows);
 #pragma omp parallel for schedule(dynamic, 1024)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint64_t at = fam.offset[i];
-    visit(i, [&](std::uint32_t m) { fam.neighbor[at++] = m; });
-    std::sort(fam.neighbor.begin() + static_cast<std::ptrdiff_t>(fam.offset[i]),
-              fam.neighbor.begin() + static_cast<std::ptrdiff_t>(fam.offset[i + 1]));
+  for (std::size_t r = 0; r < rows; ++r) {
+    std::uint64_t c = 0;
+    search.visit(query(r), [&](std::uint32_t) { ++c; });
+    count[r] = c;
+  }
+  for (std::size_t r = 0; r < rows; ++r) fam.offset[r + 1] = fam.offset[r] + count[r];
+  fam.neighbor.resize(fam.offset[rows]);
+#pragma omp parallel for schedule(dynamic, 1024)
+  for (std::size_t r = 0; r < rows; ++r) {
+    std::uint64_t at = fam.offset[r];
+    search.visit(query(r), [&](std::uint32_t m) { fam.neighbor[at++] = m; });
+    std::sort(fam.neighbor.begin() + static_cast<std::ptrdiff_t>(fam.offset[r]),
+              fam.neighbor.begin() + static_cast<std::ptrdiff_t>(fam.offset[r + 1]));
   }
   return fam;
+}
+
+}  // namespace
+
+Families find_families(std::span<const double> x, std::span<const double> horizon) {
+  const Search search(x, horizon);
+  return families_of(search, horizon.size(), [](std::size_t r) { return r; });
+}
+
+Families find_families(std::span<const double> x, std::span<const double> horizon,
+                       std::span<const std::uint32_t> query) {
+  const Search search(x, horizon);
+  return families_of(search, query.size(), [&](std::size_t r) { return query[r]; });
+}
+
+std::vector<std::uint32_t> count_neighbors(std::span<const double> x,
+                                           std::span<const double> horizon, std::size_t begin,
+                                           std::size_t end) {
+  const Search search(x, horizon);
+  std::vector<std::uint32_t> count(end - begin);
+#pragma omp parallel for schedule(dynamic, 1024)
+  for (std::size_t i = begin; i < end; ++i) {
+    std::uint32_t c = 0;
+    search.visit(i, [&](std::uint32_t) { ++c; });
+    count[i - begin] = c;
+  }
+  return count;
 }
 
 namespace {

@@ -22,6 +22,14 @@ struct Families {
 // Cell lists with cell size max(horizon): O(n) for bounded density. Threads over nodes;
 // the result does not depend on the thread count.
 Families find_families(std::span<const double> x, std::span<const double> horizon);
+// The families of the query nodes only (row r is node query[r]), over every point: what a rank
+// needs for the nodes it owns. Neighbour indices index x, ascending.
+Families find_families(std::span<const double> x, std::span<const double> horizon,
+                       std::span<const std::uint32_t> query);
+// Family sizes of nodes [begin, end) over every point (balancing a decomposition by bonds).
+std::vector<std::uint32_t> count_neighbors(std::span<const double> x,
+                                           std::span<const double> horizon, std::size_t begin,
+                                           std::size_t end);
 
 // Morton (Z-order) permutation of points: order[k] is the old index of the node placed at k.
 // Ties (same cell) keep their input order. cell is the quantisation length.

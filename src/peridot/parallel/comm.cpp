@@ -130,6 +130,15 @@ double max(double v) {
   return v;
 }
 
+std::vector<double> max(std::vector<double> v) {
+#ifdef PERIDOT_HAVE_MPI
+  if (size() > 1 && !v.empty())
+    MPI_Allreduce(MPI_IN_PLACE, v.data(), static_cast<int>(v.size()), MPI_DOUBLE, MPI_MAX,
+                  MPI_COMM_WORLD);
+#endif
+  return v;
+}
+
 double min(double v) {
 #ifdef PERIDOT_HAVE_MPI
   if (size() > 1) MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
@@ -243,6 +252,36 @@ std::vector<double> gatherv(const std::vector<double>& mine) {
 }
 std::vector<std::int64_t> gatherv(const std::vector<std::int64_t>& mine) {
   return gather_any(mine, false);
+}
+
+std::vector<std::vector<double>> alltoallv(const std::vector<std::vector<double>>& to_rank) {
+#ifdef PERIDOT_HAVE_MPI
+  const int p = size();
+  if (p > 1) {
+    const auto up = static_cast<std::size_t>(p);
+    std::vector<int> scount(up), rcount(up), sdispl(up, 0), rdispl(up, 0);
+    for (std::size_t r = 0; r < up; ++r) scount[r] = static_cast<int>(to_rank[r].size());
+    MPI_Alltoall(scount.data(), 1, MPI_INT, rcount.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    std::vector<double> send;
+    for (std::size_t r = 0; r < up; ++r) {
+      sdispl[r] = static_cast<int>(send.size());
+      send.insert(send.end(), to_rank[r].begin(), to_rank[r].end());
+    }
+    int total = 0;
+    for (std::size_t r = 0; r < up; ++r) {
+      rdispl[r] = total;
+      total += rcount[r];
+    }
+    std::vector<double> recv(static_cast<std::size_t>(total));
+    MPI_Alltoallv(send.data(), scount.data(), sdispl.data(), MPI_DOUBLE, recv.data(), rcount.data(),
+                  rdispl.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+    std::vector<std::vector<double>> out(up);
+    for (std::size_t r = 0; r < up; ++r)
+      out[r].assign(recv.begin() + rdispl[r], recv.begin() + rdispl[r] + rcount[r]);
+    return out;
+  }
+#endif
+  return to_rank;
 }
 
 void broadcast(std::vector<double>& v) {

@@ -28,6 +28,7 @@ void barrier();
 
 // Exact collectives on plain values.
 double max(double v);
+std::vector<double> max(std::vector<double> v);  // element-wise
 double min(double v);
 std::uint64_t sum(std::uint64_t v);
 std::vector<std::uint64_t> sum(std::vector<std::uint64_t> v);
@@ -51,6 +52,9 @@ std::vector<std::int64_t> allgatherv(const std::vector<std::int64_t>& mine);
 // To rank 0 only (others get an empty vector).
 std::vector<double> gatherv(const std::vector<double>& mine);
 std::vector<std::int64_t> gatherv(const std::vector<std::int64_t>& mine);
+// Personalised exchange: to_rank[r] goes to rank r (to_rank has size() entries); returns, in
+// rank order, what each rank sent to this one.
+std::vector<std::vector<double>> alltoallv(const std::vector<std::vector<double>>& to_rank);
 // Broadcast from rank 0.
 void broadcast(std::vector<double>& v);
 void broadcast(std::string& s);

@@ -11,17 +11,30 @@
 #include "peridot/damage/precrack.hpp"
 #include "peridot/geometry/lattice.hpp"
 #include "peridot/neighbor/families.hpp"
+#include "peridot/parallel/comm.hpp"
+#include "peridot/problem/distribute.hpp"
 
 namespace peridot {
 
 void Problem::compute_forces(bool energy, const std::vector<double>* body_force) {
   int passes = 1;
   for (const auto& mat : materials) passes = std::max(passes, mat->passes());
-  // Between passes every node's state (dilatation) is complete: the ghost-exchange point.
-  for (int pass = 0; pass < passes; ++pass)
+  if (!halo.empty()) {
+    halo.exchange(model.u, 3);
+    halo.exchange(model.v, 3);
+    if (!model.temperature_change.empty()) halo.exchange(model.temperature_change, 1);
+  }
+  // Between passes every owned node's state (dilatation) is complete: the ghosts' comes by the
+  // exchange.
+  for (int pass = 0; pass < passes; ++pass) {
+    if (pass > 0 && !halo.empty()) {
+      if (!model.dilatation.empty()) halo.exchange(model.dilatation, 1);
+      if (!model.state_rows.empty()) halo.exchange(model.state_rows, 4);
+    }
     for (std::size_t b = 0; b < model.blocks.size(); ++b)
       if (pass < materials[b]->passes() && !is_rigid(b))
         materials[b]->compute_forces(model, model.blocks[b], pairs, energy, pass);
+  }
   for (std::size_t b = 0; b < model.blocks.size(); ++b)
     if (is_rigid(b)) {
       const BlockInfo& blk = model.blocks[b];
@@ -185,7 +198,7 @@ void compute_bond_scales(Model& m, const std::vector<std::unique_ptr<Material>>&
 // g_d(i) = W_bulk / W_i; a bond takes G = [sum_d (n_d / gbar_d)^2]^(-1/2), gbar_d the mean of
 // its ends' factors and n its unit direction.
 void apply_surface_correction(Model& m, const std::vector<std::unique_ptr<Material>>& mats,
-                              const config::Config& cfg) {
+                              const config::Config& cfg, const par::Halo& halo) {
   for (std::size_t b = 0; b < mats.size(); ++b)
     if (mats[b]->state_based())
       throw InputError(cfg.blocks[b].loc,
@@ -195,7 +208,8 @@ void apply_surface_correction(Model& m, const std::vector<std::unique_ptr<Materi
   const double thickness = cfg.discretization.thickness;
   const auto& off = m.families.offset;
   const auto& nbr = m.families.neighbor;
-  std::vector<double> g(static_cast<std::size_t>(dims) * m.num_nodes, 1.0);
+  const std::size_t nloc = m.num_local();
+  std::vector<double> g(static_cast<std::size_t>(dims) * nloc, 1.0);
   for (int d = 0; d < dims; ++d) {
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < m.num_nodes; ++i) {
@@ -216,8 +230,9 @@ void apply_surface_correction(Model& m, const std::vector<std::unique_ptr<Materi
         const double s = xi[d] * xi[d] / r2;
         w += 0.25 * c * m.bond_scale[k] * s * s * std::sqrt(r2) * m.volume[j];
       }
-      g[static_cast<std::size_t>(d) * m.num_nodes + i] = w > 0 ? bulk / w : 1.0;
+      g[static_cast<std::size_t>(d) * nloc + i] = w > 0 ? bulk / w : 1.0;
     }
+    halo.exchange(g.data() + static_cast<std::size_t>(d) * nloc, 1);
   }
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < m.num_nodes; ++i)
@@ -227,8 +242,8 @@ void apply_surface_correction(Model& m, const std::vector<std::unique_ptr<Materi
       const double r2 = reference_bond(m, i, j, xi);
       double sum = 0;
       for (int d = 0; d < dims; ++d) {
-        const double gbar = 0.5 * (g[static_cast<std::size_t>(d) * m.num_nodes + i] +
-                                   g[static_cast<std::size_t>(d) * m.num_nodes + j]);
+        const double gbar = 0.5 * (g[static_cast<std::size_t>(d) * nloc + i] +
+                                   g[static_cast<std::size_t>(d) * nloc + j]);
         sum += xi[d] * xi[d] / r2 / (gbar * gbar);
       }
       m.bond_scale[k] = static_cast<float>(m.bond_scale[k] / std::sqrt(sum));
@@ -239,13 +254,14 @@ void apply_surface_correction(Model& m, const std::vector<std::unique_ptr<Materi
 // omega |xi|^2 V_j, or the continuum value where the material asks for it.
 template <class Context>
 void compute_weighted_volumes(Model& m, const std::vector<std::unique_ptr<Material>>& mats,
-                              const BondPairs& pairs, Context&& context) {
+                              const BondPairs& pairs, const par::Halo& halo, Context&& context) {
   bool any = false;
   for (const auto& mat : mats) any |= mat->state_based();
   if (!any) return;
-  m.weighted_volume.assign(m.num_nodes, 0.0);
-  m.dilatation.assign(m.num_nodes, 0.0);
-  m.state_rows.assign(4 * m.num_nodes, 0.0);
+  const std::size_t nloc = m.num_local();
+  m.weighted_volume.assign(nloc, 0.0);
+  m.dilatation.assign(nloc, 0.0);
+  m.state_rows.assign(4 * nloc, 0.0);
   const auto& off = m.families.offset;
   const auto& nbr = m.families.neighbor;
   for (std::size_t b = 0; b < m.blocks.size(); ++b) {
@@ -272,8 +288,9 @@ void compute_weighted_volumes(Model& m, const std::vector<std::unique_ptr<Materi
       m.weighted_volume[i] = sum > 0 ? sum : 1.0;
     }
   }
-  m.inverse_weighted_volume.resize(m.num_nodes);
-  for (std::size_t i = 0; i < m.num_nodes; ++i)
+  halo.exchange(m.weighted_volume, 1);
+  m.inverse_weighted_volume.resize(nloc);
+  for (std::size_t i = 0; i < nloc; ++i)
     m.inverse_weighted_volume[i] = m.weighted_volume[i] > 0 ? 1.0 / m.weighted_volume[i] : 0.0;
 }
 
@@ -317,28 +334,46 @@ void build_contact(Problem& prob, const config::Config& cfg) {
       rigid.push_back(b);
       prob.rigid_block[b] = 1;
       const BlockInfo& blk = m.blocks[b];
+      // The first other block bonded to it, over every rank (the error is everyone's).
+      double other = std::numeric_limits<double>::infinity();
       for (std::size_t i = blk.begin; i < blk.end; ++i)
         for (std::uint64_t k = m.families.offset[i]; k < m.families.offset[i + 1]; ++k)
           if (m.block[m.families.neighbor[k]] != b)
-            throw InputError(cfg.blocks[b].loc,
-                             fmt::format("rigid block '{}' is bonded to block '{}': keep rigid "
-                                         "blocks more than a horizon away from other blocks",
-                                         blk.name, m.blocks[m.block[m.families.neighbor[k]]].name));
-      if (blk.size() < 3)
+            other = std::min(other, static_cast<double>(m.block[m.families.neighbor[k]]));
+      other = par::min(other);
+      if (std::isfinite(other))
+        throw InputError(cfg.blocks[b].loc,
+                         fmt::format("rigid block '{}' is bonded to block '{}': keep rigid "
+                                     "blocks more than a horizon away from other blocks",
+                                     blk.name, m.blocks[static_cast<std::size_t>(other)].name));
+      if (par::sum(std::uint64_t{blk.size()}) < 3)
         throw InputError(cfg.blocks[b].loc, "a rigid block needs at least 3 nodes");
     }
-  for (const auto& dof : prob.loads.dofs)
-    if (prob.rigid_block[m.block[dof.node]]) {
+  std::uint64_t on_rigid = prob.loads.dofs.size();  // the first prescribed dof on a rigid block
+  for (std::size_t k = 0; k < prob.loads.dofs.size(); ++k)
+    if (prob.rigid_block[m.block[prob.loads.dofs[k].node]]) {
+      on_rigid = k;
+      break;
+    }
+  // Which block, as every rank sees it: the lowest rigid block index any rank found.
+  double rigid_hit = on_rigid < prob.loads.dofs.size()
+                         ? static_cast<double>(m.block[prob.loads.dofs[on_rigid].node])
+                         : std::numeric_limits<double>::infinity();
+  rigid_hit = par::min(rigid_hit);
+  if (std::isfinite(rigid_hit)) {
+    const auto rb = static_cast<std::size_t>(rigid_hit);
+    {
       const config::BoundaryCondition* where = nullptr;
       for (const auto& bc : cfg.boundary_conditions)
         if (bc.kind == config::BoundaryCondition::Kind::Velocity ||
             bc.kind == config::BoundaryCondition::Kind::Displacement)
           where = &bc;
-      throw InputError(where ? where->loc : cfg.blocks[m.block[dof.node]].loc,
+      throw InputError(where ? where->loc : cfg.blocks[rb].loc,
                        fmt::format("a prescribed velocity or displacement acts on rigid block "
                                    "'{}': rigid blocks move only by the forces on them",
-                                   m.blocks[m.block[dof.node]].name));
+                                   m.blocks[rb].name));
     }
+  }
   if (!rigid.empty()) {
     prob.rigid = std::make_unique<rigid::RigidBodies>(rigid);
     try {
@@ -462,7 +497,7 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   }
   clouds.clear();
 
-  // 3. Families.
+  // 3. Families (distributed runs: this rank's nodes, its ghosts and the exchange plan).
   {
     // With overlap partial volumes, cells that reach into the horizon are bonded too.
     std::vector<double> horizon(total);
@@ -472,17 +507,22 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
                 b.horizon + (disc.partial_volume == config::Discretization::PartialVolume::Overlap
                                  ? cell_radius(b.spacing, disc.dimension) * (1 - 1e-12)
                                  : 0.0));
-    m.families = neighbor::find_families(m.x, horizon);
+    if (par::distributed())
+      distribute(m, horizon, prob->halo);
+    else
+      m.families = neighbor::find_families(m.x, horizon);
   }
+  const std::size_t nloc = m.num_local();
   for (const auto& in : cfg.interfaces)
     if (in.kind == config::Interface::Kind::Unbonded)
       drop_bonds_between(m, block_index(cfg, in.a), block_index(cfg, in.b));
   m.intact.assign(m.num_bonds(), kBondIntact);
-  m.u.assign(3 * total, 0.0);
-  m.v.assign(3 * total, 0.0);
-  m.f.assign(3 * total, 0.0);
-  m.strain_energy_density.assign(total, 0.0);
-  m.dissipated.assign(total, 0.0);
+  total = m.num_nodes;  // owned nodes from here on
+  m.u.assign(3 * nloc, 0.0);
+  m.v.assign(3 * nloc, 0.0);
+  m.f.assign(3 * nloc, 0.0);
+  m.strain_energy_density.assign(nloc, 0.0);
+  m.dissipated.assign(nloc, 0.0);
 
   // 4. Materials and bond pairs (mixing rule across blocks: mean micromodulus, weaker s0).
   for (std::size_t b = 0; b < cfg.blocks.size(); ++b)
@@ -517,14 +557,29 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
     prob->pairs.s0[a * nb + b] = prob->pairs.s0[b * nb + a] = s0;
   }
 
+  // What distributed runs do not do yet (every rank sees the same deck, so every rank throws).
+  if (par::distributed()) {
+    for (std::size_t b = 0; b < cfg.blocks.size(); ++b) {
+      const auto& fail = cfg.material(cfg.blocks[b].material).failure;
+      if (fail.alpha > 0 || fail.force_on_breaking_step)
+        throw InputError(cfg.blocks[b].loc,
+                         "failure.alpha and failure.force_on_breaking_step (Silling-Askari) run "
+                         "on one process only: run this deck without mpirun");
+    }
+    if (cfg.solver.type == "quasi_static" && cfg.solver.method == "newton")
+      throw InputError(cfg.solver.loc,
+                       "solver.method: newton runs on one process only: use relaxation with "
+                       "mpirun, or run without mpirun");
+  }
+
   // 5. Bond weights (influence function, partial volumes, surface correction), pre-cracks,
   //    weighted volumes.
   compute_bond_scales(m, prob->materials, disc);
-  if (disc.surface_correction) apply_surface_correction(m, prob->materials, cfg);
+  if (disc.surface_correction) apply_surface_correction(m, prob->materials, cfg, prob->halo);
   std::vector<CrackPlane> planes;
   for (const auto& p : cfg.precracks) planes.push_back({p.corner, p.edge1, p.edge2});
   m.precracked_bonds = cut_bonds(m, planes);
-  compute_weighted_volumes(m, prob->materials, prob->pairs, context);
+  compute_weighted_volumes(m, prob->materials, prob->pairs, prob->halo, context);
 
   // 6. Node sets.
   for (const auto& ns : cfg.node_sets) {
@@ -532,8 +587,11 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
     double tol = std::numeric_limits<double>::infinity();
     for (const auto& name : ns.blocks) blocks.push_back(block_index(cfg, name));
     for (const auto& b : m.blocks) tol = std::min(tol, 1e-6 * b.spacing);
-    NodeSetData data{ns.name, select_nodes(m, blocks, ns.region.get(), tol)};
-    if (data.nodes.empty())
+    NodeSetData data;
+    data.name = ns.name;
+    data.nodes = select_nodes(m, blocks, ns.region.get(), tol);
+    data.global_size = par::sum(std::uint64_t{data.nodes.size()});
+    if (data.global_size == 0)
       throw InputError(ns.loc, fmt::format("node set '{}' selects no node{}", ns.name,
                                            ns.region ? " (its region holds no node of its "
                                                        "blocks)"
@@ -544,17 +602,18 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   // No-fail regions: every bond with an end in one of these sets never breaks (pre-cracks
   // still cut it).
   if (!cfg.no_fail.empty()) {
-    std::vector<std::uint8_t> keep(total, 0);
+    std::vector<double> keep(nloc, 0.0);  // as doubles: the ghosts' come by the exchange
     for (const auto& name : cfg.no_fail)
       for (const auto& ns : prob->node_sets)
         if (ns.name == name)
           for (std::uint32_t i : ns.nodes) keep[i] = 1;
+    prob->halo.exchange(keep, 1);
     const auto& off = m.families.offset;
     const auto& nbr = m.families.neighbor;
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < total; ++i)
       for (std::uint64_t k = off[i]; k < off[i + 1]; ++k)
-        if (m.intact[k] && (keep[i] || keep[nbr[k]])) m.intact[k] = kBondNoFail;
+        if (m.intact[k] && (keep[i] != 0 || keep[nbr[k]] != 0)) m.intact[k] = kBondNoFail;
   }
 
   // 7. Initial conditions, in deck order.
@@ -603,7 +662,7 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   build_contact(*prob, cfg);
 
   // 9. Time step and step count.
-  prob->stable_time_step = stable_time_step(m, prob->pairs);
+  prob->stable_time_step = par::min(stable_time_step(m, prob->pairs));
   const auto& s = cfg.solver;
   if (!std::isfinite(prob->stable_time_step))
     throw InputError(s.loc,
@@ -639,6 +698,14 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   std::size_t lonely = 0;
   for (std::size_t i = 0; i < total; ++i)
     lonely += m.families.offset[i + 1] == m.families.offset[i] ? 1 : 0;
+  lonely = par::sum(std::uint64_t{lonely});
+  {
+    const auto g =
+        par::sum(std::vector<std::uint64_t>{m.num_nodes, m.num_bonds(), m.precracked_bonds});
+    prob->global_nodes = g[0];
+    prob->global_bonds = g[1];
+    prob->global_precracked_bonds = g[2];
+  }
   if (lonely)
     prob->warnings.push_back(
         fmt::format("{} node(s) have no bond and will not move unless "

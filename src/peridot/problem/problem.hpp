@@ -11,6 +11,7 @@
 #include "peridot/loading/loads.hpp"
 #include "peridot/material/material.hpp"
 #include "peridot/model/model.hpp"
+#include "peridot/parallel/decomposition.hpp"
 #include "peridot/rigid/rigid.hpp"
 
 namespace peridot {
@@ -28,6 +29,12 @@ struct Problem {
   // Contact and rigid surfaces (null when the deck has none); rigid blocks (null when none).
   std::unique_ptr<contact::Contact> contact;
   std::unique_ptr<rigid::RigidBodies> rigid;
+  // Distributed runs: the ghost exchange (empty on one process). compute_forces exchanges the
+  // displacements, velocities and temperatures before the force pass and the state between
+  // passes; setup exchanges the fixed per-node data (weighted volumes).
+  par::Halo halo;
+  // Global figures, summed over the ranks (the model's own counts are this rank's).
+  std::size_t global_nodes = 0, global_bonds = 0, global_precracked_bonds = 0;
 
   // Internal force density of every node (materials), plus body forces at time t when given
   // a body-force array b (added into m.f), plus contact and surface forces. Rigid blocks take no

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "peridot/core/reduce.hpp"
+#include "peridot/parallel/comm.hpp"
 
 namespace peridot::rigid {
 
@@ -73,17 +74,23 @@ void RigidBodies::set_nodes(Model& m, const Body& b, bool positions) const {
 
 void RigidBodies::sum_forces(const Model& m, Body& b) const {
   const BlockInfo& blk = m.blocks[b.block];
-  Vec3 F, T;
+  // Force and torque over the block's nodes on every rank (reproducible sums).
+  std::vector<double> terms(6 * blk.size());
   for (std::size_t i = blk.begin; i < blk.end; ++i) {
     const Vec3 f{m.f[3 * i] * m.volume[i], m.f[3 * i + 1] * m.volume[i],
                  m.f[3 * i + 2] * m.volume[i]};
     const Vec3 r{m.x[3 * i] + m.u[3 * i] - b.com.x, m.x[3 * i + 1] + m.u[3 * i + 1] - b.com.y,
                  m.x[3 * i + 2] + m.u[3 * i + 2] - b.com.z};
-    F = F + f;
-    T = T + cross(r, f);
+    const Vec3 t = cross(r, f);
+    double* out = &terms[6 * (i - blk.begin)];
+    for (int c = 0; c < 3; ++c) {
+      out[c] = f[c];
+      out[3 + c] = t[c];
+    }
   }
-  b.force = F;
-  b.torque = T;
+  const auto sums = par::reproducible_sums(terms.data(), blk.size(), 6);
+  b.force = Vec3{sums[0], sums[1], sums[2]};
+  b.torque = Vec3{sums[3], sums[4], sums[5]};
 }
 
 void RigidBodies::initialize(Model& m) {
@@ -92,19 +99,25 @@ void RigidBodies::initialize(Model& m) {
     const BlockInfo& blk = m.blocks[bi];
     Body b;
     b.block = bi;
-    Vec3 mc, mv;
+    // Mass, centre of mass and momentum over the block's nodes on every rank.
+    const std::size_t n = blk.size();
+    std::vector<double> terms(7 * n);
     for (std::size_t i = blk.begin; i < blk.end; ++i) {
       const double mass = m.density[i] * m.volume[i];
-      b.mass += mass;
+      double* out = &terms[7 * (i - blk.begin)];
+      out[0] = mass;
       for (int c = 0; c < 3; ++c) {
-        mc[c] += mass * (m.x[3 * i + c] + m.u[3 * i + c]);
-        mv[c] += mass * m.v[3 * i + c];
+        out[1 + c] = mass * (m.x[3 * i + c] + m.u[3 * i + c]);
+        out[4 + c] = mass * m.v[3 * i + c];
       }
     }
-    b.com = (1.0 / b.mass) * mc;
-    b.velocity = (1.0 / b.mass) * mv;
-    Mat I{};
-    b.offset.resize(3 * blk.size());
+    const auto first = par::reproducible_sums(terms.data(), n, 7);
+    b.mass = first[0];
+    b.com = (1.0 / b.mass) * Vec3{first[1], first[2], first[3]};
+    b.velocity = (1.0 / b.mass) * Vec3{first[4], first[5], first[6]};
+    // Inertia about the centre of mass and angular momentum.
+    terms.assign(12 * n, 0.0);
+    b.offset.resize(3 * n);
     for (std::size_t i = blk.begin; i < blk.end; ++i) {
       const double mass = m.density[i] * m.volume[i];
       const Vec3 r{m.x[3 * i] + m.u[3 * i] - b.com.x, m.x[3 * i + 1] + m.u[3 * i + 1] - b.com.y,
@@ -112,11 +125,18 @@ void RigidBodies::initialize(Model& m) {
       const std::size_t k = i - blk.begin;
       for (int c = 0; c < 3; ++c) b.offset[3 * k + c] = r[c];
       const double r2 = dot(r, r);
+      double* out = &terms[12 * k];
       for (int p = 0; p < 3; ++p)
-        for (int q = 0; q < 3; ++q) I[3 * p + q] += mass * ((p == q ? r2 : 0.0) - r[p] * r[q]);
+        for (int q = 0; q < 3; ++q) out[3 * p + q] = mass * ((p == q ? r2 : 0.0) - r[p] * r[q]);
       const Vec3 v{m.v[3 * i], m.v[3 * i + 1], m.v[3 * i + 2]};
-      b.angular_momentum = b.angular_momentum + mass * cross(r, v - b.velocity);
+      const Vec3 l = mass * cross(r, v - b.velocity);
+      for (int c = 0; c < 3; ++c) out[9 + c] = l[c];
     }
+    const auto second = par::reproducible_sums(terms.data(), n, 12);
+    Mat I{};
+    for (int q = 0; q < 9; ++q)
+      I[static_cast<std::size_t>(q)] = second[static_cast<std::size_t>(q)];
+    b.angular_momentum = Vec3{second[9], second[10], second[11]};
     b.inertia_inv = inverse(I);
     set_nodes(m, b, true);
     bodies_.push_back(std::move(b));

@@ -8,6 +8,7 @@
 #include "peridot/core/timer.hpp"
 #include "peridot/output/history.hpp"
 #include "peridot/output/vtu.hpp"
+#include "peridot/parallel/comm.hpp"
 #include "peridot/run/frame.hpp"
 #include "peridot/run/simulation.hpp"
 #include "peridot/solver/explicit.hpp"
@@ -62,7 +63,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
       for (const char* c : {"x", "y", "z"}) cols.push_back(fmt::format("{}_{}_{}", ns.name, q, c));
   output::HistoryWriter history(dir / "history.csv", cols);
   FrameWriter frames(m, dir, false);
-  const std::size_t broken_at_start = m.precracked_bonds;
+  const std::size_t broken_at_start = prob.global_precracked_bonds;
 
   auto write_frame = [&](long s) { frames.write(s, solver.time()); };
 
@@ -79,16 +80,20 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
                                static_cast<double>(rep.break_passes)};
     const std::vector<double>& R = solver.reaction();
     for (const auto& ns : prob.node_sets) {
-      double fsum[3] = {0, 0, 0}, usum[3] = {0, 0, 0}, rsum[3] = {0, 0, 0};
-      for (std::uint32_t i : ns.nodes)
+      // Force, mean displacement and reaction over the set's nodes on every rank.
+      std::vector<double> terms(9 * ns.nodes.size(), 0.0);
+      for (std::size_t k = 0; k < ns.nodes.size(); ++k)
         for (int c = 0; c < 3; ++c) {
-          fsum[c] += m.f[3 * i + c] * m.volume[i];
-          usum[c] += m.u[3 * i + c];
-          if (dof_of[3 * i + c] >= 0) rsum[c] += R[static_cast<std::size_t>(dof_of[3 * i + c])];
+          const std::size_t i = ns.nodes[k];
+          terms[9 * k + c] = m.f[3 * i + c] * m.volume[i];
+          terms[9 * k + 3 + c] = m.u[3 * i + c];
+          if (dof_of[3 * i + c] >= 0)
+            terms[9 * k + 6 + c] = R[static_cast<std::size_t>(dof_of[3 * i + c])];
         }
-      for (int c = 0; c < 3; ++c) row.push_back(fsum[c]);
-      for (int c = 0; c < 3; ++c) row.push_back(usum[c] / static_cast<double>(ns.nodes.size()));
-      for (int c = 0; c < 3; ++c) row.push_back(rsum[c]);
+      const auto sums = par::reproducible_sums(terms.data(), ns.nodes.size(), 9);
+      for (int c = 0; c < 3; ++c) row.push_back(sums[c]);
+      for (int c = 0; c < 3; ++c) row.push_back(sums[3 + c] / static_cast<double>(ns.global_size));
+      for (int c = 0; c < 3; ++c) row.push_back(sums[6 + c]);
     }
     history.row(row);
   };
@@ -146,7 +151,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     const bool milestone = s >= next_milestone || s == steps;
     if (milestone) next_milestone += std::max(1L, steps / 10);
     msg.progress(describe(s, rep) + fmt::format("  wall {:.1f} s", loop.seconds()), milestone);
-    if (g_stop_requested.load() && !stopped) {
+    if (par::any(g_stop_requested.load()) && !stopped) {
       interrupted = s != steps;
       if (interrupted) {
         if (!fields_due) write_frame(s);
@@ -155,7 +160,9 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
       break;
     }
   }
-  const double loop_seconds = loop.seconds();
+  const double loop_seconds = par::max(loop.seconds());
+  const std::size_t broken_now = count_broken(m) - broken_at_start;
+  const double peak = par::max(static_cast<double>(peak_memory_bytes()));
   msg.line(fmt::format("{} {} load steps in {:.1f} s ({} solver iterations{})",
                        interrupted ? "interrupted after"
                        : stopped   ? "stopped after"
@@ -174,10 +181,10 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
   j["deck"] = cfg.file;
   j["solver"] = "quasi_static";
   j["method"] = sc.method;
-  j["nodes"] = m.num_nodes;
-  j["bonds"] = m.num_bonds();
-  j["precracked_bonds"] = m.precracked_bonds;
-  j["broken_bonds"] = count_broken(m) - broken_at_start;
+  j["nodes"] = prob.global_nodes;
+  j["bonds"] = prob.global_bonds;
+  j["precracked_bonds"] = prob.global_precracked_bonds;
+  j["broken_bonds"] = broken_now;
   j["steps"] = done;
   j["final_time"] = solver.time();
   j["solver_iterations"] = total_iterations;
@@ -186,9 +193,10 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
   j["setup_seconds"] = setup_seconds;
   j["loop_seconds"] = loop_seconds;
   j["wall_seconds"] = setup_seconds + wall.seconds();
-  j["peak_memory_bytes"] = peak_memory_bytes();
+  j["peak_memory_bytes"] = peak;  // the largest rank's
   j["threads"] = omp_get_max_threads();
-  output::write_atomically(dir / "run.json", j.dump(2) + "\n");
+  j["ranks"] = par::size();
+  if (par::is_root()) output::write_atomically(dir / "run.json", j.dump(2) + "\n");
   return interrupted ? 130 : stopped ? 3 : 0;
 }
 

@@ -11,6 +11,8 @@
 #include "peridot/core/timer.hpp"
 #include "peridot/output/history.hpp"
 #include "peridot/output/vtu.hpp"
+#include "peridot/parallel/comm.hpp"
+#include "peridot/problem/distribute.hpp"
 #include "peridot/run/frame.hpp"
 #include "peridot/run/quasi_static_run.hpp"
 #include "peridot/solver/explicit.hpp"
@@ -24,12 +26,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Messages go to stderr and to the log file.
+// Messages go to stderr and to the log file (rank 0's only in a distributed run).
 class Reporter {
  public:
   explicit Reporter(bool quiet, std::FILE* stream = stderr)
-      : quiet_(quiet), stream_(stream), tty_(isatty(fileno(stream)) != 0) {}
+      : quiet_(quiet || !par::is_root()), stream_(stream), tty_(isatty(fileno(stream)) != 0) {}
   void open_log(const fs::path& p) {
+    if (!par::is_root()) return;
     log_.open(p, std::ios::trunc);
     log_ << pending_;
     pending_.clear();
@@ -87,18 +90,33 @@ std::string human_seconds(double s) {
 void describe_model(Reporter& rep, const config::Config& cfg, const Problem& p) {
   const Model& m = p.model;
   rep.line(fmt::format("deck: {}", cfg.file));
-  for (const auto& b : m.blocks)
+  // Sizes over every rank (collectives: every rank describes).
+  std::vector<std::uint64_t> sizes;
+  for (const auto& b : m.blocks) sizes.push_back(b.size());
+  sizes.push_back(m.memory_bytes());
+  sizes = par::sum(std::move(sizes));
+  for (std::size_t k = 0; k < m.blocks.size(); ++k) {
+    const BlockInfo& b = m.blocks[k];
     rep.line(
         fmt::format("  block {}: {} nodes, material {} ({}), spacing {:.4g} m, horizon "
                     "{:.4g} m",
-                    b.name, b.size(), cfg.blocks[b.material].material,
+                    b.name, sizes[k], cfg.blocks[b.material].material,
                     p.materials[b.material]->model_name(), b.spacing, b.horizon));
-  const double per_node = m.num_nodes ? static_cast<double>(m.num_bonds()) / m.num_nodes : 0.0;
+  }
+  const double per_node =
+      p.global_nodes ? static_cast<double>(p.global_bonds) / static_cast<double>(p.global_nodes)
+                     : 0.0;
   rep.line(fmt::format("  nodes {}, bonds {} (directed; {:.1f} per node), pre-cracked bonds {}",
-                       m.num_nodes, m.num_bonds(), per_node, m.precracked_bonds));
+                       p.global_nodes, p.global_bonds, per_node, p.global_precracked_bonds));
+  if (par::distributed()) {
+    const double ghosts = static_cast<double>(par::sum(std::uint64_t{m.num_ghosts}));
+    rep.line(fmt::format("  ranks {}: {:.1f} ghosts per owned node on average", par::size(),
+                         ghosts / static_cast<double>(std::max<std::size_t>(1, p.global_nodes))));
+  }
   for (const auto& ns : p.node_sets)
-    rep.line(fmt::format("  node set {}: {} nodes", ns.name, ns.nodes.size()));
-  rep.line(fmt::format("  memory (model arrays): {}", human_bytes(double(m.memory_bytes()))));
+    rep.line(fmt::format("  node set {}: {} nodes", ns.name, ns.global_size));
+  rep.line(fmt::format("  memory (model arrays{}): {}", par::distributed() ? ", all ranks" : "",
+                       human_bytes(double(sizes.back()))));
   if (cfg.solver.type == "quasi_static")
     rep.line(fmt::format("  quasi-static ({}): {} load steps, load parameter t to {:.6g}",
                          cfg.solver.method, p.steps, *cfg.solver.final_time));
@@ -148,6 +166,15 @@ void append_motion_values(std::vector<double>& row, const Problem& p) {
     }
 }
 
+// Our own files from an earlier run in dir.
+void clean_output(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir / "fields")) {
+    const auto ext = e.path().extension();
+    if (ext == ".vtu" || ext == ".pvtu" || ext == ".tmp") fs::remove(e.path());
+  }
+  for (const char* f : {"fields.pvd", "history.csv", "run.json", "log.txt"}) fs::remove(dir / f);
+}
+
 }  // namespace
 
 int check_deck(const std::string& deck_path, const RunOptions& opts) {
@@ -156,6 +183,25 @@ int check_deck(const std::string& deck_path, const RunOptions& opts) {
   const auto prob = build_problem(cfg);
   Reporter rep(false, stdout);  // the report is the command's output
   describe_model(rep, cfg, *prob);
+  if (!opts.partitions.empty()) {
+    if (par::distributed())
+      throw std::runtime_error(
+          "--partition describes decompositions from a one-process run: "
+          "run peridot check without mpirun");
+    // Per exchange: u and v (6 doubles per ghost) before the force pass; state-based models add
+    // the dilatation and the kernel's state row (5) between the passes.
+    const double per_ghost = prob->model.dilatation.empty() ? 48.0 : 88.0;
+    rep.line("decompositions (recursive coordinate bisection by bonds):");
+    rep.line(
+        "  ranks  ghosts/node  max ghosts/rank  max bonds/share  max neighbour ranks  "
+        "MB exchanged/step (all ranks)");
+    for (int parts : opts.partitions) {
+      const PartitionStats st = partition_stats(prob->model, parts);
+      rep.line(fmt::format("  {:5}  {:11.3f}  {:15}  {:15.3f}  {:19}  {:.3f}", parts,
+                           st.ghost_fraction, st.max_ghosts, st.max_bond_share, st.max_neighbours,
+                           static_cast<double>(st.ghosts) * per_ghost / 1e6));
+    }
+  }
   rep.line("deck OK");
   return 0;
 }
@@ -168,20 +214,29 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
   const config::Config cfg = config::load_deck(deck_path);
   auto prob = build_problem(cfg);
   Model& m = prob->model;
-  rep.line(fmt::format("peridot {} ({} thread{})", kVersion, threads, threads == 1 ? "" : "s"));
+  if (par::distributed())
+    rep.line(fmt::format("peridot {} ({} ranks, {} thread{} each)", kVersion, par::size(), threads,
+                         threads == 1 ? "" : "s"));
+  else
+    rep.line(fmt::format("peridot {} ({} thread{})", kVersion, threads, threads == 1 ? "" : "s"));
   describe_model(rep, cfg, *prob);
 
   // Output folder: our own files from an earlier run are removed first.
   const fs::path dir =
       opts.output_dir ? fs::path(*opts.output_dir) : fs::path(cfg.output.directory);
-  std::error_code ec;
-  fs::create_directories(dir / "fields", ec);
-  if (ec || !fs::is_directory(dir))
-    throw std::runtime_error(
-        fmt::format("cannot create output folder '{}': {}", dir.string(), ec.message()));
-  for (const auto& e : fs::directory_iterator(dir / "fields"))
-    if (e.path().extension() == ".vtu" || e.path().extension() == ".tmp") fs::remove(e.path());
-  for (const char* f : {"fields.pvd", "history.csv", "run.json", "log.txt"}) fs::remove(dir / f);
+  // Rank 0 prepares the folder; the others wait for it (and learn whether it failed).
+  std::string folder_error;
+  if (par::is_root()) {
+    std::error_code ec;
+    fs::create_directories(dir / "fields", ec);
+    if (ec || !fs::is_directory(dir))
+      folder_error =
+          fmt::format("cannot create output folder '{}': {}", dir.string(), ec.message());
+  }
+  par::broadcast(folder_error);
+  if (!folder_error.empty()) throw std::runtime_error(folder_error);
+  if (par::is_root()) clean_output(dir);
+  par::barrier();
   rep.open_log(dir / "log.txt");
   rep.line(fmt::format("output: {}", dir.string()));
   if (cfg.solver.type == "quasi_static") {
@@ -219,7 +274,7 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
   const long steps = prob->steps;
   const long fields_every = cfg.output.fields_every, history_every = cfg.output.history_every;
   auto due = [&](long s) { return s == steps || s % fields_every == 0 || s % history_every == 0; };
-  const std::size_t broken_at_start = m.precracked_bonds;
+  const std::size_t broken_at_start = prob->global_precracked_bonds;
   const std::vector<std::size_t> block_broken_at_start = count_broken_per_block(m);
 
   auto write_frame = [&](long s) { frames.write(s, solver.time()); };
@@ -241,14 +296,17 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
       for (std::size_t b = 0; b < per_block.size(); ++b)
         row.push_back(static_cast<double>(per_block[b] - block_broken_at_start[b]));
     for (const auto& ns : prob->node_sets) {
-      double fsum[3] = {0, 0, 0}, usum[3] = {0, 0, 0};
-      for (std::uint32_t i : ns.nodes)
+      // Force and mean displacement over the set's nodes on every rank (reproducible sums).
+      std::vector<double> terms(6 * ns.nodes.size());
+      for (std::size_t k = 0; k < ns.nodes.size(); ++k)
         for (int c = 0; c < 3; ++c) {
-          fsum[c] += m.f[3 * i + c] * m.volume[i];
-          usum[c] += m.u[3 * i + c];
+          const std::size_t i = ns.nodes[k];
+          terms[6 * k + c] = m.f[3 * i + c] * m.volume[i];
+          terms[6 * k + 3 + c] = m.u[3 * i + c];
         }
-      for (int c = 0; c < 3; ++c) row.push_back(fsum[c]);
-      for (int c = 0; c < 3; ++c) row.push_back(usum[c] / static_cast<double>(ns.nodes.size()));
+      const auto sums = par::reproducible_sums(terms.data(), ns.nodes.size(), 6);
+      for (int c = 0; c < 3; ++c) row.push_back(sums[c]);
+      for (int c = 0; c < 3; ++c) row.push_back(sums[3 + c] / static_cast<double>(ns.global_size));
     }
     append_motion_values(row, *prob);
     history.row(row);
@@ -272,7 +330,16 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
     const double t = loop.seconds();
     const bool milestone = s >= next_milestone || s == steps;
     if (milestone) next_milestone += std::max(1L, steps / 10);
-    if (milestone || t - last_print > 0.25) {
+    bool print = milestone || t - last_print > 0.25;
+    bool stop = g_stop_requested.load();
+    if (par::distributed()) {
+      // Every rank takes rank 0's clock and stops at the same step when any rank is asked to.
+      const auto flags =
+          par::sum(std::vector<std::uint64_t>{stop ? 1u : 0u, par::is_root() && print ? 1u : 0u});
+      stop = flags[0] > 0;
+      print = milestone || flags[1] > 0;
+    }
+    if (print) {
       last_print = t;
       const double eta = t / static_cast<double>(s) * static_cast<double>(steps - s);
       rep.progress(fmt::format("step {}/{}  t = {:.4e} s  wall {}  eta {}  broken bonds {}", s,
@@ -280,7 +347,7 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
                                count_broken(m) - broken_at_start),
                    milestone);
     }
-    if (g_stop_requested.load()) {
+    if (stop) {
       interrupted = s != steps;
       if (interrupted) {
         // Leave the state where the run stopped: a frame and a history row for this step,
@@ -292,23 +359,29 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
       break;
     }
   }
-  const double loop_seconds = loop.seconds();
+  const double loop_seconds = par::max(loop.seconds());
   rep.end_progress();
-  const double rate = loop_seconds > 0 ? static_cast<double>(m.num_bonds()) *
+  const double rate = loop_seconds > 0 ? static_cast<double>(prob->global_bonds) *
                                              static_cast<double>(done) / loop_seconds
                                        : 0.0;
+  const int workers = threads * par::size();
   rep.line(fmt::format("{} {} steps in {} ({:.3g} bond updates/s, {:.3g} per thread)",
                        interrupted ? "interrupted after" : "done:", done,
-                       human_seconds(loop_seconds), rate, rate / threads));
+                       human_seconds(loop_seconds), rate, rate / workers));
+  const std::size_t broken_now = count_broken(m) - broken_at_start;
+  const double peak = static_cast<double>(peak_memory_bytes());
+  const double peak_max = par::max(peak);
+  const auto peak_sum = par::sum(static_cast<std::uint64_t>(peak));
+  const std::size_t ghosts = par::sum(std::uint64_t{m.num_ghosts});
 
   nlohmann::ordered_json j;
   j["status"] = interrupted ? "interrupted" : "complete";
   j["version"] = kVersion;
   j["deck"] = cfg.file;
-  j["nodes"] = m.num_nodes;
-  j["bonds"] = m.num_bonds();
-  j["precracked_bonds"] = m.precracked_bonds;
-  j["broken_bonds"] = count_broken(m) - broken_at_start;
+  j["nodes"] = prob->global_nodes;
+  j["bonds"] = prob->global_bonds;
+  j["precracked_bonds"] = prob->global_precracked_bonds;
+  j["broken_bonds"] = broken_now;
   j["stable_time_step"] = prob->stable_time_step;
   j["time_step"] = prob->time_step;
   j["steps"] = done;
@@ -317,8 +390,13 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
   j["loop_seconds"] = loop_seconds;
   j["wall_seconds"] = wall.seconds();
   j["bond_updates_per_second"] = rate;
-  j["peak_memory_bytes"] = peak_memory_bytes();
-  j["threads"] = threads;
+  j["peak_memory_bytes"] = peak_max;  // the largest rank's
+  j["threads"] = threads;             // per rank
+  j["ranks"] = par::size();
+  if (par::distributed()) {
+    j["peak_memory_bytes_all_ranks"] = peak_sum;
+    j["ghost_nodes"] = ghosts;
+  }
   if (prob->contact && prob->contact->node_contact()) {
     const auto& st = prob->contact->stats();
     j["contact_searches"] = st.searches;
@@ -326,7 +404,7 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
     j["contact_force_seconds"] = st.force_seconds;
     j["contact_candidate_pairs"] = st.candidate_pairs;
   }
-  output::write_atomically(dir / "run.json", j.dump(2) + "\n");
+  if (par::is_root()) output::write_atomically(dir / "run.json", j.dump(2) + "\n");
 
   rep.log() << "\n# resolved deck (every default filled in)\n" << cfg.resolved_yaml << "\n";
   return interrupted ? 130 : 0;

@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "peridot/config/config.hpp"
 #include "peridot/problem/problem.hpp"
@@ -15,6 +16,8 @@ struct RunOptions {
   std::optional<std::string> output_dir;  // overrides the deck's output.directory
   int threads = 0;                        // 0: OpenMP's default
   bool quiet = false;
+  // peridot check: decompositions to describe (ghosts, exchange per step), without running them.
+  std::vector<int> partitions;
 };
 
 // Prints the model's size and what the run would do (peridot check). Returns 0.

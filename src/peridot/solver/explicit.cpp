@@ -44,6 +44,7 @@ void ExplicitSolver::initialize(bool energy) {
   time_ = 0;
   step_ = 0;
   external_work_ = 0;
+  dof_work_.assign(loads_.dofs.size(), 0.0);
   for (std::size_t k = 0; k < loads_.dofs.size(); ++k) {
     const auto& dof = loads_.dofs[k];
     const std::size_t d = 3 * dof.node + dof.component;
@@ -123,7 +124,6 @@ void ExplicitSolver::step(bool energy) {
 
   // Prescribed velocities at the end of the step; constraint work.
   internal_force_of_dofs(scratch_);
-  double work = 0;
   for (std::size_t k = 0; k < nd; ++k) {
     const auto& dof = loads_.dofs[k];
     const std::size_t i = dof.node, d = 3 * i + dof.component;
@@ -132,13 +132,13 @@ void ExplicitSolver::step(bool energy) {
     else
       v[d] = dof_vhalf_[k];
     const double mass = rho[i] * m_.volume[i];
-    work += 0.5 * mass * (v[d] * v[d] - dof_v_[k] * dof_v_[k]) -
-            0.5 * (dof_fint_[k] + scratch_[k]) * m_.volume[i] * (u[d] - dof_u_[k]);
+    dof_work_[k] += 0.5 * mass * (v[d] * v[d] - dof_v_[k] * dof_v_[k]) -
+                    0.5 * (dof_fint_[k] + scratch_[k]) * m_.volume[i] * (u[d] - dof_u_[k]);
   }
   if (body) {
     // Body-force work on free dofs (prescribed ones are in the constraint term above).
     const std::vector<std::uint8_t>& fixed = fixed_;
-    work += deterministic_sum(n, [&](std::size_t i) {
+    external_work_ += deterministic_sum(n, [&](std::size_t i) {
       double w = 0;
       for (int c = 0; c < 3; ++c) {
         const std::size_t d = 3 * i + c;
@@ -148,7 +148,10 @@ void ExplicitSolver::step(bool energy) {
       return w * m_.volume[i];
     });
   }
-  external_work_ += work;
+}
+
+double ExplicitSolver::external_work() const {
+  return external_work_ + par::reproducible_sum(dof_work_.data(), dof_work_.size());
 }
 
 }  // namespace peridot

@@ -37,7 +37,9 @@ class ExplicitSolver {
   double time() const { return time_; }
   long step_count() const { return step_; }
   double dt() const { return dt_; }
-  double external_work() const { return external_work_; }
+  // Over every rank (a collective): the prescribed dofs' work is kept per dof and summed here,
+  // so that it does not depend on how the dofs are split among ranks.
+  double external_work() const;
   const std::vector<double>& body_force() const { return body_; }
   // Rigid blocks: their nodes follow the bodies (set before initialize).
   void set_rigid(rigid::RigidBodies* r) { rigid_ = r; }
@@ -49,7 +51,8 @@ class ExplicitSolver {
   ForceFn forces_;
   double dt_, time_ = 0;
   long step_ = 0;
-  double external_work_ = 0;
+  double external_work_ = 0;      // body forces on free dofs (already summed over the ranks)
+  std::vector<double> dof_work_;  // per prescribed dof: cumulative constraint work
   std::vector<double> body_, body_prev_, u_prev_;
   // Per prescribed dof: state at the start of the step.
   std::vector<double> dof_u_, dof_v_, dof_fint_, dof_vhalf_, scratch_;

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "peridot/core/reduce.hpp"
+#include "peridot/parallel/comm.hpp"
 #include "peridot/solver/tangent.hpp"
 
 namespace peridot {
@@ -61,12 +62,16 @@ void QuasiStaticSolver::compute_reaction(std::vector<double>& out) const {
   }
 }
 
+double QuasiStaticSolver::reaction_norm(const std::vector<double>& r) {
+  std::vector<double> sq(r.size());
+  for (std::size_t k = 0; k < r.size(); ++k) sq[k] = r[k] * r[k];
+  return std::sqrt(par::reproducible_sum(sq.data(), sq.size()));  // over every rank
+}
+
 double QuasiStaticSolver::reference_norm() {
   std::vector<double> r;
   compute_reaction(r);
-  double s = 0;
-  for (double v : r) s += v * v;
-  return std::max({std::sqrt(s), peak_reaction_, body_norm_});
+  return std::max({reaction_norm(r), peak_reaction_, body_norm_});
 }
 
 void QuasiStaticSolver::estimate_density() {
@@ -98,7 +103,10 @@ void QuasiStaticSolver::estimate_density() {
   std::vector<double> v(3 * n, 0.0);
   for (std::size_t d = 0; d < 3 * n; ++d)
     if (!fixed_[d]) {
-      std::uint64_t h = (d + 1) * 0x9e3779b97f4a7c15ULL;
+      // Seeded by the global dof, so that every rank count starts from the same vector.
+      const std::uint64_t dg =
+          m_.global_index.empty() ? d : 3 * std::uint64_t{m_.global_index[d / 3]} + d % 3;
+      std::uint64_t h = (dg + 1) * 0x9e3779b97f4a7c15ULL;
       h ^= h >> 29;
       v[d] = static_cast<double>(h % 2001) / 1000.0 - 1.0;
     }
@@ -107,6 +115,7 @@ void QuasiStaticSolver::estimate_density() {
   for (int it = 0; it < 40; ++it) {
     double vmax = 0;
     for (double x : v) vmax = std::max(vmax, std::abs(x));
+    vmax = par::max(vmax);
     if (vmax == 0) break;
     for (double& x : v) x /= vmax;
     for (std::size_t d = 0; d < 3 * n; ++d) m_.u[d] = u0[d] + eps * v[d];
@@ -158,7 +167,7 @@ QuasiStaticSolver::Solve QuasiStaticSolver::relax_once(long max_iterations) {
       u[d] += vh[d];
     }
   for (long it = 1; it <= max_iterations; ++it) {
-    std::copy(m_.f.begin(), m_.f.end(), fprev.begin());
+    std::copy(m_.f.begin(), m_.f.begin() + static_cast<std::ptrdiff_t>(3 * n), fprev.begin());
     if (release_below > 0 && (out.residual < release_below) != released) {
       released = !released;
       hold_(!released);
@@ -413,9 +422,7 @@ LoadStepReport QuasiStaticSolver::initialize(bool energy) {
   update_body_norm();
   LoadStepReport rep = equilibrate(energy);
   u_last_ = m_.u;
-  double s = 0;
-  for (double r : reaction_) s += r * r;
-  peak_reaction_ = std::max(peak_reaction_, std::sqrt(s));
+  peak_reaction_ = std::max(peak_reaction_, reaction_norm(reaction_));
   return rep;
 }
 
@@ -445,11 +452,12 @@ LoadStepReport QuasiStaticSolver::step(bool energy) {
 
   // Work of the reactions on the prescribed dofs and of body forces on the free ones
   // (trapezoidal rule over the step).
-  double work = 0;
+  std::vector<double> dof_work(loads_.dofs.size());
   for (std::size_t k = 0; k < loads_.dofs.size(); ++k) {
     const std::size_t d = 3 * loads_.dofs[k].node + loads_.dofs[k].component;
-    work += 0.5 * (reaction_prev_[k] + reaction_[k]) * (m_.u[d] - u_prev_[d]);
+    dof_work[k] = 0.5 * (reaction_prev_[k] + reaction_[k]) * (m_.u[d] - u_prev_[d]);
   }
+  double work = par::reproducible_sum(dof_work.data(), dof_work.size());
   if (loads_.has_body_force())
     work += deterministic_sum(m_.num_nodes, [&](std::size_t i) {
       double w = 0;
@@ -460,9 +468,7 @@ LoadStepReport QuasiStaticSolver::step(bool energy) {
       return w * m_.volume[i];
     });
   external_work_ += work;
-  double s = 0;
-  for (double r : reaction_) s += r * r;
-  peak_reaction_ = std::max(peak_reaction_, std::sqrt(s));
+  peak_reaction_ = std::max(peak_reaction_, reaction_norm(reaction_));
   return rep;
 }
 

@@ -108,7 +108,9 @@ class QuasiStaticSolver {
   Solve newton();
   void forces();                 // held bonds, into m.f
   double residual_norm() const;  // ||f V|| over free dofs
-  double reference_norm();       // the force the tolerance is relative to
+  // The Euclidean norm of the reactions of every rank's prescribed dofs.
+  static double reaction_norm(const std::vector<double>& r);
+  double reference_norm();  // the force the tolerance is relative to
   void compute_reaction(std::vector<double>& out) const;
   void estimate_density();
   void update_body_norm();

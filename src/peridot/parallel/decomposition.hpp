@@ -1,0 +1,51 @@
+#pragma once
+// Domain decomposition of the reference configuration and the ghost exchange it implies.
+//
+// Every rank computes the same partition from the same global arrays (no communication): the
+// nodes are split by recursive coordinate bisection, each cut across the longest extent of its
+// box at the weighted median, the weights being the nodes' bond counts (the kernels' work).
+// The ghosts of a rank are the nodes its families reach that another rank owns; bonds never
+// change partners, so the exchange plan is built once, at setup.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace peridot::par {
+
+// Owner rank of each node: parts pieces of about equal weight. x: 3 n interleaved positions;
+// dims: 2 or 3 (the axes a cut may take). Ties are broken by node index: the result depends
+// only on the inputs.
+std::vector<int> rcb_partition(std::span<const double> x, std::span<const double> weight, int parts,
+                               int dims);
+
+// Owned values to the ranks that hold them as ghosts. A rank's local arrays hold its owned
+// nodes first, then its ghosts grouped by owner rank.
+class Halo {
+ public:
+  struct Link {
+    int rank = 0;
+    std::vector<std::uint32_t> send;           // local (owned) indices whose values that rank needs
+    std::size_t recv_begin = 0, recv_end = 0;  // local ghost range that rank fills
+  };
+  std::vector<Link> links;
+
+  bool empty() const { return links.empty(); }
+  // field: width values per local node; ghosts' entries are overwritten with their owners'.
+  void exchange(double* field, int width) const;
+  void exchange(std::vector<double>& field, int width) const { exchange(field.data(), width); }
+  // Values sent per exchange of one scalar field (ghost count of this rank).
+  std::size_t ghost_count() const;
+  std::size_t send_count() const;
+
+ private:
+  mutable std::vector<double> sendbuf_;
+};
+
+// Build the plan: owned_global (ascending global indices this rank owns) and ghost_global
+// (ghosts in local order: grouped by owner rank, ascending within) with their owners. A
+// collective: each rank tells the owners which of their nodes it needs.
+Halo build_halo(std::span<const std::uint32_t> owned_global,
+                std::span<const std::uint32_t> ghost_global, std::span<const int> ghost_owner);
+
+}  // namespace peridot::par

@@ -1,0 +1,130 @@
+#include "peridot/problem/distribute.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "peridot/neighbor/families.hpp"
+#include "peridot/parallel/comm.hpp"
+
+namespace peridot {
+
+namespace {
+template <class T>
+std::vector<T> pick(const std::vector<T>& from, const std::vector<std::uint32_t>& nodes,
+                    std::size_t width) {
+  std::vector<T> out(nodes.size() * width);
+  for (std::size_t k = 0; k < nodes.size(); ++k)
+    for (std::size_t c = 0; c < width; ++c) out[k * width + c] = from[nodes[k] * width + c];
+  return out;
+}
+}  // namespace
+
+void distribute(Model& m, std::span<const double> horizon, par::Halo& halo) {
+  const std::size_t n = m.num_nodes;
+  const int parts = par::size(), me = par::rank();
+  // Bond counts: each rank counts a slice, then all share them.
+  const std::size_t b0 = n * static_cast<std::size_t>(me) / static_cast<std::size_t>(parts);
+  const std::size_t b1 = n * static_cast<std::size_t>(me + 1) / static_cast<std::size_t>(parts);
+  const std::vector<std::uint32_t> counts =
+      par::allgatherv(neighbor::count_neighbors(m.x, horizon, b0, b1));
+  std::vector<double> weight(n);
+  for (std::size_t i = 0; i < n; ++i) weight[i] = 1.0 + counts[i];  // bonds, and the node
+  const std::vector<int> owner = par::rcb_partition(m.x, weight, parts, m.dimension);
+
+  std::vector<std::uint32_t> owned;
+  for (std::size_t i = 0; i < n; ++i)
+    if (owner[i] == me) owned.push_back(static_cast<std::uint32_t>(i));
+  neighbor::Families fam = neighbor::find_families(m.x, horizon, owned);
+
+  // Ghosts: the other ranks' nodes the families reach, grouped by owner, ascending within.
+  std::vector<std::uint32_t> ghosts;
+  {
+    std::vector<std::uint8_t> seen(n, 0);
+    for (std::uint32_t j : fam.neighbor)
+      if (owner[j] != me && !seen[j]) {
+        seen[j] = 1;
+        ghosts.push_back(j);
+      }
+  }
+  std::sort(ghosts.begin(), ghosts.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return owner[a] < owner[b] || (owner[a] == owner[b] && a < b);
+  });
+  std::vector<int> ghost_owner(ghosts.size());
+  for (std::size_t k = 0; k < ghosts.size(); ++k) ghost_owner[k] = owner[ghosts[k]];
+
+  // Local numbering: owned, then ghosts. Rows keep their ascending global order.
+  std::vector<std::uint32_t> local(n, std::numeric_limits<std::uint32_t>::max());
+  for (std::size_t k = 0; k < owned.size(); ++k) local[owned[k]] = static_cast<std::uint32_t>(k);
+  for (std::size_t k = 0; k < ghosts.size(); ++k)
+    local[ghosts[k]] = static_cast<std::uint32_t>(owned.size() + k);
+  for (auto& j : fam.neighbor) j = local[j];
+
+  std::vector<std::uint32_t> all = owned;
+  all.insert(all.end(), ghosts.begin(), ghosts.end());
+  m.x = pick(m.x, all, 3);
+  m.volume = pick(m.volume, all, 1);
+  m.density = pick(m.density, all, 1);
+  m.block = pick(m.block, all, 1);
+  m.id = pick(m.id, all, 1);
+  for (auto& b : m.blocks) {
+    b.begin = static_cast<std::size_t>(
+        std::lower_bound(owned.begin(), owned.end(), static_cast<std::uint32_t>(b.begin)) -
+        owned.begin());
+    b.end = static_cast<std::size_t>(
+        std::lower_bound(owned.begin(), owned.end(), static_cast<std::uint32_t>(b.end)) -
+        owned.begin());
+  }
+  m.num_nodes = owned.size();
+  m.num_ghosts = ghosts.size();
+  m.global_index = std::move(all);
+  m.families = std::move(fam);
+  halo = par::build_halo(owned, ghosts, ghost_owner);
+}
+
+PartitionStats partition_stats(const Model& m, int parts) {
+  const std::size_t n = m.num_nodes;
+  std::vector<double> weight(n);
+  for (std::size_t i = 0; i < n; ++i)
+    weight[i] = 1.0 + static_cast<double>(m.families.offset[i + 1] - m.families.offset[i]);
+  const std::vector<int> owner =
+      par::rcb_partition(std::span<const double>(m.x.data(), 3 * n), weight, parts, m.dimension);
+  PartitionStats st;
+  st.parts = parts;
+  st.nodes = n;
+  st.bonds = m.num_bonds();
+  // (rank, ghost) pairs, unique; bonds per rank.
+  std::vector<std::uint64_t> pairs;
+  std::vector<std::size_t> bonds(static_cast<std::size_t>(parts), 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto r = static_cast<std::uint64_t>(owner[i]);
+    bonds[r] += m.families.offset[i + 1] - m.families.offset[i];
+    for (std::uint64_t k = m.families.offset[i]; k < m.families.offset[i + 1]; ++k) {
+      const std::uint32_t j = m.families.neighbor[k];
+      if (owner[j] != owner[i]) pairs.push_back(r << 32 | j);
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  st.ghosts = pairs.size();
+  std::vector<std::size_t> ghosts(static_cast<std::size_t>(parts), 0);
+  std::vector<std::vector<int>> links(static_cast<std::size_t>(parts));
+  for (std::uint64_t q : pairs) {
+    const std::size_t r = q >> 32;
+    ++ghosts[r];
+    links[r].push_back(owner[q & 0xffffffffu]);
+  }
+  for (std::size_t r = 0; r < static_cast<std::size_t>(parts); ++r) {
+    st.max_ghosts = std::max(st.max_ghosts, ghosts[r]);
+    auto& l = links[r];
+    std::sort(l.begin(), l.end());
+    l.erase(std::unique(l.begin(), l.end()), l.end());
+    st.max_neighbours = std::max(st.max_neighbours, l.size());
+    if (st.bonds)
+      st.max_bond_share = std::max(
+          st.max_bond_share, static_cast<double>(bonds[r]) * parts / static_cast<double>(st.bonds));
+  }
+  st.ghost_fraction = n ? static_cast<double>(st.ghosts) / static_cast<double>(n) : 0.0;
+  return st;
+}
+
+}  // namespace peridot

@@ -1,0 +1,161 @@
+// Distributed runs, in process: run under mpirun with any number of ranks (tests/CMakeLists.txt
+// runs 1 to 4). The ghosts are exactly the nodes the families reach, the exchange delivers their
+// owners' values, every family lists the same bonds in the same order as one process would,
+// and the reproducible sums do not depend on how the terms are split.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "peridot/config/config.hpp"
+#include "peridot/core/reduce.hpp"
+#include "peridot/parallel/comm.hpp"
+#include "peridot/problem/problem.hpp"
+
+namespace peridot {
+namespace {
+
+const char* kDeck =
+    R"(discretization: {spacing: 1.0e-3, horizon_factor: 3.015, jitter: 0.2, seed: 3}
+blocks:
+  - {name: plate, material: m, shape: {box: {min: [0, 0, 0], max: [0.012, 0.009, 0.003]}}}
+  - {name: disk, material: m, spacing: 0.7e-3,
+     shape: {cylinder: {base: [0.006, 0.0045, 0.003], axis: [0, 0, 1], radius: 0.003, length: 0.003}}}
+materials:
+  m: {model: lps, density: 2000, youngs_modulus: 1.0e9, poissons_ratio: 0.25}
+precracks:
+  - {rectangle: {corner: [0, 0.0045, -1], edge1: [0.005, 0, 0], edge2: [0, 0, 3]}}
+solver: {steps: 1, time_step: 1.0e-8}
+)";
+
+struct Global {
+  std::vector<double> x;   // 3 n, by global index
+  std::vector<double> h;   // horizon, by global index
+  std::vector<int> owner;  // by global index
+  std::vector<std::uint8_t> block;
+};
+
+// Every rank's owned nodes, gathered by global index.
+Global gather(const Model& m) {
+  std::vector<double> mine;
+  for (std::size_t i = 0; i < m.num_nodes; ++i) {
+    const std::uint32_t g =
+        m.global_index.empty() ? static_cast<std::uint32_t>(i) : m.global_index[i];
+    mine.insert(mine.end(), {static_cast<double>(g), m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2],
+                             m.blocks[m.block[i]].horizon, static_cast<double>(par::rank()),
+                             static_cast<double>(m.block[i])});
+  }
+  const std::vector<double> all = par::allgatherv(mine);
+  const std::size_t n = all.size() / 7;
+  Global G;
+  G.x.resize(3 * n);
+  G.h.resize(n);
+  G.owner.resize(n);
+  G.block.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto g = static_cast<std::size_t>(all[7 * k]);
+    for (int c = 0; c < 3; ++c) G.x[3 * g + c] = all[7 * k + 1 + c];
+    G.h[g] = all[7 * k + 4];
+    G.owner[g] = static_cast<int>(all[7 * k + 5]);
+    G.block[g] = static_cast<std::uint8_t>(all[7 * k + 6]);
+  }
+  return G;
+}
+
+TEST(Mpi, GhostsAreExactlyWhatTheFamiliesReachAndTheExchangeFillsThem) {
+  const config::Config cfg = config::parse_deck(kDeck, "mpi.yaml", ".");
+  const auto prob = build_problem(cfg);
+  const Model& m = prob->model;
+  const Global G = gather(m);
+  const std::size_t n = G.h.size();
+  ASSERT_EQ(n, prob->global_nodes);
+  auto gid = [&](std::size_t local) {
+    return m.global_index.empty() ? static_cast<std::uint32_t>(local) : m.global_index[local];
+  };
+  // Brute force: every node within max(delta_i, delta_j), by global index, ascending.
+  std::set<std::uint32_t> ghosts_needed;
+  for (std::size_t i = 0; i < m.num_nodes; ++i) {
+    const std::uint32_t gi = gid(i);
+    std::vector<std::uint32_t> expect;
+    for (std::uint32_t j = 0; j < n; ++j) {
+      if (j == gi) continue;
+      double r2 = 0;
+      for (int c = 0; c < 3; ++c) r2 += std::pow(G.x[3 * j + c] - G.x[3 * gi + c], 2);
+      const double h = std::max(G.h[gi], G.h[j]);
+      if (r2 <= h * h) {
+        expect.push_back(j);
+        if (G.owner[j] != par::rank()) ghosts_needed.insert(j);
+      }
+    }
+    std::vector<std::uint32_t> got;
+    for (std::uint64_t k = m.families.offset[i]; k < m.families.offset[i + 1]; ++k)
+      got.push_back(gid(m.families.neighbor[k]));
+    ASSERT_EQ(got, expect) << "family of global node " << gi << " on rank " << par::rank();
+  }
+  std::set<std::uint32_t> ghosts;
+  for (std::size_t k = m.num_nodes; k < m.num_local(); ++k) ghosts.insert(gid(k));
+  EXPECT_EQ(ghosts, ghosts_needed) << "rank " << par::rank();
+  EXPECT_EQ(prob->halo.ghost_count(), m.num_ghosts);
+  // The exchange: each ghost gets its owner's value (here, its global index).
+  std::vector<double> field(2 * m.num_local(), -1.0);
+  for (std::size_t i = 0; i < m.num_nodes; ++i) {
+    field[2 * i] = gid(i);
+    field[2 * i + 1] = m.x[3 * i + 1];
+  }
+  prob->halo.exchange(field, 2);
+  for (std::size_t k = m.num_nodes; k < m.num_local(); ++k) {
+    EXPECT_EQ(field[2 * k], static_cast<double>(gid(k)));
+    EXPECT_EQ(field[2 * k + 1], m.x[3 * k + 1]);
+  }
+  // The decomposition balances bonds: no rank holds more than 1.5x its share.
+  const double bonds = static_cast<double>(m.num_bonds());
+  const double share = static_cast<double>(prob->global_bonds) / par::size();
+  EXPECT_LE(par::max(bonds), 1.5 * share);
+}
+
+TEST(Mpi, ReproducibleSumsDoNotDependOnTheSplit) {
+  // Terms of mixed signs and magnitudes; each rank takes an uneven slice.
+  const std::size_t n = 10007;
+  std::vector<double> all(n);
+  for (std::size_t i = 0; i < n; ++i)
+    all[i] =
+        std::sin(0.37 * static_cast<double>(i)) * std::pow(10.0, static_cast<double>(i % 13) - 6);
+  const int p = par::size(), r = par::rank();
+  const std::size_t b = n * static_cast<std::size_t>(r) * static_cast<std::size_t>(r) /
+                        (static_cast<std::size_t>(p) * static_cast<std::size_t>(p));
+  const std::size_t e = n * static_cast<std::size_t>(r + 1) * static_cast<std::size_t>(r + 1) /
+                        (static_cast<std::size_t>(p) * static_cast<std::size_t>(p));
+  const double split = par::reproducible_sum(all.data() + b, e - b);
+  // Every rank alone over every term (a collective too: every rank calls it) is the reference.
+  std::vector<double> reversed(all.rbegin(), all.rend());
+  double whole = 0;
+  {
+    // Only rank 0 contributes all terms, the others none.
+    whole = par::reproducible_sum(reversed.data(), r == 0 ? n : 0);
+  }
+  EXPECT_EQ(split, whole);
+  long double exact = 0;
+  for (double t : all) exact += t;
+  EXPECT_NEAR(split, static_cast<double>(exact),
+              1e-15 * std::abs(static_cast<double>(exact)) + 1e-18);
+}
+
+}  // namespace
+}  // namespace peridot
+
+int main(int argc, char** argv) {
+  peridot::par::init(&argc, &argv);
+  ::testing::InitGoogleTest(&argc, argv);
+  // Only rank 0 prints the results (each rank runs every test: they are collectives).
+  if (!peridot::par::is_root()) {
+    auto& listeners = ::testing::UnitTest::GetInstance()->listeners();
+    delete listeners.Release(listeners.default_result_printer());
+  }
+  int rc = RUN_ALL_TESTS();
+  // The run fails when any rank failed.
+  rc = peridot::par::any(rc != 0) ? 1 : 0;
+  peridot::par::finalize();
+  return rc;
+}
