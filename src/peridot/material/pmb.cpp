@@ -53,13 +53,17 @@ void PmbMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
   const double s0 = m.hold_bonds ? kNoFailure : s0_;
   const double wc = m.hold_bonds ? 0.0 : wc_;
   if ((sa_alpha_ > 0 || force_on_break_) && !m.hold_bonds) {
-    // Silling-Askari: s0 per node from the previous evaluation (s00 before the first).
-    if (sa_prev_.size() != blk.size()) {
-      sa_prev_.assign(blk.size(), s0_);
-      sa_next_.assign(blk.size(), s0_);
+    // Silling-Askari: s0 per node from the previous evaluation (s00 before the first). A
+    // distributed run keeps it for every local node, so that the ghosts' come by the exchange.
+    const bool ghosts = m.halo && !m.halo->empty();
+    const std::size_t size = ghosts ? m.num_local() : blk.size();
+    const std::size_t base = ghosts ? 0 : blk.begin;
+    if (sa_prev_.size() != size) {
+      sa_prev_.assign(size, s0_);
+      sa_next_.assign(size, s0_);
     }
-    const SillingAskari sa{
-        s0_, sa_alpha_, blk.begin, sa_prev_.data(), sa_next_.data(), force_on_break_};
+    if (ghosts) m.halo->exchange(sa_prev_, 1);
+    const SillingAskari sa{s0_, sa_alpha_, base, sa_prev_.data(), sa_next_.data(), force_on_break_};
     pmb_forces_general(m, blk.begin, blk.end, c_, s0, alpha_, mixed, energy,
                        {wc, influence_, horizon_}, &sa);
     sa_prev_.swap(sa_next_);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "peridot/neighbor/families.hpp"
+#include "peridot/parallel/decomposition.hpp"
 
 namespace peridot {
 
@@ -35,6 +36,9 @@ struct Model {
   // order); families are listed in ascending serial index, so that every node sums its bonds in
   // the same order on any number of ranks. Empty in a one-process run (the identity).
   std::vector<std::uint32_t> global_index;
+  // The ghost exchange (the Problem's; null or empty on one process), for kernels that keep
+  // per-node state of their own that neighbours read (Silling-Askari s0).
+  const par::Halo* halo = nullptr;
   // Node fields.
   std::vector<double> x;  // reference position, 3 n (n = num_local())
   std::vector<double> u;  // displacement, 3 n

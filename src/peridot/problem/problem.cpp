@@ -513,6 +513,7 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
       m.families = neighbor::find_families(m.x, horizon);
   }
   const std::size_t nloc = m.num_local();
+  m.halo = &prob->halo;
   for (const auto& in : cfg.interfaces)
     if (in.kind == config::Interface::Kind::Unbonded)
       drop_bonds_between(m, block_index(cfg, in.a), block_index(cfg, in.b));
@@ -559,13 +560,6 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
 
   // What distributed runs do not do yet (every rank sees the same deck, so every rank throws).
   if (par::distributed()) {
-    for (std::size_t b = 0; b < cfg.blocks.size(); ++b) {
-      const auto& fail = cfg.material(cfg.blocks[b].material).failure;
-      if (fail.alpha > 0 || fail.force_on_breaking_step)
-        throw InputError(cfg.blocks[b].loc,
-                         "failure.alpha and failure.force_on_breaking_step (Silling-Askari) run "
-                         "on one process only: run this deck without mpirun");
-    }
     if (cfg.solver.type == "quasi_static" && cfg.solver.method == "newton")
       throw InputError(cfg.solver.loc,
                        "solver.method: newton runs on one process only: use relaxation with "
