@@ -70,6 +70,14 @@ std::vector<T> gather_any(const std::vector<T>& mine, bool) {
 
 void init(int* argc, char*** argv) {
 #ifdef PERIDOT_HAVE_MPI
+  // Only under a launcher (mpirun, srun): a plain `peridot run` stays a process of its own and
+  // does not pay MPI's start-up (nor keep its allocations to the end, which LeakSanitizer
+  // would report).
+  bool launched = false;
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE",
+                        "MPI_LOCALNRANKS", "SLURM_PROCID"})
+    launched |= std::getenv(v) != nullptr;
+  if (!launched) return;
   int provided = 0;
   MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
 #else

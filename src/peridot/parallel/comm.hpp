@@ -11,7 +11,8 @@
 
 namespace peridot::par {
 
-// Initialises MPI when the build has it (main calls this first); finalize at exit.
+// Initialises MPI when the build has it and a launcher (mpirun, srun) started the process
+// (main calls this first); finalize at exit.
 void init(int* argc, char*** argv);
 void finalize();
 
