@@ -46,12 +46,14 @@ class FramesTest : public ::testing::Test {
       id_[i] = static_cast<std::int64_t>(i) * 4000000000LL + seed;
       flag_[i] = static_cast<std::uint8_t>(i % 256);
     }
-    output::write_vtu(dir_ / name, n, x_.data(),
-                      {{"displacement", 3, u_.data()},
-                       {"damage", 1, dmg_.data()},
-                       {"block", 1, blk_.data()},
-                       {"id", 1, id_.data()},
-                       {"flag", 1, flag_.data()}});
+    output::write_vtu(dir_ / name, n, x_.data(), arrays());
+  }
+  std::vector<output::PointArray> arrays() const {
+    return {{"displacement", 3, u_.data()},
+            {"damage", 1, dmg_.data()},
+            {"block", 1, blk_.data()},
+            {"id", 1, id_.data()},
+            {"flag", 1, flag_.data()}};
   }
 
   fs::path dir_;
@@ -193,4 +195,135 @@ TEST_F(FramesTest, ErrorsNameTheFileAndWhatWasExpected) {
   EXPECT_NE(msg.find(a.string() + ": no point array 'velocity'"), std::string::npos) << msg;
   msg = error_of([&] { post::read_vtu(a).integers("damage"); });
   EXPECT_NE(msg.find("'damage' is Float64, expected an integer array"), std::string::npos) << msg;
+}
+
+TEST_F(FramesTest, PiecesOfADistributedFrameReadAsOneFrame) {
+  // Three pieces, as three ranks write them (the second owns no node), and their index.
+  const std::vector<std::size_t> sizes = {7, 0, 12};
+  std::vector<double> x, u, dmg;
+  std::vector<std::int64_t> blk, id, flag;
+  std::vector<std::string> pieces;
+  for (std::size_t k = 0; k < sizes.size(); ++k) {
+    pieces.push_back("step_00000005_p000" + std::to_string(k) + ".vtu");
+    write_frame("fields/" + pieces.back(), sizes[k], static_cast<int>(k) + 1);
+    x.insert(x.end(), x_.begin(), x_.end());
+    u.insert(u.end(), u_.begin(), u_.end());
+    dmg.insert(dmg.end(), dmg_.begin(), dmg_.end());
+    blk.insert(blk.end(), blk_.begin(), blk_.end());
+    id.insert(id.end(), id_.begin(), id_.end());
+    flag.insert(flag.end(), flag_.begin(), flag_.end());
+  }
+  output::write_pvtu(dir_ / "fields/step_00000005.pvtu", arrays(), pieces);
+  output::PvdWriter pvd(dir_ / "fields.pvd");
+  pvd.add(2.5e-6, "fields/step_00000005.pvtu");
+
+  const auto frames = post::read_pvd(dir_);
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(frames[0].time, 2.5e-6);
+  EXPECT_EQ(frames[0].file, dir_ / "fields/step_00000005.pvtu");
+  const post::Frame f = post::read_frame(frames[0].file);
+  EXPECT_EQ(f.file, frames[0].file);
+  ASSERT_EQ(f.num_points, 19u);
+  EXPECT_EQ(f.points, x);
+  EXPECT_EQ(f.names(), (std::vector<std::string>{"displacement", "damage", "block", "id", "flag"}));
+  EXPECT_EQ(f.components("displacement"), 3);
+  EXPECT_EQ(f.array("block").type, post::ScalarType::Int32);
+  EXPECT_EQ(f.array("id").type, post::ScalarType::Int64);
+  EXPECT_EQ(f.array("flag").type, post::ScalarType::UInt8);
+  EXPECT_EQ(f.doubles("displacement"), u);
+  EXPECT_EQ(f.doubles("damage"), dmg);
+  EXPECT_EQ(f.integers("block"), blk);
+  EXPECT_EQ(f.integers("id"), id);
+  EXPECT_EQ(f.integers("flag"), flag);
+
+  // Only some arrays.
+  const post::Frame g = post::read_frame(frames[0].file, {"id", "damage"});
+  EXPECT_EQ(g.names(), (std::vector<std::string>{"damage", "id"}));
+  EXPECT_EQ(g.doubles("damage"), dmg);
+  EXPECT_EQ(g.integers("id"), id);
+  EXPECT_EQ(g.points, x);
+
+  // read_frame reads a .vtu as read_vtu does.
+  const post::Frame h = post::read_frame(dir_ / "fields" / pieces[2]);
+  EXPECT_EQ(h.num_points, 12u);
+  EXPECT_EQ(h.doubles("damage"), dmg_);
+
+  // The index declares each array as the pieces have it, and the pieces in rank order.
+  std::ifstream in(dir_ / "fields/step_00000005.pvtu");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* line :
+       {"<VTKFile type=\"PUnstructuredGrid\"",
+        "<PDataArray type=\"Float64\" Name=\"displacement\" NumberOfComponents=\"3\"/>",
+        "<PDataArray type=\"Int32\" Name=\"block\" NumberOfComponents=\"1\"/>",
+        "<PDataArray type=\"Int64\" Name=\"id\" NumberOfComponents=\"1\"/>",
+        "<PDataArray type=\"UInt8\" Name=\"flag\" NumberOfComponents=\"1\"/>",
+        "<PPoints>\n      <PDataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\"/>",
+        "<Piece Source=\"step_00000005_p0000.vtu\"/>\n    <Piece "
+        "Source=\"step_00000005_p0001.vtu\"/>\n    <Piece Source=\"step_00000005_p0002.vtu\"/>"})
+    EXPECT_NE(text.find(line), std::string::npos) << line << "\n" << text;
+}
+
+TEST_F(FramesTest, ABadPieceIsAnErrorNamingIt) {
+  std::vector<std::string> pieces;
+  for (int k = 0; k < 3; ++k) {
+    pieces.push_back("s_p000" + std::to_string(k) + ".vtu");
+    write_frame("fields/" + pieces.back(), 20, k);
+  }
+  const fs::path index = dir_ / "fields/s.pvtu";
+  output::write_pvtu(index, arrays(), pieces);
+  const fs::path p1 = dir_ / "fields" / pieces[1];
+  ASSERT_EQ(post::read_frame(index).num_points, 60u);
+
+  // Missing.
+  fs::rename(p1, dir_ / "moved.vtu");
+  std::string msg = error_of([&] { post::read_frame(index); });
+  EXPECT_NE(msg.find(index.string() + ":"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("piece 1 '" + p1.string() + "': does not exist"), std::string::npos) << msg;
+  msg = error_of([&] { post::read_frame(index, {"damage"}); });
+  EXPECT_NE(msg.find("piece 1 '" + p1.string() + "': does not exist"), std::string::npos) << msg;
+
+  // Truncated.
+  std::ifstream in(dir_ / "moved.vtu", std::ios::binary);
+  const std::string whole((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(p1, std::ios::binary | std::ios::trunc)
+      .write(whole.data(), static_cast<std::streamsize>(whole.size() - 30));
+  msg = error_of([&] { post::read_frame(index); });
+  EXPECT_NE(msg.find("piece 1 '" + p1.string() + "'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
+
+  // A piece whose arrays disagree with the index: another type, an array missing.
+  std::vector<std::int64_t> blk64(blk_.begin(), blk_.end());
+  auto a = arrays();
+  a[2].data = blk64.data();
+  output::write_vtu(p1, 20, x_.data(), a);
+  msg = error_of([&] { post::read_frame(index); });
+  EXPECT_NE(msg.find("piece 1 '" + p1.string() +
+                     "': array 'block' is Int64 with 1 components, the index lists Int32 with 1"),
+            std::string::npos)
+      << msg;
+  a.pop_back();
+  output::write_vtu(p1, 20, x_.data(), a);
+  msg = error_of([&] { post::read_frame(index); });
+  EXPECT_NE(msg.find("piece 1 '" + p1.string() +
+                     "': has the arrays (displacement, damage, block, id), the index lists "
+                     "(displacement, damage, block, id, flag)"),
+            std::string::npos)
+      << msg;
+  msg = error_of([&] { post::read_frame(index, {"flag"}); });
+  EXPECT_NE(msg.find("piece 1 '" + p1.string() + "': "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("no point array 'flag'"), std::string::npos) << msg;
+
+  // An array the index does not list, and an index that is not one.
+  msg = error_of([&] { post::read_frame(index, {"velocity"}); });
+  EXPECT_NE(msg.find(index.string() + ": no point array 'velocity' (it has: displacement, damage, "
+                                      "block, id, flag)"),
+            std::string::npos)
+      << msg;
+  output::write_atomically(dir_ / "fields/wrong.pvtu", "<VTKFile type=\"UnstructuredGrid\"/>\n");
+  msg = error_of([&] { post::read_frame(dir_ / "fields/wrong.pvtu"); });
+  EXPECT_NE(msg.find("expected a <VTKFile type=\"PUnstructuredGrid\">"), std::string::npos) << msg;
+  msg = error_of([&] { post::read_frame(dir_ / "fields/nope.pvtu"); });
+  EXPECT_NE(msg.find("cannot open '" + (dir_ / "fields/nope.pvtu").string() + "'"),
+            std::string::npos)
+      << msg;
 }

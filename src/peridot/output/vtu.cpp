@@ -117,6 +117,27 @@ void write_atomically(const std::filesystem::path& path, const std::string& text
   finish(out, tmp, path);
 }
 
+void write_pvtu(const std::filesystem::path& path, const std::vector<PointArray>& arrays,
+                const std::vector<std::string>& pieces) {
+  std::string xml =
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" "
+      "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+      "  <PUnstructuredGrid GhostLevel=\"0\">\n    <PPointData>\n";
+  for (const auto& a : arrays)
+    xml += fmt::format("      <PDataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\"/>\n",
+                       vtk_type(a), a.name, a.components);
+  xml +=
+      "    </PPointData>\n    <PPoints>\n"
+      "      <PDataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\"/>\n"
+      "    </PPoints>\n    <PCells>\n"
+      "      <PDataArray type=\"Int64\" Name=\"connectivity\"/>\n"
+      "      <PDataArray type=\"Int64\" Name=\"offsets\"/>\n"
+      "      <PDataArray type=\"UInt8\" Name=\"types\"/>\n    </PCells>\n";
+  for (const auto& p : pieces) xml += fmt::format("    <Piece Source=\"{}\"/>\n", p);
+  xml += "  </PUnstructuredGrid>\n</VTKFile>\n";
+  write_atomically(path, xml);
+}
+
 void PvdWriter::add(double time, const std::string& file) {
   frames_.emplace_back(time, file);
   std::string xml =

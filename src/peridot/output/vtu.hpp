@@ -2,6 +2,7 @@
 // ParaView output: VTK XML UnstructuredGrid (.vtu) frames with raw appended binary data, one
 // vertex cell per node, and a .pvd collection that indexes them by time. Files are written to
 // a temporary name and renamed, so an interrupted run never leaves a half-written frame.
+// A distributed run writes one .vtu piece per rank and a .pvtu index of the pieces.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -19,6 +20,13 @@ struct PointArray {
 // points: 3 n doubles.
 void write_vtu(const std::filesystem::path& path, std::size_t n, const double* points,
                const std::vector<PointArray>& arrays);
+
+// The .pvtu index (VTK XML PUnstructuredGrid) of pieces written by write_vtu with the same
+// arrays: it lists each array's name, type and components (the data pointers are not used),
+// Float64 points and one <Piece Source="..."/> per piece, in order (file names relative to the
+// .pvtu's folder). Written atomically.
+void write_pvtu(const std::filesystem::path& path, const std::vector<PointArray>& arrays,
+                const std::vector<std::string>& pieces);
 
 class PvdWriter {
  public:

@@ -1051,7 +1051,7 @@ CrackHistory analyze_output(const fs::path& out_dir, CrackOptions opt, const std
   std::vector<double> positions, times;
   std::vector<std::vector<double>> damage;
   for (int k : chosen) {
-    const Frame f = read_vtu(index[k].file, {"damage"});
+    const Frame f = read_frame(index[k].file, {"damage"});
     if (positions.empty())
       positions = f.points;
     else if (f.points.size() != positions.size())
@@ -1065,7 +1065,7 @@ CrackHistory analyze_output(const fs::path& out_dir, CrackOptions opt, const std
   // The initial damage is the first frame's, whichever frames are analysed.
   std::vector<double> initial;
   if (opt.exclude_initial && chosen.front() != 0) {
-    const Frame f = read_vtu(index[0].file, {"damage"});
+    const Frame f = read_frame(index[0].file, {"damage"});
     if (f.points.size() != positions.size())
       throw InputError(fmt::format("{}: {} points, frame {} has {}: frames of different models",
                                    f.file.string(), f.num_points, chosen.front(),

@@ -106,6 +106,34 @@ std::size_t size_of(ScalarType t) {
   return 1;
 }
 
+bool parse_type(const std::string& s, ScalarType& t) {
+  if (s == "Float64")
+    t = ScalarType::Float64;
+  else if (s == "Int32")
+    t = ScalarType::Int32;
+  else if (s == "Int64")
+    t = ScalarType::Int64;
+  else if (s == "UInt8")
+    t = ScalarType::UInt8;
+  else
+    return false;
+  return true;
+}
+
+const char* type_name(ScalarType t) {
+  switch (t) {
+    case ScalarType::Float64:
+      return "Float64";
+    case ScalarType::Int32:
+      return "Int32";
+    case ScalarType::Int64:
+      return "Int64";
+    case ScalarType::UInt8:
+      return "UInt8";
+  }
+  return "?";
+}
+
 }  // namespace
 
 std::vector<FrameEntry> read_pvd(const fs::path& path) {
@@ -359,6 +387,97 @@ Frame read_vtu(const fs::path& file, const std::vector<std::string>& only) {
       throw InputError(fmt::format("{}: no point array '{}' (it has: {})", file.string(), name,
                                    fmt::join(all_names, ", ")));
   return fr;
+}
+
+Frame read_pvtu(const fs::path& file, const std::vector<std::string>& only) {
+  const std::string text = read_all(file, "a .pvtu frame listed in fields.pvd");
+  const auto tags = parse_tags(file, text.data(), text.size(), true);
+  if (tags.empty() || tags[0].name != "VTKFile" ||
+      attr_or(tags[0], "type", "") != "PUnstructuredGrid")
+    throw InputError(fmt::format(
+        "{}: expected a <VTKFile type=\"PUnstructuredGrid\"> (the .pvtu index of a distributed "
+        "run's pieces)",
+        file.string()));
+
+  // The index: the arrays it declares and its pieces.
+  Frame fr;
+  fr.file = file;
+  std::vector<std::string> declared;
+  std::vector<const Element*> pieces;
+  bool have_points = false;
+  for (const Element& e : tags) {
+    const std::string parent = e.parents.empty() ? "" : e.parents.back();
+    if (e.name == "PDataArray" && parent == "PPointData") {
+      PointData a;
+      a.name = attr(file, e, "Name");
+      const std::string& type = attr(file, e, "type");
+      if (!parse_type(type, a.type))
+        throw InputError(fmt::format(
+            "{}:{}: PDataArray '{}' has type {}: expected Float64, Int32, Int64 or UInt8",
+            file.string(), e.line, a.name, type));
+      const std::uint64_t comps =
+          e.attrs.count("NumberOfComponents") ? to_uint(file, e, "NumberOfComponents") : 1;
+      if (comps < 1 || comps > 64)
+        throw InputError(fmt::format("{}:{}: PDataArray '{}': NumberOfComponents {} out of range",
+                                     file.string(), e.line, a.name, comps));
+      a.components = static_cast<int>(comps);
+      declared.push_back(a.name);
+      if (only.empty() || std::find(only.begin(), only.end(), a.name) != only.end())
+        fr.arrays.push_back(std::move(a));
+    } else if (e.name == "PDataArray" && parent == "PPoints") {
+      if (attr(file, e, "type") != "Float64" || attr_or(e, "NumberOfComponents", "1") != "3")
+        throw InputError(
+            fmt::format("{}:{}: expected Float64 points with 3 components", file.string(), e.line));
+      have_points = true;
+    } else if (e.name == "Piece" && parent == "PUnstructuredGrid") {
+      pieces.push_back(&e);
+    }
+  }
+  if (!have_points) throw InputError(fmt::format("{}: no <PPoints> PDataArray", file.string()));
+  if (pieces.empty()) throw InputError(fmt::format("{}: no <Piece Source=...>", file.string()));
+  for (const auto& name : only)
+    if (!fr.has(name))
+      throw InputError(fmt::format("{}: no point array '{}' (it has: {})", file.string(), name,
+                                   fmt::join(declared, ", ")));
+  std::vector<std::string> wanted;
+  for (const auto& a : fr.arrays) wanted.push_back(a.name);
+
+  // The pieces, each checked against the index, concatenated in order.
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    const Element& e = *pieces[k];
+    const fs::path source = attr(file, e, "Source");
+    const fs::path piece = source.is_absolute() ? source : file.parent_path() / source;
+    const std::string where =
+        fmt::format("{}:{}: piece {} '{}'", file.string(), e.line, k, piece.string());
+    if (!fs::is_regular_file(piece))
+      throw InputError(
+          fmt::format("{}: does not exist (expected the .vtu of one rank's nodes)", where));
+    Frame p;
+    try {
+      p = read_vtu(piece, only.empty() ? std::vector<std::string>{} : wanted);
+    } catch (const InputError& err) {
+      throw InputError(fmt::format("{}: {}", where, err.what()));
+    }
+    if (only.empty() && p.names() != declared)
+      throw InputError(fmt::format("{}: has the arrays ({}), the index lists ({})", where,
+                                   fmt::join(p.names(), ", "), fmt::join(declared, ", ")));
+    for (std::size_t j = 0; j < fr.arrays.size(); ++j) {
+      PointData& a = fr.arrays[j];
+      const PointData& b = p.array(a.name);
+      if (b.type != a.type || b.components != a.components)
+        throw InputError(fmt::format(
+            "{}: array '{}' is {} with {} components, the index lists {} with {}", where, a.name,
+            type_name(b.type), b.components, type_name(a.type), a.components));
+      a.bytes.insert(a.bytes.end(), b.bytes.begin(), b.bytes.end());
+    }
+    fr.points.insert(fr.points.end(), p.points.begin(), p.points.end());
+    fr.num_points += p.num_points;
+  }
+  return fr;
+}
+
+Frame read_frame(const fs::path& file, const std::vector<std::string>& only) {
+  return file.extension() == ".pvtu" ? read_pvtu(file, only) : read_vtu(file, only);
 }
 
 }  // namespace peridot::post

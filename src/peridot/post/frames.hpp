@@ -1,6 +1,7 @@
 #pragma once
 // Reader of Peridot's own output: the fields.pvd index (time and file of each frame) and the
-// raw-appended .vtu frames that output/vtu.cpp writes (points and any named point array).
+// raw-appended .vtu frames that output/vtu.cpp writes (points and any named point array), or
+// the .pvtu index of a distributed run's pieces (one .vtu per rank), read as one frame.
 // It reads only that layout (UInt64 headers, little endian, raw appended data); anything else,
 // a missing file or a truncated one, is an InputError that names the file and what was expected.
 #include <cstdint>
@@ -13,7 +14,7 @@ namespace peridot::post {
 
 struct FrameEntry {
   double time = 0;
-  std::filesystem::path file;  // the .vtu, resolved against the .pvd's folder
+  std::filesystem::path file;  // the .vtu or .pvtu, resolved against the .pvd's folder
 };
 
 // path: an output folder (reads path/fields.pvd) or a .pvd file. Frames in index order.
@@ -47,5 +48,13 @@ struct Frame {
 // Reads a frame: the points and the arrays named in `only` (all when `only` is empty). An
 // array named in `only` that the file lacks is an error.
 Frame read_vtu(const std::filesystem::path& file, const std::vector<std::string>& only = {});
+
+// The same for a .pvtu: its pieces' points and arrays concatenated in piece order. Every piece
+// must have the arrays the index lists (names, types and components); a missing, truncated or
+// disagreeing piece is an InputError naming the index and the piece.
+Frame read_pvtu(const std::filesystem::path& file, const std::vector<std::string>& only = {});
+
+// A frame listed in fields.pvd: read_pvtu for a .pvtu, read_vtu otherwise.
+Frame read_frame(const std::filesystem::path& file, const std::vector<std::string>& only = {});
 
 }  // namespace peridot::post

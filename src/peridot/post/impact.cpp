@@ -191,7 +191,7 @@ ImpactMeasure measure_impact(const fs::path& out_dir, const ImpactOptions& opt) 
     throw InputError(fmt::format("--frame {}: the run has {} frames", fi, frames.size()));
   m.time = frames[static_cast<std::size_t>(fi)].time;
   const Frame fr =
-      read_vtu(frames[static_cast<std::size_t>(fi)].file, {"block", "damage", "volume"});
+      read_frame(frames[static_cast<std::size_t>(fi)].file, {"block", "damage", "volume"});
   const auto block = fr.integers("block");
   const auto damage = fr.doubles("damage");
   const auto volume = fr.doubles("volume");

@@ -1,14 +1,21 @@
 #pragma once
 // Field frames of a run, shared by the explicit and the quasi-static runs: the model's point
 // data written to OUT_DIR/fields/step_NNNNNNNN.vtu, each frame added to OUT_DIR/fields.pvd.
+// A distributed run (par::distributed()) writes each rank's owned nodes to the piece
+// fields/step_NNNNNNNN_pRRRR.vtu, and rank 0 the index fields/step_NNNNNNNN.pvtu of the pieces,
+// which fields.pvd lists. The constructor and write are then collective (every rank, in order).
 #include <fmt/format.h>
 
 #include <cstdint>
+#include <exception>
 #include <filesystem>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "peridot/model/model.hpp"
 #include "peridot/output/vtu.hpp"
+#include "peridot/parallel/comm.hpp"
 
 namespace peridot {
 
@@ -20,17 +27,52 @@ class FrameWriter {
         dir_(dir),
         with_velocity_(with_velocity),
         pvd_(dir / "fields.pvd"),
-        block32_(m.block.begin(), m.block.end()) {}
+        block32_(m.block.begin(), m.block.end()),
+        // Every piece has the same arrays, also a rank without nodes (its arrays are empty).
+        with_state_(par::any(!m.dilatation.empty())),
+        with_temperature_(par::any(!m.temperature_change.empty())) {}
 
   // Writes the frame of step s at time (or load parameter) t.
   void write(long s, double t) {
     compute_damage(m_, damage_);
-    const std::string name = fmt::format("fields/step_{:08}.vtu", s);
-    output::write_vtu(dir_ / name, m_.num_nodes, m_.x.data(), arrays());
-    pvd_.add(t, name);
+    if (!par::distributed()) {
+      const std::string name = fmt::format("fields/step_{:08}.vtu", s);
+      output::write_vtu(dir_ / name, m_.num_nodes, m_.x.data(), arrays());
+      pvd_.add(t, name);
+      return;
+    }
+    // Each rank its piece; once all are written (the collective waits for every rank), rank 0
+    // the index and fields.pvd. An error on any rank is thrown on every rank.
+    const std::string stem = fmt::format("step_{:08}", s);
+    const auto a = arrays();
+    collective([&] {
+      output::write_vtu(dir_ / "fields" / fmt::format("{}_p{:04}.vtu", stem, par::rank()),
+                        m_.num_nodes, m_.x.data(), a);
+    });
+    collective([&] {
+      if (!par::is_root()) return;
+      std::vector<std::string> pieces;
+      for (int r = 0; r < par::size(); ++r) pieces.push_back(fmt::format("{}_p{:04}.vtu", stem, r));
+      output::write_pvtu(dir_ / "fields" / (stem + ".pvtu"), a, pieces);
+      pvd_.add(t, "fields/" + stem + ".pvtu");
+    });
   }
 
  private:
+  // Runs f on this rank, then throws on every rank if it threw on any.
+  template <class F>
+  static void collective(F&& f) {
+    std::string error;
+    try {
+      f();
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    if (par::any(!error.empty()))
+      throw std::runtime_error(error.empty() ? std::string("writing a frame failed on another rank")
+                                             : fmt::format("rank {}: {}", par::rank(), error));
+  }
+
   // Pointers into the model and this writer's buffers.
   std::vector<output::PointArray> arrays() const {
     std::vector<output::PointArray> a = {{"displacement", 3, m_.u.data()}};
@@ -42,12 +84,11 @@ class FrameWriter {
     a.push_back({"block", 1, block32_.data()});
     a.push_back({"id", 1, m_.id.data()});
     // Fields that only some models have.
-    if (!m_.dilatation.empty()) {
+    if (with_state_) {
       a.push_back({"dilatation", 1, m_.dilatation.data()});
       a.push_back({"weighted_volume", 1, m_.weighted_volume.data()});
     }
-    if (!m_.temperature_change.empty())
-      a.push_back({"temperature_change", 1, m_.temperature_change.data()});
+    if (with_temperature_) a.push_back({"temperature_change", 1, m_.temperature_change.data()});
     return a;
   }
 
@@ -58,6 +99,7 @@ class FrameWriter {
   std::vector<double> damage_;
   // VTK has no UInt16 reader in every version: blocks are written as Int32.
   std::vector<std::int32_t> block32_;
+  bool with_state_, with_temperature_;
 };
 
 }  // namespace peridot

@@ -180,7 +180,9 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
     throw std::runtime_error(
         fmt::format("cannot create output folder '{}': {}", dir.string(), ec.message()));
   for (const auto& e : fs::directory_iterator(dir / "fields"))
-    if (e.path().extension() == ".vtu" || e.path().extension() == ".tmp") fs::remove(e.path());
+    if (e.path().extension() == ".vtu" || e.path().extension() == ".pvtu" ||
+        e.path().extension() == ".tmp")
+      fs::remove(e.path());
   for (const char* f : {"fields.pvd", "history.csv", "run.json", "log.txt"}) fs::remove(dir / f);
   rep.open_log(dir / "log.txt");
   rep.line(fmt::format("output: {}", dir.string()));
