@@ -30,6 +30,7 @@ add_library(peridot_core
   peridot/post/frames.cpp
   peridot/post/cracks.cpp
   peridot/post/impact.cpp
+  peridot/post/compare.cpp
   peridot/run/simulation.cpp
   peridot/run/quasi_static_run.cpp
 )

@@ -8,6 +8,7 @@ add_executable(peridot_tests
   unit/test_silling_askari.cpp
   unit/test_geometry_2d.cpp
   unit/test_frames.cpp
+  unit/test_compare.cpp
   unit/test_cracks.cpp
   physics/test_pmb.cpp
   physics/test_waves.cpp
