@@ -1,5 +1,7 @@
 #include "peridot/contact/contact.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -77,16 +79,6 @@ BlockGrid build_grid(const std::vector<double>& y, const std::vector<std::uint32
 // Serial index of a local node (families are listed in ascending serial index).
 inline std::uint32_t serial_index(const Model& m, std::size_t i) {
   return m.global_index.empty() ? static_cast<std::uint32_t>(i) : m.global_index[i];
-}
-
-// Position of bond i -> (the node of serial index gj) in i's family, or kNoBond.
-std::uint64_t find_bond(const Model& m, std::size_t i, std::uint32_t gj) {
-  const auto* b = m.families.neighbor.data() + m.families.offset[i];
-  const auto* e = m.families.neighbor.data() + m.families.offset[i + 1];
-  const auto* it = std::lower_bound(
-      b, e, gj, [&](std::uint32_t local, std::uint32_t g) { return serial_index(m, local) < g; });
-  if (it == e || serial_index(m, *it) != gj) return kNoBond;
-  return static_cast<std::uint64_t>(it - m.families.neighbor.data());
 }
 
 }  // namespace
@@ -281,7 +273,6 @@ void Contact::search(const Model& m) {
                 r2 += e * e;
               }
               if (r2 >= sr2) continue;
-              const std::uint64_t bond = find_bond(m, i, view_serial_[jn]);
               // Bonds within a block: only broken ones let contact act (checked per step).
               double reach = s.radius;
               if (pmb || a == b) {
@@ -292,23 +283,40 @@ void Contact::search(const Model& m) {
                 }
                 reach = std::min(reach, 0.9 * std::sqrt(x2));
               }
-              list.push_back({view_serial_[jn], jn, bond, reach});
+              list.push_back({view_serial_[jn], jn, kNoBond, reach});
             }
           }
     }
     std::sort(list.begin(), list.end(),
               [](const Candidate& p, const Candidate& q) { return p.serial < q.serial; });
+    // Bonded candidates: one merge of the two lists, both ascending in serial index.
+    const std::uint64_t k0 = m.families.offset[i], k1 = m.families.offset[i + 1];
+    std::uint64_t k = k0;
+    for (Candidate& c : list) {
+      while (k < k1 && serial_index(m, m.families.neighbor[k]) < c.serial) ++k;
+      if (k < k1 && serial_index(m, m.families.neighbor[k]) == c.serial) c.bond = k;
+    }
   };
 
+  // One visit per node: each thread keeps its (contiguous, static) range's candidates, which
+  // are then laid out in node order.
   const std::size_t n = m.num_nodes;
   std::vector<std::uint64_t> count(n, 0);
+  // The per-thread lists keep their capacity from one search to the next.
+  std::vector<std::vector<FoundPair>>& found = found_;
 #pragma omp parallel if (n > kSerialBelow)
   {
+#pragma omp single
+    if (found.size() < static_cast<std::size_t>(omp_get_num_threads()))
+      found.resize(static_cast<std::size_t>(omp_get_num_threads()));
+    std::vector<FoundPair>& mine = found[static_cast<std::size_t>(omp_get_thread_num())];
+    mine.clear();
     std::vector<Candidate> list;
-#pragma omp for schedule(dynamic, 1024)
+#pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       collect(i, list);
       count[i] = list.size();
+      for (const Candidate& c : list) mine.push_back({c.j, c.bond, c.reach});
     }
   }
   off_.assign(n + 1, 0);
@@ -316,20 +324,15 @@ void Contact::search(const Model& m) {
   partner_.resize(off_[n]);
   bond_.resize(off_[n]);
   reach_.resize(off_[n]);
-#pragma omp parallel if (n > kSerialBelow)
   {
-    std::vector<Candidate> list;
-#pragma omp for schedule(dynamic, 1024)
-    for (std::size_t i = 0; i < n; ++i) {
-      collect(i, list);
-      std::uint64_t at = off_[i];
-      for (const Candidate& c : list) {
+    std::uint64_t at = 0;
+    for (const auto& part : found)
+      for (const FoundPair& c : part) {
         partner_[at] = c.j;
         bond_[at] = c.bond;
         reach_[at] = c.reach;
         ++at;
       }
-    }
   }
   y_search_.assign(view_y_.begin(), view_y_.begin() + static_cast<std::ptrdiff_t>(3 * n));
   last_search_ = evaluations_;

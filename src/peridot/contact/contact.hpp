@@ -113,6 +113,13 @@ class Contact {
   std::vector<std::uint16_t> view_block_;
   std::vector<std::uint32_t> view_serial_;
   par::Halo remote_;
+  // Search scratch, per thread: the candidates of its nodes (kept between searches).
+  struct FoundPair {
+    std::uint32_t j;
+    std::uint64_t bond;
+    double reach;
+  };
+  std::vector<std::vector<FoundPair>> found_;
   long evaluations_ = 0, last_search_ = -1;
   bool have_prev_ = false;
   std::vector<Vec3> prev_at_, prev_force_;
