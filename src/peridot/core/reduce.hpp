@@ -11,10 +11,13 @@ namespace peridot {
 
 template <class F>
 double deterministic_sum(std::size_t n, F&& term) {
-  std::vector<double> terms(n);
+  // The terms' buffer keeps its capacity between calls (solvers call this every iteration).
+  thread_local std::vector<double> terms;
+  terms.resize(n);
+  double* t = terms.data();  // not `terms` inside the region: each thread has its own
 #pragma omp parallel for schedule(static) if (n > 4096)
-  for (std::size_t i = 0; i < n; ++i) terms[i] = term(i);
-  return par::reproducible_sum(terms.data(), n);
+  for (std::size_t i = 0; i < n; ++i) t[i] = term(i);
+  return par::reproducible_sum(t, n);
 }
 
 }  // namespace peridot
