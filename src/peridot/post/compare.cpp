@@ -32,20 +32,6 @@ bool same(std::int64_t a, std::int64_t b, double tol) {
   return a == b || (tol > 0 && std::fabs(static_cast<double>(a) - static_cast<double>(b)) <= tol);
 }
 
-const char* type_name(ScalarType t) {
-  switch (t) {
-    case ScalarType::Float64:
-      return "Float64";
-    case ScalarType::Int32:
-      return "Int32";
-    case ScalarType::Int64:
-      return "Int64";
-    case ScalarType::UInt8:
-      return "UInt8";
-  }
-  return "?";
-}
-
 double gap(double a, double b) {
   if (std::isnan(a) != std::isnan(b)) return INFINITY;
   return std::fabs(a - b);
@@ -229,8 +215,8 @@ void compare_fields(const fs::path& a, const fs::path& b, double tol, Comparison
         continue;
       }
       if (x.type != y.type)
-        note(structural, fmt::format("{}: the types differ (A {}, B {})", x.name, type_name(x.type),
-                                     type_name(y.type)));
+        note(structural, fmt::format("{}: the types differ (A {}, B {})", x.name,
+                                     scalar_type_name(x.type), scalar_type_name(y.type)));
       const auto nc = static_cast<std::size_t>(x.components);
       auto where = [&](std::size_t p, std::size_t c) {
         return nc == 1 ? fmt::format("{}, id {}", at, ida[p])

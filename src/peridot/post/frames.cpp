@@ -120,20 +120,6 @@ bool parse_type(const std::string& s, ScalarType& t) {
   return true;
 }
 
-const char* type_name(ScalarType t) {
-  switch (t) {
-    case ScalarType::Float64:
-      return "Float64";
-    case ScalarType::Int32:
-      return "Int32";
-    case ScalarType::Int64:
-      return "Int64";
-    case ScalarType::UInt8:
-      return "UInt8";
-  }
-  return "?";
-}
-
 }  // namespace
 
 std::vector<FrameEntry> read_pvd(const fs::path& path) {
@@ -467,7 +453,7 @@ Frame read_pvtu(const fs::path& file, const std::vector<std::string>& only) {
       if (b.type != a.type || b.components != a.components)
         throw InputError(fmt::format(
             "{}: array '{}' is {} with {} components, the index lists {} with {}", where, a.name,
-            type_name(b.type), b.components, type_name(a.type), a.components));
+            scalar_type_name(b.type), b.components, scalar_type_name(a.type), a.components));
       a.bytes.insert(a.bytes.end(), b.bytes.begin(), b.bytes.end());
     }
     fr.points.insert(fr.points.end(), p.points.begin(), p.points.end());
@@ -478,6 +464,20 @@ Frame read_pvtu(const fs::path& file, const std::vector<std::string>& only) {
 
 Frame read_frame(const fs::path& file, const std::vector<std::string>& only) {
   return file.extension() == ".pvtu" ? read_pvtu(file, only) : read_vtu(file, only);
+}
+
+const char* scalar_type_name(ScalarType t) {
+  switch (t) {
+    case ScalarType::Float64:
+      return "Float64";
+    case ScalarType::Int32:
+      return "Int32";
+    case ScalarType::Int64:
+      return "Int64";
+    case ScalarType::UInt8:
+      return "UInt8";
+  }
+  return "?";
 }
 
 }  // namespace peridot::post

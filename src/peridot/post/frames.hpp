@@ -21,6 +21,8 @@ struct FrameEntry {
 std::vector<FrameEntry> read_pvd(const std::filesystem::path& path);
 
 enum class ScalarType { Float64, Int32, Int64, UInt8 };
+// Its VTK name ("Float64", ...).
+const char* scalar_type_name(ScalarType t);
 
 struct PointData {
   std::string name;
