@@ -70,7 +70,8 @@ int run_cli(int argc, char** argv) {
 
   try {
     if (*check) return peridot::check_deck(deck, opts);
-    if (*post) return post_action();
+    // post reads files and needs no ranks: under mpirun, rank 0 alone runs it.
+    if (*post) return peridot::par::is_root() ? post_action() : 0;
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     return peridot::run_deck(deck, opts);
