@@ -10,6 +10,7 @@
 #include "peridot/output/vtu.hpp"
 #include "peridot/parallel/comm.hpp"
 #include "peridot/run/frame.hpp"
+#include "peridot/run/node_set_history.hpp"
 #include "peridot/run/simulation.hpp"
 #include "peridot/solver/explicit.hpp"
 #include "peridot/solver/quasi_static.hpp"
@@ -79,22 +80,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
                                rep.converged ? 1.0 : 0.0,
                                static_cast<double>(rep.break_passes)};
     const std::vector<double>& R = solver.reaction();
-    for (const auto& ns : prob.node_sets) {
-      // Force, mean displacement and reaction over the set's nodes on every rank.
-      std::vector<double> terms(9 * ns.nodes.size(), 0.0);
-      for (std::size_t k = 0; k < ns.nodes.size(); ++k)
-        for (int c = 0; c < 3; ++c) {
-          const std::size_t i = ns.nodes[k];
-          terms[9 * k + c] = m.f[3 * i + c] * m.volume[i];
-          terms[9 * k + 3 + c] = m.u[3 * i + c];
-          if (dof_of[3 * i + c] >= 0)
-            terms[9 * k + 6 + c] = R[static_cast<std::size_t>(dof_of[3 * i + c])];
-        }
-      const auto sums = par::reproducible_sums(terms.data(), ns.nodes.size(), 9);
-      for (int c = 0; c < 3; ++c) row.push_back(sums[c]);
-      for (int c = 0; c < 3; ++c) row.push_back(sums[3 + c] / static_cast<double>(ns.global_size));
-      for (int c = 0; c < 3; ++c) row.push_back(sums[6 + c]);
-    }
+    for (const auto& ns : prob.node_sets) append_node_set_values(row, m, ns, &dof_of, &R);
     history.row(row);
   };
   auto describe = [&](long s, const LoadStepReport& rep) {

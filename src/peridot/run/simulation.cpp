@@ -14,6 +14,7 @@
 #include "peridot/parallel/comm.hpp"
 #include "peridot/problem/distribute.hpp"
 #include "peridot/run/frame.hpp"
+#include "peridot/run/node_set_history.hpp"
 #include "peridot/run/quasi_static_run.hpp"
 #include "peridot/solver/explicit.hpp"
 #include "peridot/version.hpp"
@@ -295,19 +296,7 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
     if (m.blocks.size() > 1)
       for (std::size_t b = 0; b < per_block.size(); ++b)
         row.push_back(static_cast<double>(per_block[b] - block_broken_at_start[b]));
-    for (const auto& ns : prob->node_sets) {
-      // Force and mean displacement over the set's nodes on every rank (reproducible sums).
-      std::vector<double> terms(6 * ns.nodes.size());
-      for (std::size_t k = 0; k < ns.nodes.size(); ++k)
-        for (int c = 0; c < 3; ++c) {
-          const std::size_t i = ns.nodes[k];
-          terms[6 * k + c] = m.f[3 * i + c] * m.volume[i];
-          terms[6 * k + 3 + c] = m.u[3 * i + c];
-        }
-      const auto sums = par::reproducible_sums(terms.data(), ns.nodes.size(), 6);
-      for (int c = 0; c < 3; ++c) row.push_back(sums[c]);
-      for (int c = 0; c < 3; ++c) row.push_back(sums[3 + c] / static_cast<double>(ns.global_size));
-    }
+    for (const auto& ns : prob->node_sets) append_node_set_values(row, m, ns);
     append_motion_values(row, *prob);
     history.row(row);
   };
