@@ -113,11 +113,6 @@ void write_run(const fs::path& dir, const Output& r, int pieces = 0, unsigned se
   for (const auto& row : r.history) h.row(row);
 }
 
-// The binary initialises Open MPI, which keeps allocations to the end of the process: under
-// the sanitizers LeakSanitizer would turn every exit status into its own. Only the child's leak
-// check is off; the library calls in this file are checked in-process.
-const std::string kNoLeakCheck = "ASAN_OPTIONS=\"${ASAN_OPTIONS:-}:detect_leaks=0\" ";
-
 double flip_last_bit(double v) {
   return std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) ^ 1u);
 }
@@ -141,8 +136,8 @@ class CompareTest : public ::testing::Test {
   // The binary's exit status and what it printed.
   int cli(const std::string& args, std::string* out = nullptr) const {
     const fs::path log = dir_ / "cli.txt";
-    const std::string cmd = kNoLeakCheck + std::string(PERIDOT_BINARY) + " post compare " + args +
-                            " > " + log.string() + " 2>&1";
+    const std::string cmd =
+        std::string(PERIDOT_BINARY) + " post compare " + args + " > " + log.string() + " 2>&1";
     const int status = std::system(cmd.c_str());
     std::ifstream in(log);
     if (out) *out = std::string(std::istreambuf_iterator<char>(in), {});
@@ -389,7 +384,7 @@ output: {fields: {every: 10}, history: {every: 5}}
     std::string text = deck;
     text.replace(text.find('V'), 1, v);
     std::ofstream(dir / "deck.yaml") << text;
-    const std::string cmd = kNoLeakCheck + PERIDOT_BINARY + " run " + (dir / "deck.yaml").string() +
+    const std::string cmd = std::string(PERIDOT_BINARY) + " run " + (dir / "deck.yaml").string() +
                             " -q -t " + std::to_string(threads) + " -o " + (dir / out).string();
     return std::system(cmd.c_str());
   };
