@@ -9,17 +9,20 @@ add_library(peridot_core
   peridot/geometry/lattice.cpp
   peridot/neighbor/families.cpp
   peridot/model/model.cpp
+  peridot/model/state.cpp
   peridot/material/pmb.cpp
   peridot/material/pmb_general.cpp
   peridot/material/lps.cpp
   peridot/material/elastic.cpp
   peridot/material/influence.cpp
   peridot/material/registry.cpp
+  peridot/material/parameters.cpp
   peridot/damage/precrack.cpp
   peridot/loading/expression.cpp
   peridot/loading/loads.cpp
   peridot/config/reader.cpp
   peridot/config/deck.cpp
+  peridot/config/material_reader.cpp
   peridot/contact/contact.cpp
   peridot/rigid/rigid.cpp
   peridot/problem/problem.cpp

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "peridot/config/config.hpp"
+#include "peridot/config/material_reader.hpp"
 #include "peridot/config/reader.hpp"
 #include "peridot/loading/expression.hpp"
 
@@ -29,17 +30,6 @@ std::string joined(const std::vector<std::string>& v) {
 
 geometry::ShapePtr parse_shape_node(const YAML::Node& node, const std::string& path,
                                     const std::string* file, YAML::Node out, int dim);
-
-std::vector<std::string> influence_names() {
-  return {"constant", "linear", "inverse", "gaussian"};
-}
-std::optional<Influence> parse_influence(const std::string& name) {
-  if (name == "constant") return Influence::Constant;
-  if (name == "linear") return Influence::Linear;
-  if (name == "inverse") return Influence::Inverse;
-  if (name == "gaussian") return Influence::Gaussian;
-  return std::nullopt;
-}
 
 // A shape is a map with exactly one shape key: {box: {...}}. Plane shapes in 2D, solids in 3D.
 geometry::ShapePtr parse_shape_entry(const MapReader& r, const std::string& key, int dim) {
@@ -613,84 +603,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       const std::string name = it->first.Scalar();
       YAML::Node o(YAML::NodeType::Map);
       top.out()["materials"][name] = o;
-      MapReader m(
-          it->second, "materials." + name, file, top.out()["materials"][name],
-          {"model", "density", "bulk_modulus", "youngs_modulus", "shear_modulus", "poissons_ratio",
-           "failure", "influence_function", "thermal_expansion", "weighted_volume"});
-      MaterialParams p;
-      p.name = name;
-      p.loc = m.loc();
-      p.model = m.string("model");
-      const auto models = material_models();
-      if (std::find(models.begin(), models.end(), p.model) == models.end()) {
-        std::string known;
-        for (const auto& k : models) known += (known.empty() ? "" : ", ") + k;
-        m.fail("model", fmt::format("unknown material model '{}'{}; known: {}", p.model,
-                                    did_you_mean(p.model, models), known));
-      }
-      p.density = m.positive("density");
-      p.bulk_modulus = m.optional_positive("bulk_modulus");
-      p.youngs_modulus = m.optional_positive("youngs_modulus");
-      p.shear_modulus = m.optional_positive("shear_modulus");
-      p.poissons_ratio = m.optional_number("poissons_ratio");
-      if (p.poissons_ratio && !(*p.poissons_ratio > -1.0 && *p.poissons_ratio < 0.5))
-        m.fail("poissons_ratio",
-               fmt::format("expected a value in (-1, 0.5), got {}", *p.poissons_ratio));
-      const std::string infl = m.string("influence_function", "constant");
-      const auto kind = parse_influence(infl);
-      if (!kind)
-        m.fail("influence_function",
-               fmt::format("unknown influence function '{}'{}; known: {}", infl,
-                           did_you_mean(infl, influence_names()), joined(influence_names())));
-      p.influence = *kind;
-      p.thermal_expansion = m.number("thermal_expansion", 0.0);
-      const std::string wv = m.string("weighted_volume", "numerical");
-      if (wv != "numerical" && wv != "analytic")
-        m.fail("weighted_volume", fmt::format("expected 'numerical' or 'analytic', got '{}'{}", wv,
-                                              did_you_mean(wv, {"numerical", "analytic"})));
-      p.analytic_weighted_volume = wv == "analytic";
-      if (m.has("failure")) {
-        MapReader f = m.map("failure", {"critical_stretch", "fracture_energy", "criterion", "alpha",
-                                        "force_on_breaking_step"});
-        const bool s = f.has("critical_stretch"), g = f.has("fracture_energy");
-        if (s == g)
-          throw InputError(f.loc(),
-                           "give exactly one of critical_stretch or "
-                           "fracture_energy");
-        p.failure.kind =
-            s ? FailureParams::Kind::CriticalStretch : FailureParams::Kind::FractureEnergy;
-        p.failure.value = f.positive(s ? "critical_stretch" : "fracture_energy");
-        const std::string crit = f.string("criterion", "stretch");
-        if (crit != "stretch" && crit != "energy")
-          f.fail("criterion", fmt::format("expected 'stretch' or 'energy', got '{}'{}", crit,
-                                          did_you_mean(crit, {"stretch", "energy"})));
-        if (crit == "energy" && s)
-          f.fail("criterion",
-                 "the energy criterion derives the critical bond energy from G0: give "
-                 "fracture_energy instead of critical_stretch");
-        p.failure.energy_criterion = crit == "energy";
-        p.failure.alpha = f.number("alpha", 0.0);
-        if (!(p.failure.alpha >= 0))
-          f.fail("alpha", fmt::format("expected alpha >= 0 (s0 = s00 - alpha s_min), got {}",
-                                      p.failure.alpha));
-        if (p.failure.alpha > 0 && p.model != "pmb")
-          f.fail("alpha", fmt::format("the Silling-Askari alpha is implemented for model 'pmb' "
-                                      "only, not '{}' (give alpha: 0 or leave it out)",
-                                      p.model));
-        if (p.failure.alpha > 0 && p.failure.energy_criterion)
-          f.fail("alpha", "alpha applies to the stretch criterion, not to criterion: energy");
-        if (f.has("force_on_breaking_step")) {
-          const YAML::Node v = f.value("force_on_breaking_step");
-          if (!v.IsScalar() || !YAML::convert<bool>::decode(v, p.failure.force_on_breaking_step))
-            f.fail("force_on_breaking_step", "expected true or false");
-          f.record("force_on_breaking_step", YAML::Node(p.failure.force_on_breaking_step));
-        }
-        if (p.failure.force_on_breaking_step && p.model != "pmb")
-          f.fail("force_on_breaking_step",
-                 fmt::format("force_on_breaking_step is implemented for model 'pmb' only, not "
-                             "'{}'",
-                             p.model));
-      }
+      MaterialParams p = read_material(it->second, name, file, top.out()["materials"][name]);
       c.materials.push_back(std::move(p));
     }
   }

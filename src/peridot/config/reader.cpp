@@ -63,7 +63,7 @@ SourceLoc location_of(const YAML::Node& node, const std::string* file, std::stri
 }
 
 MapReader::MapReader(const YAML::Node& node, std::string path, const std::string* file,
-                     YAML::Node out, std::vector<std::string> allowed)
+                     YAML::Node out, std::vector<std::string> allowed, const Explain& explain)
     : node_(node), path_(std::move(path)), file_(file), out_(out) {
   if (!node_.IsMap())
     throw InputError(location_of(node_, file_, path_),
@@ -71,6 +71,9 @@ MapReader::MapReader(const YAML::Node& node, std::string path, const std::string
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string key = it->first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      if (explain)
+        if (auto why = explain(key))
+          throw InputError(location_of(it->first, file_, key_path(key)), *why);
       std::string known;
       for (const auto& a : allowed) known += (known.empty() ? "" : ", ") + a;
       throw InputError(
@@ -188,11 +191,12 @@ std::string MapReader::expression_text(const YAML::Node& value, const std::strin
   return value.Scalar();
 }
 
-MapReader MapReader::map(const std::string& key, std::vector<std::string> allowed) const {
+MapReader MapReader::map(const std::string& key, std::vector<std::string> allowed,
+                         const Explain& explain) const {
   if (!has(key)) fail(key, "required key is missing (expected a map)");
   YAML::Node child(YAML::NodeType::Map);
   out_[key] = child;
-  return MapReader(node_[key], key_path(key), file_, out_[key], std::move(allowed));
+  return MapReader(node_[key], key_path(key), file_, out_[key], std::move(allowed), explain);
 }
 
 }  // namespace peridot::config

@@ -4,6 +4,7 @@
 // (given or defaulted) is recorded in a parallel "resolved" tree, written to the run log.
 #include <yaml-cpp/yaml.h>
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -21,8 +22,11 @@ std::string did_you_mean(std::string_view word, const std::vector<std::string>& 
 
 class MapReader {
  public:
+  // For a key not in `allowed`: a message that explains it better than "unknown key" (say, the
+  // models that take it), or nullopt for the default message.
+  using Explain = std::function<std::optional<std::string>(const std::string& key)>;
   MapReader(const YAML::Node& node, std::string path, const std::string* file, YAML::Node out,
-            std::vector<std::string> allowed);
+            std::vector<std::string> allowed, const Explain& explain = {});
 
   bool has(const std::string& key) const;
   SourceLoc loc() const;                        // of the map itself
@@ -46,7 +50,8 @@ class MapReader {
   // An expression given as a number or a string; recorded as a string.
   std::string expression_text(const YAML::Node& value, const std::string& key) const;
 
-  MapReader map(const std::string& key, std::vector<std::string> allowed) const;
+  MapReader map(const std::string& key, std::vector<std::string> allowed,
+                const Explain& explain = {}) const;
   const YAML::Node& node() const { return node_; }
   YAML::Node value(const std::string& key) const { return node_[key]; }
   YAML::Node out() const { return out_; }

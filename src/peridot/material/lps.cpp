@@ -9,16 +9,21 @@
 
 namespace peridot {
 
+std::vector<ParamSpec> LpsMaterial::parameters() {
+  std::vector<ParamSpec> p = density_and_moduli_params();
+  p.push_back(failure_param({"stretch"}));
+  p.push_back(influence_param());
+  p.push_back(thermal_expansion_param());
+  p.push_back(weighted_volume_param());
+  return p;
+}
+
 LpsMaterial::LpsMaterial(const MaterialParams& p, const MaterialContext& ctx)
     : density_(p.density),
       alpha_(p.thermal_expansion),
       influence_(p.influence),
       analytic_m_(p.analytic_weighted_volume),
       dimension_(ctx.dimension) {
-  if (p.failure.energy_criterion)
-    throw InputError(p.loc,
-                     "failure.criterion 'energy' is implemented for the bond-based model (pmb); "
-                     "model 'lps' breaks bonds at the critical stretch (give criterion: stretch)");
   const IsotropicModuli mod = isotropic_moduli(p);
   K_ = mod.K;
   G_ = mod.G;

@@ -11,6 +11,8 @@
 // Two passes per evaluation: dilatation (and bond failure), then forces.
 // Critical stretch from G0: the PMB value for the same bulk-like modulus (3D: s0 =
 // sqrt(5 G0/(9 K delta)) for constant influence, as the ceramic-tile study used).
+#include <vector>
+
 #include "peridot/material/material.hpp"
 
 namespace peridot {
@@ -18,7 +20,9 @@ namespace peridot {
 class LpsMaterial final : public Material {
  public:
   LpsMaterial(const MaterialParams& p, const MaterialContext& ctx);
+  static std::vector<ParamSpec> parameters();
   const char* model_name() const override { return "lps"; }
+  bool has_tangent() const override { return true; }
   double density() const override { return density_; }
   double bulk_modulus() const override { return K_; }
   double shear_modulus() const { return G_; }

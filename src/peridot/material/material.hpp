@@ -12,7 +12,9 @@
 #include <vector>
 
 #include "peridot/core/error.hpp"
+#include "peridot/material/parameters.hpp"
 #include "peridot/model/model.hpp"
+#include "peridot/model/state.hpp"
 
 namespace peridot {
 
@@ -46,7 +48,10 @@ struct MaterialContext {
   bool plane_strain = false;
 };
 
-// What a deck says of a material; each model takes what it needs and rejects what it cannot use.
+// What a deck says of a material. The keys every model shares are also given typed (density, the
+// moduli, failure, influence, thermal expansion, weighted volume); `values` holds every key of the
+// model's declaration (Material parameters(), checked by the deck reader), for the keys only one
+// model has.
 struct MaterialParams {
   std::string name;
   std::string model;
@@ -57,7 +62,13 @@ struct MaterialParams {
   double thermal_expansion = 0;           // 1/K
   bool analytic_weighted_volume = false;  // state-based models: m from the continuum integral
   SourceLoc loc;
+  ParamValues values;
 };
+
+// Fills the shared typed fields of p from p.values (the keys the model's declaration has), with
+// the checks that involve several keys: exactly one of critical_stretch and fracture_energy, the
+// energy criterion with fracture_energy, alpha with the stretch criterion.
+void resolve_shared_params(MaterialParams& p);
 
 // Parameters of bonds between (or within) blocks: micromodulus c and critical stretch s0 for
 // every ordered pair of blocks (symmetric), and per block what a state-based kernel needs of
@@ -104,11 +115,30 @@ class Material {
   virtual double state_b() const { return 0; }
   // Uses the continuum weighted volume instead of the lattice sum (state-based models).
   virtual bool analytic_weighted_volume() const { return false; }
+  // Ordinary state-based models other than LPS (elastic_plastic, viscoelastic, correspondence):
+  // they take the weighted volume m (Model::weighted_volume) over the bonds within their own
+  // block, and the Problem computes it at setup. Their bonds to other blocks act as PMB bonds of
+  // the pair's micromodulus (BondPairs).
+  virtual bool own_weighted_volume() const { return false; }
   // Force density of every node in blk (overwrites m.f for those nodes). When energy is set,
   // also writes m.strain_energy_density. Bonds that fail are marked broken in m.intact and
   // their stored energy is added to m.dissipated.
   virtual void compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs, bool energy,
                               int pass) const = 0;
+
+  // Capabilities and internal state (the generic parts of Peridot ask these; a model that
+  // declares nothing is a stateless elastic model with the Silling-Askari time step).
+  //
+  // The arrays this model keeps for its block (model/state.hpp): the Problem allocates them
+  // after setup, then calls bind so that the model can keep pointers to them (the arrays never
+  // move; commit swaps their buffers, so read them through the StateArray each evaluation).
+  virtual std::vector<StateField> state_fields() const { return {}; }
+  virtual void bind(MaterialState& /*state*/, std::size_t /*block*/) {}
+  // solver/tangent.cpp assembles this model's tangent stiffness (quasi-static Newton).
+  virtual bool has_tangent() const { return false; }
+  // The stable time step of this model's nodes, given the elastic Silling-Askari bound of its
+  // nodes (a viscous bond law lowers it).
+  virtual double stable_time_step(double elastic_bound) const { return elastic_bound; }
 };
 
 inline constexpr double kNoFailure = std::numeric_limits<double>::infinity();
@@ -147,5 +177,7 @@ IsotropicModuli isotropic_moduli(const MaterialParams& params);
 
 // Names the registry knows, for error messages.
 std::vector<std::string> material_models();
+// The deck keys of a registered model (its declaration), or null for an unknown name.
+const std::vector<ParamSpec>* material_parameters(const std::string& model);
 
 }  // namespace peridot

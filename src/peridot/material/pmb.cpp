@@ -12,6 +12,22 @@
 
 namespace peridot {
 
+std::vector<ParamSpec> PmbMaterial::parameters() {
+  using R = ParamSpec::Range;
+  std::vector<ParamSpec> p = density_and_moduli_params();
+  p.push_back(failure_param(
+      {"stretch", "energy"},
+      {with_default(number_param("alpha", "–", R::NonNegative,
+                                 "Silling-Askari: s0_i = s0 - alpha s_min,i (LAMMPS peri/pmb)."),
+                    0.0),
+       flag_param("force_on_breaking_step", false,
+                  "LAMMPS PERI's order: a failing bond still acts in the evaluation that breaks "
+                  "it.")}));
+  p.push_back(influence_param());
+  p.push_back(thermal_expansion_param());
+  return p;
+}
+
 PmbMaterial::PmbMaterial(const MaterialParams& p, const MaterialContext& ctx)
     : density_(p.density),
       horizon_(ctx.horizon),

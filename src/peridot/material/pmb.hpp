@@ -15,7 +15,9 @@ namespace peridot {
 class PmbMaterial final : public Material {
  public:
   PmbMaterial(const MaterialParams& p, const MaterialContext& ctx);
+  static std::vector<ParamSpec> parameters();
   const char* model_name() const override { return "pmb"; }
+  bool has_tangent() const override { return true; }
   double density() const override { return density_; }
   double bulk_modulus() const override { return bulk_; }
   double micromodulus() const override { return c_; }

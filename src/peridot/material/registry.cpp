@@ -1,4 +1,7 @@
-// The material registry: one line per model.
+// The material registry: one line per model, naming its class. A model class provides
+//   Model(const MaterialParams&, const MaterialContext&)   builds it for one block
+//   static std::vector<ParamSpec> parameters()             its deck keys (material/parameters.hpp)
+// and overrides what it needs of the Material interface (material/material.hpp).
 #include <fmt/format.h>
 
 #include "peridot/material/lps.hpp"
@@ -11,14 +14,19 @@ namespace {
 struct Entry {
   const char* name;
   std::unique_ptr<Material> (*make)(const MaterialParams&, const MaterialContext&);
+  std::vector<ParamSpec> (*parameters)();
 };
 template <class M>
 std::unique_ptr<Material> make(const MaterialParams& p, const MaterialContext& ctx) {
   return std::make_unique<M>(p, ctx);
 }
+template <class M>
+constexpr Entry entry(const char* name) {
+  return {name, &make<M>, &M::parameters};
+}
 constexpr Entry kRegistry[] = {
-    {"pmb", &make<PmbMaterial>},
-    {"lps", &make<LpsMaterial>},
+    entry<PmbMaterial>("pmb"),
+    entry<LpsMaterial>("lps"),
 };
 }  // namespace
 
@@ -35,6 +43,18 @@ std::vector<std::string> material_models() {
   std::vector<std::string> names;
   for (const Entry& e : kRegistry) names.emplace_back(e.name);
   return names;
+}
+
+const std::vector<ParamSpec>* material_parameters(const std::string& model) {
+  // Built once: the declarations are constant.
+  static const std::vector<std::vector<ParamSpec>> all = [] {
+    std::vector<std::vector<ParamSpec>> out;
+    for (const Entry& e : kRegistry) out.push_back(e.parameters());
+    return out;
+  }();
+  for (std::size_t k = 0; k < std::size(kRegistry); ++k)
+    if (model == kRegistry[k].name) return &all[k];
+  return nullptr;
 }
 
 }  // namespace peridot

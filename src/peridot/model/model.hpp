@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "peridot/model/state.hpp"
 #include "peridot/neighbor/families.hpp"
 #include "peridot/parallel/decomposition.hpp"
 
@@ -70,6 +71,8 @@ struct Model {
   // Per directed bond: influence function x partial-volume fraction x surface correction,
   // identical at both ends of a bond. Empty when all are 1 (constant influence, no correction).
   std::vector<float> bond_scale;
+  // The internal state the blocks' material models declare (model/state.hpp).
+  MaterialState state;
   int dimension = 3;
   std::size_t precracked_bonds = 0;  // directed bonds cut at t = 0
   std::vector<BlockInfo> blocks;
@@ -78,6 +81,10 @@ struct Model {
   // the energy of bonds that break during the step consistently with the integrator.
   double step_dt = 0;
   double time = 0;  // time of the current force evaluation (moving contact surfaces)
+  // Time over which the materials' history advances from its committed state to this
+  // evaluation's (model/state.hpp): the time step, or the load step's increment of t in a
+  // quasi-static run; 0 at t = 0.
+  double history_dt = 0;
   // Quasi-static equilibrium iterations: bonds hold whatever their stretch (no failure test);
   // bonds break only between solves. Set through Problem::hold_bonds.
   bool hold_bonds = false;

@@ -7,6 +7,7 @@
 #include <limits>
 #include <numbers>
 #include <numeric>
+#include <stdexcept>
 
 #include "peridot/damage/precrack.hpp"
 #include "peridot/geometry/lattice.hpp"
@@ -19,10 +20,20 @@ namespace peridot {
 void Problem::compute_forces(bool energy, const std::vector<double>* body_force) {
   int passes = 1;
   for (const auto& mat : materials) passes = std::max(passes, mat->passes());
+  // The materials' per-node state that neighbours read, by when it is complete (model/state.hpp).
+  auto exchange_state = [&](int after_pass) {
+    for (std::size_t k = 0; k < model.state.size(); ++k) {
+      StateArray& a = model.state[k];
+      if (a.field.exchange != after_pass) continue;
+      halo.exchange(after_pass == StateField::kBeforeForces ? a.now : a.written(),
+                    a.field.components);
+    }
+  };
   if (!halo.empty()) {
     halo.exchange(model.u, 3);
     halo.exchange(model.v, 3);
     if (!model.temperature_change.empty()) halo.exchange(model.temperature_change, 1);
+    exchange_state(StateField::kBeforeForces);
   }
   // Between passes every owned node's state (dilatation) is complete: the ghosts' comes by the
   // exchange.
@@ -30,6 +41,7 @@ void Problem::compute_forces(bool energy, const std::vector<double>* body_force)
     if (pass > 0 && !halo.empty()) {
       if (!model.dilatation.empty()) halo.exchange(model.dilatation, 1);
       if (!model.state_rows.empty()) halo.exchange(model.state_rows, 4);
+      exchange_state(pass - 1);
     }
     for (std::size_t b = 0; b < model.blocks.size(); ++b)
       if (pass < materials[b]->passes() && !is_rigid(b))
@@ -66,10 +78,17 @@ void Problem::hold_bonds(bool hold) {
 
 double stable_time_step(const Model& m, const BondPairs& pairs) {
   double dt = std::numeric_limits<double>::infinity();
+  for (const auto& b : m.blocks) dt = std::min(dt, stable_time_step(m, pairs, b.begin, b.end));
+  return dt;
+}
+
+double stable_time_step(const Model& m, const BondPairs& pairs, std::size_t begin,
+                        std::size_t end) {
+  double dt = std::numeric_limits<double>::infinity();
   const auto& off = m.families.offset;
   const auto& nb = m.families.neighbor;
 #pragma omp parallel for reduction(min : dt) schedule(static)
-  for (std::size_t i = 0; i < m.num_nodes; ++i) {
+  for (std::size_t i = begin; i < end; ++i) {
     double sum = 0;
     for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
       const std::size_t j = nb[k];
@@ -255,18 +274,22 @@ void apply_surface_correction(Model& m, const std::vector<std::unique_ptr<Materi
 template <class Context>
 void compute_weighted_volumes(Model& m, const std::vector<std::unique_ptr<Material>>& mats,
                               const BondPairs& pairs, const par::Halo& halo, Context&& context) {
-  bool any = false;
-  for (const auto& mat : mats) any |= mat->state_based();
+  bool any = false, lps = false;
+  for (const auto& mat : mats) {
+    any |= mat->state_based() || mat->own_weighted_volume();
+    lps |= mat->state_based();
+  }
   if (!any) return;
   const std::size_t nloc = m.num_local();
   m.weighted_volume.assign(nloc, 0.0);
   m.dilatation.assign(nloc, 0.0);
-  m.state_rows.assign(4 * nloc, 0.0);
+  if (lps) m.state_rows.assign(4 * nloc, 0.0);
   const auto& off = m.families.offset;
   const auto& nbr = m.families.neighbor;
   for (std::size_t b = 0; b < m.blocks.size(); ++b) {
     const Material& mat = *mats[b];
-    if (!mat.state_based()) continue;
+    const bool own = mat.own_weighted_volume();
+    if (!mat.state_based() && !own) continue;
     const BlockInfo& blk = m.blocks[b];
     if (mat.analytic_weighted_volume()) {
       const double value = analytic_weighted_volume(mat.influence_function(), context(b));
@@ -279,7 +302,8 @@ void compute_weighted_volumes(Model& m, const std::vector<std::unique_ptr<Materi
       double sum = 0;
       for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
         const std::size_t j = nbr[k];
-        if (!m.intact[k] || !pairs.state_based[m.block[j]]) continue;
+        // LPS: bonds to every LPS block; the other state-based models: bonds within the block.
+        if (!m.intact[k] || (own ? m.block[j] != b : !pairs.state_based[m.block[j]])) continue;
         double xi[3];
         const double r2 = reference_bond(m, i, j, xi);
         sum += (m.bond_scale.empty() ? 1.0 : m.bond_scale[k]) * r2 * m.volume[j];
@@ -570,6 +594,17 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   }
 
   // What distributed runs do not do yet (every rank sees the same deck, so every rank throws).
+  // Newton needs every deformable block's tangent stiffness (solver/tangent.cpp).
+  if (cfg.solver.type == "quasi_static" && cfg.solver.method == "newton")
+    for (std::size_t b = 0; b < cfg.blocks.size(); ++b)
+      if (!cfg.blocks[b].rigid && !prob->materials[b]->has_tangent())
+        throw InputError(cfg.solver.loc,
+                         fmt::format("solver.method: newton needs the tangent stiffness of every "
+                                     "block, and block '{}' (material '{}', model '{}') has none: "
+                                     "use method: relaxation",
+                                     cfg.blocks[b].name, cfg.blocks[b].material,
+                                     prob->materials[b]->model_name()));
+
   if (par::distributed()) {
     if (cfg.solver.type == "quasi_static" && cfg.solver.method == "newton")
       throw InputError(cfg.solver.loc,
@@ -585,6 +620,19 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   for (const auto& p : cfg.precracks) planes.push_back({p.corner, p.edge1, p.edge2});
   m.precracked_bonds = cut_bonds(m, planes);
   compute_weighted_volumes(m, prob->materials, prob->pairs, prob->halo, context);
+  // The materials' internal state (model/state.hpp): per-bond arrays over the bonds of each
+  // block's nodes, per-node arrays over every local node.
+  for (std::size_t b = 0; b < m.blocks.size(); ++b) {
+    const BlockInfo& blk = m.blocks[b];
+    for (const StateField& f : prob->materials[b]->state_fields()) {
+      try {
+        m.state.declare(f, b, nloc, m.families.offset[blk.begin], m.families.offset[blk.end]);
+      } catch (const std::invalid_argument& e) {
+        throw InputError(cfg.blocks[b].loc, e.what());
+      }
+    }
+  }
+  for (std::size_t b = 0; b < m.blocks.size(); ++b) prob->materials[b]->bind(m.state, b);
 
   // 6. Node sets.
   for (const auto& ns : cfg.node_sets) {
@@ -667,7 +715,15 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   build_contact(*prob, cfg);
 
   // 9. Time step and step count.
-  prob->stable_time_step = par::min(stable_time_step(m, prob->pairs));
+  // The Silling-Askari bound per block, which each block's model may lower (viscous bonds).
+  prob->stable_time_step = std::numeric_limits<double>::infinity();
+  for (std::size_t b = 0; b < m.blocks.size(); ++b) {
+    const double bound =
+        par::min(stable_time_step(m, prob->pairs, m.blocks[b].begin, m.blocks[b].end));
+    if (std::isfinite(bound))
+      prob->stable_time_step =
+          std::min(prob->stable_time_step, prob->materials[b]->stable_time_step(bound));
+  }
   const auto& s = cfg.solver;
   if (!std::isfinite(prob->stable_time_step))
     throw InputError(s.loc,

@@ -63,5 +63,7 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg);
 // Silling-Askari stable time step: min over nodes of sqrt(2 rho_i / sum_j w_ij V_j c_ij / |xi_ij|)
 // (w the bond weight: influence function, partial volume, surface correction).
 double stable_time_step(const Model& m, const BondPairs& pairs);
+// The same over the owned nodes [begin, end) (one block's).
+double stable_time_step(const Model& m, const BondPairs& pairs, std::size_t begin, std::size_t end);
 
 }  // namespace peridot

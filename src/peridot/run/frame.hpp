@@ -89,6 +89,12 @@ class FrameWriter {
       a.push_back({"weighted_volume", 1, m_.weighted_volume.data()});
     }
     if (with_temperature_) a.push_back({"temperature_change", 1, m_.temperature_change.data()});
+    // The materials' declared output fields (model/state.hpp), in declaration order.
+    for (std::size_t k = 0; k < m_.state.size(); ++k) {
+      const StateArray& s = m_.state[k];
+      if (s.field.output && s.field.where == StateField::Where::Node)
+        a.push_back({s.field.name, s.field.components, s.read()});
+    }
     return a;
   }
 

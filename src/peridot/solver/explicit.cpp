@@ -15,8 +15,19 @@ double strain_energy(const Model& m) {
                            [&](std::size_t i) { return m.strain_energy_density[i] * m.volume[i]; });
 }
 double dissipated_energy(const Model& m) {
-  return deterministic_sum(m.num_nodes,
-                           [&](std::size_t i) { return m.dissipated[i] * m.volume[i]; });
+  // Broken bonds, plus what the materials' state counts as dissipated (plastic work, viscous
+  // dissipation: model/state.hpp).
+  std::vector<const double*> more;
+  for (std::size_t k = 0; k < m.state.size(); ++k)
+    if (m.state[k].field.dissipation) more.push_back(m.state[k].read());
+  if (more.empty())
+    return deterministic_sum(m.num_nodes,
+                             [&](std::size_t i) { return m.dissipated[i] * m.volume[i]; });
+  return deterministic_sum(m.num_nodes, [&](std::size_t i) {
+    double d = m.dissipated[i];
+    for (const double* p : more) d += p[i];
+    return d * m.volume[i];
+  });
 }
 
 ExplicitSolver::ExplicitSolver(Model& m, const Loads& loads, ForceFn forces, double dt)
@@ -57,9 +68,11 @@ void ExplicitSolver::initialize(bool energy) {
   loads_.body_force(m_, 0.0, body_);
   loads_.temperature_change(m_, 0.0, m_.temperature_change);
   m_.step_dt = 0;
+  m_.history_dt = 0;
   m_.time = 0;
   if (rigid_) rigid_->initialize(m_);
   forces_(energy, &body_);
+  m_.state.commit();
   if (rigid_) rigid_->kick(m_, 0.0);
 }
 
@@ -112,8 +125,10 @@ void ExplicitSolver::step(bool energy) {
   }
   if (loads_.temperature_varies()) loads_.temperature_change(m_, time_, m_.temperature_change);
   m_.step_dt = dt;
+  m_.history_dt = dt;
   m_.time = time_;
   forces_(energy, &body_);
+  m_.state.commit();  // the materials' history advances once per step
 
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {

@@ -392,7 +392,9 @@ LoadStepReport QuasiStaticSolver::equilibrate(bool energy) {
   if (!s.message.empty()) rep.message += s.message;
   rep.converged = converged;
   rep.residual = s.residual;
-  if (energy) forces_(true, &body_);
+  // The materials' history takes the state at this equilibrium (an evaluation there).
+  if (energy || !m_.state.empty()) forces_(energy, &body_);
+  m_.state.commit();
   compute_reaction(reaction_);
   return rep;
 }
@@ -420,6 +422,7 @@ LoadStepReport QuasiStaticSolver::initialize(bool energy) {
   loads_.body_force(m_, 0.0, body_);
   loads_.temperature_change(m_, 0.0, m_.temperature_change);
   update_body_norm();
+  m_.history_dt = 0;
   LoadStepReport rep = equilibrate(energy);
   u_last_ = m_.u;
   peak_reaction_ = std::max(peak_reaction_, reaction_norm(reaction_));
@@ -445,6 +448,7 @@ LoadStepReport QuasiStaticSolver::step(bool energy) {
     update_body_norm();
   }
   if (loads_.temperature_varies()) loads_.temperature_change(m_, t, m_.temperature_change);
+  m_.history_dt = t - time_;
   time_ = t;
   ++step_;
   LoadStepReport rep = equilibrate(energy);
