@@ -4,9 +4,11 @@
 // and overrides what it needs of the Material interface (material/material.hpp).
 #include <fmt/format.h>
 
+#include "peridot/material/elastic_plastic.hpp"
 #include "peridot/material/lps.hpp"
 #include "peridot/material/material.hpp"
 #include "peridot/material/pmb.hpp"
+#include "peridot/material/viscoelastic.hpp"
 
 namespace peridot {
 
@@ -27,6 +29,8 @@ constexpr Entry entry(const char* name) {
 constexpr Entry kRegistry[] = {
     entry<PmbMaterial>("pmb"),
     entry<LpsMaterial>("lps"),
+    entry<ElasticPlasticMaterial>("elastic_plastic"),
+    entry<ViscoelasticMaterial>("viscoelastic"),
 };
 }  // namespace
 

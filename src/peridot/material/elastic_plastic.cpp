@@ -1,0 +1,214 @@
+#include "peridot/material/elastic_plastic.hpp"
+
+#include <cmath>
+
+#include "peridot/material/ordinary_state.hpp"
+
+namespace peridot {
+
+std::vector<ParamSpec> ElasticPlasticMaterial::parameters() {
+  using R = ParamSpec::Range;
+  std::vector<ParamSpec> p = density_and_moduli_params();
+  p.push_back(required(number_param("yield_stress", "Pa", R::Positive,
+                                    "The uniaxial yield stress Y (initial, with hardening).")));
+  p.push_back(with_default(number_param("hardening_modulus", "Pa", R::NonNegative,
+                                        "H: linear isotropic hardening, Y = Y0 + H ε_p."),
+                           0.0));
+  p.push_back(failure_param({"stretch"}));
+  p.push_back(thermal_expansion_param());
+  p.push_back(weighted_volume_param());
+  return p;
+}
+
+ElasticPlasticMaterial::ElasticPlasticMaterial(const MaterialParams& p, const MaterialContext& ctx)
+    : density_(p.density),
+      alpha_(p.thermal_expansion),
+      Y_(p.values.number("yield_stress")),
+      H_(p.values.number("hardening_modulus")) {
+  const IsotropicModuli mod = isotropic_moduli(p);
+  K_ = mod.K;
+  G_ = mod.G;
+  kappa_ = plane_bulk_modulus(K_, G_, ctx);
+  dev_ = ctx.dimension == 3 ? 15.0 * G_ : 8.0 * G_;
+  psi_factor_ = ctx.dimension == 3 ? 2.5 : 1.0;
+  c_ = pmb_micromodulus(kappa_, Influence::Constant, ctx);
+  s0_ = critical_stretch_of(p.failure, c_, Influence::Constant, ctx);
+}
+
+std::vector<StateField> ElasticPlasticMaterial::state_fields() const {
+  using K = StateField::Kind;
+  StateField eqps = node_state("plastic_strain", K::History, "–",
+                               "equivalent plastic strain (plastic work over the current yield "
+                               "stress)");
+  eqps.output = true;
+  StateField work = node_state("plastic_work", K::History, "J/m^3",
+                               "plastic work per unit volume (counted in dissipated_energy)");
+  work.dissipation = true;
+  StateField yield =
+      node_state("yield_factor", K::Scratch, "–",
+                 "1/(1 + alpha dlambda) and dlambda of the node's return (pass 1)", 2);
+  yield.exchange = 1;
+  StateField stress = node_state("stress", K::Scratch, "Pa",
+                                 "stress from the bond forces, 1/2 sum f (x) xi V (xx, yy, zz, xy, "
+                                 "yz, xz), on energy steps",
+                                 6);
+  stress.output = true;
+  return {bond_state("plastic_extension", "m",
+                     "deviatoric plastic extension e^dp of each bond, at the node that owns it"),
+          bond_state("plastic_extension_mirror", "m",
+                     "the other end's e^dp of the bond, advanced with that end's yield"),
+          eqps,
+          work,
+          yield,
+          stress};
+}
+
+void ElasticPlasticMaterial::bind(MaterialState& state, std::size_t block) {
+  edp_ = state.find("plastic_extension", block);
+  mirror_ = state.find("plastic_extension_mirror", block);
+  eqps_ = state.find("plastic_strain", block);
+  work_ = state.find("plastic_work", block);
+  yield_ = state.find("yield_factor", block);
+  stress_ = state.find("stress", block);
+}
+
+namespace {
+
+// The bond's deviatoric extension at the node with dilatation theta.
+inline double deviatoric(const ordinary::Block& g, const ordinary::Bond& b, double theta) {
+  return b.e - theta * b.r0 / g.theta_factor;
+}
+
+}  // namespace
+
+void ElasticPlasticMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
+                                            bool energy, int pass) const {
+  const ordinary::Block g = ordinary::block_of(m, blk, pairs, s0_, alpha_, kappa_,
+                                               m.dimension == 3 ? 3.0 * K_ : 2.0 * kappa_);
+  const std::size_t b0 = edp_->bond_begin;
+  const double* edp = edp_->read();
+  const double* mir = mirror_->read();
+  const double dev = dev_;
+
+  if (pass == 0) {
+    // Energy that leaves with failing bonds: the node's elastic energy with and without them, its
+    // plastic state as committed.
+    ordinary::dilatation_pass(g, [&](std::size_t i) {
+      const double th_old = ordinary::dilatation_with(g, i, true);
+      const double th_new = ordinary::dilatation_with(g, i, false);
+      const double a = dev * g.inv_m[i];
+      double d_old = 0, d_new = 0, spring = 0;
+      for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+        if (!g.intact[k]) continue;
+        const std::size_t j = g.nb[k];
+        const ordinary::Bond b = g.at(i, j);
+        const double w = g.weight(k);
+        if (!g.same(j)) {
+          if (g.intact[k] == 2) spring += ordinary::spring_energy(g, j, w, b);
+          continue;
+        }
+        const double x_old = deviatoric(g, b, th_old) - edp[k - b0];
+        d_old += w * x_old * x_old * g.V[j];
+        if (g.intact[k] != 2) {
+          const double x_new = deviatoric(g, b, th_new) - edp[k - b0];
+          d_new += w * x_new * x_new * g.V[j];
+        }
+      }
+      return 0.5 * g.kappa * (th_old * th_old - th_new * th_new) + 0.5 * a * (d_old - d_new) +
+             spring;
+    });
+    return;
+  }
+
+  double* yield = yield_->write();
+  if (pass == 1) {
+    // Each node's return from its committed state: T = ||t^d_trial||.
+    const double* eq_now = eqps_->read();
+    const double* wk_now = work_->read();
+    double* eq_next = eqps_->write();
+    double* wk_next = work_->write();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = g.begin; i < g.end; ++i) {
+      const double a = dev * g.inv_m[i], th = g.theta[i];
+      double t2 = 0;
+      for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+        const std::size_t j = g.nb[k];
+        if (!g.intact[k] || !g.same(j)) continue;
+        const ordinary::Bond b = g.at(i, j);
+        const double tr = a * (deviatoric(g, b, th) - edp[k - b0]);
+        t2 += g.weight(k) * tr * tr * g.V[j];
+      }
+      const double T = std::sqrt(t2);
+      const double kk = std::sqrt(2.0 * psi_factor_ * g.inv_m[i]);  // psi0 = k^2 Y^2 / 2
+      const double Yn = Y_ + H_ * eq_now[i];
+      double scale = 1.0, dlam = 0.0, eq = eq_now[i], wk = wk_now[i];
+      if (T > kk * Yn) {
+        dlam = (T - kk * Yn) / (a * kk * Yn + H_ * kk * kk * T);
+        scale = 1.0 / (1.0 + a * dlam);
+        const double Y1 = T * scale / kk, td = T * scale;
+        eq += kk * kk * Y1 * dlam;
+        wk += dlam * td * td;
+      }
+      yield[2 * i] = scale;
+      yield[2 * i + 1] = dlam;
+      eq_next[i] = eq;
+      wk_next[i] = wk;
+    }
+    return;
+  }
+
+  // Pass 2: forces, and the bonds' plastic extensions at both ends (own and mirror).
+  const double* yread = yield_->read();
+  double* edp_next = edp_->write();
+  double* mir_next = mirror_->write();
+  double* stress = stress_->write();
+  const double* inv_m = g.inv_m;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = g.begin; i < g.end; ++i) {
+    const double th_i = g.theta[i], a_i = dev * inv_m[i];
+    const double p_i = g.pressure_coef * th_i * inv_m[i];
+    const double sc_i = yread[2 * i], dl_i = yread[2 * i + 1];
+    double fx = 0, fy = 0, fz = 0, dev_energy = 0, spring = 0, sig[6] = {0, 0, 0, 0, 0, 0};
+    for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+      const std::size_t kb = k - b0;
+      if (!g.intact[k]) {
+        edp_next[kb] = edp[kb];
+        mir_next[kb] = mir[kb];
+        continue;
+      }
+      const std::size_t j = g.nb[k];
+      const ordinary::Bond b = g.at(i, j);
+      const double w = g.weight(k);
+      double t;
+      if (g.same(j)) {
+        const double td_i = sc_i * (a_i * (deviatoric(g, b, th_i) - edp[kb]));
+        edp_next[kb] = edp[kb] + dl_i * td_i;
+        // The other end's state, advanced with its own yield factors: the bits it computes.
+        const double th_j = g.theta[j], a_j = dev * inv_m[j];
+        const double td_j = yread[2 * j] * (a_j * (deviatoric(g, b, th_j) - mir[kb]));
+        mir_next[kb] = mir[kb] + yread[2 * j + 1] * td_j;
+        t = w * ((p_i + g.pressure_coef * th_j * inv_m[j]) * b.r0 + td_i + td_j);
+        if (energy) dev_energy += w * td_i * td_i * g.V[j];
+      } else {
+        edp_next[kb] = edp[kb];
+        mir_next[kb] = mir[kb];
+        t = ordinary::spring_force(g, j, w, b);
+        if (energy) spring += ordinary::spring_energy(g, j, w, b);
+      }
+      const double h = t * g.V[j] / b.r;
+      fx += h * b.ex;
+      fy += h * b.ey;
+      fz += h * b.ez;
+      if (energy) ordinary::add_stress(sig, h, b, g.X, i, j);
+    }
+    g.F[3 * i] = fx;
+    g.F[3 * i + 1] = fy;
+    g.F[3 * i + 2] = fz;
+    if (energy) {
+      g.W[i] = 0.5 * g.kappa * th_i * th_i + 0.5 * dev_energy / a_i + spring;
+      for (int c = 0; c < 6; ++c) stress[6 * i + c] = sig[c];
+    }
+  }
+}
+
+}  // namespace peridot

@@ -1,0 +1,184 @@
+#include "peridot/material/viscoelastic.hpp"
+
+#include <cmath>
+
+#include "peridot/material/ordinary_state.hpp"
+
+namespace peridot {
+
+std::vector<ParamSpec> ViscoelasticMaterial::parameters() {
+  using R = ParamSpec::Range;
+  std::vector<ParamSpec> p = density_and_moduli_params();
+  p.push_back(required(number_param("relaxation_fraction", "–", R::Fraction,
+                                    "λ: the fraction of the shear modulus that relaxes.")));
+  p.push_back(
+      required(number_param("relaxation_time", "s", R::Positive, "τ: the relaxation time.")));
+  p.push_back(failure_param({"stretch"}));
+  p.push_back(thermal_expansion_param());
+  p.push_back(weighted_volume_param());
+  return p;
+}
+
+ViscoelasticMaterial::ViscoelasticMaterial(const MaterialParams& p, const MaterialContext& ctx)
+    : density_(p.density),
+      alpha_(p.thermal_expansion),
+      lambda_(p.values.number("relaxation_fraction")),
+      tau_(p.values.number("relaxation_time")) {
+  const IsotropicModuli mod = isotropic_moduli(p);
+  K_ = mod.K;
+  G_ = mod.G;
+  kappa_ = plane_bulk_modulus(K_, G_, ctx);
+  dev_ = ctx.dimension == 3 ? 15.0 * G_ : 8.0 * G_;
+  c_ = pmb_micromodulus(kappa_, Influence::Constant, ctx);
+  s0_ = critical_stretch_of(p.failure, c_, Influence::Constant, ctx);
+}
+
+std::vector<StateField> ViscoelasticMaterial::state_fields() const {
+  using K = StateField::Kind;
+  StateField th_prev = node_state("dilatation_previous", K::History, "–",
+                                  "the node's dilatation at the last committed step");
+  th_prev.exchange = StateField::kBeforeForces;
+  StateField work = node_state("viscous_dissipation", K::History, "J/m^3",
+                               "energy per unit volume dissipated by the dashpots (counted in "
+                               "dissipated_energy)");
+  work.dissipation = true;
+  StateField stress = node_state("stress", K::Scratch, "Pa",
+                                 "stress from the bond forces, 1/2 sum f (x) xi V (xx, yy, zz, xy, "
+                                 "yz, xz), on energy steps",
+                                 6);
+  stress.output = true;
+  return {
+      bond_state("back_extension", "m",
+                 "back extension e^b of each bond, at the node that owns it"),
+      bond_state("back_extension_mirror", "m",
+                 "the other end's e^b of the bond, advanced with that end's dilatation"),
+      bond_state("extension_previous", "m", "the bond's extension e at the last committed step"),
+      th_prev,
+      work,
+      stress};
+}
+
+void ViscoelasticMaterial::bind(MaterialState& state, std::size_t block) {
+  eb_ = state.find("back_extension", block);
+  mirror_ = state.find("back_extension_mirror", block);
+  e_prev_ = state.find("extension_previous", block);
+  theta_prev_ = state.find("dilatation_previous", block);
+  work_ = state.find("viscous_dissipation", block);
+  stress_ = state.find("stress", block);
+}
+
+void ViscoelasticMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
+                                          bool energy, int pass) const {
+  const ordinary::Block g = ordinary::block_of(m, blk, pairs, s0_, alpha_, kappa_,
+                                               m.dimension == 3 ? 3.0 * K_ : 2.0 * kappa_);
+  const std::size_t b0 = eb_->bond_begin;
+  const double* eb = eb_->read();
+  const double* mir = mirror_->read();
+  const double lam = lambda_, dev = dev_, tf = g.theta_factor;
+
+  if (pass == 0) {
+    // Energy that leaves with failing bonds: the node's energy with and without them, the back
+    // extensions as committed.
+    ordinary::dilatation_pass(g, [&](std::size_t i) {
+      const double th_old = ordinary::dilatation_with(g, i, true);
+      const double th_new = ordinary::dilatation_with(g, i, false);
+      double d_old = 0, d_new = 0, spring = 0;
+      for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+        if (!g.intact[k]) continue;
+        const std::size_t j = g.nb[k];
+        const ordinary::Bond b = g.at(i, j);
+        const double w = g.weight(k);
+        if (!g.same(j)) {
+          if (g.intact[k] == 2) spring += ordinary::spring_energy(g, j, w, b);
+          continue;
+        }
+        auto energy_of = [&](double th) {
+          const double ed = b.e - th * b.r0 / tf, x = ed - eb[k - b0];
+          return (1 - lam) * ed * ed + lam * x * x;
+        };
+        d_old += w * energy_of(th_old) * g.V[j];
+        if (g.intact[k] != 2) d_new += w * energy_of(th_new) * g.V[j];
+      }
+      return 0.5 * g.kappa * (th_old * th_old - th_new * th_new) +
+             0.5 * dev * g.inv_m[i] * (d_old - d_new) + spring;
+    });
+    return;
+  }
+
+  // Pass 1: back extensions at both ends of each bond (own and mirror), forces.
+  const double dt = m.history_dt;
+  const double decay = dt > 0 ? std::exp(-dt / tau_) : 1.0;
+  const double beta = dt > 0 ? 1.0 - (tau_ / dt) * (1.0 - decay) : 0.0;
+  const double* e_prev = e_prev_->read();
+  const double* th_prev = theta_prev_->read();
+  const double* wk_now = work_->read();
+  double* eb_next = eb_->write();
+  double* mir_next = mirror_->write();
+  double* e_prev_next = e_prev_->write();
+  double* th_prev_next = theta_prev_->write();
+  double* wk_next = work_->write();
+  double* stress = stress_->write();
+  const double* inv_m = g.inv_m;
+  // e^b(n+1) from e^d(n), e^d(n+1) and e^b(n).
+  auto advance = [&](double ed0, double ed1, double b_old) {
+    return ed0 * (1.0 - decay) + b_old * decay + beta * (ed1 - ed0);
+  };
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = g.begin; i < g.end; ++i) {
+    const double th_i = g.theta[i], a_i = dev * inv_m[i];
+    const double p_i = g.pressure_coef * th_i * inv_m[i];
+    double fx = 0, fy = 0, fz = 0, dev_energy = 0, spring = 0, dissipated = 0;
+    double sig[6] = {0, 0, 0, 0, 0, 0};
+    for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+      const std::size_t kb = k - b0;
+      const std::size_t j = g.nb[k];
+      if (!g.intact[k] || !g.same(j)) {
+        eb_next[kb] = eb[kb];
+        mir_next[kb] = mir[kb];
+        e_prev_next[kb] = e_prev[kb];
+        if (!g.intact[k]) continue;
+      }
+      const ordinary::Bond b = g.at(i, j);
+      const double w = g.weight(k);
+      double t;
+      if (g.same(j)) {
+        const double ed_i = b.e - th_i * b.r0 / tf, ed0_i = e_prev[kb] - th_prev[i] * b.r0 / tf;
+        const double eb_i = advance(ed0_i, ed_i, eb[kb]);
+        const double td_i = a_i * ((1 - lam) * ed_i + lam * (ed_i - eb_i));
+        // The other end's back extension, advanced with its own dilatations: the bits it computes.
+        const double th_j = g.theta[j], a_j = dev * inv_m[j];
+        const double ed_j = b.e - th_j * b.r0 / tf, ed0_j = e_prev[kb] - th_prev[j] * b.r0 / tf;
+        const double eb_j = advance(ed0_j, ed_j, mir[kb]);
+        const double td_j = a_j * ((1 - lam) * ed_j + lam * (ed_j - eb_j));
+        eb_next[kb] = eb_i;
+        mir_next[kb] = eb_j;
+        e_prev_next[kb] = b.e;
+        t = w * ((p_i + g.pressure_coef * th_j * inv_m[j]) * b.r0 + td_i + td_j);
+        dissipated += w * lam * 0.5 * ((ed0_i - eb[kb]) + (ed_i - eb_i)) * (eb_i - eb[kb]) * g.V[j];
+        if (energy) {
+          const double x = ed_i - eb_i;
+          dev_energy += w * ((1 - lam) * ed_i * ed_i + lam * x * x) * g.V[j];
+        }
+      } else {
+        t = ordinary::spring_force(g, j, w, b);
+        if (energy) spring += ordinary::spring_energy(g, j, w, b);
+      }
+      const double h = t * g.V[j] / b.r;
+      fx += h * b.ex;
+      fy += h * b.ey;
+      fz += h * b.ez;
+      if (energy) ordinary::add_stress(sig, h, b, g.X, i, j);
+    }
+    g.F[3 * i] = fx;
+    g.F[3 * i + 1] = fy;
+    g.F[3 * i + 2] = fz;
+    th_prev_next[i] = th_i;
+    wk_next[i] = wk_now[i] + a_i * dissipated;
+    if (energy) {
+      g.W[i] = 0.5 * g.kappa * th_i * th_i + 0.5 * a_i * dev_energy + spring;
+      for (int c = 0; c < 6; ++c) stress[6 * i + c] = sig[c];
+    }
+  }
+}
+
+}  // namespace peridot
