@@ -12,6 +12,8 @@
 #include <string>
 
 #include "../support.hpp"
+#include "peridot/config/config.hpp"
+#include "peridot/run/quasi_static_run.hpp"
 #include "peridot/solver/explicit.hpp"
 
 using namespace peridot;
@@ -20,11 +22,11 @@ namespace {
 
 constexpr double kE = 200e9, kNu = 0.3, kY = 400e6, kDx = 1e-3;
 
-std::string material(const std::string& extra = "") {
+std::string material(const std::string& extra = "", double Y = kY) {
   return fmt::format(
       "{{model: elastic_plastic, density: 7800, youngs_modulus: {}, poissons_ratio: {}, "
       "yield_stress: {}{}}}",
-      kE, kNu, kY, extra);
+      kE, kNu, Y, extra);
 }
 
 // A cube of n^3 cells; disc: more discretization keys.
@@ -129,4 +131,122 @@ TEST(ElasticPlastic, HydrostaticExpansionNeverYields) {
   const double K = kE / (3 * (1 - 2 * kNu));
   std::printf("hydrostatic 20 eps_y: max plastic strain %g; bulk mean stress / (3Ks) = %.4f\n",
               most, (sig[6 * c] + sig[6 * c + 1] + sig[6 * c + 2]) / (9 * K * s));
+}
+
+namespace {
+
+// A 2D plane-stress bar 40 x 10 mm, held over x < 3 mm and pulled over x > 37 mm by u_x =
+// 0.2 mm g(t): g rises to 1 at t = 0.7, then falls to 0.5 at t = 1 (quasi-static relaxation, 20
+// load steps).
+std::string bar_deck() {
+  return fmt::format(
+      "discretization: {{spacing: 1.0e-3, horizon_factor: 3.015, dimension: 2, thickness: "
+      "1.0e-3}}\n"
+      "blocks: [{{name: bar, material: m, shape: {{rectangle: {{min: [0, 0], max: [0.04, "
+      "0.01]}}}}}}]\n"
+      "materials: {{m: {}}}\n"
+      "node_sets:\n"
+      "  left: {{block: bar, rectangle: {{min: [0, 0], max: [0.003, 0.01]}}}}\n"
+      "  right: {{block: bar, rectangle: {{min: [0.037, 0], max: [0.04, 0.01]}}}}\n"
+      "boundary_conditions:\n"
+      "  - {{node_set: left, displacement: [0, 0]}}\n"
+      "  - {{node_set: right, displacement: {{x: \"2.0e-4 * (t < 0.7 ? t / 0.7 : 1 - (t - 0.7) / "
+      "0.6)\"}}}}\n"
+      "solver: {{type: quasi_static, final_time: 1, steps: 20, tolerance: 1.0e-6}}\n",
+      material());
+}
+
+// Mean x displacement of the column of nodes at x = x0, and mean sigma_xx of the nodes at x =
+// x0 more than a horizon from the long edges.
+double column_ux(const Model& m, double x0) {
+  double s = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < m.num_nodes; ++i)
+    if (std::abs(m.x[3 * i] - x0) < 1e-6) {
+      s += m.u[3 * i];
+      ++n;
+    }
+  return s / n;
+}
+double column_sigma_xx(const Model& m, double x0) {
+  const double* sig = m.state.find("stress", 0)->read();
+  double s = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < m.num_nodes; ++i)
+    if (std::abs(m.x[3 * i] - x0) < 1e-6 && m.x[3 * i + 1] > 3.1e-3 && m.x[3 * i + 1] < 6.9e-3) {
+      s += sig[6 * i];
+      ++n;
+    }
+  return s / n;
+}
+
+}  // namespace
+
+TEST(ElasticPlastic, BarPlateausAtYAndUnloadsElastically) {
+  const config::Config cfg = config::parse_deck(bar_deck(), "test.yaml", ".");
+  auto prob = build_problem(cfg);
+  QuasiStaticSolver qs = quasi_static_solver(*prob, quasi_static_options(cfg.solver, prob->steps));
+  ASSERT_TRUE(qs.initialize(true).converged);
+  const Model& m = prob->model;
+  std::vector<double> strain, stress;
+  for (long s = 0; s < prob->steps; ++s) {
+    const LoadStepReport rep = qs.step(true);
+    ASSERT_TRUE(rep.converged) << rep.message;
+    // The middle of the bar: strain over 14.5..25.5 mm, stress at 20.5 mm away from the edges.
+    strain.push_back((column_ux(m, 25.5e-3) - column_ux(m, 14.5e-3)) / 11e-3);
+    stress.push_back(column_sigma_xx(m, 20.5e-3));
+  }
+  // Loading: the first step's slope (elastic) and the plateau at the peak (step 14, t = 0.7).
+  const double slope0 = stress[0] / strain[0];
+  const double plateau = stress[13];
+  // Unloading: the slope over the 6 unloading steps.
+  const double slope1 = (stress[13] - stress[19]) / (strain[13] - strain[19]);
+  std::printf(
+      "plane-stress bar: elastic slope %.4g GPa (E = %.4g), plateau %.4f Y at strain %.2f eps_y, "
+      "unloading slope / loading slope = %.4f\n",
+      slope0 / 1e9, kE / 1e9, plateau / kY, strain[13] / (kY / kE), slope1 / slope0);
+  EXPECT_NEAR(plateau / kY, 1.0, 0.03);
+  EXPECT_NEAR(slope1 / slope0, 1.0, 0.02);
+  EXPECT_GT(strain[13], 2 * kY / kE);  // well into the plastic range
+  // Work done = elastic energy + plastic work (in dissipated_energy).
+  const double work = qs.external_work(), stored = strain_energy(m), plastic = dissipated_energy(m);
+  std::printf("  external work %.5g J = strain %.5g + plastic %.5g (%.2e)\n", work, stored, plastic,
+              (work - stored - plastic) / work);
+  EXPECT_GT(plastic, 0.5 * work);
+  EXPECT_NEAR(work, stored + plastic, 1e-2 * work);
+}
+
+TEST(ElasticPlastic, ExplicitEnergyBalanceClosesWithPlasticWork) {
+  // The free plate of Lps.EnergyConservation with 5 times its smooth initial velocity and Y = 100
+  // MPa: it yields
+  // in stretching, bending and twisting; kinetic + strain energy + plastic work stays the initial
+  // kinetic energy.
+  const std::string deck =
+      "discretization: {spacing: 1.0e-3, horizon_factor: 3.015}\n"
+      "blocks: [{name: p, material: m, shape: {box: {min: [0, 0, 0], max: [0.024, 0.008, "
+      "0.005]}}}]\n"
+      "materials: {m: " +
+      material("", 100e6) +
+      "}\n"
+      "initial_conditions: [{block: p, velocity: [\"25*sin(pi*x/0.06)\", \"15*cos(pi*x/0.06)\", "
+      "\"10*sin(pi*(y-0.004)/0.06)\"]}]\n"
+      "solver: {final_time: 1.0e-3}\n";
+  auto prob = test::problem_from_yaml(deck);
+  Model& m = prob->model;
+  ExplicitSolver solver = test::explicit_solver(*prob);
+  solver.initialize(true);
+  const double k0 = kinetic_energy(m);
+  double worst = 0;
+  for (int s = 1; s <= 400; ++s) {
+    solver.step(s % 10 == 0);
+    if (s % 10 == 0)
+      worst = std::max(worst, std::abs(kinetic_energy(m) + strain_energy(m) + dissipated_energy(m) -
+                                       k0 - solver.external_work()));
+  }
+  std::printf(
+      "explicit elastic-plastic plate: plastic work %.3g of the initial kinetic energy, "
+      "largest imbalance %.2e of it\n",
+      dissipated_energy(m) / k0, worst / k0);
+  EXPECT_GT(dissipated_energy(m), 0.1 * k0);
+  EXPECT_LT(worst, 1e-2 * k0);
 }

@@ -48,6 +48,8 @@ std::vector<StateField> ElasticPlasticMaterial::state_fields() const {
       node_state("yield_factor", K::Scratch, "–",
                  "1/(1 + alpha dlambda) and dlambda of the node's return (pass 1)", 2);
   yield.exchange = 1;
+  StateField norm = node_state("deviatoric_norm", K::History, "N/m^5",
+                               "||t^d|| of the node's deviatoric force state");
   StateField stress = node_state("stress", K::Scratch, "Pa",
                                  "stress from the bond forces, 1/2 sum f (x) xi V (xx, yy, zz, xy, "
                                  "yz, xz), on energy steps",
@@ -59,17 +61,19 @@ std::vector<StateField> ElasticPlasticMaterial::state_fields() const {
                      "the other end's e^dp of the bond, advanced with that end's yield"),
           eqps,
           work,
+          norm,
           yield,
           stress};
 }
 
 void ElasticPlasticMaterial::bind(MaterialState& state, std::size_t block) {
-  edp_ = state.find("plastic_extension", block);
-  mirror_ = state.find("plastic_extension_mirror", block);
-  eqps_ = state.find("plastic_strain", block);
-  work_ = state.find("plastic_work", block);
-  yield_ = state.find("yield_factor", block);
-  stress_ = state.find("stress", block);
+  edp_ = &state.at("plastic_extension", block);
+  mirror_ = &state.at("plastic_extension_mirror", block);
+  eqps_ = &state.at("plastic_strain", block);
+  work_ = &state.at("plastic_work", block);
+  yield_ = &state.at("yield_factor", block);
+  norm_ = &state.at("deviatoric_norm", block);
+  stress_ = &state.at("stress", block);
 }
 
 namespace {
@@ -127,6 +131,8 @@ void ElasticPlasticMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
     const double* wk_now = work_->read();
     double* eq_next = eqps_->write();
     double* wk_next = work_->write();
+    const double* tn_now = norm_->read();
+    double* tn_next = norm_->write();
 #pragma omp parallel for schedule(static)
     for (std::size_t i = g.begin; i < g.end; ++i) {
       const double a = dev * g.inv_m[i], th = g.theta[i];
@@ -147,12 +153,16 @@ void ElasticPlasticMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
         scale = 1.0 / (1.0 + a * dlam);
         const double Y1 = T * scale / kk, td = T * scale;
         eq += kk * kk * Y1 * dlam;
-        wk += dlam * td * td;
+        // The plastic work of the step, sum t^d de^dp w V with de^dp = dlambda t^d(n+1), by the
+        // trapezoidal rule that velocity Verlet's work follows: t^d(n) . t^d(n+1) taken as
+        // ||t^d(n)|| ||t^d(n+1)|| (the flow direction changes little within a step).
+        wk += dlam * 0.5 * (tn_now[i] + td) * td;
       }
       yield[2 * i] = scale;
       yield[2 * i + 1] = dlam;
       eq_next[i] = eq;
       wk_next[i] = wk;
+      tn_next[i] = T * scale;
     }
     return;
   }

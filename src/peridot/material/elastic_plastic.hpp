@@ -13,7 +13,9 @@
 //   dlambda), e^dp += dlambda t^d,  eps_p += k^2 Y_{n+1} dlambda  (the plastic work over Y_{n+1}:
 //   Y d eps_p = sum t^d de^dp w V = dlambda ||t^d||^2),  Y_{n+1} = T / (k (1 + alpha dlambda))
 //   (H = 0: the radial return t^d = sqrt(2 psi0) t^d_trial / T of shared/REFERENCE.md)
-//   W = k theta^2 / 2 + sum (t^d)^2 w V / (2 alpha)   (elastic);  dissipated: the plastic work
+//   W = k theta^2 / 2 + sum (t^d)^2 w V / (2 alpha)   (elastic);  dissipated: the plastic work,
+//   per step dlambda (||t^d(n)|| + ||t^d(n+1)||)/2 ||t^d(n+1)|| (the trapezoidal rule of velocity
+//   Verlet's work, the flow direction taken as constant over the step)
 //
 // State: per bond its plastic extension and the mirror of the other end's; per node eps_p
 // (output `plastic_strain`) and the plastic work (counted in dissipated_energy); output `stress`
@@ -51,7 +53,7 @@ class ElasticPlasticMaterial final : public Material {
   double dev_;         // alpha m: 15G (3D), 8G (2D)
   double psi_factor_;  // psi0 m / Y^2: 5/2 (3D), 1 (2D)
   StateArray *edp_ = nullptr, *mirror_ = nullptr, *eqps_ = nullptr, *work_ = nullptr,
-             *yield_ = nullptr, *stress_ = nullptr;
+             *yield_ = nullptr, *stress_ = nullptr, *norm_ = nullptr;
 };
 
 }  // namespace peridot

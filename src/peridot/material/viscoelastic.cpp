@@ -59,12 +59,12 @@ std::vector<StateField> ViscoelasticMaterial::state_fields() const {
 }
 
 void ViscoelasticMaterial::bind(MaterialState& state, std::size_t block) {
-  eb_ = state.find("back_extension", block);
-  mirror_ = state.find("back_extension_mirror", block);
-  e_prev_ = state.find("extension_previous", block);
-  theta_prev_ = state.find("dilatation_previous", block);
-  work_ = state.find("viscous_dissipation", block);
-  stress_ = state.find("stress", block);
+  eb_ = &state.at("back_extension", block);
+  mirror_ = &state.at("back_extension_mirror", block);
+  e_prev_ = &state.at("extension_previous", block);
+  theta_prev_ = &state.at("dilatation_previous", block);
+  work_ = &state.at("viscous_dissipation", block);
+  stress_ = &state.at("stress", block);
 }
 
 void ViscoelasticMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,

@@ -55,6 +55,12 @@ const StateArray* MaterialState::find(const std::string& name, std::size_t block
   return nullptr;
 }
 
+StateArray& MaterialState::at(const std::string& name, std::size_t block) {
+  StateArray* a = find(name, block);
+  if (!a) throw std::logic_error("material state '" + name + "' was not declared");
+  return *a;
+}
+
 void MaterialState::commit() {
   for (auto& a : arrays_)
     if (a->field.kind == StateField::Kind::History) a->now.swap(a->next);

@@ -87,6 +87,8 @@ class MaterialState {
   // The array of that name (per-bond: of block b), or null.
   StateArray* find(const std::string& name, std::size_t block);
   const StateArray* find(const std::string& name, std::size_t block) const;
+  // The same, which must exist (std::logic_error otherwise: a model binds what it declared).
+  StateArray& at(const std::string& name, std::size_t block);
   // Every History array: next becomes now.
   void commit();
   bool empty() const { return arrays_.empty(); }
