@@ -12,6 +12,7 @@ add_library(peridot_core
   peridot/model/state.cpp
   peridot/material/pmb.cpp
   peridot/material/pmb_general.cpp
+  peridot/material/pmb_inelastic.cpp
   peridot/material/lps.cpp
   peridot/material/elastic_plastic.cpp
   peridot/material/viscoelastic.cpp
@@ -49,7 +50,8 @@ add_library(peridot_core
 # The state-based models beyond LPS (material/ordinary_state.hpp) advance both ends' copies of a
 # bond's history by the same expressions, which must give the same bits wherever they are written.
 set_source_files_properties(peridot/material/pmb.cpp peridot/material/lps.cpp
-  peridot/material/pmb_general.cpp peridot/material/elastic_plastic.cpp
+  peridot/material/pmb_general.cpp peridot/material/pmb_inelastic.cpp
+  peridot/material/elastic_plastic.cpp
   peridot/material/viscoelastic.cpp PROPERTIES
   COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
 target_include_directories(peridot_core PUBLIC

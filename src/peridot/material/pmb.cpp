@@ -25,6 +25,10 @@ std::vector<ParamSpec> PmbMaterial::parameters() {
                   "it.")}));
   p.push_back(influence_param());
   p.push_back(thermal_expansion_param());
+  p.push_back(number_param("yield_stress", "Pa", R::Positive,
+                           "Micro-plastic bonds: the uniaxial stress at which they flow."));
+  p.push_back(number_param("damping_time", "s", R::Positive,
+                           "Visco-micro-elastic bonds: f = c (s + τ ṡ) along the bond."));
   return p;
 }
 
@@ -58,6 +62,87 @@ PmbMaterial::PmbMaterial(const MaterialParams& p, const MaterialContext& ctx)
   if (p.failure.energy_criterion) wc_ = critical_bond_energy(p.failure.value, ctx);
   sa_alpha_ = p.failure.alpha;
   force_on_break_ = p.failure.force_on_breaking_step;
+
+  // EMU's inelastic bonds (pmb_inelastic.cpp).
+  const auto sigma_y = p.values.optional_number("yield_stress");
+  const auto tau = p.values.optional_number("damping_time");
+  for (const char* key : {"yield_stress", "damping_time"}) {
+    if (!p.values.has(key)) continue;
+    if (p.failure.energy_criterion || p.failure.alpha > 0 || p.failure.force_on_breaking_step)
+      p.values.fail(key, fmt::format("{} takes the stretch criterion with a constant critical "
+                                     "stretch: leave out criterion: energy, alpha and "
+                                     "force_on_breaking_step",
+                                     key));
+  }
+  if (sigma_y) {
+    s_yield_ = micro_plastic_yield_stretch(*sigma_y, plane_bulk_modulus(bulk_, G, ctx), ctx);
+    // With G0: the stretch at which the work to break every bond across a plane, each bond
+    // elastic to s_Y and then flowing at c s_Y, is G0 (the elastic s0 when s_Y >= it).
+    if (p.failure.kind == FailureParams::Kind::FractureEnergy && s_yield_ < s0_)
+      s0_ = 0.5 * (s0_ * s0_ + s_yield_ * s_yield_) / s_yield_;
+  }
+  if (tau) damping_time_ = *tau;
+}
+
+double micro_plastic_yield_stretch(double sigma_y, double kappa, const MaterialContext& ctx) {
+  // Fully yielded bonds (every bond at +-s_Y) under uniaxial stress: the bonds within a cone
+  // about the axis stretch, the others shorten, the cone's half-angle such that the lateral
+  // stress vanishes. 3D: cos^3 - 3 cos + 1 = 0 (cos = 2 cos(4 pi/9)), sigma = 3 K s_Y (1 - 2
+  // cos^3); 2D: th - sin th cos th = pi/4, sigma = 2 k2 s_Y (8 th/pi - 2). (Isotropic stretch
+  // of yielded bonds gives the mean stress 3 K s_Y, 2 k2 s_Y.)
+  double factor = 0;
+  if (ctx.dimension == 3) {
+    const double c0 = 2.0 * std::cos(4.0 * std::numbers::pi / 9.0);
+    factor = 3.0 * (1.0 - 2.0 * c0 * c0 * c0);
+  } else {
+    double th = 1.15;
+    for (int it = 0; it < 50; ++it)
+      th -= (th - std::sin(th) * std::cos(th) - std::numbers::pi / 4) / (1.0 - std::cos(2.0 * th));
+    factor = 2.0 * (8.0 * th / std::numbers::pi - 2.0);
+  }
+  return sigma_y / (factor * kappa);
+}
+
+std::vector<StateField> PmbMaterial::state_fields() const {
+  using K = StateField::Kind;
+  std::vector<StateField> out;
+  if (std::isfinite(s_yield_)) {
+    out.push_back(
+        bond_state("plastic_stretch", "–", "micro-plastic bonds: the bond's plastic stretch s_p"));
+    StateField w = node_state("plastic_work", K::History, "J/m^3",
+                              "plastic work per unit volume (counted in dissipated_energy)");
+    w.dissipation = true;
+    out.push_back(w);
+  }
+  if (damping_time_ > 0) {
+    out.push_back(bond_state("stretch_previous", "–",
+                             "visco-micro-elastic bonds: the bond's stretch at the last step"));
+    StateField w = node_state("viscous_dissipation", K::History, "J/m^3",
+                              "energy per unit volume dissipated by the dashpots (counted in "
+                              "dissipated_energy)");
+    w.dissipation = true;
+    out.push_back(w);
+  }
+  return out;
+}
+
+void PmbMaterial::bind(MaterialState& state, std::size_t block) {
+  if (std::isfinite(s_yield_)) {
+    plastic_ = &state.at("plastic_stretch", block);
+    plastic_work_ = &state.at("plastic_work", block);
+  }
+  if (damping_time_ > 0) {
+    stretch_prev_ = &state.at("stretch_previous", block);
+    viscous_work_ = &state.at("viscous_dissipation", block);
+  }
+}
+
+double PmbMaterial::stable_time_step(double elastic_bound) const {
+  // Velocity Verlet with a damping force from the half-step velocity: dt <= (2/w)(sqrt(1 + z^2)
+  // - z), z = tau w/2 the damping ratio of the highest mode, w = 2/dt_elastic.
+  if (damping_time_ <= 0) return elastic_bound;
+  const double z = damping_time_ / elastic_bound;
+  return elastic_bound * (std::sqrt(1.0 + z * z) - z);
 }
 
 void PmbMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
@@ -68,6 +153,17 @@ void PmbMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
   const BondPairs* mixed = pairs.mixed(own) ? &pairs : nullptr;
   // Quasi-static equilibrium iterations hold every bond (no failure law).
   const double s0 = m.hold_bonds ? kNoFailure : s0_;
+  if (plastic_ || stretch_prev_) {
+    InelasticBonds in;
+    in.s_yield = s_yield_;
+    in.tau = damping_time_;
+    in.plastic = plastic_;
+    in.plastic_work = plastic_work_;
+    in.stretch_prev = stretch_prev_;
+    in.viscous_work = viscous_work_;
+    pmb_forces_inelastic(m, blk.begin, blk.end, c_, s0, alpha_, mixed, energy, in);
+    return;
+  }
   const double wc = m.hold_bonds ? 0.0 : wc_;
   if ((sa_alpha_ > 0 || force_on_break_) && !m.hold_bonds) {
     // Silling-Askari: s0 per node from the previous evaluation (s00 before the first). A

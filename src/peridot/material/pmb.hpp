@@ -6,6 +6,7 @@
 // delta^4), plane stress c = 9E/(pi h delta^3), plane strain c = 48E/(5 pi h delta^3).
 // Critical stretch given, or from G0 (pmb_critical_stretch): 3D s0 = sqrt(5 G0/(9 K delta)),
 // plane stress sqrt(4 pi G0/(9 E delta)), plane strain sqrt(5 pi G0/(12 E delta)).
+#include <cmath>
 #include <vector>
 
 #include "peridot/material/material.hpp"
@@ -17,7 +18,11 @@ class PmbMaterial final : public Material {
   PmbMaterial(const MaterialParams& p, const MaterialContext& ctx);
   static std::vector<ParamSpec> parameters();
   const char* model_name() const override { return "pmb"; }
-  bool has_tangent() const override { return true; }
+  // Elastic bonds only: micro-plastic and viscous bonds have no assembled tangent.
+  bool has_tangent() const override { return !std::isfinite(s_yield_) && damping_time_ <= 0; }
+  std::vector<StateField> state_fields() const override;
+  void bind(MaterialState& state, std::size_t block) override;
+  double stable_time_step(double elastic_bound) const override;
   double density() const override { return density_; }
   double bulk_modulus() const override { return bulk_; }
   double micromodulus() const override { return c_; }
@@ -29,6 +34,8 @@ class PmbMaterial final : public Material {
   // Silling-Askari: s0 of each node of the block for the next evaluation (empty before the
   // first, or with alpha = 0).
   const std::vector<double>& silling_askari_s0() const { return sa_prev_; }
+  // Micro-plastic bonds: the yield stretch s_Y (+infinity: elastic bonds).
+  double yield_stretch() const { return s_yield_; }
 
  private:
   double density_, bulk_, horizon_, alpha_, c_, s0_;
@@ -37,7 +44,35 @@ class PmbMaterial final : public Material {
   bool force_on_break_ = false;                    // failure.force_on_breaking_step
   mutable std::vector<double> sa_prev_, sa_next_;  // per node of the block: s0 (previous, next)
   Influence influence_;
+  // EMU's bond laws (pmb_inelastic.cpp): micro-plastic yield stretch (+infinity: elastic) and
+  // the damping time of visco-micro-elastic bonds (0: none), and their state.
+  double s_yield_ = kNoFailure, damping_time_ = 0;
+  StateArray *plastic_ = nullptr, *plastic_work_ = nullptr, *stretch_prev_ = nullptr,
+             *viscous_work_ = nullptr;
 };
+
+// The yield stretch of micro-plastic bonds whose fully yielded state under uniaxial stress
+// carries sigma_y (kappa the bulk-like modulus: 3D K, 2D k2): 3D s_Y = sigma_y / (2.749 K), 2D
+// s_Y = sigma_y / (1.882 k2) (docs/theory.md).
+double micro_plastic_yield_stretch(double sigma_y, double kappa, const MaterialContext& ctx);
+
+// EMU's inelastic bond laws on the block's PMB bonds (the stretch criterion, bond weights,
+// thermal strain, several blocks; bonds to other blocks stay elastic bonds of the pair):
+//   micro-plastic (s_yield finite): per bond the plastic stretch s_p, kept within
+//     |s - s_p| <= s_Y, force c w (s - s_p); plastic work 1/2 c w (s - s_p) ds_p |xi| V_j;
+//   visco-micro-elastic (tau > 0): force c w (s + tau ds/dt), ds/dt = (s - s(n)) / dt with s(n)
+//     the bond's stretch at the last committed step (0 at dt = 0); viscous dissipation
+//     1/2 c w tau (ds/dt) (s - s(n)) |xi| V_j.
+// Both ends of a bond compute the same stretch and the same state. Strain energy
+// 1/4 c w (s - s_p)^2 |xi| V_j; a bond breaks when s > s0.
+struct InelasticBonds {
+  double s_yield = kNoFailure, tau = 0;
+  StateArray *plastic = nullptr, *plastic_work = nullptr, *stretch_prev = nullptr,
+             *viscous_work = nullptr;
+};
+void pmb_forces_inelastic(Model& m, std::size_t begin, std::size_t end, double c, double s0,
+                          double alpha, const BondPairs* pairs, bool energy,
+                          const InelasticBonds& in);
 
 // The PMB kernel, exposed for benchmarks and tests: one pass over the bonds of nodes
 // [begin, end). With pairs given (more than one block), each bond takes its pair's c and s0;

@@ -1,0 +1,107 @@
+// EMU's inelastic bond laws on PMB bonds: micro-plastic (elastic-perfectly-plastic) and
+// visco-micro-elastic bonds (material/pmb.hpp, pmb_forces_inelastic). One node at a time, its
+// family in order; both ends of a bond compute the same stretch from the negated vectors and
+// advance the same per-bond state, so a bond yields, flows and breaks alike at both ends.
+#include <cmath>
+#include <cstdint>
+
+#include "peridot/material/pmb.hpp"
+#include "peridot/material/simd.hpp"
+
+namespace peridot {
+
+void pmb_forces_inelastic(Model& m, std::size_t begin, std::size_t end, double c_own, double s0_own,
+                          double alpha_own, const BondPairs* pairs, bool energy,
+                          const InelasticBonds& in) {
+  using simd::madd;
+  const double* X = m.x.data();
+  const double* U = m.u.data();
+  const double* V = m.volume.data();
+  const auto* off = m.families.offset.data();
+  const auto* nb = m.families.neighbor.data();
+  const std::uint16_t* bk = m.block.data();
+  std::uint8_t* intact = m.intact.data();
+  const float* S = m.bond_scale.empty() ? nullptr : m.bond_scale.data();
+  const double* dT = m.temperature_change.empty() ? nullptr : m.temperature_change.data();
+  double* F = m.f.data();
+  double* W = m.strain_energy_density.data();
+  double* D = m.dissipated.data();
+  const bool plastic = in.plastic != nullptr, viscous = in.stretch_prev != nullptr;
+  const std::size_t b0 = plastic ? in.plastic->bond_begin : in.stretch_prev->bond_begin;
+  const double* sp = plastic ? in.plastic->read() : nullptr;
+  double* sp_next = plastic ? in.plastic->write() : nullptr;
+  const double* pw = plastic ? in.plastic_work->read() : nullptr;
+  double* pw_next = plastic ? in.plastic_work->write() : nullptr;
+  const double* sn = viscous ? in.stretch_prev->read() : nullptr;
+  double* sn_next = viscous ? in.stretch_prev->write() : nullptr;
+  const double* vw = viscous ? in.viscous_work->read() : nullptr;
+  double* vw_next = viscous ? in.viscous_work->write() : nullptr;
+  const double dt = m.history_dt, sy = in.s_yield, tau = in.tau;
+  const std::size_t own = begin < end ? bk[begin] : 0;
+
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = begin; i < end; ++i) {
+    double fx = 0, fy = 0, fz = 0, w = 0, lost = 0, plastic_work = 0, viscous_work = 0;
+    for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
+      const std::size_t kb = k - b0;
+      // The state stays as committed for bonds that carry no force or leave the block.
+      if (plastic) sp_next[kb] = sp[kb];
+      if (viscous) sn_next[kb] = sn[kb];
+      if (!intact[k]) continue;
+      const std::size_t j = nb[k];
+      const double dx = X[3 * j] - X[3 * i], dy = X[3 * j + 1] - X[3 * i + 1],
+                   dz = X[3 * j + 2] - X[3 * i + 2];
+      const double ex = dx + (U[3 * j] - U[3 * i]), ey = dy + (U[3 * j + 1] - U[3 * i + 1]),
+                   ez = dz + (U[3 * j + 2] - U[3 * i + 2]);
+      const double r0 = std::sqrt(madd(dz, dz, madd(dx, dx, dy * dy)));
+      const double r = std::sqrt(madd(ez, ez, madd(ex, ex, ey * ey)));
+      const bool inside = !pairs || bk[j] == own;
+      const double c = inside ? c_own : pairs->c_of(own, bk[j]);
+      const double s0 = inside ? s0_own : pairs->s0_of(own, bk[j]);
+      const double alpha = pairs ? 0.5 * (pairs->alpha[own] + pairs->alpha[bk[j]]) : alpha_own;
+      const double strain0 = dT ? alpha * 0.5 * (dT[i] + dT[j]) : 0.0;
+      const double s = madd(-strain0, r0, r - r0) / r0;
+      const double cw = S ? c * S[k] : c;
+      const double q0 = 0.25 * cw * r0 * V[j];  // energy per (elastic stretch)^2
+      // Micro-plastic: the elastic stretch s - s_p stays within +-s_Y.
+      double se = s;
+      if (plastic && inside) {
+        double p = sp[kb];
+        if (s - p > sy)
+          p = s - sy;
+        else if (s - p < -sy)
+          p = s + sy;
+        plastic_work += 2.0 * q0 * (s - p) * (p - sp[kb]);  // 1/2 c w (s - s_p) ds_p |xi| V
+        sp_next[kb] = p;
+        se = s - p;
+      }
+      if (!(s <= s0) && intact[k] != kBondNoFail) {
+        intact[k] = kBondBroken;
+        lost += q0 * se * se;
+        continue;
+      }
+      // Visco-micro-elastic: c w tau ds/dt along the bond.
+      double sv = se;
+      if (viscous && inside) {
+        const double rate = dt > 0 ? (s - sn[kb]) / dt : 0.0;
+        sv += tau * rate;
+        viscous_work += 2.0 * q0 * tau * rate * (s - sn[kb]);  // 1/2 c w tau sdot ds |xi| V
+        sn_next[kb] = s;
+      }
+      const double t = cw * sv / r * V[j];
+      fx = madd(t, ex, fx);
+      fy = madd(t, ey, fy);
+      fz = madd(t, ez, fz);
+      if (energy) w += q0 * se * se;
+    }
+    F[3 * i] = fx;
+    F[3 * i + 1] = fy;
+    F[3 * i + 2] = fz;
+    if (energy) W[i] = w;
+    D[i] += lost;
+    if (plastic) pw_next[i] = pw[i] + plastic_work;
+    if (viscous) vw_next[i] = vw[i] + viscous_work;
+  }
+}
+
+}  // namespace peridot
