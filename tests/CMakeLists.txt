@@ -10,6 +10,8 @@ add_executable(peridot_tests
   unit/test_frames.cpp
   unit/test_compare.cpp
   unit/test_cracks.cpp
+  unit/material/test_material_docs.cpp
+  unit/material/test_material_interface.cpp
   physics/test_pmb.cpp
   physics/test_waves.cpp
   physics/test_energy.cpp
@@ -57,7 +59,7 @@ if(PERIDOT_MPI)
     set_tests_properties(Mpi.InProcess.ranks${np} PROPERTIES ENVIRONMENT "${mpi_env}"
                          TIMEOUT 300 PROCESSORS 2)
   endforeach()
-  foreach(deck pmb_precrack lps_thermal quasi_static surfaces_rigid contact silling_askari)
+  foreach(deck pmb_precrack lps_thermal quasi_static surfaces_rigid contact silling_askari materials)
     add_test(NAME Mpi.SameAnswers.${deck}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/compare_ranks.sh $<TARGET_FILE:peridot>
                      ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/${deck}.yaml

@@ -481,6 +481,81 @@ TEST_F(DeckErrors, ForceOnBreakingStepIsForPmbOnly) {
                     {"model 'pmb' only", "'lps'"});
 }
 
+// --- material models beyond linear elasticity ----------------------------------------------
+
+// kGood with the material's model and moduli replaced (failure kept).
+std::string with_model(const std::string& model_lines) {
+  return replaced(kGood, "model: pmb\n    density: 8000\n    youngs_modulus: 191.0e9", model_lines);
+}
+
+TEST_F(DeckErrors, ElasticPlasticNeedsAYieldStress) {
+  const std::string text = with_model(
+      "model: elastic_plastic\n    density: 8000\n    youngs_modulus: 191.0e9\n"
+      "    poissons_ratio: 0.3");
+  expect_deck_error(text, line_of(text, "model: elastic_plastic"), "materials.steel.yield_stress",
+                    {"required key is missing", "positive number"});
+}
+
+TEST_F(DeckErrors, ElasticPlasticHardeningMustNotBeNegative) {
+  const std::string text = with_model(
+      "model: elastic_plastic\n    density: 8000\n    youngs_modulus: 191.0e9\n"
+      "    poissons_ratio: 0.3\n    yield_stress: 4.0e8\n    hardening_modulus: -1.0e9");
+  expect_deck_error(text, line_of(text, "hardening_modulus:"), "materials.steel.hardening_modulus",
+                    {"expected hardening_modulus >= 0", "-1000000000"});
+}
+
+TEST_F(DeckErrors, RelaxationFractionOutsideZeroOne) {
+  const std::string text = with_model(
+      "model: viscoelastic\n    density: 8000\n    youngs_modulus: 191.0e9\n"
+      "    poissons_ratio: 0.3\n    relaxation_fraction: 1.5\n    relaxation_time: 1.0e-6");
+  expect_deck_error(text, line_of(text, "relaxation_fraction:"),
+                    "materials.steel.relaxation_fraction", {"expected a value in [0, 1]", "1.5"});
+}
+
+TEST_F(DeckErrors, RelaxationTimeMustBePositive) {
+  const std::string text = with_model(
+      "model: viscoelastic\n    density: 8000\n    youngs_modulus: 191.0e9\n"
+      "    poissons_ratio: 0.3\n    relaxation_fraction: 0.5\n    relaxation_time: 0");
+  expect_deck_error(text, line_of(text, "relaxation_time:"), "materials.steel.relaxation_time",
+                    {"expected a positive number", "0"});
+}
+
+TEST_F(DeckErrors, DampingTimeIsForPmbOnly) {
+  const std::string text = with_model(
+      "model: lps\n    density: 8000\n    youngs_modulus: 191.0e9\n"
+      "    poissons_ratio: 0.3\n    damping_time: 1.0e-7");
+  expect_deck_error(text, line_of(text, "damping_time:"), "materials.steel.damping_time",
+                    {"'damping_time' is implemented for model 'pmb' only, not 'lps'"});
+}
+
+TEST_F(DeckErrors, MicroPlasticBondsTakeTheStretchCriterion) {
+  const std::string text =
+      replaced(replaced(kGood, "failure: {critical_stretch: 0.01}",
+                        "failure: {fracture_energy: 2.0e4, criterion: energy}"),
+               "youngs_modulus: 191.0e9", "youngs_modulus: 191.0e9\n    yield_stress: 1.0e9");
+  expect_deck_error(text, line_of(text, "yield_stress:"), "materials.steel.yield_stress",
+                    {"stretch criterion", "criterion: energy"});
+}
+
+TEST_F(DeckErrors, NewtonNeedsATangent) {
+  std::string text =
+      replaced(with_model("model: elastic_plastic\n    density: 8000\n    youngs_modulus: 191.0e9\n"
+                          "    poissons_ratio: 0.3\n    yield_stress: 4.0e8"),
+               "solver:\n  type: explicit\n  time_step: 1.0e-8\n  steps: 5",
+               "solver:\n  type: quasi_static\n  method: newton\n  final_time: 1\n  steps: 5");
+  text = replaced(replaced(text, "velocity: {x: \"1\"}", "displacement: {x: \"1.0e-6 * t\"}"),
+                  "initial_conditions:\n  - node_set: left\n    velocity: [1, 0, 0]\n", "");
+  expect_deck_error(text, line_of(text, "type: quasi_static"), "solver",
+                    {"method: newton needs the tangent", "block 'plate'", "elastic_plastic",
+                     "method: relaxation"});
+}
+
+TEST_F(DeckErrors, LpsFailureTakesNoEnergyCriterion) {
+  const std::string text = lps_with_failure("failure: {fracture_energy: 2.0e4, criterion: energy}");
+  expect_deck_error(text, line_of(text, "criterion: energy"), "materials.steel.failure.criterion",
+                    {"criterion 'energy' is implemented for model 'pmb' only, not 'lps'"});
+}
+
 TEST_F(DeckErrors, NoFailNamesAnUnknownNodeSet) {
   const std::string text =
       replaced(kGood, "initial_conditions:\n", "no_fail: [lef]\ninitial_conditions:\n");

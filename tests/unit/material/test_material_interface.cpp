@@ -1,0 +1,163 @@
+// Every registered material model through the one interface (Peridynamics.jl's
+// test_material_interface in spirit): each model has an example here and in the distributed
+// deck tests/mpi/materials.yaml, rejects an unknown key, closes its energy balance without
+// failure (dissipation counted), and gives bitwise the same fields, histories and state on 1 and
+// 2 threads, in 3D and 2D, with bonds breaking. (Ranks: Mpi.SameAnswers.materials.)
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../../support.hpp"
+#include "peridot/config/config.hpp"
+#include "peridot/solver/explicit.hpp"
+
+using namespace peridot;
+
+namespace {
+
+// A valid parameter set of every model (more than one where a model has variants).
+struct Example {
+  const char* model;
+  const char* name;
+  const char* keys;  // besides model and density
+};
+const Example kExamples[] = {
+    {"pmb", "pmb", "youngs_modulus: 70.0e9"},
+    {"pmb", "pmb micro-plastic", "youngs_modulus: 70.0e9, yield_stress: 6.0e7"},
+    {"pmb", "pmb visco-micro-elastic", "youngs_modulus: 70.0e9, damping_time: 2.0e-8"},
+    {"lps", "lps", "youngs_modulus: 70.0e9, poissons_ratio: 0.3"},
+    {"elastic_plastic", "elastic_plastic",
+     "youngs_modulus: 70.0e9, poissons_ratio: 0.3, yield_stress: 6.0e7, hardening_modulus: "
+     "1.0e9"},
+    {"viscoelastic", "viscoelastic",
+     "youngs_modulus: 70.0e9, poissons_ratio: 0.3, relaxation_fraction: 0.5, relaxation_time: "
+     "2.0e-6"},
+};
+
+std::string material(const Example& e, const std::string& more = "") {
+  return fmt::format("{{model: {}, density: 2700, {}{}}}", e.model, e.keys, more);
+}
+
+// The free plate of Lps.EnergyConservation, 4 times faster (the plastic examples yield).
+std::string plate(const Example& e, int dimension, const std::string& more = "") {
+  if (dimension == 2)
+    return fmt::format(
+        "discretization: {{spacing: 1.0e-3, horizon_factor: 3.015, dimension: 2, thickness: "
+        "1.0e-3}}\n"
+        "blocks: [{{name: p, material: m, shape: {{rectangle: {{min: [0, 0], max: [0.024, "
+        "0.008]}}}}}}]\n"
+        "materials: {{m: {}}}\n"
+        "initial_conditions: [{{block: p, velocity: [\"20*sin(pi*x/0.06)\", "
+        "\"12*cos(pi*x/0.06)\"]}}]\n"
+        "solver: {{final_time: 1.0e-3}}\n",
+        material(e, more));
+  return fmt::format(
+      "discretization: {{spacing: 1.0e-3, horizon_factor: 3.015}}\n"
+      "blocks: [{{name: p, material: m, shape: {{box: {{min: [0, 0, 0], max: [0.024, 0.008, "
+      "0.005]}}}}}}]\n"
+      "materials: {{m: {}}}\n"
+      "initial_conditions: [{{block: p, velocity: [\"20*sin(pi*x/0.06)\", \"12*cos(pi*x/0.06)\", "
+      "\"8*sin(pi*(y-0.004)/0.06)\"]}}]\n"
+      "solver: {{final_time: 1.0e-3}}\n",
+      material(e, more));
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+}  // namespace
+
+TEST(MaterialInterface, EveryModelHasAnExampleAndIsInTheMpiDeck) {
+  std::ifstream in(std::string(PERIDOT_SOURCE_DIR) + "/tests/mpi/materials.yaml");
+  std::stringstream deck;
+  deck << in.rdbuf();
+  for (const std::string& model : material_models()) {
+    bool found = false;
+    for (const Example& e : kExamples) found |= model == e.model;
+    EXPECT_TRUE(found) << "no example of model " << model << " in this test";
+    EXPECT_NE(deck.str().find("model: " + model + ","), std::string::npos)
+        << "tests/mpi/materials.yaml has no block of model " << model;
+  }
+}
+
+TEST(MaterialInterface, EveryModelRejectsAnUnknownKey) {
+  for (const Example& e : kExamples) {
+    try {
+      config::parse_deck(plate(e, 3, ", bogus_parameter: 1"), "test.yaml", ".");
+      ADD_FAILURE() << e.name << " accepted an unknown key";
+    } catch (const InputError& err) {
+      const std::string what = err.what();
+      EXPECT_NE(what.find("materials.m.bogus_parameter"), std::string::npos) << what;
+      EXPECT_NE(what.find("unknown key"), std::string::npos) << what;
+    }
+  }
+}
+
+TEST(MaterialInterface, EveryModelClosesItsEnergyBalanceWithoutFailure) {
+  for (const Example& e : kExamples)
+    for (int dim : {3, 2}) {
+      auto prob = test::problem_from_yaml(plate(e, dim));
+      Model& m = prob->model;
+      ExplicitSolver solver = test::explicit_solver(*prob);
+      solver.initialize(true);
+      const double e0 = kinetic_energy(m) + strain_energy(m);
+      double worst = 0, peak_strain = 0;
+      for (int s = 1; s <= 120; ++s) {
+        solver.step(s % 5 == 0);
+        if (s % 5 != 0) continue;
+        const double se = strain_energy(m);
+        peak_strain = std::max(peak_strain, se);
+        worst = std::max(worst, std::abs(kinetic_energy(m) + se + dissipated_energy(m) - e0 -
+                                         solver.external_work()));
+      }
+      std::printf("%-24s %dD: energy balance within %.2e of the initial energy; dissipated %.3f\n",
+                  e.name, dim, worst / e0, dissipated_energy(m) / e0);
+      EXPECT_EQ(count_broken(m), 0u) << e.name;
+      // Energy is exchanged: stored, or dissipated by the plastic and viscous models.
+      EXPECT_GT(peak_strain + dissipated_energy(m), 0.05 * e0) << e.name;
+      EXPECT_LT(worst, 1e-3 * e0) << e.name << " " << dim << "D";
+    }
+}
+
+TEST(MaterialInterface, EveryModelGivesTheSameBitsOnOneAndTwoThreads) {
+  const int threads = omp_get_max_threads();
+  for (const Example& e : kExamples)
+    for (int dim : {3, 2}) {
+      // Bonds break (critical stretch 1e-3) and a pre-crack cuts some.
+      const std::string deck =
+          plate(e, dim, ", failure: {critical_stretch: 1.0e-3}") +
+          "precracks: [{rectangle: {corner: [0.012, 0.004, -1], edge1: [0.006, 0, 0], edge2: "
+          "[0, 0, 3]}}]\n";
+      std::vector<Model> runs;
+      for (int nt : {1, 2}) {
+        omp_set_num_threads(nt);
+        auto prob = test::problem_from_yaml(deck);
+        ExplicitSolver solver = test::explicit_solver(*prob);
+        solver.initialize(true);
+        for (int s = 1; s <= 40; ++s) solver.step(s % 4 == 0);
+        runs.push_back(prob->model);
+      }
+      omp_set_num_threads(threads);
+      const Model &a = runs[0], &b = runs[1];
+      const std::string what = fmt::format("{} {}D", e.name, dim);
+      EXPECT_GT(count_broken(a), a.precracked_bonds) << what << ": no bond broke";
+      EXPECT_TRUE(same_bits(a.u, b.u)) << what;
+      EXPECT_TRUE(same_bits(a.v, b.v)) << what;
+      EXPECT_TRUE(same_bits(a.f, b.f)) << what;
+      EXPECT_TRUE(same_bits(a.intact, b.intact)) << what;
+      EXPECT_TRUE(same_bits(a.strain_energy_density, b.strain_energy_density)) << what;
+      EXPECT_TRUE(same_bits(a.dissipated, b.dissipated)) << what;
+      ASSERT_EQ(a.state.size(), b.state.size());
+      for (std::size_t k = 0; k < a.state.size(); ++k)
+        EXPECT_TRUE(same_bits(a.state[k].now, b.state[k].now))
+            << what << " " << a.state[k].field.name;
+    }
+}
