@@ -8,6 +8,7 @@
 #include <numbers>
 #include <vector>
 
+#include "peridot/material/pmb_law.hpp"
 #include "peridot/material/simd.hpp"
 
 namespace peridot {
@@ -277,19 +278,19 @@ void pmb_scalar(const KernelArgs& a, std::size_t begin, std::size_t end) {
                    ez = dz + (U[3 * j + 2] - wi);
       const double r0 = std::sqrt(madd(dz, dz, madd(dx, dx, dy * dy)));
       const double r = std::sqrt(madd(ez, ez, madd(ex, ex, ey * ey)));
-      const double s = (r - r0) / r0;
+      const double s = pmb_law::stretch(r, r0);
       double c = a.c, s0 = a.s0;
       if constexpr (Mixed) {
         c = a.pairs->c_of(bi, a.blk[j]);
         s0 = a.pairs->s0_of(bi, a.blk[j]);
       }
-      const double q = c * 0.25 * s * s * r0;
+      const double q = pmb_law::energy(c, s, r0);
       if (!(s <= s0) && a.intact[k] != kBondNoFail) {
         a.intact[k] = 0;
         lost += q * V[j] * previous_stretch_ratio(a, i, j, ex, ey, ez, r, r0);
         continue;
       }
-      const double t = c * s / r * V[j];
+      const double t = pmb_law::force(c, s, r, V[j]);
       fx = madd(t, ex, fx);
       fy = madd(t, ey, fy);
       fz = madd(t, ez, fz);
@@ -389,21 +390,19 @@ void pmb_avx512(const KernelArgs& a, const double* __restrict XV, const double* 
               _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy))));
           const __m512d r = _mm512_sqrt_pd(
               _mm512_fmadd_pd(ez, ez, _mm512_fmadd_pd(ex, ex, _mm512_mul_pd(ey, ey))));
-          const __m512d s = _mm512_div_pd(_mm512_sub_pd(r, r0), r0);
+          const __m512d s = pmb_law::stretch<simd::Vec8>(r, r0);
           const __m128i state = _mm_maskz_loadu_epi8(lanes, a.intact + k);
           const __mmask8 was = static_cast<__mmask8>(_mm_test_epi8_mask(state, state));
           const __mmask8 keep = static_cast<__mmask8>(
               _mm_mask_cmpeq_epi8_mask(lanes, state, _mm_set1_epi8(kBondNoFail)));
           const __mmask8 ok = was & (_mm512_cmp_pd_mask(s, s0, _CMP_LE_OQ) | keep);
           const __mmask8 breaks = was & ~ok;
-          _mm512_store_pd(tb + q,
-                          _mm512_maskz_mul_pd(ok, _mm512_div_pd(_mm512_mul_pd(c, s), r), Vj));
+          _mm512_store_pd(tb + q, _mm512_maskz_mov_pd(ok, pmb_law::force<simd::Vec8>(c, s, r, Vj)));
           _mm512_store_pd(xb + q, ex);
           _mm512_store_pd(yb + q, ey);
           _mm512_store_pd(zb + q, ez);
           if (Energy || breaks) {
-            const __m512d qv = _mm512_mul_pd(
-                _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(c, _mm512_set1_pd(0.25)), s), s), r0);
+            const __m512d qv = pmb_law::energy<simd::Vec8>(c, s, r0);
             if constexpr (Energy) {
               _mm512_store_pd(zb + stride + q, _mm512_maskz_mov_pd(ok, qv));
               _mm512_store_pd(zb + 2 * stride + q, Vj);

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "peridot/material/pmb.hpp"
+#include "peridot/material/pmb_law.hpp"
 #include "peridot/material/simd.hpp"
 
 namespace peridot {
@@ -90,9 +91,9 @@ void pmb_forces_general_scalar(Model& m, std::size_t begin, std::size_t end, dou
       }
       // Mechanical stretch: the thermal strain alpha dT (mean of the ends) comes off.
       const double strain0 = dT ? alpha * 0.5 * (dT[i] + dT[j]) : 0.0;
-      const double s = madd(-strain0, r0, r - r0) / r0;
+      const double s = pmb_law::stretch(r, r0, strain0);
       const double cw = S ? c * S[k] : c;
-      const double q = 0.25 * cw * s * s * r0 * V[j];
+      const double q = pmb_law::energy(cw, s, r0) * V[j];
       if (sa) {
         smin = any ? std::min(smin, s) : s;
         any = true;
@@ -114,7 +115,7 @@ void pmb_forces_general_scalar(Model& m, std::size_t begin, std::size_t end, dou
         lost += breaking_loss(Vel, step_dt, i, j, ex, ey, ez, r, r0, s, q);
         if (!sa || !sa->force_on_breaking_step) continue;
       }
-      const double t = cw * s / r * V[j];
+      const double t = pmb_law::force(cw, s, r, V[j]);
       fx = madd(t, ex, fx);
       fy = madd(t, ey, fy);
       fz = madd(t, ez, fz);
@@ -181,7 +182,6 @@ void general_avx512(const GeneralArgs& a, std::size_t begin, std::size_t end) {
   constexpr int kArrays = Energy ? 5 : 4;            // t, ex, ey, ez [, q of bonds kept]
   const std::size_t groups = (end - begin + kGroup - 1) / kGroup;
   const __m512d c_all = _mm512_set1_pd(a.c), s0_all = _mm512_set1_pd(a.s0);
-  const __m512d quarter = _mm512_set1_pd(0.25);
   const __m512d inf = _mm512_set1_pd(std::numeric_limits<double>::infinity());
   const bool force_on_break = SA && a.sa->force_on_breaking_step;
   const double* __restrict X = a.X;
@@ -254,7 +254,7 @@ void general_avx512(const GeneralArgs& a, std::size_t begin, std::size_t end) {
           const __m512d r = _mm512_sqrt_pd(
               _mm512_fmadd_pd(ez, ez, _mm512_fmadd_pd(ex, ex, _mm512_mul_pd(ey, ey))));
           // madd(-0.0, |xi|, |y| - |xi|) of the scalar code is |y| - |xi| exactly.
-          const __m512d s = _mm512_div_pd(_mm512_sub_pd(r, r0), r0);
+          const __m512d s = pmb_law::stretch<simd::Vec8>(r, r0);
           const __m512d cw =
               S ? _mm512_mul_pd(c, _mm512_cvtps_pd(_mm256_maskz_loadu_ps(lanes, S + k))) : c;
           const __m128i state = _mm_maskz_loadu_epi8(lanes, a.intact + k);
@@ -274,14 +274,12 @@ void general_avx512(const GeneralArgs& a, std::size_t begin, std::size_t end) {
           const __mmask8 breaks = was & ~ok;
           const __mmask8 pushes = force_on_break ? was : ok;
           _mm512_store_pd(tb + q,
-                          _mm512_maskz_mul_pd(pushes, _mm512_div_pd(_mm512_mul_pd(cw, s), r), Vj));
+                          _mm512_maskz_mov_pd(pushes, pmb_law::force<simd::Vec8>(cw, s, r, Vj)));
           _mm512_store_pd(xb + q, ex);
           _mm512_store_pd(yb + q, ey);
           _mm512_store_pd(zb + q, ez);
           if (Energy || breaks) {
-            const __m512d qv = _mm512_mul_pd(
-                _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(quarter, cw), s), s), r0),
-                Vj);
+            const __m512d qv = _mm512_mul_pd(pmb_law::energy<simd::Vec8>(cw, s, r0), Vj);
             if constexpr (Energy) _mm512_store_pd(zb + stride + q, _mm512_maskz_mov_pd(ok, qv));
             if (breaks) {
               alignas(64) double e[8], ss[8], rr[8], rr0[8];

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "peridot/material/pmb.hpp"
+#include "peridot/material/pmb_law.hpp"
 #include "peridot/material/simd.hpp"
 
 namespace peridot {
@@ -60,7 +61,7 @@ void pmb_forces_inelastic(Model& m, std::size_t begin, std::size_t end, double c
       const double s0 = inside ? s0_own : pairs->s0_of(own, bk[j]);
       const double alpha = pairs ? 0.5 * (pairs->alpha[own] + pairs->alpha[bk[j]]) : alpha_own;
       const double strain0 = dT ? alpha * 0.5 * (dT[i] + dT[j]) : 0.0;
-      const double s = madd(-strain0, r0, r - r0) / r0;
+      const double s = pmb_law::stretch(r, r0, strain0);
       const double cw = S ? c * S[k] : c;
       const double q0 = 0.25 * cw * r0 * V[j];  // energy per (elastic stretch)^2
       // Micro-plastic: the elastic stretch s - s_p stays within +-s_Y.
@@ -88,11 +89,11 @@ void pmb_forces_inelastic(Model& m, std::size_t begin, std::size_t end, double c
         viscous_work += 2.0 * q0 * tau * rate * (s - sn[kb]);  // 1/2 c w tau sdot ds |xi| V
         sn_next[kb] = s;
       }
-      const double t = cw * sv / r * V[j];
+      const double t = pmb_law::force(cw, sv, r, V[j]);
       fx = madd(t, ex, fx);
       fy = madd(t, ey, fy);
       fz = madd(t, ez, fz);
-      if (energy) w += q0 * se * se;
+      if (energy) w += pmb_law::energy(cw, se, r0) * V[j];
     }
     F[3 * i] = fx;
     F[3 * i + 1] = fy;

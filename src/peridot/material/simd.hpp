@@ -55,6 +55,34 @@ inline __attribute__((always_inline)) void load_columns(const double* a, const s
   transpose_rows(r, cx, cy, cz, unused);
 }
 
+// Eight doubles in AVX-512 lanes with the arithmetic operators, so that a formula written once as
+// a template (material/pmb_law.hpp) serves a double and 8 lanes with the same operations.
+struct Vec8 {
+  __m512d v;
+  Vec8() = default;
+  explicit Vec8(double x) : v(_mm512_set1_pd(x)) {}
+  Vec8(__m512d x) : v(x) {}  // NOLINT: implicit, so that intrinsics' results convert
+  operator __m512d() const { return v; }
+};
+inline Vec8 operator+(Vec8 a, Vec8 b) {
+  return _mm512_add_pd(a.v, b.v);
+}
+inline Vec8 operator-(Vec8 a, Vec8 b) {
+  return _mm512_sub_pd(a.v, b.v);
+}
+inline Vec8 operator*(Vec8 a, Vec8 b) {
+  return _mm512_mul_pd(a.v, b.v);
+}
+inline Vec8 operator/(Vec8 a, Vec8 b) {
+  return _mm512_div_pd(a.v, b.v);
+}
+inline Vec8 operator-(Vec8 a) {
+  return _mm512_xor_pd(a.v, _mm512_set1_pd(-0.0));
+}
+inline Vec8 madd(Vec8 a, Vec8 b, Vec8 c) {
+  return _mm512_fmadd_pd(a.v, b.v, c.v);
+}
+
 // Rows (a[4j], .., a[4j+3]) of the 8 nodes j[0..7] -> four 8-lane columns.
 inline __attribute__((always_inline)) void load_columns4(const double* a, const std::uint32_t* j,
                                                          __m512d& c0, __m512d& c1, __m512d& c2,
