@@ -326,3 +326,43 @@ TEST(Contact, SelfContactAcrossABrokenPlane) {
 
 }  // namespace
 }  // namespace peridot
+
+namespace peridot {
+namespace {
+
+// A row of 5 PMB nodes 1 mm apart (horizon 1.5 mm: each bonded to its nearest neighbours),
+// compressed uniformly to 0.8 of its length.
+std::string row_deck(const std::string& bonded) {
+  return "discretization: {spacing: 1.0e-3, horizon: 1.5e-3}\n"
+         "materials: {m: {model: pmb, density: 1000, bulk_modulus: 1.0e10}}\n"
+         "blocks: [{name: row, material: m, shape: {box: {min: [0, 0, 0], max: [0.005, 0.001, "
+         "0.001]}}}]\n"
+         "initial_conditions: [{block: row, displacement: [\"-0.2 * (x - 0.0025)\", 0, 0]}]\n"
+         "contact: {form: pmb, radius: 1.35e-3, spring_constant: 1.0e10, search_radius: 2.0e-3, "
+         "pairs: [[row, row]]" +
+         bonded + "}\nsolver: {final_time: 1.0e-6}\n";
+}
+
+}  // namespace
+
+TEST(Contact, BondedPairsRepelBelowNinetyPercentOfTheirLengthWhenAsked) {
+  // LAMMPS PERI's short-range force acts on every pair, bonded or not, closer than
+  // min(R_c, 0.9 |xi|): here the nearest neighbours at 0.8 mm (0.9 |xi| = 0.9 mm). Without
+  // `bonded` the intact bonds feel no contact.
+  auto off = test::problem_from_yaml(row_deck(""));
+  auto on = test::problem_from_yaml(row_deck(", bonded: true"));
+  off->compute_forces(true, nullptr);
+  on->compute_forces(true, nullptr);
+  const Model& m = on->model;
+  const std::size_t end = test::nearest_node(m, 0.5e-3, 0.5e-3, 0.5e-3);
+  // The end node has one neighbour at 0.8 mm: extra force density A V (R - r) pushing it out,
+  // A = 15 * 18 k / (pi delta^5) (delta the block's horizon), R = 0.9 mm, r = 0.8 mm.
+  const double A = 15 * 18 * 1.0e10 / (M_PI * std::pow(1.5e-3, 5));
+  const double want = -A * 1e-9 * (0.9e-3 - 0.8e-3);
+  const double got = on->model.f[3 * end] - off->model.f[3 * end];
+  EXPECT_NEAR(got, want, 1e-9 * std::abs(want));
+  EXPECT_EQ(off->contact->energy(), 0.0);
+  EXPECT_GT(on->contact->energy(), 0.0);
+}
+
+}  // namespace peridot

@@ -122,6 +122,9 @@ struct Contact {
   double radius = 0, spring_constant = 0, search_radius = 0;
   std::optional<double> horizon;
   long search_every = 10;
+  // LAMMPS PERI and EMU's short-range forces: also between nodes joined by an intact bond (which
+  // then push once closer than min(R_c, 0.9 |xi|)), so that nodes cannot pass through each other.
+  bool bonded = false;
   std::vector<std::array<std::string, 2>> pairs;  // resolved: every pair of distinct blocks
   SourceLoc loc;
 };

@@ -342,7 +342,7 @@ void parse_contact_and_surfaces(const MapReader& top, Config& c) {
   };
   if (top.has("contact")) {
     MapReader r = top.map("contact", {"form", "radius", "spring_constant", "search_radius",
-                                      "search_every", "horizon", "pairs"});
+                                      "search_every", "horizon", "pairs", "bonded"});
     Contact& k = c.contact;
     k.enabled = true;
     k.loc = r.loc();
@@ -360,6 +360,12 @@ void parse_contact_and_surfaces(const MapReader& top, Config& c) {
                                           k.radius, k.search_radius));
     k.search_every = r.integer("search_every", 10, 1);
     k.horizon = r.optional_positive("horizon");
+    if (r.has("bonded")) {
+      const YAML::Node v = r.value("bonded");
+      if (!v.IsScalar() || !YAML::convert<bool>::decode(v, k.bonded))
+        r.fail("bonded", "expected true or false");
+    }
+    r.record("bonded", YAML::Node(k.bonded));
     YAML::Node rec(YAML::NodeType::Sequence);
     if (r.has("pairs")) {
       const YAML::Node p = r.node()["pairs"];

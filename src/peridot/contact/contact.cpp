@@ -445,6 +445,7 @@ double Contact::node_forces(Model& m, bool energy) {
   const double* vol = view_vol_.data();
   const std::uint16_t* blk = view_block_.data();
   const std::uint8_t* intact = m.intact.data();
+  const bool bonded = settings_->bonded;
   double* f = m.f.data();
   std::vector<double>& e = scratch_;
   if (energy) e.assign(n, 0.0);
@@ -455,7 +456,7 @@ double Contact::node_forces(Model& m, bool energy) {
     const double yi[3] = {y[3 * i], y[3 * i + 1], y[3 * i + 2]};
     double fx = 0, fy = 0, fz = 0, w = 0;
     for (std::uint64_t k = off_[i]; k < off_[i + 1]; ++k) {
-      if (bond_[k] != kNoBond && intact[bond_[k]]) continue;
+      if (!bonded && bond_[k] != kNoBond && intact[bond_[k]]) continue;
       const std::size_t j = partner_[k];
       const double dx = y[3 * j] - yi[0], dy = y[3 * j + 1] - yi[1], dz = y[3 * j + 2] - yi[2];
       const double r2 = dx * dx + dy * dy + dz * dz, reach = reach_[k];

@@ -1,6 +1,7 @@
 #pragma once
-// Short-range contact between nodes that share no intact bond, and rigid surfaces (planes and
-// sphere indenters) that push nodes with a penalty force.
+// Short-range contact between nodes that share no intact bond (with `bonded`, between any two
+// nodes, as LAMMPS PERI and EMU apply it), and rigid surfaces (planes and sphere indenters) that
+// push nodes with a penalty force.
 //
 // Node-node contact: a repulsive pair force density on node i from node j at current distance
 // r < R_ij,
@@ -47,6 +48,9 @@ struct Settings {
   double search_radius = 0;       // > radius; the skin is search_radius - radius
   std::optional<double> horizon;  // delta of the formulas; default: each block's own horizon
   long search_every = 10;
+  // Also between nodes joined by an intact bond (LAMMPS PERI, EMU): R_ij = min(R_c, 0.9 |xi|)
+  // within a block, so a bond pushes only once compressed below 0.9 of its length.
+  bool bonded = false;
   // Block pairs in contact (a, b); a == b: self-contact of a block's nodes with no intact bond.
   std::vector<std::array<std::size_t, 2>> pairs;
 };

@@ -416,6 +416,7 @@ void build_contact(Problem& prob, const config::Config& cfg) {
     s.search_radius = cfg.contact.search_radius;
     s.horizon = cfg.contact.horizon;
     s.search_every = cfg.contact.search_every;
+    s.bonded = cfg.contact.bonded;
     for (const auto& p : cfg.contact.pairs)
       s.pairs.push_back({block_index(cfg, p[0]), block_index(cfg, p[1])});
     settings = s;
