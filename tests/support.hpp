@@ -1,7 +1,9 @@
 #pragma once
 // Helpers shared by the tests: build a problem from deck text, find a node, the reverse bond.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -24,6 +26,58 @@ inline ExplicitSolver explicit_solver(Problem& prob) {
       prob.model, prob.loads,
       [&prob](bool energy, const std::vector<double>* body) { prob.compute_forces(energy, body); },
       prob.time_step);
+}
+
+// The free plate of Lps.EnergyConservation (24 x 8 x 5 spacings of 1 mm; 2D: 24 x 8, 1 mm
+// thick) of the given material (a YAML flow map), with a smooth initial velocity field of
+// stretching, bending and twisting: (5, 3, 2) m/s times `speed`.
+inline std::string free_plate_deck(const std::string& material, double speed, int dimension = 3) {
+  const std::string v =
+      fmt::format("\"{}*sin(pi*x/0.06)\", \"{}*cos(pi*x/0.06)\"{}", 5 * speed, 3 * speed,
+                  dimension == 3 ? fmt::format(", \"{}*sin(pi*(y-0.004)/0.06)\"", 2 * speed) : "");
+  if (dimension == 2)
+    return fmt::format(
+        "discretization: {{spacing: 1.0e-3, horizon_factor: 3.015, dimension: 2, thickness: "
+        "1.0e-3}}\n"
+        "blocks: [{{name: p, material: m, shape: {{rectangle: {{min: [0, 0], max: [0.024, "
+        "0.008]}}}}}}]\n"
+        "materials: {{m: {}}}\ninitial_conditions: [{{block: p, velocity: [{}]}}]\n"
+        "solver: {{final_time: 1.0e-3}}\n",
+        material, v);
+  return fmt::format(
+      "discretization: {{spacing: 1.0e-3, horizon_factor: 3.015}}\n"
+      "blocks: [{{name: p, material: m, shape: {{box: {{min: [0, 0, 0], max: [0.024, 0.008, "
+      "0.005]}}}}}}]\n"
+      "materials: {{m: {}}}\ninitial_conditions: [{{block: p, velocity: [{}]}}]\n"
+      "solver: {{final_time: 1.0e-3}}\n",
+      material, v);
+}
+
+// An explicit run's energy balance: the initial energy, the largest |KE + SE + dissipated - E0 -
+// external work| over the energy steps (every `every` steps), the largest strain energy and the
+// dissipated energy at the end.
+struct EnergyBalance {
+  double initial = 0, worst = 0, peak_strain = 0, dissipated = 0;
+  std::size_t broken = 0;
+};
+inline EnergyBalance explicit_energy_balance(const std::string& deck, int steps, int every) {
+  auto prob = problem_from_yaml(deck);
+  Model& m = prob->model;
+  ExplicitSolver solver = explicit_solver(*prob);
+  solver.initialize(true);
+  EnergyBalance b;
+  b.initial = kinetic_energy(m) + strain_energy(m);
+  for (int s = 1; s <= steps; ++s) {
+    solver.step(s % every == 0);
+    if (s % every != 0) continue;
+    const double se = strain_energy(m);
+    b.peak_strain = std::max(b.peak_strain, se);
+    b.worst = std::max(b.worst, std::abs(kinetic_energy(m) + se + dissipated_energy(m) - b.initial -
+                                         solver.external_work()));
+  }
+  b.dissipated = dissipated_energy(m);
+  b.broken = count_broken(m);
+  return b;
 }
 
 // Index of the node nearest to p.

@@ -218,35 +218,14 @@ TEST(ElasticPlastic, BarPlateausAtYAndUnloadsElastically) {
 
 TEST(ElasticPlastic, ExplicitEnergyBalanceClosesWithPlasticWork) {
   // The free plate of Lps.EnergyConservation with 5 times its smooth initial velocity and Y = 100
-  // MPa: it yields
-  // in stretching, bending and twisting; kinetic + strain energy + plastic work stays the initial
-  // kinetic energy.
-  const std::string deck =
-      "discretization: {spacing: 1.0e-3, horizon_factor: 3.015}\n"
-      "blocks: [{name: p, material: m, shape: {box: {min: [0, 0, 0], max: [0.024, 0.008, "
-      "0.005]}}}]\n"
-      "materials: {m: " +
-      material("", 100e6) +
-      "}\n"
-      "initial_conditions: [{block: p, velocity: [\"25*sin(pi*x/0.06)\", \"15*cos(pi*x/0.06)\", "
-      "\"10*sin(pi*(y-0.004)/0.06)\"]}]\n"
-      "solver: {final_time: 1.0e-3}\n";
-  auto prob = test::problem_from_yaml(deck);
-  Model& m = prob->model;
-  ExplicitSolver solver = test::explicit_solver(*prob);
-  solver.initialize(true);
-  const double k0 = kinetic_energy(m);
-  double worst = 0;
-  for (int s = 1; s <= 400; ++s) {
-    solver.step(s % 10 == 0);
-    if (s % 10 == 0)
-      worst = std::max(worst, std::abs(kinetic_energy(m) + strain_energy(m) + dissipated_energy(m) -
-                                       k0 - solver.external_work()));
-  }
+  // MPa: it yields in stretching, bending and twisting; kinetic + strain energy + plastic work
+  // stays the initial kinetic energy.
+  const auto b =
+      test::explicit_energy_balance(test::free_plate_deck(material("", 100e6), 5), 400, 10);
   std::printf(
       "explicit elastic-plastic plate: plastic work %.3g of the initial kinetic energy, "
       "largest imbalance %.2e of it\n",
-      dissipated_energy(m) / k0, worst / k0);
-  EXPECT_GT(dissipated_energy(m), 0.1 * k0);
-  EXPECT_LT(worst, 1e-2 * k0);
+      b.dissipated / b.initial, b.worst / b.initial);
+  EXPECT_GT(b.dissipated, 0.1 * b.initial);
+  EXPECT_LT(b.worst, 1e-2 * b.initial);
 }

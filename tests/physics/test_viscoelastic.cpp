@@ -153,31 +153,16 @@ TEST(Viscoelastic, ZeroRelaxationFractionIsLps) {
 TEST(Viscoelastic, ExplicitEnergyBalanceClosesWithViscousDissipation) {
   // The free plate of Lps.EnergyConservation, lambda = 0.5 and tau of a few periods of its
   // vibration: kinetic + strain + dissipated stays the initial kinetic energy.
-  const std::string deck =
-      "discretization: {spacing: 1.0e-3, horizon_factor: 3.015}\n"
-      "blocks: [{name: p, material: m, shape: {box: {min: [0, 0, 0], max: [0.024, 0.008, "
-      "0.005]}}}]\n"
-      "materials: {m: {model: viscoelastic, density: 8000, bulk_modulus: 1.6e11, shear_modulus: "
-      "7.9e10, relaxation_fraction: 0.5, relaxation_time: 2.0e-6}}\n"
-      "initial_conditions: [{block: p, velocity: [\"5*sin(pi*x/0.06)\", \"3*cos(pi*x/0.06)\", "
-      "\"2*sin(pi*(y-0.004)/0.06)\"]}]\n"
-      "solver: {final_time: 1.0e-3}\n";
-  auto prob = test::problem_from_yaml(deck);
-  Model& m = prob->model;
-  ExplicitSolver solver = test::explicit_solver(*prob);
-  solver.initialize(true);
-  const double k0 = kinetic_energy(m);
-  double worst = 0;
-  for (int s = 1; s <= 400; ++s) {
-    solver.step(s % 10 == 0);
-    if (s % 10 == 0)
-      worst = std::max(worst, std::abs(kinetic_energy(m) + strain_energy(m) + dissipated_energy(m) -
-                                       k0 - solver.external_work()));
-  }
+  const auto b = test::explicit_energy_balance(
+      test::free_plate_deck("{model: viscoelastic, density: 8000, bulk_modulus: 1.6e11, "
+                            "shear_modulus: 7.9e10, relaxation_fraction: 0.5, relaxation_time: "
+                            "2.0e-6}",
+                            1),
+      400, 10);
   std::printf(
       "explicit viscoelastic plate: dissipated %.3g of the initial kinetic energy, "
       "largest imbalance %.2e of it\n",
-      dissipated_energy(m) / k0, worst / k0);
-  EXPECT_GT(dissipated_energy(m), 0.1 * k0);
-  EXPECT_LT(worst, 1e-2 * k0);
+      b.dissipated / b.initial, b.worst / b.initial);
+  EXPECT_GT(b.dissipated, 0.1 * b.initial);
+  EXPECT_LT(b.worst, 1e-2 * b.initial);
 }

@@ -25,14 +25,14 @@ ElasticPlasticMaterial::ElasticPlasticMaterial(const MaterialParams& p, const Ma
       alpha_(p.thermal_expansion),
       Y_(p.values.number("yield_stress")),
       H_(p.values.number("hardening_modulus")) {
-  const IsotropicModuli mod = isotropic_moduli(p);
-  K_ = mod.K;
-  G_ = mod.G;
-  kappa_ = plane_bulk_modulus(K_, G_, ctx);
-  dev_ = ctx.dimension == 3 ? 15.0 * G_ : 8.0 * G_;
+  const ordinary::Elastic e = ordinary::elastic_constants(p, ctx);
+  K_ = e.K;
+  G_ = e.G;
+  kappa_ = e.kappa;
+  dev_ = e.dev;
+  c_ = e.c;
+  s0_ = e.s0;
   psi_factor_ = ctx.dimension == 3 ? 2.5 : 1.0;
-  c_ = pmb_micromodulus(kappa_, Influence::Constant, ctx);
-  s0_ = critical_stretch_of(p.failure, c_, Influence::Constant, ctx);
 }
 
 std::vector<StateField> ElasticPlasticMaterial::state_fields() const {

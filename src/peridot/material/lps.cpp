@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "peridot/material/ordinary_state.hpp"
 #include "peridot/material/simd.hpp"
 
 namespace peridot {
@@ -49,22 +50,8 @@ namespace {
 // ends of a bond (e at j is exactly -e at i) decide alike.
 using simd::madd;
 
-struct Bond {
-  double ex, ey, ez, r0, r, e;  // deformed bond, lengths, extension (thermal part removed)
-};
-
-inline Bond bond(const double* X, const double* U, std::size_t i, std::size_t j, double strain0) {
-  Bond b;
-  const double dx = X[3 * j] - X[3 * i], dy = X[3 * j + 1] - X[3 * i + 1],
-               dz = X[3 * j + 2] - X[3 * i + 2];
-  b.ex = dx + (U[3 * j] - U[3 * i]);
-  b.ey = dy + (U[3 * j + 1] - U[3 * i + 1]);
-  b.ez = dz + (U[3 * j + 2] - U[3 * i + 2]);
-  b.r0 = std::sqrt(madd(dz, dz, madd(dx, dx, dy * dy)));
-  b.r = std::sqrt(madd(b.ez, b.ez, madd(b.ex, b.ex, b.ey * b.ey)));
-  b.e = (b.r - b.r0) - strain0 * b.r0;
-  return b;
-}
+using ordinary::Bond;
+using ordinary::bond;
 
 struct Args {
   const double *X, *U, *V, *Vel;

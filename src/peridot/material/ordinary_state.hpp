@@ -1,6 +1,7 @@
 #pragma once
-// What the ordinary state-based models beyond LPS share (elastic_plastic, viscoelastic): the
-// bond geometry, the dilatation pass with bond failure, and the rule for bonds to other blocks.
+// What the ordinary state-based models share: the bond geometry (LPS too), and for the models
+// beyond LPS (elastic_plastic, viscoelastic) their elastic constants, the dilatation pass with
+// bond failure, and the rule for bonds to other blocks.
 // Notation as in shared/REFERENCE.md: zeta = |xi|, e = |y| - zeta (less alpha dT zeta), theta
 // the dilatation, m the weighted volume over the block's own bonds (constant influence; the
 // bond weight w of Model::bond_scale, partial volumes, multiplies the neighbour's volume),
@@ -42,6 +43,25 @@ inline Bond bond(const double* X, const double* U, std::size_t i, std::size_t j,
   b.r = std::sqrt(simd::madd(b.ez, b.ez, simd::madd(b.ex, b.ex, b.ey * b.ey)));
   b.e = (b.r - b.r0) - strain0 * b.r0;
   return b;
+}
+
+// The elastic constants of an ordinary state-based model with constant influence: K, G, the
+// bulk-like modulus (3D K, 2D k2), alpha m (15G in 3D, 8G in 2D), the PMB micromodulus of the
+// bulk-like modulus (the time step, bonds to other blocks) and the critical stretch of the
+// failure law (G0 through that micromodulus).
+struct Elastic {
+  double K, G, kappa, dev, c, s0;
+};
+inline Elastic elastic_constants(const MaterialParams& p, const MaterialContext& ctx) {
+  const IsotropicModuli mod = isotropic_moduli(p);
+  Elastic e;
+  e.K = mod.K;
+  e.G = mod.G;
+  e.kappa = plane_bulk_modulus(e.K, e.G, ctx);
+  e.dev = ctx.dimension == 3 ? 15.0 * e.G : 8.0 * e.G;
+  e.c = pmb_micromodulus(e.kappa, Influence::Constant, ctx);
+  e.s0 = critical_stretch_of(p.failure, e.c, Influence::Constant, ctx);
+  return e;
 }
 
 // The pointers and constants of one block's evaluation.

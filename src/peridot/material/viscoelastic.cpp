@@ -24,13 +24,13 @@ ViscoelasticMaterial::ViscoelasticMaterial(const MaterialParams& p, const Materi
       alpha_(p.thermal_expansion),
       lambda_(p.values.number("relaxation_fraction")),
       tau_(p.values.number("relaxation_time")) {
-  const IsotropicModuli mod = isotropic_moduli(p);
-  K_ = mod.K;
-  G_ = mod.G;
-  kappa_ = plane_bulk_modulus(K_, G_, ctx);
-  dev_ = ctx.dimension == 3 ? 15.0 * G_ : 8.0 * G_;
-  c_ = pmb_micromodulus(kappa_, Influence::Constant, ctx);
-  s0_ = critical_stretch_of(p.failure, c_, Influence::Constant, ctx);
+  const ordinary::Elastic e = ordinary::elastic_constants(p, ctx);
+  K_ = e.K;
+  G_ = e.G;
+  kappa_ = e.kappa;
+  dev_ = e.dev;
+  c_ = e.c;
+  s0_ = e.s0;
 }
 
 std::vector<StateField> ViscoelasticMaterial::state_fields() const {

@@ -46,26 +46,7 @@ std::string material(const Example& e, const std::string& more = "") {
 
 // The free plate of Lps.EnergyConservation, 4 times faster (the plastic examples yield).
 std::string plate(const Example& e, int dimension, const std::string& more = "") {
-  if (dimension == 2)
-    return fmt::format(
-        "discretization: {{spacing: 1.0e-3, horizon_factor: 3.015, dimension: 2, thickness: "
-        "1.0e-3}}\n"
-        "blocks: [{{name: p, material: m, shape: {{rectangle: {{min: [0, 0], max: [0.024, "
-        "0.008]}}}}}}]\n"
-        "materials: {{m: {}}}\n"
-        "initial_conditions: [{{block: p, velocity: [\"20*sin(pi*x/0.06)\", "
-        "\"12*cos(pi*x/0.06)\"]}}]\n"
-        "solver: {{final_time: 1.0e-3}}\n",
-        material(e, more));
-  return fmt::format(
-      "discretization: {{spacing: 1.0e-3, horizon_factor: 3.015}}\n"
-      "blocks: [{{name: p, material: m, shape: {{box: {{min: [0, 0, 0], max: [0.024, 0.008, "
-      "0.005]}}}}}}]\n"
-      "materials: {{m: {}}}\n"
-      "initial_conditions: [{{block: p, velocity: [\"20*sin(pi*x/0.06)\", \"12*cos(pi*x/0.06)\", "
-      "\"8*sin(pi*(y-0.004)/0.06)\"]}}]\n"
-      "solver: {{final_time: 1.0e-3}}\n",
-      material(e, more));
+  return test::free_plate_deck(material(e, more), 4, dimension);
 }
 
 template <class T>
@@ -104,26 +85,13 @@ TEST(MaterialInterface, EveryModelRejectsAnUnknownKey) {
 TEST(MaterialInterface, EveryModelClosesItsEnergyBalanceWithoutFailure) {
   for (const Example& e : kExamples)
     for (int dim : {3, 2}) {
-      auto prob = test::problem_from_yaml(plate(e, dim));
-      Model& m = prob->model;
-      ExplicitSolver solver = test::explicit_solver(*prob);
-      solver.initialize(true);
-      const double e0 = kinetic_energy(m) + strain_energy(m);
-      double worst = 0, peak_strain = 0;
-      for (int s = 1; s <= 120; ++s) {
-        solver.step(s % 5 == 0);
-        if (s % 5 != 0) continue;
-        const double se = strain_energy(m);
-        peak_strain = std::max(peak_strain, se);
-        worst = std::max(worst, std::abs(kinetic_energy(m) + se + dissipated_energy(m) - e0 -
-                                         solver.external_work()));
-      }
+      const auto b = test::explicit_energy_balance(plate(e, dim), 120, 5);
       std::printf("%-24s %dD: energy balance within %.2e of the initial energy; dissipated %.3f\n",
-                  e.name, dim, worst / e0, dissipated_energy(m) / e0);
-      EXPECT_EQ(count_broken(m), 0u) << e.name;
+                  e.name, dim, b.worst / b.initial, b.dissipated / b.initial);
+      EXPECT_EQ(b.broken, 0u) << e.name;
       // Energy is exchanged: stored, or dissipated by the plastic and viscous models.
-      EXPECT_GT(peak_strain + dissipated_energy(m), 0.05 * e0) << e.name;
-      EXPECT_LT(worst, 1e-3 * e0) << e.name << " " << dim << "D";
+      EXPECT_GT(b.peak_strain + b.dissipated, 0.05 * b.initial) << e.name;
+      EXPECT_LT(b.worst, 1e-3 * b.initial) << e.name << " " << dim << "D";
     }
 }
 
