@@ -26,6 +26,7 @@ add_library(peridot_core
   peridot/config/reader.cpp
   peridot/config/deck.cpp
   peridot/config/material_reader.cpp
+  peridot/config/yaml_text.cpp
   peridot/contact/contact.cpp
   peridot/rigid/rigid.cpp
   peridot/problem/problem.cpp

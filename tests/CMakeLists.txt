@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 add_executable(peridot_tests
   regression/test_deck_errors.cpp
+  regression/test_malformed_corpus.cpp
   unit/test_neighbor.cpp
   unit/test_geometry.cpp
   unit/test_pmb_kernel.cpp
@@ -41,7 +42,7 @@ add_dependencies(peridot_tests peridot)
 gtest_discover_tests(peridot_tests DISCOVERY_TIMEOUT 60)
 # GCC 12 reports a false -Wmaybe-uninitialized inside libstdc++'s std::regex (std::function
 # members of its NFA states) when optimising with the sanitizers on; the test uses std::regex.
-set_source_files_properties(regression/test_deck_errors.cpp PROPERTIES
+set_source_files_properties(regression/test_deck_errors.cpp regression/test_malformed_corpus.cpp PROPERTIES
   COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 
 # Distributed runs (tests/mpi): the in-process checks on 1 to 4 ranks, and decks whose outputs

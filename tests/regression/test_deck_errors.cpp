@@ -15,74 +15,17 @@
 #include <string>
 #include <vector>
 
+#include "binary.hpp"
 #include "peridot/version.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;  // exit status; 128 + signal when killed by one
-  bool signaled = false;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Runs the peridot binary with args in the folder cwd, capturing stdout and stderr.
-Result run_peridot(const std::vector<std::string>& args, const fs::path& cwd) {
-  const std::string out_file = (cwd / ".stdout").string(), err_file = (cwd / ".stderr").string();
-  std::vector<std::string> all = {PERIDOT_BINARY};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const std::string dir = cwd.string();
-
-  const pid_t pid = fork();
-  if (pid < 0) {
-    ADD_FAILURE() << "fork failed";
-    return {};
-  }
-  if (pid == 0) {  // only async-signal-safe calls until exec
-    if (chdir(dir.c_str()) != 0) _exit(126);
-    const int fo = open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int fe = open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fo < 0 || fe < 0 || dup2(fo, 1) < 0 || dup2(fe, 2) < 0) _exit(126);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  int st = 0;
-  while (waitpid(pid, &st, 0) < 0) {
-  }
-  Result r;
-  if (WIFSIGNALED(st)) {
-    r.signaled = true;
-    r.status = 128 + WTERMSIG(st);
-  } else {
-    r.status = WEXITSTATUS(st);
-  }
-  r.out = slurp(out_file);
-  r.err = slurp(err_file);
-  fs::remove(out_file);
-  fs::remove(err_file);
-  return r;
-}
-
-std::string regex_escape(const std::string& s) {
-  static const std::string special = R"(\^$.|?*+()[]{})";
-  std::string o;
-  for (char c : s) {
-    if (special.find(c) != std::string::npos) o += '\\';
-    o += c;
-  }
-  return o;
-}
+using peridot::test::regex_escape;
+using peridot::test::Result;
+using peridot::test::run_peridot;
+using peridot::test::slurp;
 
 // 1-based line of the first occurrence of needle in text (0 and a failure when absent).
 int line_of(const std::string& text, const std::string& needle) {

@@ -10,6 +10,7 @@
 #include "peridot/config/config.hpp"
 #include "peridot/config/material_reader.hpp"
 #include "peridot/config/reader.hpp"
+#include "peridot/config/yaml_text.hpp"
 #include "peridot/loading/expression.hpp"
 
 namespace peridot::config {
@@ -260,71 +261,6 @@ void check_target(const Config& c, const Target& t, const SourceLoc& loc) {
   }
 }
 
-// yaml-cpp reports an unclosed '[' or '{' where it gives up looking for the closing bracket,
-// which is often on a later line. This finds the bracket left open before byte `end` (skipping
-// quoted strings and comments; a bracket opens a flow collection only at the start of a value),
-// so that the error can point at it. Empty when the text is not that simple.
-struct OpenBracket {
-  char bracket;
-  int line, column;  // 1-based
-};
-std::optional<OpenBracket> unclosed_flow_bracket(const std::string& text, std::size_t end) {
-  std::vector<OpenBracket> open;
-  int line = 1, column = 0;
-  char quote = 0, last = '\n';  // last: the last non-blank character outside strings
-  bool comment = false;
-  end = std::min(end, text.size());
-  for (std::size_t k = 0; k < end; ++k) {
-    const char ch = text[k];
-    const char prev = k ? text[k - 1] : '\n';
-    if (ch == '\n') {
-      ++line;
-      column = 0;
-      comment = false;
-      if (!quote) last = '\n';
-      continue;
-    }
-    ++column;
-    if (comment) continue;
-    if (quote == '"') {
-      if (ch == '\\' && k + 1 < end && text[k + 1] != '\n') {
-        ++k;  // an escaped character
-        ++column;
-      } else if (ch == '"') {
-        quote = 0;
-      }
-      continue;
-    }
-    if (quote == '\'') {
-      if (ch == '\'' && k + 1 < end && text[k + 1] == '\'') {
-        ++k;  // '' is a quote inside the string
-        ++column;
-      } else if (ch == '\'') {
-        quote = 0;
-      }
-      continue;
-    }
-    if (ch == ' ' || ch == '\t') continue;
-    const bool value_start =
-        last == '\n' || last == ':' || last == '-' || last == ',' || last == '[' || last == '{';
-    if (ch == '#' && (prev == ' ' || prev == '\t' || prev == '\n')) {
-      comment = true;
-      continue;
-    }
-    if ((ch == '"' || ch == '\'') && value_start) {
-      quote = ch;
-    } else if ((ch == '[' || ch == '{') && value_start) {
-      open.push_back({ch, line, column});
-    } else if ((ch == ']' || ch == '}') && !open.empty()) {
-      if (open.back().bracket != (ch == ']' ? '[' : '{')) return std::nullopt;
-      open.pop_back();
-    }
-    last = ch;
-  }
-  if (open.empty() || quote) return std::nullopt;
-  return open.back();
-}
-
 YAML::Node sequence_at(const MapReader& top, const std::string& key) {
   if (!top.has(key)) return YAML::Node(YAML::NodeType::Sequence);
   const YAML::Node v = top.node()[key];
@@ -524,24 +460,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
   Config c;
   c.file = file_name;
   c.base_dir = base_dir;
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    SourceLoc at{file_name, e.mark.line + 1, e.mark.column + 1, ""};
-    std::string message = fmt::format("malformed YAML: {}", e.msg);
-    if ((e.msg == YAML::ErrorMsg::END_OF_SEQ_FLOW || e.msg == YAML::ErrorMsg::END_OF_MAP_FLOW) &&
-        e.mark.pos >= 0)
-      if (const auto open =
-              unclosed_flow_bracket(yaml_text, static_cast<std::size_t>(e.mark.pos))) {
-        message =
-            fmt::format("malformed YAML: this '{}' is never closed ({} at line {}, column {})",
-                        open->bracket, e.msg, at.line, at.column);
-        at.line = open->line;
-        at.column = open->column;
-      }
-    throw InputError(at, message);
-  }
+  const YAML::Node root = load_yaml_deck(yaml_text, file_name);
   if (!root.IsDefined() || root.IsNull())
     throw InputError(SourceLoc{file_name, 0, 0, ""}, "the deck is empty");
   YAML::Node out(YAML::NodeType::Map);
