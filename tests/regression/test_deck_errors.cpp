@@ -562,8 +562,10 @@ TEST_F(DeckErrors, MalformedNodeFileLineIsNamed) {
   const std::string text = replaced(kGood, kShapeLine, "nodes: {file: nodes.txt}");
   const std::string deck = write("deck.yaml", text);
   const std::string nodes = (dir_ / "nodes.txt").string();
-  expect_bad_input(run_deck(deck), regex_escape(nodes) + ":4: error: ",
-                   {"expected 5 columns 'x y z block volume'"});
+  // The line and the column of the token that does not parse, and why.
+  expect_bad_input(
+      run_deck(deck), regex_escape(nodes) + ":4:9: error: ",
+      {"expected 5 columns 'x y z block volume'", "column 3 (z): 'oops' is not a number"});
   expect_nothing_written();
 }
 
@@ -574,8 +576,8 @@ TEST_F(DeckErrors, NodeFileLineThatIsNotNumbersIsAnError) {
         "0 0 0 1 1e-9\n");
   const std::string text = replaced(kGood, kShapeLine, "nodes: {file: nodes.txt}");
   const std::string deck = write("deck.yaml", text);
-  expect_bad_input(run_deck(deck), regex_escape((dir_ / "nodes.txt").string()) + ":1: error: ",
-                   {"expected 5 columns"});
+  expect_bad_input(run_deck(deck), regex_escape((dir_ / "nodes.txt").string()) + ":1:1: error: ",
+                   {"expected 5 columns", "a header line must start with '#'"});
   expect_nothing_written();
 }
 

@@ -569,6 +569,8 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
         blk.node_file_block = n.integer("block_id", -1, -1);
         if (!std::filesystem::exists(*blk.node_file))
           n.fail("file", fmt::format("node file '{}' does not exist", *blk.node_file));
+        if (std::filesystem::is_directory(*blk.node_file))
+          n.fail("file", fmt::format("'{}' is a folder, not a node file", *blk.node_file));
       }
       blk.spacing = b.positive("spacing", c.discretization.spacing);
       const double h = c.discretization.horizon ? *c.discretization.horizon

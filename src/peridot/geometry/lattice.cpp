@@ -2,9 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <string_view>
 
 #include "peridot/core/error.hpp"
 
@@ -55,31 +57,96 @@ void apply_jitter(NodeCloud& cloud, double dx, double fraction, std::uint64_t se
     }
 }
 
+namespace {
+// One whitespace-separated token of a node-file line and its 1-based column.
+struct Token {
+  std::string_view text;
+  int column;
+};
+
+std::vector<Token> tokens_of(std::string_view line) {
+  std::vector<Token> out;
+  std::size_t k = 0;
+  while (k < line.size()) {
+    while (k < line.size() && (line[k] == ' ' || line[k] == '\t' || line[k] == '\r')) ++k;
+    if (k == line.size()) break;
+    const std::size_t start = k;
+    while (k < line.size() && line[k] != ' ' && line[k] != '\t' && line[k] != '\r') ++k;
+    out.push_back({line.substr(start, k - start), static_cast<int>(start) + 1});
+  }
+  return out;
+}
+
+const char* const kColumns[] = {"x", "y", "z", "block", "volume"};
+
+// Why a token is not what its column needs ("" when it is): the whole token must parse.
+std::string parse_number(const Token& t, double& value) {
+  const char* b = t.text.data();
+  const char* e = b + t.text.size();
+  const auto [end, ec] = std::from_chars(b, e, value);
+  if (ec == std::errc::result_out_of_range) return "is out of the range of a double";
+  if (ec != std::errc() || end != e) return "is not a number";
+  if (!std::isfinite(value)) return "is not a finite number";
+  return "";
+}
+std::string parse_block(const Token& t, long& value) {
+  const char* b = t.text.data();
+  const char* e = b + t.text.size();
+  const auto [end, ec] = std::from_chars(b, e, value);
+  if (ec == std::errc::result_out_of_range) return "is out of the range of a block number";
+  if (ec != std::errc() || end != e) return "is not an integer (the block number)";
+  return "";
+}
+}  // namespace
+
 NodeCloud read_node_file(const std::string& path, long block_id) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(SourceLoc{path, 0, 0, ""}, "is a folder, not a node file");
   std::ifstream in(path);
   if (!in) throw InputError(SourceLoc{path, 0, 0, ""}, "cannot open node file");
   NodeCloud cloud;
   std::string line;
   int lineno = 0;
+  const std::string expected = "expected 5 columns 'x y z block volume'";
   while (std::getline(in, line)) {
     ++lineno;
     if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
-    std::istringstream ss(line);
-    double x, y, z, vol;
-    long blk;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank or comment
-    if (!(ss >> x >> y >> z >> blk >> vol))
-      throw InputError(SourceLoc{path, lineno, 0, ""}, "expected 5 columns 'x y z block volume'");
-    std::string extra;
-    if (ss >> extra)
-      throw InputError(SourceLoc{path, lineno, 0, ""},
-                       fmt::format("unexpected extra column '{}'", extra));
-    if (!(vol > 0) || !std::isfinite(vol))
-      throw InputError(SourceLoc{path, lineno, 0, ""},
-                       fmt::format("node volume must be positive, got {}", vol));
+    const std::vector<Token> cols = tokens_of(line);
+    if (cols.empty()) continue;  // blank or comment
+    auto fail = [&](int column, const std::string& message) {
+      throw InputError(SourceLoc{path, lineno, column, ""}, message);
+    };
+    double v[5] = {0, 0, 0, 0, 0};
+    long blk = 0;
+    // 'x y z volume' is a common format that lacks the block column.
+    if (cols.size() == 4)
+      fail(cols[3].column,
+           fmt::format("4 columns, {}: a file of 'x y z volume' needs a block column (e.g. 1) "
+                       "before the volume",
+                       expected));
+    // Every column present is checked, in order, before the count: a header without '#' or a
+    // bad number is named as such.
+    for (std::size_t c = 0; c < std::min<std::size_t>(cols.size(), 5); ++c) {
+      const std::string why = c == 3 ? parse_block(cols[c], blk) : parse_number(cols[c], v[c]);
+      if (!why.empty())
+        fail(cols[c].column, fmt::format("column {} ({}): '{}' {} ({}{})", c + 1, kColumns[c],
+                                         cols[c].text, why, expected,
+                                         lineno == 1 && c == 0 && why == "is not a number"
+                                             ? "; a header line must start with '#'"
+                                             : ""));
+    }
+    if (cols.size() < 5)
+      fail(cols.back().column, fmt::format("{} columns, {}", cols.size(), expected));
+    if (cols.size() > 5)
+      fail(cols[5].column,
+           fmt::format("unexpected extra column '{}' ({})", cols[5].text, expected));
+    const double vol = v[4];
+    if (!(vol > 0)) fail(cols[4].column, fmt::format("node volume must be positive, got {}", vol));
     if (block_id >= 0 && blk != block_id) continue;
-    cloud.position.push_back({x, y, z});
+    cloud.position.push_back({v[0], v[1], v[2]});
     cloud.volume.push_back(vol);
+    cloud.line.push_back(lineno);
   }
   return cloud;
 }

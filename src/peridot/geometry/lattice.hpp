@@ -15,6 +15,7 @@ namespace peridot::geometry {
 struct NodeCloud {
   std::vector<Vec3> position;
   std::vector<double> volume;
+  std::vector<int> line;  // node files: the line of each node (empty for lattices)
 };
 
 // thickness > 0 makes a plane (2D) lattice: plane shapes give one layer at z = 0, and each node
@@ -27,8 +28,9 @@ void apply_jitter(NodeCloud& cloud, double dx, double fraction, std::uint64_t se
                   int dimension = 3);
 
 // Reads a Peridigm-style text node file: one node a line, "x y z block volume", '#' starts a
-// comment. When block_id >= 0 only lines with that block number are kept. Errors name the
-// file and the line.
+// comment. When block_id >= 0 only lines with that block number are kept. Each column must
+// parse as a whole token (x, y, z and volume finite numbers, block an integer, volume > 0).
+// Errors name the file, the line and the column, and say why.
 NodeCloud read_node_file(const std::string& path, long block_id);
 
 }  // namespace peridot::geometry
