@@ -39,7 +39,9 @@ target_compile_definitions(peridot_tests PRIVATE
   PERIDOT_BINARY="$<TARGET_FILE:peridot>"
   PERIDOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(peridot_tests peridot)
-gtest_discover_tests(peridot_tests DISCOVERY_TIMEOUT 60)
+# PRE_TEST: the list is taken when ctest runs, so a new corpus entry (tests/corpus) is a new test
+# without a rebuild.
+gtest_discover_tests(peridot_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
 # GCC 12 reports a false -Wmaybe-uninitialized inside libstdc++'s std::regex (std::function
 # members of its NFA states) when optimising with the sanitizers on; the test uses std::regex.
 set_source_files_properties(regression/test_deck_errors.cpp regression/test_malformed_corpus.cpp PROPERTIES

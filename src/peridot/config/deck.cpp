@@ -179,8 +179,29 @@ geometry::ShapePtr optional_shape(const MapReader& r, int dim) {
   return parse_shape_entry(r, found, dim);
 }
 
+// Where text assigns ('=', '+=', ...: muParser evaluates an assignment and uses its value), the
+// position of the '='; npos when it only compares ('==', '!=', '<=', '>=').
+std::size_t assignment_in(const std::string& text) {
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    if (text[k] != '=') continue;
+    if (k + 1 < text.size() && text[k + 1] == '=') {
+      ++k;  // ==
+      continue;
+    }
+    const char prev = k ? text[k - 1] : ' ';
+    if (prev != '<' && prev != '>' && prev != '!') return k;
+  }
+  return std::string::npos;
+}
+
 void check_expression(const MapReader& r, const YAML::Node& at, const std::string& key,
                       const std::string& text) {
+  if (assignment_in(text) != std::string::npos)
+    throw InputError(location_of(at, r.file(), r.key_path(key)),
+                     fmt::format("expression '{}' assigns a value ('=' at character {}): an "
+                                 "expression computes a value of x, y, z and t and cannot set "
+                                 "one; to compare, write '=='",
+                                 text, assignment_in(text) + 1));
   try {
     Expression e(text);
   } catch (const std::invalid_argument& err) {
@@ -229,6 +250,30 @@ std::array<std::optional<std::string>, 3> component_expressions(const MapReader&
     }
   if (!e[0] && !e[1] && !e[2]) r.fail(key, "give at least one component (x, y or z)");
   return e;
+}
+
+// A 2D model's nodes stay in the x-y plane: a z component given to a velocity, displacement or
+// body force must be 0 (a constant).
+void check_plane_z(const MapReader& r, const std::string& key, int dim) {
+  if (dim != 2) return;
+  const YAML::Node v = r.node()[key];
+  YAML::Node z;
+  std::string path = r.key_path(key);
+  if (v.IsSequence() && v.size() == 3) {
+    z = v[2];
+  } else if (v.IsMap() && v["z"].IsDefined()) {
+    z = v["z"];
+    path += ".z";
+  } else {
+    return;
+  }
+  const std::string text = z.IsScalar() ? z.Scalar() : std::string();
+  const Expression e(text);
+  if (e.uses_space() || e.uses_time() || e(0, 0, 0, 0) != 0)
+    throw InputError(location_of(z, r.file(), path),
+                     fmt::format("the model is 2D (discretization.dimension: 2): its nodes stay "
+                                 "in the x-y plane, so the z component must be 0, got '{}'",
+                                 text));
 }
 
 Target parse_target(const MapReader& r) {
@@ -752,6 +797,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
                                                    : InitialCondition::Kind::Displacement;
           ic.target = t;
           ic.expr = expression_list(r, key, c.discretization.dimension);
+          check_plane_z(r, key, c.discretization.dimension);
           ic.loc = r.loc(key);
           c.initial_conditions.push_back(ic);
         }
@@ -794,6 +840,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
                                           : BoundaryCondition::Kind::BodyForce;
           bc.target = t;
           bc.expr = component_expressions(r, key, c.discretization.dimension);
+          check_plane_z(r, key, c.discretization.dimension);
           bc.loc = r.loc(key);
           c.boundary_conditions.push_back(bc);
         }
@@ -868,6 +915,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
     if (top.has("output")) {
       MapReader r = top.map("output", {"directory", "fields", "history"});
       o.directory = r.string("directory", "out");
+      if (o.directory.empty()) r.fail("directory", "expected a folder name, got an empty string");
       if (r.has("fields")) {
         MapReader f = r.map("fields", {"every"});
         o.fields_every = f.integer("every", qs ? 10 : 100, 1);
