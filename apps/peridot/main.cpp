@@ -5,6 +5,7 @@
 #include <exception>
 
 #include "peridot/core/error.hpp"
+#include "peridot/loading/expression.hpp"
 #include "peridot/parallel/comm.hpp"
 #include "peridot/run/simulation.hpp"
 #include "peridot/version.hpp"
@@ -75,6 +76,11 @@ int run_cli(int argc, char** argv) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     return peridot::run_deck(deck, opts);
+  } catch (const peridot::NonFiniteValue& e) {
+    // Met during the run, by the rank that owns the node: the others would wait for it.
+    std::fprintf(stderr, "%s\n", e.what());
+    if (peridot::par::distributed()) peridot::par::abort(2);
+    return 2;
   } catch (const peridot::InputError& e) {
     // Every rank reads the same deck and meets the same error: rank 0 reports it.
     if (peridot::par::is_root()) std::fprintf(stderr, "%s\n", e.what());

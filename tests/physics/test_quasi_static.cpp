@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -273,6 +274,22 @@ TEST(Tangent, LpsMatchesForceDifferences) {
       kBlock3 +
       "materials:\n  m: {model: lps, density: 8000, bulk_modulus: 1.0e11, shear_modulus: 6.0e10, "
       "influence_function: linear}\n");
+}
+
+// A state that is NaN (here the volume of a node next to the fixed end, which makes its
+// neighbours' forces and the reactions NaN) shows as a relative residual of NaN and an
+// unconverged step, not as "relative residual 0".
+TEST(QuasiStatic, NaNStateShowsAsNaN) {
+  Built b = build(
+      bar_deck(kPmb, "{type: quasi_static, steps: 1, max_iterations: 20}", false, "t", 0.006));
+  Model& m = b.prob->model;
+  const std::size_t i = test::nearest_node(m, 0.0035, 0.003, 0.003);
+  m.volume[i] = std::numeric_limits<double>::quiet_NaN();
+  QuasiStaticSolver qs =
+      quasi_static_solver(*b.prob, quasi_static_options(b.cfg.solver, b.prob->steps));
+  const LoadStepReport rep = qs.initialize(false);
+  EXPECT_TRUE(std::isnan(rep.residual)) << rep.residual;
+  EXPECT_FALSE(rep.converged);
 }
 }  // namespace
 }  // namespace peridot

@@ -66,7 +66,8 @@ struct InitialCondition {
   enum class Kind { Velocity, Displacement };
   Kind kind = Kind::Velocity;
   Target target;
-  std::array<std::string, 3> expr;  // expressions of x, y, z
+  std::array<std::string, 3> expr;    // expressions of x, y, z
+  std::array<SourceLoc, 3> expr_loc;  // where each is given (for errors in their values)
   SourceLoc loc;
 };
 
@@ -76,6 +77,7 @@ struct BoundaryCondition {
   Target target;
   // Per component; absent: not prescribed. Temperature: expr[0] is the temperature change.
   std::array<std::optional<std::string>, 3> expr;
+  std::array<SourceLoc, 3> expr_loc;  // where each is given (for errors in their values)
   SourceLoc loc;
 };
 
@@ -134,7 +136,8 @@ struct Surface {
   bool sphere = false;
   std::string name;
   std::array<std::string, 3> position;  // expressions of t: the plane's point, sphere's centre
-  Vec3 normal;                          // plane: unit normal out of the solid
+  std::array<SourceLoc, 3> position_loc;
+  Vec3 normal;  // plane: unit normal out of the solid
   double radius = 0, stiffness = 0;
   std::vector<std::string> blocks;  // empty: every block
   SourceLoc loc;

@@ -212,7 +212,8 @@ void check_expression(const MapReader& r, const YAML::Node& at, const std::strin
 }
 
 // Three expressions: a list [ex, ey, ez] (numbers or strings); in 2D [ex, ey] with ez = 0.
-std::array<std::string, 3> expression_list(const MapReader& r, const std::string& key, int dim) {
+std::array<std::string, 3> expression_list(const MapReader& r, const std::string& key, int dim,
+                                           std::array<SourceLoc, 3>* where = nullptr) {
   const YAML::Node v = r.node()[key];
   if (!v.IsSequence() || v.size() > 3 || v.size() < (dim == 2 ? 2u : 3u))
     r.fail(key, dim == 2 ? "expected a list of 2 (or 3) expressions [x, y]"
@@ -223,6 +224,7 @@ std::array<std::string, 3> expression_list(const MapReader& r, const std::string
   for (std::size_t d = 0; d < v.size(); ++d) {
     e[d] = r.expression_text(v[d], key);
     check_expression(r, v[d], key, e[d]);
+    if (where) (*where)[d] = location_of(v[d], r.file(), r.key_path(key));
     rec.push_back(e[d]);
   }
   r.record(key, rec);
@@ -231,11 +233,12 @@ std::array<std::string, 3> expression_list(const MapReader& r, const std::string
 
 // Per-component expressions: a map {x: .., y: .., z: ..} (any subset) or a list of 3.
 std::array<std::optional<std::string>, 3> component_expressions(const MapReader& r,
-                                                                const std::string& key, int dim) {
+                                                                const std::string& key, int dim,
+                                                                std::array<SourceLoc, 3>& where) {
   std::array<std::optional<std::string>, 3> e;
   const YAML::Node v = r.node()[key];
   if (v.IsSequence()) {
-    const auto all = expression_list(r, key, dim);
+    const auto all = expression_list(r, key, dim, &where);
     for (int d = 0; d < static_cast<int>(v.size()); ++d) e[d] = all[d];
     return e;
   }
@@ -247,6 +250,7 @@ std::array<std::optional<std::string>, 3> component_expressions(const MapReader&
       e[d] = m.expression_text(c, names[d]);
       check_expression(m, c, names[d], *e[d]);
       m.record(names[d], YAML::Node(*e[d]));
+      where[d] = location_of(c, m.file(), m.key_path(names[d]));
     }
   if (!e[0] && !e[1] && !e[2]) r.fail(key, "give at least one component (x, y or z)");
   return e;
@@ -405,7 +409,7 @@ void parse_contact_and_surfaces(const MapReader& top, Config& c) {
                                    sf.name));
       const std::string pos = sphere ? "center" : "point";
       if (!r.has(pos)) r.fail(pos, "required key is missing (expected [x, y, z] expressions of t)");
-      sf.position = expression_list(r, pos, c.discretization.dimension);
+      sf.position = expression_list(r, pos, c.discretization.dimension, &sf.position_loc);
       for (const auto& e : sf.position)
         if (Expression(e).uses_space())
           r.fail(pos, fmt::format("'{}': a surface's position depends on t only", e));
@@ -796,7 +800,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
           ic.kind = std::string(key) == "velocity" ? InitialCondition::Kind::Velocity
                                                    : InitialCondition::Kind::Displacement;
           ic.target = t;
-          ic.expr = expression_list(r, key, c.discretization.dimension);
+          ic.expr = expression_list(r, key, c.discretization.dimension, &ic.expr_loc);
           check_plane_z(r, key, c.discretization.dimension);
           ic.loc = r.loc(key);
           c.initial_conditions.push_back(ic);
@@ -826,6 +830,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
         const YAML::Node v = r.node()["temperature_change"];
         bc.expr[0] = r.expression_text(v, "temperature_change");
         check_expression(r, v, "temperature_change", *bc.expr[0]);
+        bc.expr_loc[0] = r.loc("temperature_change");
         r.record("temperature_change", YAML::Node(*bc.expr[0]));
         bc.loc = r.loc("temperature_change");
         c.boundary_conditions.push_back(bc);
@@ -839,7 +844,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
                     : k == "displacement" ? BoundaryCondition::Kind::Displacement
                                           : BoundaryCondition::Kind::BodyForce;
           bc.target = t;
-          bc.expr = component_expressions(r, key, c.discretization.dimension);
+          bc.expr = component_expressions(r, key, c.discretization.dimension, bc.expr_loc);
           check_plane_z(r, key, c.discretization.dimension);
           bc.loc = r.loc(key);
           c.boundary_conditions.push_back(bc);

@@ -484,8 +484,8 @@ double Contact::surface_forces(Model& m, bool energy) {
   fe.resize(4 * n);
   for (std::size_t w = 0; w < surfaces_.size(); ++w) {
     Surface& sf = surfaces_[w];
-    const Vec3 p{sf.position[0](0, 0, 0, m.time), sf.position[1](0, 0, 0, m.time),
-                 sf.position[2](0, 0, 0, m.time)};
+    const Vec3 p{sf.position[0].checked(0, 0, 0, m.time), sf.position[1].checked(0, 0, 0, m.time),
+                 sf.position[2].checked(0, 0, 0, m.time)};
     const double K = sf.stiffness;
     const bool plane = sf.kind == Surface::Kind::Plane;
     double* f = m.f.data();

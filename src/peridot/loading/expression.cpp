@@ -1,7 +1,9 @@
 #include "peridot/loading/expression.hpp"
 
+#include <fmt/format.h>
 #include <muParser.h>
 
+#include <cmath>
 #include <stdexcept>
 
 namespace peridot {
@@ -11,7 +13,36 @@ struct Expression::Impl {
   double x = 0, y = 0, z = 0, t = 0;
 };
 
-Expression::Expression(std::string text) : text_(std::move(text)), impl_(std::make_unique<Impl>()) {
+namespace {
+std::string non_finite_message(const std::string& text, double value, double t, std::int64_t node,
+                               Vec3 at, long step) {
+  std::string where = step >= 0 ? fmt::format("step {}, ", step) : std::string();
+  where += fmt::format("t = {:.6g} s", t);
+  if (node >= 0)
+    where += fmt::format(", node {} at ({:.6g}, {:.6g}, {:.6g})", node, at.x, at.y, at.z);
+  return fmt::format(
+      "expression '{}' gives {} at {}: a condition's value must be a finite "
+      "number",
+      text, std::isnan(value) ? std::string("NaN") : fmt::format("{}", value), where);
+}
+}  // namespace
+
+NonFiniteValue::NonFiniteValue(const SourceLoc& origin, const std::string& text, double value,
+                               double t, std::int64_t node, Vec3 at, long step)
+    : InputError(origin, non_finite_message(text, value, t, node, at, step)),
+      origin_(origin),
+      text_(text),
+      value_(value),
+      t_(t),
+      node_(node),
+      at_(at) {}
+
+NonFiniteValue NonFiniteValue::at_step(long step) const {
+  return NonFiniteValue(origin_, text_, value_, t_, node_, at_, step);
+}
+
+Expression::Expression(std::string text, SourceLoc origin)
+    : text_(std::move(text)), origin_(std::move(origin)), impl_(std::make_unique<Impl>()) {
   try {
     auto& p = impl_->parser;
     p.DefineVar("x", &impl_->x);
@@ -33,9 +64,9 @@ Expression::Expression(std::string text) : text_(std::move(text)), impl_(std::ma
   }
 }
 
-Expression::Expression(const Expression& other) : Expression(other.text_) {}
+Expression::Expression(const Expression& other) : Expression(other.text_, other.origin_) {}
 Expression& Expression::operator=(const Expression& other) {
-  if (this != &other) *this = Expression(other.text_);
+  if (this != &other) *this = Expression(other.text_, other.origin_);
   return *this;
 }
 Expression::Expression(Expression&&) noexcept = default;
@@ -48,6 +79,12 @@ double Expression::operator()(double x, double y, double z, double t) const {
   impl_->z = z;
   impl_->t = t;
   return impl_->parser.Eval();
+}
+
+double Expression::checked(double x, double y, double z, double t, std::int64_t node) const {
+  const double value = (*this)(x, y, z, t);
+  if (!std::isfinite(value)) throw NonFiniteValue(origin_, text_, value, t, node, {x, y, z});
+  return value;
 }
 
 }  // namespace peridot

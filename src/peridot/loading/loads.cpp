@@ -11,7 +11,7 @@ void Loads::finalize(const Model& m) {
     const Prescription& r = rules[dofs[k].rule];
     if (r.expr.uses_time()) continue;
     const std::size_t i = dofs[k].node;
-    cached_[k] = r.expr(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], 0.0);
+    cached_[k] = r.expr.checked(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], 0.0, m.id[i]);
   }
 }
 
@@ -19,7 +19,7 @@ double Loads::prescribed_value(const Model& m, std::size_t k, double t) const {
   if (!std::isnan(cached_[k])) return cached_[k];
   const Prescription& r = rules[dofs[k].rule];
   const std::size_t i = dofs[k].node;
-  return r.expr(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], t);
+  return r.expr.checked(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], t, m.id[i]);
 }
 
 void Loads::body_force(const Model& m, double t, std::vector<double>& b) const {
@@ -27,12 +27,16 @@ void Loads::body_force(const Model& m, double t, std::vector<double>& b) const {
   b.assign(3 * m.num_nodes, 0.0);
   for (const BodyForceTerm& term : body_forces) {
     if (!term.expr.uses_space()) {
-      const double value = term.expr(0, 0, 0, t);
+      if (term.nodes.empty()) continue;
+      const std::uint32_t first = term.nodes.front();
+      const double value =
+          term.expr.checked(m.x[3 * first], m.x[3 * first + 1], m.x[3 * first + 2], t, m.id[first]);
       for (std::uint32_t i : term.nodes) b[3 * i + term.component] += value;
       continue;
     }
     for (std::uint32_t i : term.nodes)
-      b[3 * i + term.component] += term.expr(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], t);
+      b[3 * i + term.component] +=
+          term.expr.checked(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], t, m.id[i]);
   }
 }
 
@@ -45,7 +49,7 @@ void Loads::temperature_change(const Model& m, double t, std::vector<double>& dT
   dT.assign(m.num_local(), 0.0);  // ghosts' values come by the exchange
   for (const TemperatureTerm& term : temperature)
     for (std::uint32_t i : term.nodes)
-      dT[i] = term.expr(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], t);
+      dT[i] = term.expr.checked(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], t, m.id[i]);
 }
 
 bool Loads::temperature_varies() const {

@@ -426,7 +426,10 @@ void build_contact(Problem& prob, const config::Config& cfg) {
     contact::Surface sf;
     sf.kind = sc.sphere ? contact::Surface::Kind::Sphere : contact::Surface::Kind::Plane;
     sf.name = sc.name;
-    for (const auto& e : sc.position) sf.position.emplace_back(e);
+    for (int d = 0; d < 3; ++d) {
+      sf.position.emplace_back(sc.position[d], sc.position_loc[d]);
+      sf.position.back().checked(0, 0, 0, 0.0);  // where the run starts
+    }
     sf.normal = sc.normal;
     sf.radius = sc.radius;
     sf.stiffness = sc.stiffness;
@@ -674,9 +677,9 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   for (const auto& ic : cfg.initial_conditions) {
     std::vector<double>& field = ic.kind == config::InitialCondition::Kind::Velocity ? m.v : m.u;
     for (int d = 0; d < 3; ++d) {
-      const Expression e(ic.expr[d]);
+      const Expression e(ic.expr[d], ic.expr_loc[d]);
       for (std::uint32_t i : target_nodes(*prob, cfg, ic.target))
-        field[3 * i + d] = e(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], 0.0);
+        field[3 * i + d] = e.checked(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], 0.0, m.id[i]);
     }
   }
 
@@ -688,7 +691,7 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
       const auto nodes = target_nodes(*prob, cfg, bc.target);
       for (int d = 0; d < 3; ++d) {
         if (!bc.expr[d]) continue;
-        Expression e(*bc.expr[d]);
+        Expression e(*bc.expr[d], bc.expr_loc[d]);
         if (bc.kind == config::BoundaryCondition::Kind::Temperature) {
           L.temperature.push_back({nodes, std::move(e)});
           continue;
@@ -711,6 +714,11 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
                           static_cast<std::uint32_t>(owner[k])});
     L.finalize(m);
     if (!L.temperature.empty()) L.temperature_change(m, 0.0, m.temperature_change);
+    // Every condition's value at t = 0, where the run starts: one that is NaN or infinite there
+    // is an input error now rather than a NaN in the first frame.
+    for (std::size_t k = 0; k < L.dofs.size(); ++k) L.prescribed_value(m, k, 0.0);
+    std::vector<double> b;
+    L.body_force(m, 0.0, b);
   }
 
   build_contact(*prob, cfg);

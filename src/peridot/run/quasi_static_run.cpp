@@ -116,7 +116,12 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     }
   };
 
-  LoadStepReport rep = solver.initialize(true);
+  LoadStepReport rep;
+  try {
+    rep = solver.initialize(true);
+  } catch (const NonFiniteValue& e) {
+    throw e.at_step(0);
+  }
   report(0, rep);
   write_frame(0);
   write_history(0, rep);
@@ -128,7 +133,11 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
   for (long s = 1; s <= steps && !stopped; ++s) {
     const bool fields_due = s % fields_every == 0 || s == steps;
     const bool history_due = s % history_every == 0 || s == steps;
-    rep = solver.step(true);
+    try {
+      rep = solver.step(true);
+    } catch (const NonFiniteValue& e) {
+      throw e.at_step(s);
+    }
     done = s;
     report(s, rep);
     stopped = !rep.converged && sc.stop_on_failure;

@@ -301,7 +301,11 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
     history.row(row);
   };
 
-  solver.initialize(true);
+  try {
+    solver.initialize(true);
+  } catch (const NonFiniteValue& e) {
+    throw e.at_step(0);
+  }
   write_frame(0);
   write_history(0);
 
@@ -312,7 +316,11 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
   bool interrupted = false;
   for (long s = 1; s <= steps; ++s) {
     const bool need = due(s);
-    solver.step(need);
+    try {
+      solver.step(need);
+    } catch (const NonFiniteValue& e) {
+      throw e.at_step(s);
+    }
     done = s;
     if (s % fields_every == 0 || s == steps) write_frame(s);
     if (s % history_every == 0 || s == steps) write_history(s);

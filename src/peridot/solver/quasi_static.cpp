@@ -68,6 +68,15 @@ double QuasiStaticSolver::reaction_norm(const std::vector<double>& r) {
   return std::sqrt(par::reproducible_sum(sq.data(), sq.size()));  // over every rank
 }
 
+namespace {
+// ||f V|| over the reference force; 0 when there is no reference (nothing loaded), and NaN when
+// either is NaN, so that a NaN state shows as NaN rather than as converged.
+double relative_residual(double res, double ref) {
+  if (std::isnan(res) || std::isnan(ref)) return std::numeric_limits<double>::quiet_NaN();
+  return ref > 0 ? res / ref : 0.0;
+}
+}  // namespace
+
 double QuasiStaticSolver::reference_norm() {
   std::vector<double> r;
   compute_reaction(r);
@@ -150,7 +159,7 @@ QuasiStaticSolver::Solve QuasiStaticSolver::relax_once(long max_iterations) {
   double* u = m_.u.data();
   forces();
   double res = residual_norm(), ref = reference_norm();
-  out.residual = ref > 0 ? res / ref : 0.0;
+  out.residual = relative_residual(res, ref);
   if (res <= opts_.tolerance * ref || res == 0) {
     out.converged = true;
     return out;
@@ -176,7 +185,7 @@ QuasiStaticSolver::Solve QuasiStaticSolver::relax_once(long max_iterations) {
     res = residual_norm();
     ref = reference_norm();
     out.iterations = it;
-    out.residual = ref > 0 ? res / ref : 0.0;
+    out.residual = relative_residual(res, ref);
     if (res <= opts_.tolerance * ref || res == 0) {
       out.converged = true;
       if (released) hold_(true);
@@ -270,7 +279,7 @@ QuasiStaticSolver::Solve QuasiStaticSolver::newton() {
   for (long it = 0;; ++it) {
     const double ref = reference_norm();
     out.iterations = it;
-    out.residual = ref > 0 ? res / ref : 0.0;
+    out.residual = relative_residual(res, ref);
     if (!std::isfinite(res)) {
       out.message = "Newton: the residual is not finite";
       return out;
