@@ -31,6 +31,7 @@ add_library(peridot_core
   peridot/rigid/rigid.cpp
   peridot/problem/problem.cpp
   peridot/problem/distribute.cpp
+  peridot/problem/limits.cpp
   peridot/solver/explicit.cpp
   peridot/solver/quasi_static.cpp
   peridot/solver/tangent.cpp

@@ -39,9 +39,12 @@ target_compile_definitions(peridot_tests PRIVATE
   PERIDOT_BINARY="$<TARGET_FILE:peridot>"
   PERIDOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(peridot_tests peridot)
-# PRE_TEST: the list is taken when ctest runs, so a new corpus entry (tests/corpus) is a new test
-# without a rebuild.
-gtest_discover_tests(peridot_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+# The malformed-input corpus: one test per entry, listed when the binary is built. A new or
+# changed entry rebuilds the corpus test (and so lists the tests again) at the next build.
+file(GLOB corpus_entries CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/malformed/*.yaml)
+set_property(SOURCE regression/test_malformed_corpus.cpp APPEND PROPERTY OBJECT_DEPENDS
+             ${corpus_entries})
+gtest_discover_tests(peridot_tests DISCOVERY_TIMEOUT 60)
 # GCC 12 reports a false -Wmaybe-uninitialized inside libstdc++'s std::regex (std::function
 # members of its NFA states) when optimising with the sanitizers on; the test uses std::regex.
 set_source_files_properties(regression/test_deck_errors.cpp regression/test_malformed_corpus.cpp PROPERTIES

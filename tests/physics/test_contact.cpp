@@ -120,6 +120,62 @@ TEST(Contact, WithoutContactSpheresInterpenetrate) {
   EXPECT_LT(closest, 1e-4);
 }
 
+// A contact a thousand times stiffer than the bonds allow for: the contact's stable time step
+// (problem/limits.hpp) sets the run's, and two cubes that collide and rebound keep their energy
+// (within the oscillation of velocity Verlet near its stability limit). At the bonds' time step
+// alone the same collision multiplies the energy.
+std::string stiff_cubes_deck() {
+  return R"(
+discretization: {spacing: 5.0e-4, horizon_factor: 3.015}
+materials:
+  m: {model: pmb, density: 1000, bulk_modulus: 1.0e10}
+blocks:
+  - {name: left, material: m, shape: {box: {min: [-2.1e-3, 0, 0], max: [-1.0e-4, 2.0e-3, 2.0e-3]}}}
+  - {name: right, material: m, shape: {box: {min: [1.0e-4, 0, 0], max: [2.1e-3, 2.0e-3, 2.0e-3]}}}
+interfaces:
+  - {blocks: [left, right], bonded: false}
+initial_conditions:
+  - {block: left, velocity: [20, 0, 0]}
+  - {block: right, velocity: [-20, 0, 0]}
+contact: {radius: 4.0e-4, spring_constant: 6.0e13, search_radius: 6.0e-4, search_every: 5}
+solver: {final_time: 2.0e-5}
+)";
+}
+
+// The largest relative change of the total energy over a run of `final_time` at `dt`.
+double energy_drift(Problem& prob, double dt, double final_time) {
+  Model& m = prob.model;
+  ExplicitSolver solver(
+      m, prob.loads, [&prob](bool e, const std::vector<double>* b) { prob.compute_forces(e, b); },
+      dt);
+  solver.initialize(true);
+  const double e0 = kinetic_energy(m);
+  double worst = 0;
+  while (solver.time() < final_time) {
+    solver.step(true);
+    const double e = kinetic_energy(m) + strain_energy(m) + prob.contact->energy();
+    worst = std::max(worst, std::isfinite(e) ? std::abs(e - e0) / e0 : INFINITY);
+  }
+  return worst;
+}
+
+TEST(Contact, StiffContactSetsTheStableTimeStep) {
+  auto prob = test::problem_from_yaml(stiff_cubes_deck());
+  ASSERT_TRUE(prob->contact);
+  EXPECT_LT(prob->contact_time_step, 0.2 * prob->bond_time_step);
+  EXPECT_EQ(prob->stable_time_step, prob->contact_time_step);
+  EXPECT_EQ(prob->time_step, 0.8 * prob->contact_time_step);
+  const double drift = energy_drift(*prob, prob->time_step, 2.0e-5);
+  EXPECT_LT(drift, 0.15);
+  const Model& m = prob->model;
+  EXPECT_LT(rigid::block_motion(m, m.blocks[0]).velocity.x, -10.0) << "no rebound";
+  auto again = test::problem_from_yaml(stiff_cubes_deck());
+  const double unstable = energy_drift(*again, 0.8 * again->bond_time_step, 2.0e-5);
+  EXPECT_GT(unstable, 1.0) << "at the bonds' time step the collision should be unstable";
+  std::printf("energy drift %.3g at the contact's time step, %.3g at the bonds'\n", drift,
+              unstable);
+}
+
 }  // namespace
 }  // namespace peridot
 

@@ -30,6 +30,8 @@ struct Discretization {
   std::optional<double> horizon;  // overrides horizon_factor * spacing
   double jitter = 0;              // fraction of the spacing
   std::uint64_t seed = 1;
+  // Where the spacing, the horizon (horizon or horizon_factor) and the thickness are set.
+  SourceLoc spacing_loc, horizon_loc, thickness_loc;
 };
 
 struct Block {
@@ -42,6 +44,7 @@ struct Block {
   double horizon = 0;                    // resolved
   bool rigid = false;                    // moves as one rigid body
   SourceLoc loc;
+  SourceLoc spacing_loc, horizon_loc;  // the keys that set spacing and horizon
 };
 
 struct Precrack {
@@ -109,12 +112,14 @@ struct Solver {
   double break_during_relaxation = 0;  // relative residual below which relaxation breaks bonds
   bool stop_on_failure = true;         // on_failure: stop | continue
   SourceLoc loc;
+  SourceLoc final_time_loc, time_step_loc, steps_loc;
 };
 
 struct Output {
   std::string directory = "out";
   long fields_every = 100;
   long history_every = 10;
+  SourceLoc fields_loc;  // fields.every (or where it would be)
 };
 
 // Short-range contact between nodes (docs/input-reference.md, `contact`).

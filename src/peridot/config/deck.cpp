@@ -451,6 +451,8 @@ void parse_quasi_static(const MapReader& s, Config& c) {
     s.fail("steps", "required key is missing (expected the number of load steps, an integer >= 1)");
   q.steps = s.optional_integer("steps", 1);
   q.final_time = s.positive("final_time", 1.0);
+  q.steps_loc = s.loc("steps");
+  q.final_time_loc = s.loc("final_time");
   q.method = s.string("method", "relaxation");
   if (q.method != "relaxation" && q.method != "newton")
     s.fail("method", fmt::format("expected 'relaxation' or 'newton', got '{}'{}", q.method,
@@ -531,6 +533,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       d.fail("dimension", fmt::format("expected 2 or 3, got {}", disc.dimension));
     if (disc.dimension == 2) {
       disc.thickness = d.positive("thickness");
+      disc.thickness_loc = d.loc("thickness");
       const std::string plane = d.string("plane", "stress");
       if (plane != "stress" && plane != "strain")
         d.fail("plane", fmt::format("expected 'stress' or 'strain', got '{}'{}", plane,
@@ -558,6 +561,8 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
     c.discretization.spacing = d.positive("spacing");
     c.discretization.horizon_factor = d.positive("horizon_factor", 3.015);
     c.discretization.horizon = d.optional_positive("horizon");
+    c.discretization.spacing_loc = d.loc("spacing");
+    c.discretization.horizon_loc = d.loc(d.has("horizon") ? "horizon" : "horizon_factor");
     c.discretization.jitter = d.number("jitter", 0.0);
     if (c.discretization.jitter < 0 || c.discretization.jitter >= 0.5)
       d.fail("jitter", fmt::format("expected a fraction of the spacing in [0, 0.5), got {}",
@@ -624,6 +629,8 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       blk.spacing = b.positive("spacing", c.discretization.spacing);
       const double h = c.discretization.horizon ? *c.discretization.horizon
                                                 : c.discretization.horizon_factor * blk.spacing;
+      blk.spacing_loc = b.has("spacing") ? b.loc("spacing") : c.discretization.spacing_loc;
+      blk.horizon_loc = b.has("horizon") ? b.loc("horizon") : c.discretization.horizon_loc;
       blk.horizon = b.positive("horizon", h);
       if (b.has("rigid") && (!b.value("rigid").IsScalar() ||
                              !YAML::convert<bool>::decode(b.value("rigid"), blk.rigid)))
@@ -884,6 +891,9 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       c.solver.final_time = s.optional_positive("final_time");
       c.solver.time_step = s.optional_positive("time_step");
       c.solver.steps = s.optional_integer("steps", 1);
+      c.solver.final_time_loc = s.loc("final_time");
+      c.solver.time_step_loc = s.loc("time_step");
+      c.solver.steps_loc = s.loc("steps");
       c.solver.safety_factor = s.positive("safety_factor", 0.8);
       if (c.solver.safety_factor > 1.0)
         s.fail("safety_factor",
@@ -917,13 +927,16 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       o.fields_every = 10;
       o.history_every = 1;
     }
+    o.fields_loc = top.loc("output");
     if (top.has("output")) {
       MapReader r = top.map("output", {"directory", "fields", "history"});
+      o.fields_loc = r.loc("fields");
       o.directory = r.string("directory", "out");
       if (o.directory.empty()) r.fail("directory", "expected a folder name, got an empty string");
       if (r.has("fields")) {
         MapReader f = r.map("fields", {"every"});
         o.fields_every = f.integer("every", qs ? 10 : 100, 1);
+        o.fields_loc = f.loc("every");
       }
       if (r.has("history")) {
         MapReader h = r.map("history", {"every"});

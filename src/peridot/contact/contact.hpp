@@ -89,6 +89,10 @@ class Contact {
   const std::vector<Surface>& surfaces() const { return surfaces_; }
   const Stats& stats() const { return stats_; }
   bool node_contact() const { return settings_.has_value(); }
+  // The pair force's coefficient A between blocks a and b (0 without node contact).
+  double coefficient(std::size_t a, std::size_t b) const {
+    return coef_.empty() ? 0.0 : coef_[a * nb_ + b];
+  }
 
  private:
   void search(const Model& m);

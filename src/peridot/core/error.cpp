@@ -11,13 +11,18 @@ std::string format_location(const SourceLoc& loc) {
   return out;
 }
 
-static std::string compose(const SourceLoc& loc, const std::string& message) {
-  std::string out = format_location(loc) + ": error: ";
+static std::string compose(const SourceLoc& loc, const std::string& message,
+                           const char* kind = "error") {
+  std::string out = format_location(loc) + ": " + kind + ": ";
   if (!loc.key.empty()) out += "'" + loc.key + "': ";
   return out + message;
 }
 
 InputError::InputError(const SourceLoc& loc, const std::string& message)
     : std::runtime_error(compose(loc, message)) {}
+
+std::string format_warning(const SourceLoc& loc, const std::string& message) {
+  return compose(loc, message, "warning");
+}
 
 }  // namespace peridot

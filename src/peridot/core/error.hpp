@@ -22,5 +22,7 @@ class InputError : public std::runtime_error {
 };
 
 std::string format_location(const SourceLoc& loc);
+// "FILE:LINE:COL: warning: 'KEY': message", the form of an error's message.
+std::string format_warning(const SourceLoc& loc, const std::string& message);
 
 }  // namespace peridot

@@ -18,5 +18,8 @@ class Stopwatch {
 
 // Peak resident set size of this process in bytes (VmHWM), 0 if unknown.
 std::size_t peak_memory_bytes();
+// Memory this process may use: the machine's physical memory, or less under an address-space
+// limit (ulimit -v); 0 if unknown.
+std::size_t physical_memory_bytes();
 
 }  // namespace peridot

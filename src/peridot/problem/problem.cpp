@@ -14,6 +14,7 @@
 #include "peridot/neighbor/families.hpp"
 #include "peridot/parallel/comm.hpp"
 #include "peridot/problem/distribute.hpp"
+#include "peridot/problem/limits.hpp"
 
 namespace peridot {
 
@@ -459,7 +460,8 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   };
   m.dimension = disc.dimension;
 
-  // 1. Nodes, block by block.
+  // 1. Nodes, block by block (after the checks that refuse a lattice beyond the limits).
+  check_lattices(cfg);
   std::vector<geometry::NodeCloud> clouds;
   std::size_t total = 0;
   for (std::size_t b = 0; b < cfg.blocks.size(); ++b) {
@@ -484,6 +486,7 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
     total += cloud.position.size();
     clouds.push_back(std::move(cloud));
   }
+  check_nodes(cfg, clouds);
   if (total > std::numeric_limits<std::uint32_t>::max())
     throw InputError(cfg.blocks.front().loc, "more than 2^32 nodes");
   if (cfg.blocks.size() > std::numeric_limits<std::uint16_t>::max())
@@ -556,6 +559,7 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   // 4. Materials and bond pairs (mixing rule across blocks: mean micromodulus, weaker s0).
   for (std::size_t b = 0; b < cfg.blocks.size(); ++b)
     prob->materials.push_back(make_material(cfg.material(cfg.blocks[b].material), context(b)));
+  check_materials(cfg, prob->materials);
   const std::size_t nb = m.blocks.size();
   prob->pairs.num_blocks = nb;
   prob->pairs.c.resize(nb * nb);
@@ -648,11 +652,22 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
     data.name = ns.name;
     data.nodes = select_nodes(m, blocks, ns.region.get(), tol);
     data.global_size = par::sum(std::uint64_t{data.nodes.size()});
-    if (data.global_size == 0)
-      throw InputError(ns.loc, fmt::format("node set '{}' selects no node{}", ns.name,
+    if (data.global_size == 0) {
+      // A block reduced to one node by a spacing larger than its shape is the likely cause.
+      std::string single;
+      for (std::size_t b = 0; b < cfg.blocks.size() && single.empty(); ++b)
+        if ((blocks.empty() || std::find(blocks.begin(), blocks.end(), b) != blocks.end()) &&
+            cfg.blocks[b].shape && par::sum(std::uint64_t{m.blocks[b].size()}) == 1)
+          single = fmt::format(
+              "; block '{}' has a single node: its spacing {:.4g} m is larger "
+              "than its shape",
+              cfg.blocks[b].name, cfg.blocks[b].spacing);
+      throw InputError(ns.loc, fmt::format("node set '{}' selects no node{}{}", ns.name,
                                            ns.region ? " (its region holds no node of its "
                                                        "blocks)"
-                                                     : ""));
+                                                     : "",
+                                           single));
+    }
     prob->node_sets.push_back(std::move(data));
   }
 
@@ -723,52 +738,7 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
 
   build_contact(*prob, cfg);
 
-  // 9. Time step and step count.
-  // The Silling-Askari bound per block, which each block's model may lower (viscous bonds).
-  prob->stable_time_step = std::numeric_limits<double>::infinity();
-  for (std::size_t b = 0; b < m.blocks.size(); ++b) {
-    const double bound =
-        par::min(stable_time_step(m, prob->pairs, m.blocks[b].begin, m.blocks[b].end));
-    if (std::isfinite(bound))
-      prob->stable_time_step =
-          std::min(prob->stable_time_step, prob->materials[b]->stable_time_step(bound));
-  }
-  const auto& s = cfg.solver;
-  if (!std::isfinite(prob->stable_time_step))
-    throw InputError(s.loc,
-                     "no node has a bond: the horizon is smaller than the spacing, so "
-                     "no stable time step exists");
-  if (s.type == "quasi_static") {
-    // Load steps: time_step is the increment of the load parameter t.
-    prob->steps = *s.steps;
-    prob->time_step = *s.final_time / static_cast<double>(prob->steps);
-  } else if (s.time_step) {
-    prob->time_step = *s.time_step;
-    prob->steps =
-        s.steps ? *s.steps
-                : std::max(1L, static_cast<long>(std::ceil(*s.final_time / *s.time_step - 1e-9)));
-    if (*s.time_step > prob->stable_time_step)
-      prob->warnings.push_back(
-          fmt::format("time_step {:.4g} s exceeds the stable time step "
-                      "{:.4g} s: the run may blow up",
-                      *s.time_step, prob->stable_time_step));
-  } else if (s.steps) {
-    prob->steps = *s.steps;
-    prob->time_step = *s.final_time / static_cast<double>(*s.steps);
-    if (prob->time_step > prob->stable_time_step)
-      prob->warnings.push_back(
-          fmt::format("final_time / steps = {:.4g} s exceeds the stable "
-                      "time step {:.4g} s: the run may blow up",
-                      prob->time_step, prob->stable_time_step));
-  } else {
-    prob->time_step = s.safety_factor * prob->stable_time_step;
-    prob->steps =
-        std::max(1L, static_cast<long>(std::ceil(*s.final_time / prob->time_step - 1e-9)));
-  }
-  std::size_t lonely = 0;
-  for (std::size_t i = 0; i < total; ++i)
-    lonely += m.families.offset[i + 1] == m.families.offset[i] ? 1 : 0;
-  lonely = par::sum(std::uint64_t{lonely});
+  // 9. Time step and step count (problem/limits.hpp: every derived quantity in range).
   {
     const auto g =
         par::sum(std::vector<std::uint64_t>{m.num_nodes, m.num_bonds(), m.precracked_bonds});
@@ -776,9 +746,14 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
     prob->global_bonds = g[1];
     prob->global_precracked_bonds = g[2];
   }
+  time_step_and_steps(*prob, cfg);
+  std::size_t lonely = 0;
+  for (std::size_t i = 0; i < total; ++i)
+    lonely += m.families.offset[i + 1] == m.families.offset[i] ? 1 : 0;
+  lonely = par::sum(std::uint64_t{lonely});
   if (lonely)
     prob->warnings.push_back(
-        fmt::format("{} node(s) have no bond and will not move unless "
+        fmt::format("warning: {} node(s) have no bond and will not move unless "
                     "prescribed",
                     lonely));
   return prob;

@@ -22,8 +22,10 @@ struct Problem {
   BondPairs pairs;
   std::vector<NodeSetData> node_sets;
   Loads loads;
-  double stable_time_step = 0;  // Silling-Askari bound, without safety factor
-  double time_step = 0;         // what the run uses
+  double stable_time_step = 0;   // the smaller of the two below, without safety factor
+  double bond_time_step = 0;     // Silling-Askari bound of the bonds
+  double contact_time_step = 0;  // bound of the node-node contact (infinite without)
+  double time_step = 0;          // what the run uses
   long steps = 0;
   std::vector<std::string> warnings;
   // Contact and rigid surfaces (null when the deck has none); rigid blocks (null when none).

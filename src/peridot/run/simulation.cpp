@@ -13,6 +13,7 @@
 #include "peridot/output/vtu.hpp"
 #include "peridot/parallel/comm.hpp"
 #include "peridot/problem/distribute.hpp"
+#include "peridot/problem/limits.hpp"
 #include "peridot/run/frame.hpp"
 #include "peridot/run/node_set_history.hpp"
 #include "peridot/run/quasi_static_run.hpp"
@@ -83,12 +84,70 @@ std::string human_bytes(double b) {
 }
 
 std::string human_seconds(double s) {
+  if (!(s < 1e3 * 365.25 * 86400)) return fmt::format("{:.3g} years", s / (365.25 * 86400));
+  if (s >= 100 * 86400) return fmt::format("{:.0f} days", s / 86400);
   if (s < 60) return fmt::format("{:.1f} s", s);
   if (s < 3600) return fmt::format("{}m{:02}s", static_cast<int>(s / 60), static_cast<int>(s) % 60);
   return fmt::format("{}h{:02}m", static_cast<int>(s / 3600), static_cast<int>(s / 60) % 60);
 }
 
-void describe_model(Reporter& rep, const config::Config& cfg, const Problem& p) {
+// What a run will cost: the stepping's wall time at an assumed rate, and the size of its
+// output (frames, history); a warning when the output would not fit on the output folder's
+// disk.
+constexpr double kAssumedRate = 1e8;  // bond updates per second per thread (docs/performance.md)
+
+double frame_bytes(const Problem& p) {
+  double per_node = 148;  // the arrays every frame has, points and vertex cells
+  if (!p.model.dilatation.empty()) per_node += 16;
+  if (!p.model.temperature_change.empty()) per_node += 8;
+  return 2048 + per_node * static_cast<double>(p.global_nodes);
+}
+
+// The free space of the disk that holds dir (or its nearest existing parent); -1 if unknown.
+double free_space(fs::path dir) {
+  std::error_code ec;
+  dir = fs::absolute(dir, ec);
+  while (!dir.empty() && !fs::exists(dir, ec)) {
+    if (dir == dir.parent_path()) break;
+    dir = dir.parent_path();
+  }
+  const fs::space_info s = fs::space(dir, ec);
+  return ec ? -1.0 : static_cast<double>(s.available);
+}
+
+void describe_cost(Reporter& rep, const config::Config& cfg, const Problem& p,
+                   const fs::path& out_dir) {
+  const double steps = static_cast<double>(p.steps);
+  auto writes = [&](long every) {
+    return std::floor(steps / static_cast<double>(every)) + 1 + (p.steps % every ? 1 : 0);
+  };
+  const double frames = writes(cfg.output.fields_every), rows = writes(cfg.output.history_every);
+  const double columns = 12 + 9 * static_cast<double>(p.node_sets.size() + p.model.blocks.size());
+  const double bytes = frames * frame_bytes(p) + rows * 24 * columns;
+  const int threads = omp_get_max_threads() * par::size();
+  const double seconds =
+      static_cast<double>(p.global_bonds) * steps / (kAssumedRate * static_cast<double>(threads));
+  const std::string wall =
+      cfg.solver.type == "quasi_static"
+          ? std::string("unknown (equilibrium solves)")
+          : fmt::format("about {} at {:.0e} bond updates/s per thread on {} thread{}",
+                        human_seconds(seconds), kAssumedRate, threads, threads == 1 ? "" : "s");
+  rep.line(
+      fmt::format("  estimate: wall time {}; output about {} ({:.4g} frames of {}, {:.4g} "
+                  "history rows)",
+                  wall, format_bytes(bytes), frames, format_bytes(frame_bytes(p)), rows));
+  const double room = free_space(out_dir);
+  if (room >= 0 && bytes > room)
+    rep.line(format_warning(
+        cfg.output.fields_loc,
+        fmt::format("the run would write about {} ({:.4g} frames every {} steps over {:.4g} "
+                    "steps), more than the {} free on the disk of '{}'",
+                    format_bytes(bytes), frames, cfg.output.fields_every, steps, format_bytes(room),
+                    out_dir.string())));
+}
+
+void describe_model(Reporter& rep, const config::Config& cfg, const Problem& p,
+                    const fs::path& out_dir) {
   const Model& m = p.model;
   rep.line(fmt::format("deck: {}", cfg.file));
   // Sizes over every rank (collectives: every rank describes).
@@ -126,7 +185,12 @@ void describe_model(Reporter& rep, const config::Config& cfg, const Problem& p) 
         "  stable time step {:.6g} s, time step {:.6g} s, steps {}, final time "
         "{:.6g} s",
         p.stable_time_step, p.time_step, p.steps, p.time_step * static_cast<double>(p.steps)));
-  for (const auto& w : p.warnings) rep.line("warning: " + w);
+  if (std::isfinite(p.contact_time_step))
+    rep.line(fmt::format("  stable time step of the bonds {:.6g} s, of the contact {:.6g} s{}",
+                         p.bond_time_step, p.contact_time_step,
+                         p.contact_time_step < p.bond_time_step ? " (the contact sets it)" : ""));
+  describe_cost(rep, cfg, p, out_dir);
+  for (const auto& w : p.warnings) rep.line(w);
 }
 
 // History columns of contact and bodies: contact_energy (with contact or surfaces), per surface
@@ -183,7 +247,7 @@ int check_deck(const std::string& deck_path, const RunOptions& opts) {
   const config::Config cfg = config::load_deck(deck_path);
   const auto prob = build_problem(cfg);
   Reporter rep(false, stdout);  // the report is the command's output
-  describe_model(rep, cfg, *prob);
+  describe_model(rep, cfg, *prob, cfg.output.directory);
   if (!opts.partitions.empty()) {
     if (par::distributed())
       throw std::runtime_error(
@@ -220,11 +284,11 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
                          threads == 1 ? "" : "s"));
   else
     rep.line(fmt::format("peridot {} ({} thread{})", kVersion, threads, threads == 1 ? "" : "s"));
-  describe_model(rep, cfg, *prob);
-
   // Output folder: our own files from an earlier run are removed first.
   const fs::path dir =
       opts.output_dir ? fs::path(*opts.output_dir) : fs::path(cfg.output.directory);
+  describe_model(rep, cfg, *prob, dir);
+
   // Rank 0 prepares the folder; the others wait for it (and learn whether it failed).
   std::string folder_error;
   if (par::is_root()) {

@@ -1,0 +1,32 @@
+# A block's own horizon below its spacing.
+# expect: error
+# where: 12 blocks[0].horizon
+# says: has a horizon of 0.0005 m
+# says: no two lattice nodes lie within it
+discretization:
+  spacing: 1.0e-3
+  horizon_factor: 3.015
+blocks:
+  - name: plate
+    material: steel
+    horizon: 5.0e-4
+    shape: {box: {min: [0, 0, 0], max: [0.01, 0.01, 0.002]}}
+materials:
+  steel:
+    model: pmb
+    density: 8000
+    youngs_modulus: 191.0e9
+    failure: {critical_stretch: 0.01}
+node_sets:
+  left: {block: plate, box: {min: [0, 0, 0], max: [0.001, 0.01, 0.002]}}
+boundary_conditions:
+  - node_set: left
+    velocity: {x: "1"}
+solver:
+  type: explicit
+  time_step: 1.0e-8
+  steps: 5
+output:
+  directory: out-corpus
+  fields: {every: 5}
+  history: {every: 1}

@@ -1,0 +1,32 @@
+# One node 1e12 m from the rest: the neighbour search's grid would take petabytes (std::bad_alloc before).
+# expect: error
+# where: 201 -
+# file: node-1e12-m-away.txt
+# says: lies 1e+12 m from the middle
+# says: neighbour search would need
+discretization:
+  spacing: 1.0e-3
+  horizon_factor: 3.015
+blocks:
+  - name: plate
+    material: steel
+    nodes: {file: node-1e12-m-away.txt}
+materials:
+  steel:
+    model: pmb
+    density: 8000
+    youngs_modulus: 191.0e9
+    failure: {critical_stretch: 0.01}
+node_sets:
+  left: {block: plate, box: {min: [0, 0, 0], max: [0.001, 0.01, 0.002]}}
+boundary_conditions:
+  - node_set: left
+    velocity: {x: "1"}
+solver:
+  type: explicit
+  time_step: 1.0e-8
+  steps: 5
+output:
+  directory: out-corpus
+  fields: {every: 5}
+  history: {every: 1}

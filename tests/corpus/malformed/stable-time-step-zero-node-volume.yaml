@@ -1,0 +1,31 @@
+# A node volume of 1e300 m^3: the bond stiffness overflows and the stable time step is 0.
+# expect: error
+# where: 10 blocks.plate
+# says: the stable time step is 0 s
+# says: its stiffest bond is to node 155, of volume 1e+300
+discretization:
+  spacing: 1.0e-3
+  horizon_factor: 3.015
+blocks:
+  - name: plate
+    material: steel
+    nodes: {file: stable-time-step-zero-node-volume.txt}
+materials:
+  steel:
+    model: pmb
+    density: 8000
+    youngs_modulus: 191.0e9
+    failure: {critical_stretch: 0.01}
+node_sets:
+  left: {block: plate, box: {min: [0, 0, 0], max: [0.001, 0.01, 0.002]}}
+boundary_conditions:
+  - node_set: left
+    velocity: {x: "1"}
+solver:
+  type: explicit
+  time_step: 1.0e-8
+  steps: 5
+output:
+  directory: out-corpus
+  fields: {every: 5}
+  history: {every: 1}

@@ -1,0 +1,30 @@
+# A density of 1e-300: a stable time step of 1e-159 s and 1e154 steps.
+# expect: error
+# where: 26 solver.final_time
+# says: more than 2^53
+# says: density 1e-300
+discretization:
+  spacing: 1.0e-3
+  horizon_factor: 3.015
+blocks:
+  - name: plate
+    material: steel
+    shape: {box: {min: [0, 0, 0], max: [0.01, 0.01, 0.002]}}
+materials:
+  steel:
+    model: pmb
+    density: 1.0e-300
+    youngs_modulus: 191.0e9
+    failure: {critical_stretch: 0.01}
+node_sets:
+  left: {block: plate, box: {min: [0, 0, 0], max: [0.001, 0.01, 0.002]}}
+boundary_conditions:
+  - node_set: left
+    velocity: {x: "1"}
+solver:
+  type: explicit
+  final_time: 1.0e-5
+output:
+  directory: out-corpus
+  fields: {every: 5}
+  history: {every: 1}

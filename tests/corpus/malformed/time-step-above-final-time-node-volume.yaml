@@ -1,0 +1,29 @@
+# Node volumes of 1e-300 m^3: a stable time step of 1e146 s.
+# expect: error
+# where: 25 solver.final_time
+# says: shorter than one time step
+discretization:
+  spacing: 1.0e-3
+  horizon_factor: 3.015
+blocks:
+  - name: plate
+    material: steel
+    nodes: {file: time-step-above-final-time-node-volume.txt}
+materials:
+  steel:
+    model: pmb
+    density: 8000
+    youngs_modulus: 191.0e9
+    failure: {critical_stretch: 0.01}
+node_sets:
+  left: {block: plate, box: {min: [0, 0, 0], max: [0.001, 0.01, 0.002]}}
+boundary_conditions:
+  - node_set: left
+    velocity: {x: "1"}
+solver:
+  type: explicit
+  final_time: 1.0e-5
+output:
+  directory: out-corpus
+  fields: {every: 5}
+  history: {every: 1}
