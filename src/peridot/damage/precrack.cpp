@@ -24,24 +24,34 @@ bool segment_crosses(const CrackPlane& c, Vec3 p, Vec3 q) {
   return a >= 0 && a <= 1 && b >= 0 && b <= 1;
 }
 
-std::size_t cut_bonds(Model& m, const std::vector<CrackPlane>& cracks) {
+std::size_t cut_bonds(Model& m, const std::vector<CrackPlane>& cracks,
+                      std::vector<std::size_t>* crossing) {
+  if (crossing) crossing->assign(cracks.size(), 0);
   if (cracks.empty()) return 0;
   const auto& off = m.families.offset;
   const auto& nb = m.families.neighbor;
+  const std::size_t nc = cracks.size();
+  std::vector<std::size_t> counts(nc, 0);
+  std::size_t* count = counts.data();
   std::size_t cut = 0;
-#pragma omp parallel for reduction(+ : cut) schedule(dynamic, 1024)
+#pragma omp parallel for reduction(+ : cut, count[:nc]) schedule(dynamic, 1024)
   for (std::size_t i = 0; i < m.num_nodes; ++i) {
     const Vec3 p{m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2]};
     for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
       const std::size_t j = nb[k];
       const Vec3 q{m.x[3 * j], m.x[3 * j + 1], m.x[3 * j + 2]};
-      for (const CrackPlane& c : cracks)
-        if (m.intact[k] && segment_crosses(c, p, q)) {
+      for (std::size_t c = 0; c < nc; ++c) {
+        if (!crossing && !m.intact[k]) break;  // cut already; nothing to count
+        if (!segment_crosses(cracks[c], p, q)) continue;
+        ++count[c];
+        if (m.intact[k]) {
           m.intact[k] = 0;
           ++cut;
         }
+      }
     }
   }
+  if (crossing) *crossing = std::move(counts);
   return cut;
 }
 

@@ -17,6 +17,9 @@ struct CrackPlane {
 bool segment_crosses(const CrackPlane& c, Vec3 p, Vec3 q);
 
 // Marks the crossing bonds broken (both directions); returns the number of directed bonds cut.
-std::size_t cut_bonds(Model& m, const std::vector<CrackPlane>& cracks);
+// crossing: when given, the number of directed bonds each crack crosses (a bond crossing two
+// cracks counts in both).
+std::size_t cut_bonds(Model& m, const std::vector<CrackPlane>& cracks,
+                      std::vector<std::size_t>* crossing = nullptr);
 
 }  // namespace peridot

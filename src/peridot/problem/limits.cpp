@@ -234,6 +234,44 @@ void check_materials(const config::Config& cfg,
   }
 }
 
+std::vector<std::string> overlap_warnings(const Model& m, const config::Config& cfg) {
+  const std::size_t nb = m.blocks.size();
+  std::vector<std::string> out;
+  if (nb < 2) return out;
+  // Per ordered pair (a, b), a < b: the nodes of b with a node of a closer than half a spacing.
+  std::vector<std::uint64_t> close(nb * nb, 0);
+  const auto& off = m.families.offset;
+  const auto& nbr = m.families.neighbor;
+  for (std::size_t i = 0; i < m.num_nodes; ++i) {
+    const std::size_t b = m.block[i];
+    for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
+      const std::size_t j = nbr[k], a = m.block[j];
+      if (a >= b) continue;
+      const double h = 0.5 * std::min(m.blocks[a].spacing, m.blocks[b].spacing);
+      double r2 = 0;
+      for (int e = 0; e < 3; ++e)
+        r2 += (m.x[3 * j + e] - m.x[3 * i + e]) * (m.x[3 * j + e] - m.x[3 * i + e]);
+      if (r2 < h * h) {
+        ++close[a * nb + b];
+        break;  // count each node of b once
+      }
+    }
+  }
+  close = par::sum(std::move(close));
+  for (std::size_t b = 0; b < nb; ++b)
+    for (std::size_t a = 0; a < b; ++a)
+      if (close[a * nb + b])
+        out.push_back(format_warning(
+            cfg.blocks[b].loc,
+            fmt::format("blocks '{}' and '{}' overlap: {} node(s) of '{}' lie within half a "
+                        "spacing of a node of '{}', so that region has their mass twice and "
+                        "bonds far shorter than the spacing (a much smaller stable time step); "
+                        "use a 'difference' shape to cut one out of the other",
+                        cfg.blocks[a].name, cfg.blocks[b].name, close[a * nb + b],
+                        cfg.blocks[b].name, cfg.blocks[a].name)));
+  return out;
+}
+
 double contact_time_step(const Problem& p, const config::Config& cfg) {
   if (!p.contact || !p.contact->node_contact()) return std::numeric_limits<double>::infinity();
   const Model& m = p.model;

@@ -23,6 +23,7 @@
 #include "peridot/config/config.hpp"
 #include "peridot/geometry/lattice.hpp"
 #include "peridot/material/material.hpp"
+#include "peridot/model/model.hpp"
 
 namespace peridot {
 
@@ -40,6 +41,10 @@ void check_nodes(const config::Config& cfg, const std::vector<geometry::NodeClou
 // double, a critical stretch that is positive (infinite: no failure).
 void check_materials(const config::Config& cfg,
                      const std::vector<std::unique_ptr<Material>>& materials);
+
+// Warnings for blocks that overlap: nodes of a later block within half a spacing of a node of
+// an earlier one (from the families, before unbonded interfaces drop bonds).
+std::vector<std::string> overlap_warnings(const Model& m, const config::Config& cfg);
 
 // The stable time step of the contact: for each node of a deformable block in a contact pair,
 // sqrt(2 rho / (A W)), A the pair's contact coefficient and W the volume of the other block's

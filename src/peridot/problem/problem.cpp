@@ -545,6 +545,7 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   }
   const std::size_t nloc = m.num_local();
   m.halo = &prob->halo;
+  for (auto& w : overlap_warnings(m, cfg)) prob->warnings.push_back(std::move(w));
   for (const auto& in : cfg.interfaces)
     if (in.kind == config::Interface::Kind::Unbonded)
       drop_bonds_between(m, block_index(cfg, in.a), block_index(cfg, in.b));
@@ -626,7 +627,16 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   if (disc.surface_correction) apply_surface_correction(m, prob->materials, cfg, prob->halo);
   std::vector<CrackPlane> planes;
   for (const auto& p : cfg.precracks) planes.push_back({p.corner, p.edge1, p.edge2});
-  m.precracked_bonds = cut_bonds(m, planes);
+  {
+    std::vector<std::size_t> crossing;
+    m.precracked_bonds = cut_bonds(m, planes, &crossing);
+    const auto global = par::sum(std::vector<std::uint64_t>(crossing.begin(), crossing.end()));
+    for (std::size_t c = 0; c < global.size(); ++c)
+      if (global[c] == 0)
+        prob->warnings.push_back(format_warning(cfg.precracks[c].loc,
+                                                "this pre-crack cuts no bond: it does not cross "
+                                                "the body (check its corner and edges)"));
+  }
   compute_weighted_volumes(m, prob->materials, prob->pairs, prob->halo, context);
   // The materials' internal state (model/state.hpp): per-bond arrays over the bonds of each
   // block's nodes, per-node arrays over every local node.
