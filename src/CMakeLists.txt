@@ -37,6 +37,7 @@ add_library(peridot_core
   peridot/solver/tangent.cpp
   peridot/output/vtu.cpp
   peridot/output/history.cpp
+  peridot/output/record.cpp
   peridot/post/frames.cpp
   peridot/post/cracks.cpp
   peridot/post/impact.cpp

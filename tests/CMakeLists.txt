@@ -3,6 +3,7 @@ include(GoogleTest)
 add_executable(peridot_tests
   regression/test_deck_errors.cpp
   regression/test_malformed_corpus.cpp
+  regression/test_output_folder.cpp
   unit/test_neighbor.cpp
   unit/test_geometry.cpp
   unit/test_pmb_kernel.cpp

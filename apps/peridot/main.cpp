@@ -73,8 +73,10 @@ int run_cli(int argc, char** argv) {
     if (*check) return peridot::check_deck(deck, opts);
     // post reads files and needs no ranks: under mpirun, rank 0 alone runs it.
     if (*post) return peridot::par::is_root() ? post_action() : 0;
+    // SIGHUP (the terminal or ssh session went away) stops the run like SIGTERM.
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
+    std::signal(SIGHUP, on_signal);
     return peridot::run_deck(deck, opts);
   } catch (const peridot::NonFiniteValue& e) {
     // Met during the run, by the rank that owns the node: the others would wait for it.

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "peridot/core/error.hpp"
+#include "peridot/output/record.hpp"
 #include "peridot/post/cracks.hpp"
 #include "post_commands.hpp"
 
@@ -90,6 +91,10 @@ void add_post_cracks(CLI::App& post, std::function<int()>& action) {
         else
           throw InputError(fmt::format("--plane '{}': expected xy, yz or xz", a->plane));
       }
+      // The CSV files join the run's record (output/record.hpp) when they go into its folder, so
+      // that the next run into the folder removes them.
+      if (std::filesystem::exists(std::filesystem::path(a->out_dir) / output::kRecordFile))
+        output::start_recording(a->out_dir, true);
       const auto h = post::analyze_output(a->out_dir, opt, a->frames);
       const std::filesystem::path dir = a->csv_dir.empty()
                                             ? std::filesystem::path(a->out_dir) / "cracks"

@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "peridot/core/error.hpp"
+#include "peridot/output/record.hpp"
+#include "peridot/output/vtu.hpp"
 #include "peridot/post/impact.hpp"
 #include "post_commands.hpp"
 
@@ -48,6 +50,10 @@ void add_post_impact(CLI::App& post, std::function<int()>& action) {
       if (v.size() != 3) throw InputError(fmt::format("--axis '{}': expected x,y,z", a->axis));
       post::ImpactOptions opt = a->opt;
       opt.axis = {v[0], v[1], v[2]};
+      // What post writes into a run's folder joins the run's record (output/record.hpp), so that
+      // the next run into the folder removes it.
+      if (std::filesystem::exists(std::filesystem::path(a->out_dir) / output::kRecordFile))
+        output::start_recording(a->out_dir, true);
       const auto m = post::measure_impact(a->out_dir, opt);
       fmt::print("frame at t = {:.6g} s; target spacing {:.4g} m\n", m.time, m.spacing);
       fmt::print("projectile '{}': initial {:.1f} m/s, exit {:.1f} m/s\n", opt.projectile,
@@ -65,7 +71,7 @@ void add_post_impact(CLI::App& post, std::function<int()>& action) {
                    {"hole_radius", f->hole_radius},
                    {"circle", f->circle},
                    {"nodes", f->nodes}};
-      std::ofstream(std::filesystem::path(a->out_dir) / "impact.json") << j.dump(2) << "\n";
+      output::write_atomically(std::filesystem::path(a->out_dir) / "impact.json", j.dump(2) + "\n");
       return 0;
     };
   });

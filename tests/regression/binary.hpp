@@ -39,10 +39,20 @@ struct RunLimits {
   std::vector<std::string> env = {};  // extra NAME=VALUE entries
 };
 
-// Runs the peridot binary with args in the folder cwd, capturing stdout and stderr.
-inline Result run_peridot(const std::vector<std::string>& args, const std::filesystem::path& cwd,
-                          const RunLimits& limits = {}) {
-  const std::string out_file = (cwd / ".stdout").string(), err_file = (cwd / ".stderr").string();
+// A peridot process started by start_peridot; finish() waits for it.
+struct Process {
+  pid_t pid = -1;
+  std::string out_file, err_file;
+  RunLimits limits;
+};
+
+// Starts the peridot binary with args in the folder cwd, its stdout and stderr to files there.
+inline Process start_peridot(const std::vector<std::string>& args, const std::filesystem::path& cwd,
+                             const RunLimits& limits = {}) {
+  static int started = 0;  // each process its own capture files (several may run at once)
+  const std::string n = std::to_string(started++);
+  const std::string out_file = (cwd / (".stdout" + n)).string(),
+                    err_file = (cwd / (".stderr" + n)).string();
   std::vector<std::string> all = {PERIDOT_BINARY};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -74,6 +84,15 @@ inline Result run_peridot(const std::vector<std::string>& args, const std::files
     execve(argv[0], argv.data(), env.data());
     _exit(127);
   }
+  return {pid, out_file, err_file, limits};
+}
+
+// Waits for a process started by start_peridot (killing it past its time limit).
+inline Result finish(const Process& p) {
+  if (p.pid < 0) return {};
+  const pid_t pid = p.pid;
+  const RunLimits& limits = p.limits;
+  const std::string &out_file = p.out_file, &err_file = p.err_file;
   int st = 0;
   Result r;
   const auto start = std::chrono::steady_clock::now();
@@ -102,6 +121,12 @@ inline Result run_peridot(const std::vector<std::string>& args, const std::files
   std::filesystem::remove(out_file);
   std::filesystem::remove(err_file);
   return r;
+}
+
+// Runs the peridot binary with args in the folder cwd, capturing stdout and stderr.
+inline Result run_peridot(const std::vector<std::string>& args, const std::filesystem::path& cwd,
+                          const RunLimits& limits = {}) {
+  return finish(start_peridot(args, cwd, limits));
 }
 
 inline std::string regex_escape(const std::string& s) {

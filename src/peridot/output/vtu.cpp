@@ -6,6 +6,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "peridot/output/record.hpp"
+
 namespace peridot::output {
 
 namespace {
@@ -60,6 +62,7 @@ void finish(std::ofstream& out, const std::filesystem::path& tmp, const std::fil
 
 void write_vtu(const std::filesystem::path& path, std::size_t n, const double* points,
                const std::vector<PointArray>& arrays) {
+  record(path);
   // Cells: one vertex per node.
   std::vector<std::int64_t> connectivity(n), offsets(n);
   std::iota(connectivity.begin(), connectivity.end(), 0);
@@ -110,6 +113,7 @@ void write_vtu(const std::filesystem::path& path, std::size_t n, const double* p
 }
 
 void write_atomically(const std::filesystem::path& path, const std::string& text) {
+  record(path);
   const std::filesystem::path tmp = path.string() + ".tmp";
   std::ofstream out;
   open_checked(out, tmp);
@@ -133,7 +137,10 @@ void write_pvtu(const std::filesystem::path& path, const std::vector<PointArray>
       "      <PDataArray type=\"Int64\" Name=\"connectivity\"/>\n"
       "      <PDataArray type=\"Int64\" Name=\"offsets\"/>\n"
       "      <PDataArray type=\"UInt8\" Name=\"types\"/>\n    </PCells>\n";
-  for (const auto& p : pieces) xml += fmt::format("    <Piece Source=\"{}\"/>\n", p);
+  for (const auto& p : pieces) {
+    xml += fmt::format("    <Piece Source=\"{}\"/>\n", p);
+    record(path.parent_path() / p);  // the other ranks' pieces: rank 0 keeps the record
+  }
   xml += "  </PUnstructuredGrid>\n</VTKFile>\n";
   write_atomically(path, xml);
 }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "peridot/core/error.hpp"
+#include "peridot/output/record.hpp"
 #include "peridot/post/frames.hpp"
 
 namespace peridot::post {
@@ -231,6 +232,7 @@ ImpactMeasure measure_impact(const fs::path& out_dir, const ImpactOptions& opt) 
   if (opt.write_faces)
     for (auto [name, face] : {std::pair{"front", top_is_front ? &top : &bottom},
                               std::pair{"back", top_is_front ? &bottom : &top}}) {
+      output::record(out_dir / fmt::format("impact_{}.csv", name));
       std::ofstream out(out_dir / fmt::format("impact_{}.csv", name));
       out << "x,y,damage\n";
       for (const auto& n : *face) out << fmt::format("{},{},{}\n", n.x, n.y, n.damage);

@@ -4,12 +4,15 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "peridot/core/timer.hpp"
 #include "peridot/output/history.hpp"
+#include "peridot/output/record.hpp"
 #include "peridot/output/vtu.hpp"
 #include "peridot/parallel/comm.hpp"
 #include "peridot/problem/distribute.hpp"
@@ -28,28 +31,33 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Messages go to stderr and to the log file (rank 0's only in a distributed run).
+// Messages go to stderr and to the log file (rank 0's only in a distributed run). The log is
+// written as the run goes: every line is flushed, and a write that fails is an error like any
+// output's (a run whose log.txt could not be written does not end "complete").
 class Reporter {
  public:
   explicit Reporter(bool quiet, std::FILE* stream = stderr)
       : quiet_(quiet || !par::is_root()), stream_(stream), tty_(isatty(fileno(stream)) != 0) {}
   void open_log(const fs::path& p) {
     if (!par::is_root()) return;
+    output::record(p);
+    log_path_ = p;
     log_.open(p, std::ios::trunc);
-    log_ << pending_;
+    if (!log_) throw std::runtime_error(fmt::format("cannot write '{}'", p.string()));
+    log_text(pending_);
     pending_.clear();
   }
   void line(const std::string& s) {
     end_progress();
     if (!quiet_) std::fprintf(stream_, "%s\n", s.c_str());
     if (log_.is_open())
-      log_ << s << '\n';
+      log_text(s + '\n');
     else
       pending_ += s + '\n';
   }
   // Progress: refreshed in place on a terminal; otherwise only lines marked `milestone`.
   void progress(const std::string& s, bool milestone) {
-    if (milestone && log_.is_open()) log_ << s << '\n';
+    if (milestone && log_.is_open()) log_text(s + '\n');
     if (quiet_) return;
     if (tty_) {
       std::fprintf(stream_, "\r%s\033[K", s.c_str());
@@ -63,13 +71,28 @@ class Reporter {
     if (open_progress_ && !quiet_) std::fprintf(stream_, "\n");
     open_progress_ = false;
   }
-  std::ofstream& log() { return log_; }
+  // Text for the log only (rank 0; nothing before the log is open).
+  void log_text(const std::string& s) {
+    if (!log_.is_open()) return;
+    log_ << s;
+    log_.flush();
+    if (!log_)
+      throw std::runtime_error(
+          fmt::format("writing '{}' failed: {}", log_path_.string(), std::strerror(errno)));
+  }
+  // The error that ends the run, for the log too (the stream may be what failed: no throw).
+  void log_failure(const std::string& s) {
+    if (!log_.is_open() || !log_) return;
+    log_ << s << '\n';
+    log_.flush();
+  }
 
  private:
   bool quiet_;
   std::FILE* stream_;
   bool tty_, open_progress_ = false;
   std::ofstream log_;
+  fs::path log_path_;
   std::string pending_;
 };
 
@@ -231,15 +254,6 @@ void append_motion_values(std::vector<double>& row, const Problem& p) {
     }
 }
 
-// Our own files from an earlier run in dir.
-void clean_output(const fs::path& dir) {
-  for (const auto& e : fs::directory_iterator(dir / "fields")) {
-    const auto ext = e.path().extension();
-    if (ext == ".vtu" || ext == ".pvtu" || ext == ".tmp") fs::remove(e.path());
-  }
-  for (const char* f : {"fields.pvd", "history.csv", "run.json", "log.txt"}) fs::remove(dir / f);
-}
-
 }  // namespace
 
 int check_deck(const std::string& deck_path, const RunOptions& opts) {
@@ -271,6 +285,13 @@ int check_deck(const std::string& deck_path, const RunOptions& opts) {
   return 0;
 }
 
+namespace {
+// The run itself, once the output folder is ready: the explicit or quasi-static steps, frames,
+// history, run.json. Returns the exit status.
+int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, Reporter& rep,
+              const Stopwatch& wall, int threads);
+}  // namespace
+
 int run_deck(const std::string& deck_path, const RunOptions& opts) {
   Stopwatch wall;
   if (opts.threads > 0) omp_set_num_threads(opts.threads);
@@ -278,7 +299,6 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
   Reporter rep(opts.quiet);
   const config::Config cfg = config::load_deck(deck_path);
   auto prob = build_problem(cfg);
-  Model& m = prob->model;
   if (par::distributed())
     rep.line(fmt::format("peridot {} ({} ranks, {} thread{} each)", kVersion, par::size(), threads,
                          threads == 1 ? "" : "s"));
@@ -289,30 +309,76 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
       opts.output_dir ? fs::path(*opts.output_dir) : fs::path(cfg.output.directory);
   describe_model(rep, cfg, *prob, dir);
 
-  // Rank 0 prepares the folder; the others wait for it (and learn whether it failed).
-  std::string folder_error;
+  // Rank 0 prepares the folder: takes its lock, removes what an earlier run recorded as its own
+  // (output/record.hpp), and records what this run writes. The others wait for it (and learn
+  // whether it failed).
+  std::string folder_error, folder_note;
+  std::unique_ptr<output::FolderLock> lock;
+  struct StopRecording {
+    ~StopRecording() { output::stop_recording(); }
+  } stop_recording;
   if (par::is_root()) {
-    std::error_code ec;
-    fs::create_directories(dir / "fields", ec);
-    if (ec || !fs::is_directory(dir))
-      folder_error =
-          fmt::format("cannot create output folder '{}': {}", dir.string(), ec.message());
+    try {
+      std::error_code ec;
+      fs::create_directories(dir, ec);
+      if (ec || !fs::is_directory(dir))
+        throw std::runtime_error(
+            fmt::format("cannot create output folder '{}': {}", dir.string(),
+                        ec ? ec.message() : std::string("a file of that name exists")));
+      lock = std::make_unique<output::FolderLock>(dir);
+      if (lock->stale_pid())
+        folder_note = fmt::format(
+            "note: the lock of process {}, which no longer runs, was taken "
+            "over",
+            lock->stale_pid());
+      if (output::remove_recorded(dir) < 0 && fs::exists(dir / "fields.pvd"))
+        folder_note += fmt::format(
+            "{}note: '{}' holds outputs of a run that left no record of "
+            "its files ({}): they are left alone, and those this run "
+            "writes replace the files of the same name",
+            folder_note.empty() ? "" : "\n", dir.string(), output::kRecordFile);
+      fs::create_directories(dir / "fields", ec);
+      if (ec)
+        throw std::runtime_error(fmt::format("cannot create output folder '{}': {}",
+                                             (dir / "fields").string(), ec.message()));
+      output::start_recording(dir, false);
+    } catch (const std::exception& e) {
+      folder_error = e.what();
+    }
   }
   par::broadcast(folder_error);
   if (!folder_error.empty()) throw std::runtime_error(folder_error);
-  if (par::is_root()) clean_output(dir);
   par::barrier();
   rep.open_log(dir / "log.txt");
-  rep.line(fmt::format("output: {}", dir.string()));
+  try {
+    if (!folder_note.empty()) rep.line(folder_note);
+    rep.line(fmt::format("output: {}", dir.string()));
+    const int status = run_steps(cfg, *prob, dir, rep, wall, threads);
+    rep.log_text("\n# resolved deck (every default filled in)\n" + cfg.resolved_yaml + "\n");
+    return status;
+  } catch (const InputError& e) {
+    rep.log_failure(e.what());
+    throw;
+  } catch (const std::exception& e) {
+    rep.log_failure(std::string("peridot: error: ") + e.what());
+    throw;
+  }
+}
+
+namespace {
+
+int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, Reporter& rep,
+              const Stopwatch& wall, int threads) {
+  Problem* prob = &problem;
+  Model& m = prob->model;
   if (cfg.solver.type == "quasi_static") {
     const int status =
         run_quasi_static(cfg, *prob, dir,
                          {[&](const std::string& s) { rep.line(s); },
                           [&](const std::string& s, bool milestone) { rep.progress(s, milestone); },
-                          [&](const std::string& s) { rep.log() << s << std::endl; }},
+                          [&](const std::string& s) { rep.log_text(s + "\n"); }},
                          wall.seconds());
     rep.end_progress();
-    rep.log() << "\n# resolved deck (every default filled in)\n" << cfg.resolved_yaml << "\n";
     return status;
   }
 
@@ -466,9 +532,9 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
     j["contact_candidate_pairs"] = st.candidate_pairs;
   }
   if (par::is_root()) output::write_atomically(dir / "run.json", j.dump(2) + "\n");
-
-  rep.log() << "\n# resolved deck (every default filled in)\n" << cfg.resolved_yaml << "\n";
   return interrupted ? 130 : 0;
 }
+
+}  // namespace
 
 }  // namespace peridot
