@@ -443,6 +443,8 @@ void time_step_and_steps(Problem& p, const config::Config& cfg) {
           : fmt::format("the stable time step {:.4g} s is set by {}", p.stable_time_step, limiting);
   // 2^53: the largest step count whose steps (and times) a double holds exactly.
   constexpr double kMaxSteps = 9007199254740992.0;
+  // One step may overshoot final_time (the step count is rounded up), but not tenfold.
+  constexpr double kOvershoot = 10;
   auto too_many = [&](const SourceLoc& at, double n, double dt) {
     throw InputError(at, fmt::format("the run would take {:.4g} steps of {:.4g} s, more than 2^53 "
                                      "(the most a run can count exactly); {}",
@@ -463,11 +465,11 @@ void time_step_and_steps(Problem& p, const config::Config& cfg) {
     } else {
       const double n = std::ceil(*s.final_time / *s.time_step - 1e-9);
       if (!(n <= kMaxSteps)) too_many(s.final_time_loc, n, p.time_step);
-      if (p.time_step > *s.final_time)
+      if (p.time_step > kOvershoot * *s.final_time)
         throw InputError(s.time_step_loc,
-                         fmt::format("time_step {:.4g} s is longer than final_time {:.4g} s: "
-                                     "the run would be one step, to {:.4g} s",
-                                     p.time_step, *s.final_time, p.time_step));
+                         fmt::format("time_step {:.4g} s is more than {} times final_time {:.4g} "
+                                     "s: the run would be one step, to {:.4g} s",
+                                     p.time_step, kOvershoot, *s.final_time, p.time_step));
       p.steps = std::max(1L, static_cast<long>(n));
     }
     if (*s.time_step > p.stable_time_step)
@@ -489,11 +491,11 @@ void time_step_and_steps(Problem& p, const config::Config& cfg) {
     p.time_step = s.safety_factor * p.stable_time_step;
     const double n = std::ceil(*s.final_time / p.time_step - 1e-9);
     if (!(n <= kMaxSteps)) too_many(s.final_time_loc, n, p.time_step);
-    if (p.time_step > *s.final_time)
+    if (p.time_step > kOvershoot * *s.final_time)
       throw InputError(s.final_time_loc,
-                       fmt::format("final_time {:.4g} s is shorter than one time step ({:.4g} s "
-                                   "= safety_factor x the stable time step): the run would be "
-                                   "one step, to {:.4g} s; {}",
+                       fmt::format("final_time {:.4g} s is less than a tenth of one time step "
+                                   "({:.4g} s = safety_factor x the stable time step): the run "
+                                   "would be one step, to {:.4g} s; {}",
                                    *s.final_time, p.time_step, p.time_step, why_dt));
     p.steps = std::max(1L, static_cast<long>(n));
   }

@@ -14,7 +14,7 @@
 //  - check_materials, once calibrated: micromodulus and critical stretch in range.
 //  - time_step_and_steps, at the end: the stable time step (bonds and contact) must be a
 //    positive normal double, the step count at most 2^53 (steps and times stay exact in the
-//    history), and one step no longer than final_time.
+//    history), and one step at most ten times final_time.
 #include <cstddef>
 #include <memory>
 #include <string>

@@ -1,7 +1,7 @@
 # E = 1e-300: a stable time step of 1e149 s, one step to t = 1e149 s.
 # expect: error
 # where: 26 solver.final_time
-# says: shorter than one time step
+# says: less than a tenth of one time step
 # says: one step, to
 discretization:
   spacing: 1.0e-3

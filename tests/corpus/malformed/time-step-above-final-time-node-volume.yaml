@@ -1,7 +1,7 @@
 # Node volumes of 1e-300 m^3: a stable time step of 1e146 s.
 # expect: error
 # where: 25 solver.final_time
-# says: shorter than one time step
+# says: less than a tenth of one time step
 discretization:
   spacing: 1.0e-3
   horizon_factor: 3.015

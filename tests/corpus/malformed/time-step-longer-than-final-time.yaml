@@ -1,7 +1,7 @@
 # A time_step above final_time.
 # expect: error
 # where: 25 solver.time_step
-# says: time_step 0.001 s is longer than final_time 1e-05 s
+# says: time_step 0.001 s is more than 10 times final_time 1e-05 s
 discretization:
   spacing: 1.0e-3
   horizon_factor: 3.015
