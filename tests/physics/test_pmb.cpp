@@ -113,6 +113,18 @@ TEST(Pmb, StableTimeStepMatchesSillingAskariBound) {
   EXPECT_NEAR(prob->time_step, 0.8 * prob->stable_time_step, 1e-20);
 }
 
+// Viscous bonds lower the stable time step of their block (PmbMaterial::stable_time_step): the
+// run's is the model's bound from the elastic one, (sqrt(1 + z^2) - z) dt_e with z = tau / dt_e.
+TEST(Pmb, ViscousBondsLowerTheStableTimeStep) {
+  auto prob = test::problem_from_yaml(
+      cube_deck(8, ", damping_time: 3.0e-7", "  - {block: cube, velocity: [0, 0, 0]}\n"));
+  const double elastic = stable_time_step(prob->model, prob->pairs);
+  const double z = 3.0e-7 / elastic;
+  EXPECT_DOUBLE_EQ(prob->stable_time_step, elastic * (std::sqrt(1 + z * z) - z));
+  EXPECT_LT(prob->stable_time_step, 0.5 * elastic);
+  EXPECT_EQ(prob->time_step, 0.8 * prob->stable_time_step);
+}
+
 TEST(Pmb, BondFailureIsSymmetric) {
   // Radial expansion at a high rate: bonds break throughout; check both ends agree.
   auto prob = test::problem_from_yaml(

@@ -316,9 +316,11 @@ struct Limiting {
   double dt = std::numeric_limits<double>::infinity();
   double id = -1, block = 0, volume = 0, density = 0, stiffness = 0;
   double stiffest_id = -1, stiffest_volume = 0;  // the neighbour of its largest bond term
+  bool lowered_by_model = false;                 // the block's model lowered its bound
 };
 
-Limiting bond_time_step(const Model& m, const BondPairs& pairs) {
+Limiting bond_time_step(const Model& m, const BondPairs& pairs,
+                        const std::vector<std::unique_ptr<Material>>& materials) {
   std::vector<double> node_dt(m.num_nodes), node_k(m.num_nodes);
   const auto& off = m.families.offset;
   const auto& nb = m.families.neighbor;
@@ -337,18 +339,31 @@ Limiting bond_time_step(const Model& m, const BondPairs& pairs) {
     node_dt[i] =
         sum > 0 ? std::sqrt(2.0 * m.density[i] / sum) : std::numeric_limits<double>::infinity();
   }
+  // Per block: the Silling-Askari bound of its nodes (NaN, an overflow of inf over inf, counts
+  // as 0), which the block's model may lower (viscous bonds); the run's is the smallest.
+  const double inf = std::numeric_limits<double>::infinity();
   Limiting lim;
   std::size_t at = m.num_nodes;
-  for (std::size_t i = 0; i < m.num_nodes; ++i)
-    if (node_dt[i] < lim.dt || (std::isnan(node_dt[i]) && !std::isnan(lim.dt))) {
-      lim.dt = node_dt[i];
-      at = i;
+  for (std::size_t b = 0; b < m.blocks.size(); ++b) {
+    double local = inf;
+    std::size_t where = m.num_nodes;
+    for (std::size_t i = m.blocks[b].begin; i < m.blocks[b].end; ++i) {
+      const double dt = std::isnan(node_dt[i]) ? 0.0 : node_dt[i];
+      if (dt < local) {
+        local = dt;
+        where = i;
+      }
     }
-  // NaN (an overflow to inf over inf) counts as 0: the worst.
-  const double mine = std::isnan(lim.dt) ? 0.0 : lim.dt;
-  lim.dt = par::min(mine);
-  const bool owner = at < m.num_nodes && mine == lim.dt;
-  const double inf = std::numeric_limits<double>::infinity();
+    const double bound = par::min(local);
+    const double lowered =
+        std::isfinite(bound) && bound > 0 ? materials[b]->stable_time_step(bound) : bound;
+    if (lowered < lim.dt) {
+      lim.dt = lowered;
+      lim.lowered_by_model = lowered < bound;
+      at = local == bound ? where : m.num_nodes;
+    }
+  }
+  const bool owner = at < m.num_nodes;
   lim.id = par::min(owner ? static_cast<double>(m.id[at]) : inf);
   const bool chosen = owner && static_cast<double>(m.id[at]) == lim.id;
   lim.block = par::min(chosen ? static_cast<double>(m.block[at]) : inf);
@@ -377,7 +392,7 @@ Limiting bond_time_step(const Model& m, const BondPairs& pairs) {
 }
 
 std::string limiting_text(const Limiting& lim, const Model& m) {
-  if (!(lim.id >= 0)) return "";
+  if (!(lim.id >= 0) || !std::isfinite(lim.id) || !std::isfinite(lim.block)) return "";
   const BlockInfo& b = m.blocks[static_cast<std::size_t>(lim.block)];
   std::string stiffest;
   if (lim.stiffest_id >= 0 && std::isfinite(lim.stiffest_id))
@@ -385,8 +400,9 @@ std::string limiting_text(const Limiting& lim, const Model& m) {
                            static_cast<long long>(lim.stiffest_id), lim.stiffest_volume);
   return fmt::format(
       "node {} of block '{}' (density {:.4g} kg/m^3, volume {:.4g} m^3, bond "
-      "stiffness {:.4g} N/m^6{})",
-      static_cast<long long>(lim.id), b.name, lim.density, lim.volume, lim.stiffness, stiffest);
+      "stiffness {:.4g} N/m^6{}){}",
+      static_cast<long long>(lim.id), b.name, lim.density, lim.volume, lim.stiffness, stiffest,
+      lim.lowered_by_model ? ", lowered by the block's material model" : "");
 }
 
 }  // namespace
@@ -394,7 +410,7 @@ std::string limiting_text(const Limiting& lim, const Model& m) {
 void time_step_and_steps(Problem& p, const config::Config& cfg) {
   const Model& m = p.model;
   const auto& s = cfg.solver;
-  const Limiting lim = bond_time_step(m, p.pairs);
+  const Limiting lim = bond_time_step(m, p.pairs, p.materials);
   p.bond_time_step = lim.dt;
   p.contact_time_step = contact_time_step(p, cfg);
   p.stable_time_step = std::min(p.bond_time_step, p.contact_time_step);
