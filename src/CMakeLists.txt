@@ -26,15 +26,18 @@ add_library(peridot_core
   peridot/config/reader.cpp
   peridot/config/deck.cpp
   peridot/config/material_reader.cpp
+  peridot/config/yaml_text.cpp
   peridot/contact/contact.cpp
   peridot/rigid/rigid.cpp
   peridot/problem/problem.cpp
   peridot/problem/distribute.cpp
+  peridot/problem/limits.cpp
   peridot/solver/explicit.cpp
   peridot/solver/quasi_static.cpp
   peridot/solver/tangent.cpp
   peridot/output/vtu.cpp
   peridot/output/history.cpp
+  peridot/output/record.cpp
   peridot/post/frames.cpp
   peridot/post/cracks.cpp
   peridot/post/impact.cpp

@@ -2,6 +2,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 add_executable(peridot_tests
   regression/test_deck_errors.cpp
+  regression/test_malformed_corpus.cpp
+  regression/test_output_folder.cpp
   unit/test_neighbor.cpp
   unit/test_geometry.cpp
   unit/test_pmb_kernel.cpp
@@ -38,10 +40,15 @@ target_compile_definitions(peridot_tests PRIVATE
   PERIDOT_BINARY="$<TARGET_FILE:peridot>"
   PERIDOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(peridot_tests peridot)
+# The malformed-input corpus: one test per entry, listed when the binary is built. A new or
+# changed entry rebuilds the corpus test (and so lists the tests again) at the next build.
+file(GLOB corpus_entries CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/malformed/*.yaml)
+set_property(SOURCE regression/test_malformed_corpus.cpp APPEND PROPERTY OBJECT_DEPENDS
+             ${corpus_entries})
 gtest_discover_tests(peridot_tests DISCOVERY_TIMEOUT 60)
 # GCC 12 reports a false -Wmaybe-uninitialized inside libstdc++'s std::regex (std::function
 # members of its NFA states) when optimising with the sanitizers on; the test uses std::regex.
-set_source_files_properties(regression/test_deck_errors.cpp PROPERTIES
+set_source_files_properties(regression/test_deck_errors.cpp regression/test_malformed_corpus.cpp PROPERTIES
   COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 
 # Distributed runs (tests/mpi): the in-process checks on 1 to 4 ranks, and decks whose outputs

@@ -10,6 +10,7 @@
 #include "peridot/config/config.hpp"
 #include "peridot/config/material_reader.hpp"
 #include "peridot/config/reader.hpp"
+#include "peridot/config/yaml_text.hpp"
 #include "peridot/loading/expression.hpp"
 
 namespace peridot::config {
@@ -178,8 +179,29 @@ geometry::ShapePtr optional_shape(const MapReader& r, int dim) {
   return parse_shape_entry(r, found, dim);
 }
 
+// Where text assigns ('=', '+=', ...: muParser evaluates an assignment and uses its value), the
+// position of the '='; npos when it only compares ('==', '!=', '<=', '>=').
+std::size_t assignment_in(const std::string& text) {
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    if (text[k] != '=') continue;
+    if (k + 1 < text.size() && text[k + 1] == '=') {
+      ++k;  // ==
+      continue;
+    }
+    const char prev = k ? text[k - 1] : ' ';
+    if (prev != '<' && prev != '>' && prev != '!') return k;
+  }
+  return std::string::npos;
+}
+
 void check_expression(const MapReader& r, const YAML::Node& at, const std::string& key,
                       const std::string& text) {
+  if (assignment_in(text) != std::string::npos)
+    throw InputError(location_of(at, r.file(), r.key_path(key)),
+                     fmt::format("expression '{}' assigns a value ('=' at character {}): an "
+                                 "expression computes a value of x, y, z and t and cannot set "
+                                 "one; to compare, write '=='",
+                                 text, assignment_in(text) + 1));
   try {
     Expression e(text);
   } catch (const std::invalid_argument& err) {
@@ -190,7 +212,8 @@ void check_expression(const MapReader& r, const YAML::Node& at, const std::strin
 }
 
 // Three expressions: a list [ex, ey, ez] (numbers or strings); in 2D [ex, ey] with ez = 0.
-std::array<std::string, 3> expression_list(const MapReader& r, const std::string& key, int dim) {
+std::array<std::string, 3> expression_list(const MapReader& r, const std::string& key, int dim,
+                                           std::array<SourceLoc, 3>* where = nullptr) {
   const YAML::Node v = r.node()[key];
   if (!v.IsSequence() || v.size() > 3 || v.size() < (dim == 2 ? 2u : 3u))
     r.fail(key, dim == 2 ? "expected a list of 2 (or 3) expressions [x, y]"
@@ -201,6 +224,7 @@ std::array<std::string, 3> expression_list(const MapReader& r, const std::string
   for (std::size_t d = 0; d < v.size(); ++d) {
     e[d] = r.expression_text(v[d], key);
     check_expression(r, v[d], key, e[d]);
+    if (where) (*where)[d] = location_of(v[d], r.file(), r.key_path(key));
     rec.push_back(e[d]);
   }
   r.record(key, rec);
@@ -209,11 +233,12 @@ std::array<std::string, 3> expression_list(const MapReader& r, const std::string
 
 // Per-component expressions: a map {x: .., y: .., z: ..} (any subset) or a list of 3.
 std::array<std::optional<std::string>, 3> component_expressions(const MapReader& r,
-                                                                const std::string& key, int dim) {
+                                                                const std::string& key, int dim,
+                                                                std::array<SourceLoc, 3>& where) {
   std::array<std::optional<std::string>, 3> e;
   const YAML::Node v = r.node()[key];
   if (v.IsSequence()) {
-    const auto all = expression_list(r, key, dim);
+    const auto all = expression_list(r, key, dim, &where);
     for (int d = 0; d < static_cast<int>(v.size()); ++d) e[d] = all[d];
     return e;
   }
@@ -225,9 +250,34 @@ std::array<std::optional<std::string>, 3> component_expressions(const MapReader&
       e[d] = m.expression_text(c, names[d]);
       check_expression(m, c, names[d], *e[d]);
       m.record(names[d], YAML::Node(*e[d]));
+      where[d] = location_of(c, m.file(), m.key_path(names[d]));
     }
   if (!e[0] && !e[1] && !e[2]) r.fail(key, "give at least one component (x, y or z)");
   return e;
+}
+
+// A 2D model's nodes stay in the x-y plane: a z component given to a velocity, displacement or
+// body force must be 0 (a constant).
+void check_plane_z(const MapReader& r, const std::string& key, int dim) {
+  if (dim != 2) return;
+  const YAML::Node v = r.node()[key];
+  YAML::Node z;
+  std::string path = r.key_path(key);
+  if (v.IsSequence() && v.size() == 3) {
+    z = v[2];
+  } else if (v.IsMap() && v["z"].IsDefined()) {
+    z = v["z"];
+    path += ".z";
+  } else {
+    return;
+  }
+  const std::string text = z.IsScalar() ? z.Scalar() : std::string();
+  const Expression e(text);
+  if (e.uses_space() || e.uses_time() || e(0, 0, 0, 0) != 0)
+    throw InputError(location_of(z, r.file(), path),
+                     fmt::format("the model is 2D (discretization.dimension: 2): its nodes stay "
+                                 "in the x-y plane, so the z component must be 0, got '{}'",
+                                 text));
 }
 
 Target parse_target(const MapReader& r) {
@@ -258,71 +308,6 @@ void check_target(const Config& c, const Target& t, const SourceLoc& loc) {
       throw InputError(loc,
                        fmt::format("no block named '{}'{}", t.block, did_you_mean(t.block, names)));
   }
-}
-
-// yaml-cpp reports an unclosed '[' or '{' where it gives up looking for the closing bracket,
-// which is often on a later line. This finds the bracket left open before byte `end` (skipping
-// quoted strings and comments; a bracket opens a flow collection only at the start of a value),
-// so that the error can point at it. Empty when the text is not that simple.
-struct OpenBracket {
-  char bracket;
-  int line, column;  // 1-based
-};
-std::optional<OpenBracket> unclosed_flow_bracket(const std::string& text, std::size_t end) {
-  std::vector<OpenBracket> open;
-  int line = 1, column = 0;
-  char quote = 0, last = '\n';  // last: the last non-blank character outside strings
-  bool comment = false;
-  end = std::min(end, text.size());
-  for (std::size_t k = 0; k < end; ++k) {
-    const char ch = text[k];
-    const char prev = k ? text[k - 1] : '\n';
-    if (ch == '\n') {
-      ++line;
-      column = 0;
-      comment = false;
-      if (!quote) last = '\n';
-      continue;
-    }
-    ++column;
-    if (comment) continue;
-    if (quote == '"') {
-      if (ch == '\\' && k + 1 < end && text[k + 1] != '\n') {
-        ++k;  // an escaped character
-        ++column;
-      } else if (ch == '"') {
-        quote = 0;
-      }
-      continue;
-    }
-    if (quote == '\'') {
-      if (ch == '\'' && k + 1 < end && text[k + 1] == '\'') {
-        ++k;  // '' is a quote inside the string
-        ++column;
-      } else if (ch == '\'') {
-        quote = 0;
-      }
-      continue;
-    }
-    if (ch == ' ' || ch == '\t') continue;
-    const bool value_start =
-        last == '\n' || last == ':' || last == '-' || last == ',' || last == '[' || last == '{';
-    if (ch == '#' && (prev == ' ' || prev == '\t' || prev == '\n')) {
-      comment = true;
-      continue;
-    }
-    if ((ch == '"' || ch == '\'') && value_start) {
-      quote = ch;
-    } else if ((ch == '[' || ch == '{') && value_start) {
-      open.push_back({ch, line, column});
-    } else if ((ch == ']' || ch == '}') && !open.empty()) {
-      if (open.back().bracket != (ch == ']' ? '[' : '{')) return std::nullopt;
-      open.pop_back();
-    }
-    last = ch;
-  }
-  if (open.empty() || quote) return std::nullopt;
-  return open.back();
 }
 
 YAML::Node sequence_at(const MapReader& top, const std::string& key) {
@@ -424,7 +409,7 @@ void parse_contact_and_surfaces(const MapReader& top, Config& c) {
                                    sf.name));
       const std::string pos = sphere ? "center" : "point";
       if (!r.has(pos)) r.fail(pos, "required key is missing (expected [x, y, z] expressions of t)");
-      sf.position = expression_list(r, pos, c.discretization.dimension);
+      sf.position = expression_list(r, pos, c.discretization.dimension, &sf.position_loc);
       for (const auto& e : sf.position)
         if (Expression(e).uses_space())
           r.fail(pos, fmt::format("'{}': a surface's position depends on t only", e));
@@ -466,6 +451,8 @@ void parse_quasi_static(const MapReader& s, Config& c) {
     s.fail("steps", "required key is missing (expected the number of load steps, an integer >= 1)");
   q.steps = s.optional_integer("steps", 1);
   q.final_time = s.positive("final_time", 1.0);
+  q.steps_loc = s.loc("steps");
+  q.final_time_loc = s.loc("final_time");
   q.method = s.string("method", "relaxation");
   if (q.method != "relaxation" && q.method != "newton")
     s.fail("method", fmt::format("expected 'relaxation' or 'newton', got '{}'{}", q.method,
@@ -524,24 +511,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
   Config c;
   c.file = file_name;
   c.base_dir = base_dir;
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    SourceLoc at{file_name, e.mark.line + 1, e.mark.column + 1, ""};
-    std::string message = fmt::format("malformed YAML: {}", e.msg);
-    if ((e.msg == YAML::ErrorMsg::END_OF_SEQ_FLOW || e.msg == YAML::ErrorMsg::END_OF_MAP_FLOW) &&
-        e.mark.pos >= 0)
-      if (const auto open =
-              unclosed_flow_bracket(yaml_text, static_cast<std::size_t>(e.mark.pos))) {
-        message =
-            fmt::format("malformed YAML: this '{}' is never closed ({} at line {}, column {})",
-                        open->bracket, e.msg, at.line, at.column);
-        at.line = open->line;
-        at.column = open->column;
-      }
-    throw InputError(at, message);
-  }
+  const YAML::Node root = load_yaml_deck(yaml_text, file_name);
   if (!root.IsDefined() || root.IsNull())
     throw InputError(SourceLoc{file_name, 0, 0, ""}, "the deck is empty");
   YAML::Node out(YAML::NodeType::Map);
@@ -563,6 +533,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       d.fail("dimension", fmt::format("expected 2 or 3, got {}", disc.dimension));
     if (disc.dimension == 2) {
       disc.thickness = d.positive("thickness");
+      disc.thickness_loc = d.loc("thickness");
       const std::string plane = d.string("plane", "stress");
       if (plane != "stress" && plane != "strain")
         d.fail("plane", fmt::format("expected 'stress' or 'strain', got '{}'{}", plane,
@@ -590,6 +561,8 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
     c.discretization.spacing = d.positive("spacing");
     c.discretization.horizon_factor = d.positive("horizon_factor", 3.015);
     c.discretization.horizon = d.optional_positive("horizon");
+    c.discretization.spacing_loc = d.loc("spacing");
+    c.discretization.horizon_loc = d.loc(d.has("horizon") ? "horizon" : "horizon_factor");
     c.discretization.jitter = d.number("jitter", 0.0);
     if (c.discretization.jitter < 0 || c.discretization.jitter >= 0.5)
       d.fail("jitter", fmt::format("expected a fraction of the spacing in [0, 0.5), got {}",
@@ -650,10 +623,14 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
         blk.node_file_block = n.integer("block_id", -1, -1);
         if (!std::filesystem::exists(*blk.node_file))
           n.fail("file", fmt::format("node file '{}' does not exist", *blk.node_file));
+        if (std::filesystem::is_directory(*blk.node_file))
+          n.fail("file", fmt::format("'{}' is a folder, not a node file", *blk.node_file));
       }
       blk.spacing = b.positive("spacing", c.discretization.spacing);
       const double h = c.discretization.horizon ? *c.discretization.horizon
                                                 : c.discretization.horizon_factor * blk.spacing;
+      blk.spacing_loc = b.has("spacing") ? b.loc("spacing") : c.discretization.spacing_loc;
+      blk.horizon_loc = b.has("horizon") ? b.loc("horizon") : c.discretization.horizon_loc;
       blk.horizon = b.positive("horizon", h);
       if (b.has("rigid") && (!b.value("rigid").IsScalar() ||
                              !YAML::convert<bool>::decode(b.value("rigid"), blk.rigid)))
@@ -830,7 +807,8 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
           ic.kind = std::string(key) == "velocity" ? InitialCondition::Kind::Velocity
                                                    : InitialCondition::Kind::Displacement;
           ic.target = t;
-          ic.expr = expression_list(r, key, c.discretization.dimension);
+          ic.expr = expression_list(r, key, c.discretization.dimension, &ic.expr_loc);
+          check_plane_z(r, key, c.discretization.dimension);
           ic.loc = r.loc(key);
           c.initial_conditions.push_back(ic);
         }
@@ -859,6 +837,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
         const YAML::Node v = r.node()["temperature_change"];
         bc.expr[0] = r.expression_text(v, "temperature_change");
         check_expression(r, v, "temperature_change", *bc.expr[0]);
+        bc.expr_loc[0] = r.loc("temperature_change");
         r.record("temperature_change", YAML::Node(*bc.expr[0]));
         bc.loc = r.loc("temperature_change");
         c.boundary_conditions.push_back(bc);
@@ -872,7 +851,8 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
                     : k == "displacement" ? BoundaryCondition::Kind::Displacement
                                           : BoundaryCondition::Kind::BodyForce;
           bc.target = t;
-          bc.expr = component_expressions(r, key, c.discretization.dimension);
+          bc.expr = component_expressions(r, key, c.discretization.dimension, bc.expr_loc);
+          check_plane_z(r, key, c.discretization.dimension);
           bc.loc = r.loc(key);
           c.boundary_conditions.push_back(bc);
         }
@@ -911,6 +891,9 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       c.solver.final_time = s.optional_positive("final_time");
       c.solver.time_step = s.optional_positive("time_step");
       c.solver.steps = s.optional_integer("steps", 1);
+      c.solver.final_time_loc = s.loc("final_time");
+      c.solver.time_step_loc = s.loc("time_step");
+      c.solver.steps_loc = s.loc("steps");
       c.solver.safety_factor = s.positive("safety_factor", 0.8);
       if (c.solver.safety_factor > 1.0)
         s.fail("safety_factor",
@@ -944,12 +927,16 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       o.fields_every = 10;
       o.history_every = 1;
     }
+    o.fields_loc = top.loc("output");
     if (top.has("output")) {
       MapReader r = top.map("output", {"directory", "fields", "history"});
+      o.fields_loc = r.loc("fields");
       o.directory = r.string("directory", "out");
+      if (o.directory.empty()) r.fail("directory", "expected a folder name, got an empty string");
       if (r.has("fields")) {
         MapReader f = r.map("fields", {"every"});
         o.fields_every = f.integer("every", qs ? 10 : 100, 1);
+        o.fields_loc = f.loc("every");
       }
       if (r.has("history")) {
         MapReader h = r.map("history", {"every"});

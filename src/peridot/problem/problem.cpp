@@ -14,6 +14,7 @@
 #include "peridot/neighbor/families.hpp"
 #include "peridot/parallel/comm.hpp"
 #include "peridot/problem/distribute.hpp"
+#include "peridot/problem/limits.hpp"
 
 namespace peridot {
 
@@ -426,7 +427,10 @@ void build_contact(Problem& prob, const config::Config& cfg) {
     contact::Surface sf;
     sf.kind = sc.sphere ? contact::Surface::Kind::Sphere : contact::Surface::Kind::Plane;
     sf.name = sc.name;
-    for (const auto& e : sc.position) sf.position.emplace_back(e);
+    for (int d = 0; d < 3; ++d) {
+      sf.position.emplace_back(sc.position[d], sc.position_loc[d]);
+      sf.position.back().checked(0, 0, 0, 0.0);  // where the run starts
+    }
     sf.normal = sc.normal;
     sf.radius = sc.radius;
     sf.stiffness = sc.stiffness;
@@ -456,7 +460,8 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   };
   m.dimension = disc.dimension;
 
-  // 1. Nodes, block by block.
+  // 1. Nodes, block by block (after the checks that refuse a lattice beyond the limits).
+  check_lattices(cfg);
   std::vector<geometry::NodeCloud> clouds;
   std::size_t total = 0;
   for (std::size_t b = 0; b < cfg.blocks.size(); ++b) {
@@ -481,6 +486,7 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
     total += cloud.position.size();
     clouds.push_back(std::move(cloud));
   }
+  check_nodes(cfg, clouds);
   if (total > std::numeric_limits<std::uint32_t>::max())
     throw InputError(cfg.blocks.front().loc, "more than 2^32 nodes");
   if (cfg.blocks.size() > std::numeric_limits<std::uint16_t>::max())
@@ -539,6 +545,7 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   }
   const std::size_t nloc = m.num_local();
   m.halo = &prob->halo;
+  for (auto& w : overlap_warnings(m, cfg)) prob->warnings.push_back(std::move(w));
   for (const auto& in : cfg.interfaces)
     if (in.kind == config::Interface::Kind::Unbonded)
       drop_bonds_between(m, block_index(cfg, in.a), block_index(cfg, in.b));
@@ -553,6 +560,7 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   // 4. Materials and bond pairs (mixing rule across blocks: mean micromodulus, weaker s0).
   for (std::size_t b = 0; b < cfg.blocks.size(); ++b)
     prob->materials.push_back(make_material(cfg.material(cfg.blocks[b].material), context(b)));
+  check_materials(cfg, prob->materials);
   const std::size_t nb = m.blocks.size();
   prob->pairs.num_blocks = nb;
   prob->pairs.c.resize(nb * nb);
@@ -619,7 +627,16 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   if (disc.surface_correction) apply_surface_correction(m, prob->materials, cfg, prob->halo);
   std::vector<CrackPlane> planes;
   for (const auto& p : cfg.precracks) planes.push_back({p.corner, p.edge1, p.edge2});
-  m.precracked_bonds = cut_bonds(m, planes);
+  {
+    std::vector<std::size_t> crossing;
+    m.precracked_bonds = cut_bonds(m, planes, &crossing);
+    const auto global = par::sum(std::vector<std::uint64_t>(crossing.begin(), crossing.end()));
+    for (std::size_t c = 0; c < global.size(); ++c)
+      if (global[c] == 0)
+        prob->warnings.push_back(format_warning(cfg.precracks[c].loc,
+                                                "this pre-crack cuts no bond: it does not cross "
+                                                "the body (check its corner and edges)"));
+  }
   compute_weighted_volumes(m, prob->materials, prob->pairs, prob->halo, context);
   // The materials' internal state (model/state.hpp): per-bond arrays over the bonds of each
   // block's nodes, per-node arrays over every local node.
@@ -645,11 +662,22 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
     data.name = ns.name;
     data.nodes = select_nodes(m, blocks, ns.region.get(), tol);
     data.global_size = par::sum(std::uint64_t{data.nodes.size()});
-    if (data.global_size == 0)
-      throw InputError(ns.loc, fmt::format("node set '{}' selects no node{}", ns.name,
+    if (data.global_size == 0) {
+      // A block reduced to one node by a spacing larger than its shape is the likely cause.
+      std::string single;
+      for (std::size_t b = 0; b < cfg.blocks.size() && single.empty(); ++b)
+        if ((blocks.empty() || std::find(blocks.begin(), blocks.end(), b) != blocks.end()) &&
+            cfg.blocks[b].shape && par::sum(std::uint64_t{m.blocks[b].size()}) == 1)
+          single = fmt::format(
+              "; block '{}' has a single node: its spacing {:.4g} m is larger "
+              "than its shape",
+              cfg.blocks[b].name, cfg.blocks[b].spacing);
+      throw InputError(ns.loc, fmt::format("node set '{}' selects no node{}{}", ns.name,
                                            ns.region ? " (its region holds no node of its "
                                                        "blocks)"
-                                                     : ""));
+                                                     : "",
+                                           single));
+    }
     prob->node_sets.push_back(std::move(data));
   }
 
@@ -674,9 +702,9 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   for (const auto& ic : cfg.initial_conditions) {
     std::vector<double>& field = ic.kind == config::InitialCondition::Kind::Velocity ? m.v : m.u;
     for (int d = 0; d < 3; ++d) {
-      const Expression e(ic.expr[d]);
+      const Expression e(ic.expr[d], ic.expr_loc[d]);
       for (std::uint32_t i : target_nodes(*prob, cfg, ic.target))
-        field[3 * i + d] = e(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], 0.0);
+        field[3 * i + d] = e.checked(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], 0.0, m.id[i]);
     }
   }
 
@@ -688,7 +716,7 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
       const auto nodes = target_nodes(*prob, cfg, bc.target);
       for (int d = 0; d < 3; ++d) {
         if (!bc.expr[d]) continue;
-        Expression e(*bc.expr[d]);
+        Expression e(*bc.expr[d], bc.expr_loc[d]);
         if (bc.kind == config::BoundaryCondition::Kind::Temperature) {
           L.temperature.push_back({nodes, std::move(e)});
           continue;
@@ -711,56 +739,16 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
                           static_cast<std::uint32_t>(owner[k])});
     L.finalize(m);
     if (!L.temperature.empty()) L.temperature_change(m, 0.0, m.temperature_change);
+    // Every condition's value at t = 0, where the run starts: one that is NaN or infinite there
+    // is an input error now rather than a NaN in the first frame.
+    for (std::size_t k = 0; k < L.dofs.size(); ++k) L.prescribed_value(m, k, 0.0);
+    std::vector<double> b;
+    L.body_force(m, 0.0, b);
   }
 
   build_contact(*prob, cfg);
 
-  // 9. Time step and step count.
-  // The Silling-Askari bound per block, which each block's model may lower (viscous bonds).
-  prob->stable_time_step = std::numeric_limits<double>::infinity();
-  for (std::size_t b = 0; b < m.blocks.size(); ++b) {
-    const double bound =
-        par::min(stable_time_step(m, prob->pairs, m.blocks[b].begin, m.blocks[b].end));
-    if (std::isfinite(bound))
-      prob->stable_time_step =
-          std::min(prob->stable_time_step, prob->materials[b]->stable_time_step(bound));
-  }
-  const auto& s = cfg.solver;
-  if (!std::isfinite(prob->stable_time_step))
-    throw InputError(s.loc,
-                     "no node has a bond: the horizon is smaller than the spacing, so "
-                     "no stable time step exists");
-  if (s.type == "quasi_static") {
-    // Load steps: time_step is the increment of the load parameter t.
-    prob->steps = *s.steps;
-    prob->time_step = *s.final_time / static_cast<double>(prob->steps);
-  } else if (s.time_step) {
-    prob->time_step = *s.time_step;
-    prob->steps =
-        s.steps ? *s.steps
-                : std::max(1L, static_cast<long>(std::ceil(*s.final_time / *s.time_step - 1e-9)));
-    if (*s.time_step > prob->stable_time_step)
-      prob->warnings.push_back(
-          fmt::format("time_step {:.4g} s exceeds the stable time step "
-                      "{:.4g} s: the run may blow up",
-                      *s.time_step, prob->stable_time_step));
-  } else if (s.steps) {
-    prob->steps = *s.steps;
-    prob->time_step = *s.final_time / static_cast<double>(*s.steps);
-    if (prob->time_step > prob->stable_time_step)
-      prob->warnings.push_back(
-          fmt::format("final_time / steps = {:.4g} s exceeds the stable "
-                      "time step {:.4g} s: the run may blow up",
-                      prob->time_step, prob->stable_time_step));
-  } else {
-    prob->time_step = s.safety_factor * prob->stable_time_step;
-    prob->steps =
-        std::max(1L, static_cast<long>(std::ceil(*s.final_time / prob->time_step - 1e-9)));
-  }
-  std::size_t lonely = 0;
-  for (std::size_t i = 0; i < total; ++i)
-    lonely += m.families.offset[i + 1] == m.families.offset[i] ? 1 : 0;
-  lonely = par::sum(std::uint64_t{lonely});
+  // 9. Time step and step count (problem/limits.hpp: every derived quantity in range).
   {
     const auto g =
         par::sum(std::vector<std::uint64_t>{m.num_nodes, m.num_bonds(), m.precracked_bonds});
@@ -768,9 +756,14 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
     prob->global_bonds = g[1];
     prob->global_precracked_bonds = g[2];
   }
+  time_step_and_steps(*prob, cfg);
+  std::size_t lonely = 0;
+  for (std::size_t i = 0; i < total; ++i)
+    lonely += m.families.offset[i + 1] == m.families.offset[i] ? 1 : 0;
+  lonely = par::sum(std::uint64_t{lonely});
   if (lonely)
     prob->warnings.push_back(
-        fmt::format("{} node(s) have no bond and will not move unless "
+        fmt::format("warning: {} node(s) have no bond and will not move unless "
                     "prescribed",
                     lonely));
   return prob;

@@ -4,15 +4,19 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "peridot/core/timer.hpp"
 #include "peridot/output/history.hpp"
+#include "peridot/output/record.hpp"
 #include "peridot/output/vtu.hpp"
 #include "peridot/parallel/comm.hpp"
 #include "peridot/problem/distribute.hpp"
+#include "peridot/problem/limits.hpp"
 #include "peridot/run/frame.hpp"
 #include "peridot/run/node_set_history.hpp"
 #include "peridot/run/quasi_static_run.hpp"
@@ -27,28 +31,33 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Messages go to stderr and to the log file (rank 0's only in a distributed run).
+// Messages go to stderr and to the log file (rank 0's only in a distributed run). The log is
+// written as the run goes: every line is flushed, and a write that fails is an error like any
+// output's (a run whose log.txt could not be written does not end "complete").
 class Reporter {
  public:
   explicit Reporter(bool quiet, std::FILE* stream = stderr)
       : quiet_(quiet || !par::is_root()), stream_(stream), tty_(isatty(fileno(stream)) != 0) {}
   void open_log(const fs::path& p) {
     if (!par::is_root()) return;
+    output::record(p);
+    log_path_ = p;
     log_.open(p, std::ios::trunc);
-    log_ << pending_;
+    if (!log_) throw std::runtime_error(fmt::format("cannot write '{}'", p.string()));
+    log_text(pending_);
     pending_.clear();
   }
   void line(const std::string& s) {
     end_progress();
     if (!quiet_) std::fprintf(stream_, "%s\n", s.c_str());
     if (log_.is_open())
-      log_ << s << '\n';
+      log_text(s + '\n');
     else
       pending_ += s + '\n';
   }
   // Progress: refreshed in place on a terminal; otherwise only lines marked `milestone`.
   void progress(const std::string& s, bool milestone) {
-    if (milestone && log_.is_open()) log_ << s << '\n';
+    if (milestone && log_.is_open()) log_text(s + '\n');
     if (quiet_) return;
     if (tty_) {
       std::fprintf(stream_, "\r%s\033[K", s.c_str());
@@ -62,13 +71,28 @@ class Reporter {
     if (open_progress_ && !quiet_) std::fprintf(stream_, "\n");
     open_progress_ = false;
   }
-  std::ofstream& log() { return log_; }
+  // Text for the log only (rank 0; nothing before the log is open).
+  void log_text(const std::string& s) {
+    if (!log_.is_open()) return;
+    log_ << s;
+    log_.flush();
+    if (!log_)
+      throw std::runtime_error(
+          fmt::format("writing '{}' failed: {}", log_path_.string(), std::strerror(errno)));
+  }
+  // The error that ends the run, for the log too (the stream may be what failed: no throw).
+  void log_failure(const std::string& s) {
+    if (!log_.is_open() || !log_) return;
+    log_ << s << '\n';
+    log_.flush();
+  }
 
  private:
   bool quiet_;
   std::FILE* stream_;
   bool tty_, open_progress_ = false;
   std::ofstream log_;
+  fs::path log_path_;
   std::string pending_;
 };
 
@@ -83,12 +107,70 @@ std::string human_bytes(double b) {
 }
 
 std::string human_seconds(double s) {
+  if (!(s < 1e3 * 365.25 * 86400)) return fmt::format("{:.3g} years", s / (365.25 * 86400));
+  if (s >= 100 * 86400) return fmt::format("{:.0f} days", s / 86400);
   if (s < 60) return fmt::format("{:.1f} s", s);
   if (s < 3600) return fmt::format("{}m{:02}s", static_cast<int>(s / 60), static_cast<int>(s) % 60);
   return fmt::format("{}h{:02}m", static_cast<int>(s / 3600), static_cast<int>(s / 60) % 60);
 }
 
-void describe_model(Reporter& rep, const config::Config& cfg, const Problem& p) {
+// What a run will cost: the stepping's wall time at an assumed rate, and the size of its
+// output (frames, history); a warning when the output would not fit on the output folder's
+// disk.
+constexpr double kAssumedRate = 1e8;  // bond updates per second per thread (docs/performance.md)
+
+double frame_bytes(const Problem& p) {
+  double per_node = 148;  // the arrays every frame has, points and vertex cells
+  if (!p.model.dilatation.empty()) per_node += 16;
+  if (!p.model.temperature_change.empty()) per_node += 8;
+  return 2048 + per_node * static_cast<double>(p.global_nodes);
+}
+
+// The free space of the disk that holds dir (or its nearest existing parent); -1 if unknown.
+double free_space(fs::path dir) {
+  std::error_code ec;
+  dir = fs::absolute(dir, ec);
+  while (!dir.empty() && !fs::exists(dir, ec)) {
+    if (dir == dir.parent_path()) break;
+    dir = dir.parent_path();
+  }
+  const fs::space_info s = fs::space(dir, ec);
+  return ec ? -1.0 : static_cast<double>(s.available);
+}
+
+void describe_cost(Reporter& rep, const config::Config& cfg, const Problem& p,
+                   const fs::path& out_dir) {
+  const double steps = static_cast<double>(p.steps);
+  auto writes = [&](long every) {
+    return std::floor(steps / static_cast<double>(every)) + 1 + (p.steps % every ? 1 : 0);
+  };
+  const double frames = writes(cfg.output.fields_every), rows = writes(cfg.output.history_every);
+  const double columns = 12 + 9 * static_cast<double>(p.node_sets.size() + p.model.blocks.size());
+  const double bytes = frames * frame_bytes(p) + rows * 24 * columns;
+  const int threads = omp_get_max_threads() * par::size();
+  const double seconds =
+      static_cast<double>(p.global_bonds) * steps / (kAssumedRate * static_cast<double>(threads));
+  const std::string wall =
+      cfg.solver.type == "quasi_static"
+          ? std::string("unknown (equilibrium solves)")
+          : fmt::format("about {} at {:.0e} bond updates/s per thread on {} thread{}",
+                        human_seconds(seconds), kAssumedRate, threads, threads == 1 ? "" : "s");
+  rep.line(
+      fmt::format("  estimate: wall time {}; output about {} ({:.4g} frames of {}, {:.4g} "
+                  "history rows)",
+                  wall, format_bytes(bytes), frames, format_bytes(frame_bytes(p)), rows));
+  const double room = free_space(out_dir);
+  if (room >= 0 && bytes > room)
+    rep.line(format_warning(
+        cfg.output.fields_loc,
+        fmt::format("the run would write about {} ({:.4g} frames every {} steps over {:.4g} "
+                    "steps), more than the {} free on the disk of '{}'",
+                    format_bytes(bytes), frames, cfg.output.fields_every, steps, format_bytes(room),
+                    out_dir.string())));
+}
+
+void describe_model(Reporter& rep, const config::Config& cfg, const Problem& p,
+                    const fs::path& out_dir) {
   const Model& m = p.model;
   rep.line(fmt::format("deck: {}", cfg.file));
   // Sizes over every rank (collectives: every rank describes).
@@ -126,7 +208,12 @@ void describe_model(Reporter& rep, const config::Config& cfg, const Problem& p) 
         "  stable time step {:.6g} s, time step {:.6g} s, steps {}, final time "
         "{:.6g} s",
         p.stable_time_step, p.time_step, p.steps, p.time_step * static_cast<double>(p.steps)));
-  for (const auto& w : p.warnings) rep.line("warning: " + w);
+  if (std::isfinite(p.contact_time_step))
+    rep.line(fmt::format("  stable time step of the bonds {:.6g} s, of the contact {:.6g} s{}",
+                         p.bond_time_step, p.contact_time_step,
+                         p.contact_time_step < p.bond_time_step ? " (the contact sets it)" : ""));
+  describe_cost(rep, cfg, p, out_dir);
+  for (const auto& w : p.warnings) rep.line(w);
 }
 
 // History columns of contact and bodies: contact_energy (with contact or surfaces), per surface
@@ -167,15 +254,6 @@ void append_motion_values(std::vector<double>& row, const Problem& p) {
     }
 }
 
-// Our own files from an earlier run in dir.
-void clean_output(const fs::path& dir) {
-  for (const auto& e : fs::directory_iterator(dir / "fields")) {
-    const auto ext = e.path().extension();
-    if (ext == ".vtu" || ext == ".pvtu" || ext == ".tmp") fs::remove(e.path());
-  }
-  for (const char* f : {"fields.pvd", "history.csv", "run.json", "log.txt"}) fs::remove(dir / f);
-}
-
 }  // namespace
 
 int check_deck(const std::string& deck_path, const RunOptions& opts) {
@@ -183,7 +261,7 @@ int check_deck(const std::string& deck_path, const RunOptions& opts) {
   const config::Config cfg = config::load_deck(deck_path);
   const auto prob = build_problem(cfg);
   Reporter rep(false, stdout);  // the report is the command's output
-  describe_model(rep, cfg, *prob);
+  describe_model(rep, cfg, *prob, cfg.output.directory);
   if (!opts.partitions.empty()) {
     if (par::distributed())
       throw std::runtime_error(
@@ -207,6 +285,13 @@ int check_deck(const std::string& deck_path, const RunOptions& opts) {
   return 0;
 }
 
+namespace {
+// The run itself, once the output folder is ready: the explicit or quasi-static steps, frames,
+// history, run.json. Returns the exit status.
+int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, Reporter& rep,
+              const Stopwatch& wall, int threads);
+}  // namespace
+
 int run_deck(const std::string& deck_path, const RunOptions& opts) {
   Stopwatch wall;
   if (opts.threads > 0) omp_set_num_threads(opts.threads);
@@ -214,41 +299,86 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
   Reporter rep(opts.quiet);
   const config::Config cfg = config::load_deck(deck_path);
   auto prob = build_problem(cfg);
-  Model& m = prob->model;
   if (par::distributed())
     rep.line(fmt::format("peridot {} ({} ranks, {} thread{} each)", kVersion, par::size(), threads,
                          threads == 1 ? "" : "s"));
   else
     rep.line(fmt::format("peridot {} ({} thread{})", kVersion, threads, threads == 1 ? "" : "s"));
-  describe_model(rep, cfg, *prob);
-
   // Output folder: our own files from an earlier run are removed first.
   const fs::path dir =
       opts.output_dir ? fs::path(*opts.output_dir) : fs::path(cfg.output.directory);
-  // Rank 0 prepares the folder; the others wait for it (and learn whether it failed).
-  std::string folder_error;
+  describe_model(rep, cfg, *prob, dir);
+
+  // Rank 0 prepares the folder: takes its lock, removes what an earlier run recorded as its own
+  // (output/record.hpp), and records what this run writes. The others wait for it (and learn
+  // whether it failed).
+  std::string folder_error, folder_note;
+  std::unique_ptr<output::FolderLock> lock;
+  struct StopRecording {
+    ~StopRecording() { output::stop_recording(); }
+  } stop_recording;
   if (par::is_root()) {
-    std::error_code ec;
-    fs::create_directories(dir / "fields", ec);
-    if (ec || !fs::is_directory(dir))
-      folder_error =
-          fmt::format("cannot create output folder '{}': {}", dir.string(), ec.message());
+    try {
+      std::error_code ec;
+      fs::create_directories(dir, ec);
+      if (ec || !fs::is_directory(dir))
+        throw std::runtime_error(
+            fmt::format("cannot create output folder '{}': {}", dir.string(),
+                        ec ? ec.message() : std::string("a file of that name exists")));
+      lock = std::make_unique<output::FolderLock>(dir);
+      if (lock->stale_pid())
+        folder_note = fmt::format(
+            "note: the lock of process {}, which no longer runs, was taken "
+            "over",
+            lock->stale_pid());
+      if (output::remove_recorded(dir) < 0 && fs::exists(dir / "fields.pvd"))
+        folder_note += fmt::format(
+            "{}note: '{}' holds outputs of a run that left no record of "
+            "its files ({}): they are left alone, and those this run "
+            "writes replace the files of the same name",
+            folder_note.empty() ? "" : "\n", dir.string(), output::kRecordFile);
+      fs::create_directories(dir / "fields", ec);
+      if (ec)
+        throw std::runtime_error(fmt::format("cannot create output folder '{}': {}",
+                                             (dir / "fields").string(), ec.message()));
+      output::start_recording(dir, false);
+    } catch (const std::exception& e) {
+      folder_error = e.what();
+    }
   }
   par::broadcast(folder_error);
   if (!folder_error.empty()) throw std::runtime_error(folder_error);
-  if (par::is_root()) clean_output(dir);
   par::barrier();
   rep.open_log(dir / "log.txt");
-  rep.line(fmt::format("output: {}", dir.string()));
+  try {
+    if (!folder_note.empty()) rep.line(folder_note);
+    rep.line(fmt::format("output: {}", dir.string()));
+    const int status = run_steps(cfg, *prob, dir, rep, wall, threads);
+    rep.log_text("\n# resolved deck (every default filled in)\n" + cfg.resolved_yaml + "\n");
+    return status;
+  } catch (const InputError& e) {
+    rep.log_failure(e.what());
+    throw;
+  } catch (const std::exception& e) {
+    rep.log_failure(std::string("peridot: error: ") + e.what());
+    throw;
+  }
+}
+
+namespace {
+
+int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, Reporter& rep,
+              const Stopwatch& wall, int threads) {
+  Problem* prob = &problem;
+  Model& m = prob->model;
   if (cfg.solver.type == "quasi_static") {
     const int status =
         run_quasi_static(cfg, *prob, dir,
                          {[&](const std::string& s) { rep.line(s); },
                           [&](const std::string& s, bool milestone) { rep.progress(s, milestone); },
-                          [&](const std::string& s) { rep.log() << s << std::endl; }},
+                          [&](const std::string& s) { rep.log_text(s + "\n"); }},
                          wall.seconds());
     rep.end_progress();
-    rep.log() << "\n# resolved deck (every default filled in)\n" << cfg.resolved_yaml << "\n";
     return status;
   }
 
@@ -301,7 +431,11 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
     history.row(row);
   };
 
-  solver.initialize(true);
+  try {
+    solver.initialize(true);
+  } catch (const NonFiniteValue& e) {
+    throw e.at_step(0);
+  }
   write_frame(0);
   write_history(0);
 
@@ -312,7 +446,11 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
   bool interrupted = false;
   for (long s = 1; s <= steps; ++s) {
     const bool need = due(s);
-    solver.step(need);
+    try {
+      solver.step(need);
+    } catch (const NonFiniteValue& e) {
+      throw e.at_step(s);
+    }
     done = s;
     if (s % fields_every == 0 || s == steps) write_frame(s);
     if (s % history_every == 0 || s == steps) write_history(s);
@@ -394,9 +532,9 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
     j["contact_candidate_pairs"] = st.candidate_pairs;
   }
   if (par::is_root()) output::write_atomically(dir / "run.json", j.dump(2) + "\n");
-
-  rep.log() << "\n# resolved deck (every default filled in)\n" << cfg.resolved_yaml << "\n";
   return interrupted ? 130 : 0;
 }
+
+}  // namespace
 
 }  // namespace peridot
