@@ -15,6 +15,8 @@ add_library(peridot_core
   peridot/material/lps.cpp
   peridot/material/elastic_plastic.cpp
   peridot/material/viscoelastic.cpp
+  peridot/material/correspondence.cpp
+  peridot/material/classical.cpp
   peridot/material/elastic.cpp
   peridot/material/influence.cpp
   peridot/material/registry.cpp
@@ -48,9 +50,10 @@ add_library(peridot_core
 # pmb_general.cpp (its madds are where GCC contracted the earlier scalar kernel).
 # The state-based models beyond LPS (material/ordinary_state.hpp) advance both ends' copies of a
 # bond's history by the same expressions, which must give the same bits wherever they are written.
+# The correspondence model's stretch test shares their bond geometry.
 set_source_files_properties(peridot/material/pmb.cpp peridot/material/lps.cpp
   peridot/material/pmb_general.cpp peridot/material/elastic_plastic.cpp
-  peridot/material/viscoelastic.cpp PROPERTIES
+  peridot/material/viscoelastic.cpp peridot/material/correspondence.cpp PROPERTIES
   COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
 target_include_directories(peridot_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}

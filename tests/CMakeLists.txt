@@ -15,6 +15,7 @@ add_executable(peridot_tests
   physics/test_energy.cpp
   physics/test_lps.cpp
   physics/test_elastic_plastic.cpp
+  physics/test_correspondence.cpp
   physics/test_pmb_options.cpp
   physics/test_thermal.cpp
   physics/test_fracture.cpp

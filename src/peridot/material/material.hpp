@@ -115,7 +115,7 @@ class Material {
   virtual double state_b() const { return 0; }
   // Uses the continuum weighted volume instead of the lattice sum (state-based models).
   virtual bool analytic_weighted_volume() const { return false; }
-  // Ordinary state-based models other than LPS (elastic_plastic, viscoelastic, correspondence):
+  // Ordinary state-based models other than LPS (elastic_plastic, viscoelastic):
   // they take the weighted volume m (Model::weighted_volume) over the bonds within their own
   // block, and the Problem computes it at setup. Their bonds to other blocks act as PMB bonds of
   // the pair's micromodulus (BondPairs).
@@ -134,6 +134,12 @@ class Material {
   // move; commit swaps their buffers, so read them through the StateArray each evaluation).
   virtual std::vector<StateField> state_fields() const { return {}; }
   virtual void bind(MaterialState& /*state*/, std::size_t /*block*/) {}
+  // Called once after bind, when the geometry is complete (families, bond weights, pre-cracks,
+  // ghosts and Model::halo): a model checks what only the geometry shows and precomputes what
+  // it needs (a stable time step). It must behave as a collective (every rank calls it): an
+  // input error is thrown on every rank as std::invalid_argument, which the Problem reports at
+  // the block's deck location.
+  virtual void setup(const Model& /*m*/, const BondPairs& /*pairs*/, std::size_t /*block*/) {}
   // solver/tangent.cpp assembles this model's tangent stiffness (quasi-static Newton).
   virtual bool has_tangent() const { return false; }
   // The stable time step of this model's nodes, given the elastic Silling-Askari bound of its

@@ -4,6 +4,7 @@
 // and overrides what it needs of the Material interface (material/material.hpp).
 #include <fmt/format.h>
 
+#include "peridot/material/correspondence.hpp"
 #include "peridot/material/elastic_plastic.hpp"
 #include "peridot/material/lps.hpp"
 #include "peridot/material/material.hpp"
@@ -31,6 +32,7 @@ constexpr Entry kRegistry[] = {
     entry<LpsMaterial>("lps"),
     entry<ElasticPlasticMaterial>("elastic_plastic"),
     entry<ViscoelasticMaterial>("viscoelastic"),
+    entry<CorrespondenceMaterial>("correspondence"),
 };
 }  // namespace
 

@@ -632,7 +632,16 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
       }
     }
   }
-  for (std::size_t b = 0; b < m.blocks.size(); ++b) prob->materials[b]->bind(m.state, b);
+  for (std::size_t b = 0; b < m.blocks.size(); ++b) {
+    prob->materials[b]->bind(m.state, b);
+    // A rigid block's material computes no force.
+    if (cfg.blocks[b].rigid) continue;
+    try {
+      prob->materials[b]->setup(m, prob->pairs, b);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(cfg.blocks[b].loc, e.what());
+    }
+  }
 
   // 6. Node sets.
   for (const auto& ns : cfg.node_sets) {

@@ -1,0 +1,586 @@
+#include "peridot/material/correspondence.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "peridot/material/ordinary_state.hpp"
+#include "peridot/parallel/comm.hpp"
+
+namespace peridot {
+
+using classical::Mat3;
+
+std::vector<ParamSpec> CorrespondenceMaterial::parameters() {
+  using R = ParamSpec::Range;
+  std::vector<ParamSpec> p = density_and_moduli_params();
+  p.push_back(table_param(
+      "classical",
+      {choice_param("model", {"linear_elastic", "j2_plastic"}, "linear_elastic",
+                    "St. Venant–Kirchhoff, or finite-strain J2 plasticity (Simo)."),
+       number_param("yield_stress", "Pa", R::Positive,
+                    "`j2_plastic` (required): the initial uniaxial yield stress Y."),
+       number_param("hardening_modulus", "Pa", R::NonNegative,
+                    "`j2_plastic`: H, linear isotropic hardening Y + H ε_p (0 when absent).")},
+      "The classical constitutive model. Without it, `linear_elastic`."));
+  p.push_back(table_param(
+      "zero_energy_control",
+      {choice_param("form", {"silling", "peridigm", "none"}, "silling",
+                    "Silling's control force k z, Peridigm's hourglass force, or none."),
+       number_param("coefficient", "–", R::NonNegative,
+                    "`silling`: C (default 0.5); `peridigm`: C_HG in 1/m (required).")},
+      "The control of the zero-energy modes. Without it, `form: silling` with C = 0.5."));
+  p.push_back(failure_param({"stretch"}));
+  return p;
+}
+
+CorrespondenceMaterial::CorrespondenceMaterial(const MaterialParams& p, const MaterialContext& ctx)
+    : density_(p.density), dimension_(ctx.dimension) {
+  const IsotropicModuli mod = isotropic_moduli(p);
+  K_ = mod.K;
+  G_ = mod.G;
+  lambda_ = K_ - 2.0 * G_ / 3.0;
+  kappa_ = plane_bulk_modulus(K_, G_, ctx);
+  c_ = pmb_micromodulus(kappa_, Influence::Constant, ctx);
+  s0_ = critical_stretch_of(p.failure, c_, Influence::Constant, ctx);
+  plane_ = ctx.dimension == 3 ? classical::Plane::None
+           : ctx.plane_strain ? classical::Plane::Strain
+                              : classical::Plane::Stress;
+  p_modulus_ = plane_ == classical::Plane::Stress ? 4.0 * G_ * (lambda_ + G_) / (lambda_ + 2.0 * G_)
+                                                  : lambda_ + 2.0 * G_;
+  svk_ = {lambda_, G_};
+
+  if (p.values.has("classical")) {
+    const ParamValues& t = p.values.table("classical");
+    plastic_ = t.choice("model") == "j2_plastic";
+    if (plastic_) {
+      if (!t.has("yield_stress"))
+        t.fail("yield_stress",
+               "required key is missing: classical model j2_plastic needs yield_stress (the "
+               "uniaxial yield stress Y, Pa)");
+      j2_ = {K_, G_, t.number("yield_stress"),
+             t.optional_number("hardening_modulus").value_or(0.0)};
+    } else {
+      for (const char* key : {"yield_stress", "hardening_modulus"})
+        if (t.has(key))
+          t.fail(key,
+                 fmt::format("{} applies to classical model j2_plastic, not linear_elastic", key));
+    }
+  }
+
+  double C = 0.5;
+  if (p.values.has("zero_energy_control")) {
+    const ParamValues& t = p.values.table("zero_energy_control");
+    const std::string& form = t.choice("form");
+    control_ = form == "peridigm" ? Control::Peridigm
+               : form == "none"   ? Control::None
+                                  : Control::Silling;
+    if (control_ == Control::Peridigm && !t.has("coefficient"))
+      t.fail("coefficient",
+             "required key is missing: form peridigm needs coefficient (Peridigm's hourglass "
+             "coefficient C_HG, 1/m; its examples use 0.02)");
+    if (control_ == Control::None && t.has("coefficient"))
+      t.fail("coefficient", "form none takes no coefficient");
+    if (t.has("coefficient")) C = t.number("coefficient");
+  }
+  k_zem_ = control_ == Control::Silling    ? C * c_ / ctx.horizon
+           : control_ == Control::Peridigm ? C * c_
+                                           : 0.0;
+}
+
+std::vector<StateField> CorrespondenceMaterial::state_fields() const {
+  using K = StateField::Kind;
+  StateField failure = node_state("node_failure", K::History, "–",
+                                  "why the node's bonds were all broken: 0 not, 1 singular shape "
+                                  "tensor, 2 F not admissible, 3 damage above 0.85");
+  failure.output = true;
+  failure.exchange = 0;
+  StateField shape = node_state(
+      "shape_inverse", K::Scratch, "–",
+      "K^-1 (9), F (9) and 1 where K is invertible (pass 0, pass 1 where bonds broke)", 19);
+  StateField force = node_state("force_tensor", K::Scratch, "Pa/m^5",
+                                "B = P K^-1 - k F (silling), P K^-1 (otherwise), pass 1", 9);
+  force.exchange = 1;
+  StateField stress = node_state("stress", K::Scratch, "Pa",
+                                 "Cauchy stress of the classical model at F (xx, yy, zz, xy, yz, "
+                                 "xz), on energy steps",
+                                 6);
+  stress.output = true;
+  StateField vm = node_state("von_mises_stress", K::Scratch, "Pa",
+                             "von Mises equivalent of the Cauchy stress, on energy steps");
+  vm.output = true;
+  std::vector<StateField> out = {failure, shape, force, stress, vm};
+  if (control_ == Control::Peridigm) {
+    StateField F = node_state("deformation_gradient", K::Scratch, "–", "F (pass 1)", 9);
+    F.exchange = 1;
+    out.push_back(F);
+  }
+  if (plastic_) {
+    out.push_back(node_state("plastic_deformation", K::History, "–",
+                             "C_p^-1 - I (xx, yy, zz, xy, yz, xz): inverse plastic right "
+                             "Cauchy-Green tensor",
+                             6));
+    StateField eqps = node_state("plastic_strain", K::History, "–",
+                                 "equivalent plastic strain (plastic work over the current yield "
+                                 "stress)");
+    eqps.output = true;
+    out.push_back(eqps);
+    StateField work = node_state("plastic_work", K::History, "J/m^3",
+                                 "plastic work per unit volume (counted in dissipated_energy)");
+    work.dissipation = true;
+    out.push_back(work);
+    if (plane_ == classical::Plane::Stress)
+      out.push_back(node_state("thickness_stretch", K::History, "–",
+                               "plane stress: F_zz - 1 at the last committed step"));
+  }
+  return out;
+}
+
+void CorrespondenceMaterial::bind(MaterialState& state, std::size_t block) {
+  failure_ = state.find("node_failure", block);
+  shape_ = state.find("shape_inverse", block);
+  force_ = state.find("force_tensor", block);
+  stress_ = state.find("stress", block);
+  von_mises_ = state.find("von_mises_stress", block);
+  defgrad_ = state.find("deformation_gradient", block);
+  cp_ = state.find("plastic_deformation", block);
+  eqps_ = state.find("plastic_strain", block);
+  work_ = state.find("plastic_work", block);
+  stretch_z_ = state.find("thickness_stretch", block);
+}
+
+namespace {
+
+// Reference and deformed bond i -> j.
+inline void bond_vectors(const double* X, const double* U, std::size_t i, std::size_t j, double* xi,
+                         double* y) {
+  for (int d = 0; d < 3; ++d) {
+    xi[d] = X[3 * j + d] - X[3 * i + d];
+    y[d] = xi[d] + (U[3 * j + d] - U[3 * i + d]);
+  }
+}
+
+// Sums of a node's bonds: K (xx, yy, zz, xy, yz, xz) and N = sum q y (x) xi (row-major).
+struct Sums {
+  double K[6] = {0, 0, 0, 0, 0, 0};
+  double N[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+  void add(double q, const double* xi, const double* y) {
+    const double a = q * xi[0], b = q * xi[1], c = q * xi[2];
+    K[0] += a * xi[0];
+    K[1] += b * xi[1];
+    K[2] += c * xi[2];
+    K[3] += a * xi[1];
+    K[4] += b * xi[2];
+    K[5] += a * xi[2];
+    for (int r = 0; r < 3; ++r) {
+      N[3 * r] += y[r] * a;
+      N[3 * r + 1] += y[r] * b;
+      N[3 * r + 2] += y[r] * c;
+    }
+  }
+};
+
+// K^-1 of the sums (dimension d; in 2D the in-plane block, K^-1_zz = 0) and F = N K^-1 (2D:
+// F_zz = 1); false, K^-1 = 0 and F = I when K is singular.
+bool shape_of(const Sums& s, int d, Mat3& Kinv, Mat3& F) {
+  const double* k = s.K;
+  Mat3 K = {{k[0], k[3], k[5], k[3], k[1], k[4], k[5], k[4], k[2]}};
+  bool ok;
+  if (d == 3) {
+    const double det = classical::det(K), t = (k[0] + k[1] + k[2]) / 3.0;
+    ok = t > 0 && det > CorrespondenceMaterial::kSingular * t * t * t;
+    if (ok) Kinv = classical::inverse(K, det);
+  } else {
+    const double det = k[0] * k[1] - k[3] * k[3], t = 0.5 * (k[0] + k[1]);
+    ok = t > 0 && det > CorrespondenceMaterial::kSingular * t * t;
+    if (ok) Kinv = {{k[1] / det, -k[3] / det, 0, -k[3] / det, k[0] / det, 0, 0, 0, 0}};
+  }
+  if (!ok) {
+    Kinv = {{0, 0, 0, 0, 0, 0, 0, 0, 0}};
+    F = classical::identity();
+    return false;
+  }
+  const Mat3 N = {{s.N[0], s.N[1], s.N[2], s.N[3], s.N[4], s.N[5], s.N[6], s.N[7], s.N[8]}};
+  F = classical::mul(N, Kinv);
+  if (d == 2) F(2, 2) = 1.0;
+  return true;
+}
+
+// Smallest eigenvalue of the symmetric K (xx, yy, zz, xy, yz, xz); 2D: of the in-plane block.
+double smallest_eigenvalue(const double* k, int d) {
+  if (d == 2) {
+    const double m = 0.5 * (k[0] + k[1]), h = 0.5 * (k[0] - k[1]);
+    return m - std::sqrt(h * h + k[3] * k[3]);
+  }
+  const double q = (k[0] + k[1] + k[2]) / 3.0;
+  const double p1 = k[3] * k[3] + k[4] * k[4] + k[5] * k[5];
+  const double p2 =
+      (k[0] - q) * (k[0] - q) + (k[1] - q) * (k[1] - q) + (k[2] - q) * (k[2] - q) + 2.0 * p1;
+  if (p2 <= 0) return q;
+  const double p = std::sqrt(p2 / 6.0);
+  const Mat3 B = {{(k[0] - q) / p, k[3] / p, k[5] / p, k[3] / p, (k[1] - q) / p, k[4] / p, k[5] / p,
+                   k[4] / p, (k[2] - q) / p}};
+  const double r = std::clamp(0.5 * classical::det(B), -1.0, 1.0);
+  const double phi = std::acos(r) / 3.0;
+  return q + 2.0 * p * std::cos(phi + 2.0 * std::numbers::pi / 3.0);
+}
+
+inline void matvec_add(const double* A, const double* v, double s, double* out) {
+  for (int r = 0; r < 3; ++r)
+    out[r] += s * (A[3 * r] * v[0] + A[3 * r + 1] * v[1] + A[3 * r + 2] * v[2]);
+}
+
+}  // namespace
+
+void CorrespondenceMaterial::setup(const Model& m, const BondPairs& pairs, std::size_t block) {
+  const BlockInfo& blk = m.blocks[block];
+  const auto& off = m.families.offset;
+  const auto& nb = m.families.neighbor;
+  const double* X = m.x.data();
+  const double zeros[3] = {0, 0, 0};
+  // The shape tensor over every bond of the node within its block (pre-cracks aside: a node
+  // that a pre-crack leaves singular fails at the first evaluation, as at run time).
+  std::uint64_t singular = 0;
+  double first = std::numeric_limits<double>::infinity(), dt = first;
+#pragma omp parallel for schedule(static) reduction(+ : singular) reduction(min : first, dt)
+  for (std::size_t i = blk.begin; i < blk.end; ++i) {
+    Sums s;
+    double Q = 0, springs = 0;
+    for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
+      const std::size_t j = nb[k];
+      const double w = m.bond_scale.empty() ? 1.0 : m.bond_scale[k];
+      double xi[3], y[3];
+      bond_vectors(X, zeros, i, j, xi, y);
+      if (m.block[j] != block) {
+        const double r = std::sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
+        springs += pairs.c_of(block, m.block[j]) * w * m.volume[j] / r;
+        continue;
+      }
+      const double q = w * m.volume[j];
+      s.add(q, xi, xi);
+      Q += q;
+    }
+    Mat3 Kinv, F;
+    if (!shape_of(s, m.dimension, Kinv, F)) {
+      ++singular;
+      first = std::min(first, static_cast<double>(m.id[i]));
+      continue;
+    }
+    // rho omega^2 <= p_modulus Q / lambda_min(K): the plane-wave bound of the correspondence
+    // operator (|s(k)|^2 <= Q / lambda_min(K)); + 4 k Q: the control, whose energy is at most
+    // that of springs k between the nodes; + 2 sum c w V/|xi|: the springs to other blocks, as
+    // the Silling-Askari bound counts them.
+    const double w2 = (p_modulus_ * Q / smallest_eigenvalue(s.K, m.dimension) + 4.0 * k_zem_ * Q +
+                       2.0 * springs) /
+                      m.density[i];
+    dt = std::min(dt, 2.0 / std::sqrt(w2));
+  }
+  singular = par::sum(singular);
+  if (singular > 0) {
+    first = par::min(first);
+    double at[3];
+    for (int d = 0; d < 3; ++d) {
+      double v = std::numeric_limits<double>::infinity();
+      for (std::size_t i = blk.begin; i < blk.end; ++i)
+        if (static_cast<double>(m.id[i]) == first) v = X[3 * i + d];
+      at[d] = par::min(v);
+    }
+    throw std::invalid_argument(fmt::format(
+        "the block is too thin for model correspondence: the shape tensor K = sum w xi (x) xi V "
+        "of {} of its nodes is singular (the first at ({:g}, {:g}, {:g})); every node needs "
+        "bonds in {} independent directions within its block",
+        singular, at[0], at[1], at[2], m.dimension == 3 ? "three" : "two"));
+  }
+  dt_ = par::min(dt);
+}
+
+double CorrespondenceMaterial::stable_time_step(double elastic_bound) const {
+  // The bound of setup (which counts the bonds to other blocks); the Silling-Askari bound of the
+  // PMB micromodulus says nothing of this model. A rigid block has no setup.
+  return dt_ > 0 ? dt_ : elastic_bound;
+}
+
+// What one evaluation of a block reads and writes.
+struct CorrespondenceMaterial::Eval {
+  ordinary::Block g;
+  bool hold;
+  const double* failure;  // this evaluation's (next)
+  double* shape;
+  double* force;
+  double* defgrad;
+  const double *cp_now, *eq_now, *wk_now, *sz_now;
+  double *cp_next, *eq_next, *wk_next, *sz_next;
+};
+
+bool CorrespondenceMaterial::respond(const Eval& e, std::size_t i, const Mat3& F,
+                                     classical::Response& r, bool commit) const {
+  if (!plastic_) return classical::svk(svk_, plane_, F, r);
+  classical::J2State now, next;
+  for (int c = 0; c < 6; ++c) now.cp_inv[c] = e.cp_now[6 * i + c];
+  now.alpha = e.eq_now[i];
+  now.work = e.wk_now[i];
+  now.stretch_z = e.sz_now ? e.sz_now[i] : 0.0;
+  const bool ok = classical::j2(j2_, plane_, F, now, next, r);
+  if (!commit) return ok;
+  const classical::J2State& keep = ok ? next : now;
+  for (int c = 0; c < 6; ++c) e.cp_next[6 * i + c] = keep.cp_inv[c];
+  e.eq_next[i] = keep.alpha;
+  e.wk_next[i] = keep.work;
+  if (e.sz_next) e.sz_next[i] = keep.stretch_z;
+  return ok;
+}
+
+double CorrespondenceMaterial::node_energy(const Eval& e, std::size_t i, bool with_marked) const {
+  const ordinary::Block& g = e.g;
+  Sums s;
+  double springs = 0;
+  auto in_set = [&](std::uint64_t k) { return g.intact[k] && (with_marked || g.intact[k] != 2); };
+  for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+    if (!in_set(k)) continue;
+    const std::size_t j = g.nb[k];
+    if (!g.same(j)) {
+      springs += ordinary::spring_energy(g, j, g.weight(k), g.at(i, j));
+      continue;
+    }
+    double xi[3], y[3];
+    bond_vectors(g.X, g.U, i, j, xi, y);
+    s.add(g.weight(k) * g.V[j], xi, y);
+  }
+  Mat3 Kinv, F;
+  classical::Response r;
+  double W = 0;
+  if (shape_of(s, dimension_, Kinv, F) && respond(e, i, F, r, false))
+    W = r.W;
+  else
+    F = classical::identity();  // as pass 1 takes it
+  double zem = 0;
+  if (control_ != Control::None)
+    for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+      if (!in_set(k) || !g.same(g.nb[k])) continue;
+      const std::size_t j = g.nb[k];
+      double xi[3], y[3];
+      bond_vectors(g.X, g.U, i, j, xi, y);
+      double z[3] = {y[0], y[1], y[2]};
+      matvec_add(F.a, xi, -1.0, z);
+      const double q = g.weight(k) * g.V[j];
+      if (control_ == Control::Silling) {
+        zem += q * (z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
+      } else {
+        const double zy = z[0] * y[0] + z[1] * y[1] + z[2] * y[2];
+        const double r0 = std::sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
+        const double ry = std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
+        zem += q * zy * zy / (r0 * ry);
+      }
+    }
+  return W + 0.5 * k_zem_ * zem + springs;
+}
+
+void CorrespondenceMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
+                                            bool energy, int pass) const {
+  Eval e;
+  e.g = ordinary::block_of(m, blk, pairs, s0_, 0.0, kappa_, 0.0);
+  const ordinary::Block& g = e.g;
+  e.hold = m.hold_bonds;
+  e.failure = failure_->next.data();
+  e.shape = shape_->now.data();
+  e.force = force_->now.data();
+  e.defgrad = defgrad_ ? defgrad_->now.data() : nullptr;
+  e.cp_now = cp_ ? cp_->read() : nullptr;
+  e.eq_now = eqps_ ? eqps_->read() : nullptr;
+  e.wk_now = work_ ? work_->read() : nullptr;
+  e.sz_now = stretch_z_ ? stretch_z_->read() : nullptr;
+  e.cp_next = cp_ ? cp_->write() : nullptr;
+  e.eq_next = eqps_ ? eqps_->write() : nullptr;
+  e.wk_next = work_ ? work_->write() : nullptr;
+  e.sz_next = stretch_z_ ? stretch_z_->write() : nullptr;
+  const int dim = dimension_;
+
+  if (pass == 0) {
+    // Bonds past their critical stretch are marked 2 (broken in pass 1, where their energy is
+    // counted); K^-1 and F over the rest; the node's failure.
+    const bool stretch_test = std::isfinite(g.s0) || pairs.mixed(g.own);
+    const double* fail_now = failure_->read();
+    double* fail_next = failure_->write();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = g.begin; i < g.end; ++i) {
+      Sums s;
+      double all = 0, kept = 0;
+      for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+        const std::size_t j = g.nb[k];
+        all += g.V[j];
+        if (!g.intact[k]) continue;
+        if (stretch_test && g.intact[k] != kBondNoFail) {
+          const ordinary::Bond b = g.at(i, j);
+          if (!(b.e <= g.s0_to(j) * b.r0)) {
+            g.intact[k] = 2;
+            continue;
+          }
+        }
+        kept += g.V[j];
+        if (!g.same(j)) continue;
+        double xi[3], y[3];
+        bond_vectors(g.X, g.U, i, j, xi, y);
+        s.add(g.weight(k) * g.V[j], xi, y);
+      }
+      Mat3 Kinv, F;
+      const bool ok = shape_of(s, dim, Kinv, F);
+      double reason = fail_now[i];
+      if (reason == 0 && !e.hold) {
+        const bool admissible = plastic_ ? classical::j2_admissible(plane_, F)
+                                         : classical::svk_admissible(svk_, plane_, F);
+        if (!ok)
+          reason = 1;
+        else if (!admissible)
+          reason = 2;
+        else if (all > 0 && 1.0 - kept / all > kMaxDamage)
+          reason = 3;
+      }
+      fail_next[i] = reason;
+      double* sh = e.shape + 19 * i;
+      for (int c = 0; c < 9; ++c) {
+        sh[c] = Kinv.a[c];
+        sh[9 + c] = F.a[c];
+      }
+      sh[18] = ok ? 1.0 : 0.0;
+    }
+    return;
+  }
+
+  if (pass == 1) {
+    double* stress = stress_->write();
+    double* vm = von_mises_->write();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = g.begin; i < g.end; ++i) {
+      const bool fails = e.failure[i] != 0;
+      bool any = false;
+      for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+        if (!g.intact[k]) continue;
+        if (g.intact[k] == 2) {
+          any = true;
+          continue;
+        }
+        const std::size_t j = g.nb[k];
+        if (g.intact[k] == kBondIntact && !e.hold && g.same(j) && (fails || e.failure[j] != 0)) {
+          g.intact[k] = 2;
+          any = true;
+        }
+      }
+      double* sh = e.shape + 19 * i;
+      if (any) {
+        g.D[i] += node_energy(e, i, true) - node_energy(e, i, false);
+        Sums s;
+        for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+          if (g.intact[k] == 2) g.intact[k] = kBondBroken;
+          const std::size_t j = g.nb[k];
+          if (!g.intact[k] || !g.same(j)) continue;
+          double xi[3], y[3];
+          bond_vectors(g.X, g.U, i, j, xi, y);
+          s.add(g.weight(k) * g.V[j], xi, y);
+        }
+        Mat3 Kinv, F;
+        const bool ok = shape_of(s, dim, Kinv, F);
+        for (int c = 0; c < 9; ++c) {
+          sh[c] = Kinv.a[c];
+          sh[9 + c] = F.a[c];
+        }
+        sh[18] = ok ? 1.0 : 0.0;
+      }
+      Mat3 Kinv, F;
+      for (int c = 0; c < 9; ++c) {
+        Kinv.a[c] = sh[c];
+        F.a[c] = sh[9 + c];
+      }
+      classical::Response r;
+      const bool ok = sh[18] != 0 && !fails && respond(e, i, F, r, true);
+      if (!ok) {
+        // No classical stress; the control (of bonds that stay: no-fail, or held) sees F = I.
+        F = classical::identity();
+        for (int c = 0; c < 9; ++c) sh[9 + c] = F.a[c];
+        if (plastic_) {
+          for (int c = 0; c < 6; ++c) e.cp_next[6 * i + c] = e.cp_now[6 * i + c];
+          e.eq_next[i] = e.eq_now[i];
+          e.wk_next[i] = e.wk_now[i];
+          if (e.sz_next) e.sz_next[i] = e.sz_now[i];
+        }
+      }
+      double* B = e.force + 9 * i;
+      if (ok) {
+        const Mat3 A = classical::mul(r.P, Kinv);
+        for (int c = 0; c < 9; ++c) B[c] = A.a[c];
+      } else {
+        for (int c = 0; c < 9; ++c) B[c] = 0;
+      }
+      if (control_ == Control::Silling)
+        for (int c = 0; c < 9; ++c) B[c] -= k_zem_ * F.a[c];
+      if (e.defgrad)
+        for (int c = 0; c < 9; ++c) e.defgrad[9 * i + c] = F.a[c];
+      if (energy) {
+        g.W[i] = ok ? r.W : 0.0;
+        for (int c = 0; c < 6; ++c) stress[6 * i + c] = ok ? r.sigma.v[c] : 0.0;
+        vm[i] = ok ? classical::von_mises(r.sigma) : 0.0;
+      }
+    }
+    return;
+  }
+
+  // Pass 2: forces.
+  const double* Bt = e.force;
+  const double two_k = control_ == Control::Silling ? 2.0 * k_zem_ : 0.0;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = g.begin; i < g.end; ++i) {
+    double f[3] = {0, 0, 0}, sxi[3] = {0, 0, 0}, sy[3] = {0, 0, 0};
+    double zem = 0, springs = 0;
+    const double* Fi = e.shape + 19 * i + 9;
+    for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+      if (!g.intact[k]) continue;
+      const std::size_t j = g.nb[k];
+      const double w = g.weight(k);
+      if (!g.same(j)) {
+        const ordinary::Bond b = g.at(i, j);
+        const double h = ordinary::spring_force(g, j, w, b) * g.V[j] / b.r;
+        f[0] += h * b.ex;
+        f[1] += h * b.ey;
+        f[2] += h * b.ez;
+        if (energy) springs += ordinary::spring_energy(g, j, w, b);
+        continue;
+      }
+      double xi[3], y[3];
+      bond_vectors(g.X, g.U, i, j, xi, y);
+      const double q = w * g.V[j];
+      matvec_add(Bt + 9 * j, xi, q, f);
+      for (int d = 0; d < 3; ++d) {
+        sxi[d] += q * xi[d];
+        sy[d] += q * y[d];
+      }
+      if (control_ == Control::Peridigm) {
+        // -T_ji + T^hg_ij = k [((z_i + z_j) . y)/(|xi| |y|)] y.
+        double z2[3] = {2.0 * y[0], 2.0 * y[1], 2.0 * y[2]};
+        matvec_add(Fi, xi, -1.0, z2);
+        matvec_add(e.defgrad + 9 * j, xi, -1.0, z2);
+        const double r0 = std::sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
+        const double ry = std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
+        const double h = q * k_zem_ * (z2[0] * y[0] + z2[1] * y[1] + z2[2] * y[2]) / (r0 * ry);
+        for (int d = 0; d < 3; ++d) f[d] += h * y[d];
+        if (energy) {
+          double z[3] = {y[0], y[1], y[2]};
+          matvec_add(Fi, xi, -1.0, z);
+          const double zy = z[0] * y[0] + z[1] * y[1] + z[2] * y[2];
+          zem += q * zy * zy / (r0 * ry);
+        }
+      } else if (energy && control_ == Control::Silling) {
+        double z[3] = {y[0], y[1], y[2]};
+        matvec_add(Fi, xi, -1.0, z);
+        zem += q * (z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
+      }
+    }
+    matvec_add(Bt + 9 * i, sxi, 1.0, f);
+    for (int d = 0; d < 3; ++d) g.F[3 * i + d] = f[d] + two_k * sy[d];
+    if (energy) g.W[i] += 0.5 * k_zem_ * zem + springs;
+  }
+}
+
+}  // namespace peridot

@@ -1,0 +1,94 @@
+#pragma once
+// Non-ordinary state-based correspondence solid (Silling et al. 2007 "Peridynamic states and
+// constitutive modeling"; Peridigm "Elastic Correspondence"), 3D and 2D, constant influence,
+// with a classical constitutive model (material/classical.hpp) and zero-energy control.
+//
+// At node i, over its intact bonds within the block (q = w V_j, w the bond weight of
+// Model::bond_scale, xi = x_j - x_i, y = xi + u_j - u_i):
+//   K_i = sum q xi (x) xi   (shape tensor),   F_i = (sum q y (x) xi) K_i^-1,
+//   P_i = P(F_i) from the classical model,   A_i = P_i K_i^-1,
+//   force state T_ij = A_i xi + T^zem_ij,   f_i = sum_j (T_ij - T_ji) q_ij
+// (T_ji is j's force state on the bond seen from j: -T_ji = A_j xi + ..., from j's exchanged
+// per-node values; i never writes to j). Zero-energy control, z_ij = y - F_i xi:
+//   silling:  T^zem_ij = k z_ij, k = C c / delta   (shared/REFERENCE.md: Silling 2017 as
+//             Peridynamics.jl codes it; c the PMB micromodulus 18K/(pi delta^4) in 3D, its 2D
+//             value in 2D). It derives from the energy k/2 sum q |z|^2 (F_i is the
+//             least-squares fit of the bonds, so z does not vary with F_i to first order), so the
+//             model stays hyperelastic. f_i = B_i sum q xi + sum_j q B_j xi + 2k sum q y with
+//             B = A - k F: one 3x3 tensor per node is exchanged.
+//   peridigm: T^hg_ij = C c [(z_ij . y)/(|xi| |y|)] y (Peridigm's hourglass force; C in 1/m).
+//   none:     no control.
+// Energy per unit volume: W = W_classical(F_i) + k/2 sum q |z|^2 (peridigm: k/2 sum q (z.y)^2 /
+// (|xi||y|), the work of the linearised force) + the PMB springs to other blocks.
+//
+// Failure: bonds break at the critical stretch (given, or from G0 by the PMB relation); bonds to
+// other blocks are PMB springs of the pair's micromodulus and critical stretch. A node whose
+// shape tensor is singular, whose F is not admissible (not finite, det F <= 0), or whose damage
+// (1 - intact V / all V over its family) exceeds 0.85 (Peridynamics.jl's rule) has every breakable
+// bond within its block broken, at both ends in the same evaluation; the energy that leaves goes
+// to `dissipated`, and the node is reported in the output `node_failure` (1, 2, 3: the reason).
+//
+// Passes: 0 breaks nothing yet: marks the bonds past their critical stretch, computes K^-1 and
+// F, decides the node's failure (exchanged); 1 breaks the marked bonds and those of failing
+// nodes (energy: W with and without them), runs the classical model, B (exchanged); 2 forces.
+// Setup: a node whose shape tensor over its bonds in the block is singular is an input error
+// (the block is too thin); the stable time step is computed from the shape tensors. No tangent.
+#include <vector>
+
+#include "peridot/material/classical.hpp"
+#include "peridot/material/material.hpp"
+
+namespace peridot {
+
+class CorrespondenceMaterial final : public Material {
+ public:
+  enum class Control { Silling, Peridigm, None };
+
+  CorrespondenceMaterial(const MaterialParams& p, const MaterialContext& ctx);
+  static std::vector<ParamSpec> parameters();
+  const char* model_name() const override { return "correspondence"; }
+  double density() const override { return density_; }
+  double bulk_modulus() const override { return K_; }
+  double micromodulus() const override { return c_; }
+  double critical_stretch() const override { return s0_; }
+  Influence influence_function() const override { return Influence::Constant; }
+  double thermal_expansion() const override { return 0.0; }
+  int passes() const override { return 3; }
+  std::vector<StateField> state_fields() const override;
+  void bind(MaterialState& state, std::size_t block) override;
+  void setup(const Model& m, const BondPairs& pairs, std::size_t block) override;
+  double stable_time_step(double elastic_bound) const override;
+  void compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs, bool energy,
+                      int pass) const override;
+
+  bool plastic() const { return plastic_; }
+  Control control() const { return control_; }
+  double control_stiffness() const { return k_zem_; }  // k (silling) or C c (peridigm)
+
+  // A damage above this breaks every bond of the node (Peridynamics.jl's maxdmg).
+  static constexpr double kMaxDamage = 0.85;
+  // A shape tensor is singular when det(K) / (tr(K)/d)^d falls below this (d the dimension).
+  static constexpr double kSingular = 1e-8;
+
+ private:
+  struct Eval;
+  double node_energy(const Eval& e, std::size_t i, bool with_marked) const;
+  bool respond(const Eval& e, std::size_t i, const classical::Mat3& F, classical::Response& r,
+               bool commit) const;
+
+  double density_, K_, G_, lambda_, kappa_, c_, s0_;
+  double p_modulus_;  // lambda + 2 mu (plane stress: 4 mu (lambda + mu)/(lambda + 2 mu))
+  double k_zem_ = 0;  // silling: C c / delta; peridigm: C c
+  double dt_ = 0;     // stable time step (setup)
+  int dimension_;
+  classical::Plane plane_;
+  Control control_ = Control::Silling;
+  bool plastic_ = false;
+  classical::SvkParams svk_{};
+  classical::J2Params j2_{};
+  StateArray *failure_ = nullptr, *shape_ = nullptr, *force_ = nullptr, *defgrad_ = nullptr,
+             *stress_ = nullptr, *von_mises_ = nullptr, *cp_ = nullptr, *eqps_ = nullptr,
+             *work_ = nullptr, *stretch_z_ = nullptr;
+};
+
+}  // namespace peridot
