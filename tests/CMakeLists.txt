@@ -56,7 +56,8 @@ if(PERIDOT_MPI)
     set_tests_properties(Mpi.InProcess.ranks${np} PROPERTIES ENVIRONMENT "${mpi_env}"
                          TIMEOUT 300 PROCESSORS 2)
   endforeach()
-  foreach(deck pmb_precrack lps_thermal quasi_static surfaces_rigid contact silling_askari)
+  foreach(deck pmb_precrack lps_thermal quasi_static surfaces_rigid contact silling_askari
+          correspondence)
     add_test(NAME Mpi.SameAnswers.${deck}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/compare_ranks.sh $<TARGET_FILE:peridot>
                      ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/${deck}.yaml

@@ -366,19 +366,20 @@ double ke_centroid(const Model& m, double x_from) {
 }  // namespace
 
 TEST(Correspondence, LongitudinalPulseTravelsAtThePWaveSpeed) {
-  // A bar 0.3 m x 3 x 3 mm with its lateral displacement held at 0 (uniaxial strain), a Gaussian
-  // pulse 15 mm wide (5 horizons) released at rest: its kinetic energy centroid moves at
+  // A bar 0.4 m x 3 x 3 mm with its lateral displacement held at 0 (uniaxial strain), a Gaussian
+  // pulse 20 mm wide (6.6 horizons) released at rest: its kinetic energy centroid moves at
   // sqrt((K + 4G/3)/rho), the continuum value (F is exact for affine fields at every node, so
-  // no lattice factor enters).
-  const double x0 = 0.1;
+  // no lattice factor enters). What remains is dispersion: -0.65% with Silling's control, -1.9%
+  // without it, -1.2% with Silling's control for a 15 mm pulse, -0.24% for 30 mm.
+  const double x0 = 0.4 / 3;
   auto prob = test::problem_from_yaml(
       "discretization: {spacing: 1.0e-3, horizon_factor: 3.015}\n"
-      "blocks: [{name: bar, material: m, shape: {box: {min: [0, 0, 0], max: [0.3, 0.003, "
+      "blocks: [{name: bar, material: m, shape: {box: {min: [0, 0, 0], max: [0.4, 0.003, "
       "0.003]}}}]\n"
       "materials: {m: " +
       material() +
       "}\n"
-      "initial_conditions: [{block: bar, displacement: [\"1e-6*exp(-((x-0.1)/0.015)^2)\", 0, "
+      "initial_conditions: [{block: bar, displacement: [\"1e-6*exp(-((x-0.4/3)/0.02)^2)\", 0, "
       "0]}]\n"
       "boundary_conditions: [{block: bar, displacement: {y: 0, z: 0}}]\n"
       "solver: {final_time: 1.0}\n");
@@ -389,9 +390,9 @@ TEST(Correspondence, LongitudinalPulseTravelsAtThePWaveSpeed) {
   auto run_until = [&](double t) {
     while (solver.time() + 0.5 * solver.dt() < t) solver.step(false);
   };
-  run_until(0.03 / expected);
+  run_until(0.04 / expected);
   const double c1 = ke_centroid(m, x0), t1 = solver.time();
-  run_until(0.15 / expected);
+  run_until(0.2 / expected);
   const double c2 = ke_centroid(m, x0), t2 = solver.time();
   const double speed = (c2 - c1) / (t2 - t1);
   std::printf("P wave: measured %.1f m/s, sqrt((K + 4G/3)/rho) = %.1f m/s: error %+.2f%%\n", speed,

@@ -325,6 +325,62 @@ TEST_F(DeckErrors, TwoModuliForPmb) {
                     {"bulk_modulus", "youngs_modulus", "not both"});
 }
 
+// The correspondence model's keys: a classical model that does not exist, j2_plastic without its
+// yield stress, and (once the geometry exists) a block too thin for a shape tensor.
+const char* kCorrespondence = R"(    model: correspondence
+    density: 8000
+    youngs_modulus: 191.0e9
+    poissons_ratio: 0.3
+    classical: {model: CLASSICAL}
+)";
+
+std::string correspondence_deck(const std::string& classical) {
+  std::string c = kCorrespondence;
+  c.replace(c.find("CLASSICAL"), 9, classical);
+  return replaced(kGood,
+                  "    model: pmb\n    density: 8000\n    youngs_modulus: 191.0e9\n    failure: "
+                  "{critical_stretch: 0.01}\n",
+                  c);
+}
+
+TEST_F(DeckErrors, CorrespondenceUnknownClassicalModel) {
+  const std::string text = correspondence_deck("j2_plastik");
+  expect_deck_error(
+      text, line_of(text, "classical:"), "materials.steel.classical.model",
+      {"expected 'linear_elastic' or 'j2_plastic'", "'j2_plastik'", "did you mean 'j2_plastic'"});
+}
+
+TEST_F(DeckErrors, CorrespondenceJ2WithoutYieldStress) {
+  const std::string text = correspondence_deck("j2_plastic, hardening_modulus: 1.0e9");
+  // A missing key is reported at the map that lacks it.
+  expect_deck_error(text, line_of(text, "classical:"), "materials.steel.classical.yield_stress",
+                    {"required key is missing", "j2_plastic needs yield_stress"});
+}
+
+TEST_F(DeckErrors, CorrespondenceYieldStressForLinearElastic) {
+  const std::string text = correspondence_deck("linear_elastic, yield_stress: 4.0e8");
+  expect_deck_error(text, line_of(text, "classical:"), "materials.steel.classical.yield_stress",
+                    {"applies to classical model j2_plastic"});
+}
+
+TEST_F(DeckErrors, CorrespondencePeridigmControlWithoutCoefficient) {
+  const std::string text =
+      replaced(correspondence_deck("linear_elastic"), "    classical: {model: linear_elastic}\n",
+               "    zero_energy_control: {form: peridigm}\n");
+  expect_deck_error(text, line_of(text, "zero_energy_control:"),
+                    "materials.steel.zero_energy_control.coefficient",
+                    {"required key is missing", "form peridigm needs coefficient"});
+}
+
+TEST_F(DeckErrors, CorrespondenceBlockTooThinForAShapeTensor) {
+  // One layer of nodes (z extent one spacing): every shape tensor is singular.
+  const std::string text = replaced(correspondence_deck("linear_elastic"),
+                                    "max: [0.01, 0.01, 0.002]", "max: [0.01, 0.01, 0.001]");
+  expect_deck_error(
+      text, line_of(text, "- name: plate"), "blocks.plate",
+      {"too thin for model correspondence", "100 of its nodes", "three independent directions"});
+}
+
 TEST_F(DeckErrors, SafetyFactorAboveOne) {
   const std::string text = replaced(kGood, "steps: 5", "steps: 5\n  safety_factor: 1.5");
   expect_deck_error(text, line_of(text, "safety_factor:"), "solver.safety_factor",

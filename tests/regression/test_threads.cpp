@@ -55,6 +55,26 @@ solver: {final_time: 4.0e-6}
 output: {fields: {every: 10}, history: {every: 5}}
 )yaml";
 
+// A correspondence plate (J2 plasticity, bond failure at a pre-crack tip, jitter) bonded to a
+// PMB tab: the three passes, the per-node history and the springs between blocks.
+const char* kCorrespondenceDeck =
+    R"yaml(discretization: {spacing: 1.0e-3, horizon_factor: 3.015, jitter: 0.1}
+blocks:
+  - {name: plate, material: metal, shape: {box: {min: [0, 0, 0], max: [0.02, 0.012, 0.004]}}}
+  - {name: tab, material: glass, shape: {box: {min: [0.02, 0, 0], max: [0.025, 0.012, 0.004]}}}
+materials:
+  metal: {model: correspondence, density: 7800, youngs_modulus: 200.0e9, poissons_ratio: 0.3,
+          classical: {model: j2_plastic, yield_stress: 3.0e8, hardening_modulus: 2.0e9},
+          failure: {critical_stretch: 0.01}}
+  glass: {model: pmb, density: 2440, youngs_modulus: 72.0e9, failure: {critical_stretch: 0.004}}
+precracks:
+  - {rectangle: {corner: [0, 0.006, -1], edge1: [0.008, 0, 0], edge2: [0, 0, 3]}}
+initial_conditions:
+  - {block: plate, velocity: [0, "6e3*(y-0.006)", 0]}
+solver: {final_time: 3.0e-6}
+output: {fields: {every: 10}, history: {every: 5}}
+)yaml";
+
 int run(const fs::path& deck, const fs::path& out, int threads) {
   const std::string cmd = std::string(PERIDOT_BINARY) + " run " + deck.string() + " -o " +
                           out.string() + " -q --threads " + std::to_string(threads);
@@ -144,5 +164,37 @@ TEST(Regression, LpsOneAndTwoThreadsWriteIdenticalOutputs) {
   for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
   ASSERT_GE(cells.size(), 7u);
   EXPECT_GT(std::stod(cells[6]), 0.0);
+  fs::remove_all(dir);
+}
+
+TEST(Regression, CorrespondenceOneAndTwoThreadsWriteIdenticalOutputs) {
+  const fs::path dir = fs::temp_directory_path() / "peridot_threads_correspondence_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path deck = dir / "deck.yaml";
+  std::ofstream(deck) << kCorrespondenceDeck;
+  ASSERT_EQ(run(deck, dir / "t1", 1), 0);
+  ASSERT_EQ(run(deck, dir / "t2", 2), 0);
+  std::size_t frames = 0;
+  for (const auto& e : fs::directory_iterator(dir / "t1" / "fields")) {
+    const std::string a = slurp(e.path());
+    EXPECT_TRUE(a == slurp(dir / "t2" / "fields" / e.path().filename()))
+        << e.path().filename() << " differs between 1 and 2 threads";
+    for (const char* field : {"stress", "von_mises_stress", "plastic_strain", "node_failure"})
+      EXPECT_NE(a.find(std::string("Name=\"") + field + "\""), std::string::npos) << field;
+    ++frames;
+  }
+  EXPECT_GE(frames, 3u);
+  const std::string h1 = slurp(dir / "t1" / "history.csv");
+  EXPECT_EQ(h1, slurp(dir / "t2" / "history.csv"));
+  // Bonds of the correspondence block broke (plate_broken_bonds, column 8), and plastic work was
+  // dissipated (dissipated_energy, column 5).
+  const std::string last = h1.substr(h1.rfind('\n', h1.size() - 2) + 1);
+  std::vector<std::string> cells;
+  std::stringstream ls(last);
+  for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+  ASSERT_GE(cells.size(), 8u);
+  EXPECT_GT(std::stod(cells[7]), 0.0);
+  EXPECT_GT(std::stod(cells[4]), 0.0);
   fs::remove_all(dir);
 }
