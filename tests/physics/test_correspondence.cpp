@@ -18,6 +18,7 @@
 #include "../support.hpp"
 #include "peridot/material/classical.hpp"
 #include "peridot/material/correspondence.hpp"
+#include "peridot/run/quasi_static_run.hpp"
 #include "peridot/solver/explicit.hpp"
 
 using namespace peridot;
@@ -62,12 +63,6 @@ void affine(Model& m, const std::array<double, 9>& H, const std::array<double, 3
     }
 }
 
-classical::Mat3 gradient(const std::array<double, 9>& H) {
-  classical::Mat3 F = classical::identity();
-  for (int k = 0; k < 9; ++k) F.a[k] += H[k];
-  return F;
-}
-
 // Resultant internal force on the nodes with x_d > at (minus: what the rest pulls with).
 double resultant(const Model& m, int d, double at) {
   double s = 0;
@@ -94,25 +89,26 @@ TEST(Correspondence, LinearFieldGivesExactDeformationGradientAndStress) {
       if (dim == 2) h = {H[0], H[1], 0, H[3], H[4], 0, 0, 0, 0};
       affine(m, h, {4e-3, 4e-3, 3e-3});
       prob->compute_forces(true, nullptr);
-      const classical::Mat3 F = gradient(h);
+      classical::Mat3 Hm;
+      for (int k = 0; k < 9; ++k) Hm.a[k] = h[k];
       classical::Response expect;
       const auto pl = dim == 3                         ? classical::Plane::None
                       : std::string(plane) == "strain" ? classical::Plane::Strain
                                                        : classical::Plane::Stress;
-      ASSERT_TRUE(classical::svk({kLambda, kG}, pl, F, expect));
+      ASSERT_TRUE(classical::svk({kLambda, kG}, pl, Hm, expect));
       const double* sh = m.state.find("shape_inverse", 0)->read();
       const double* sig = m.state.find("stress", 0)->read();
       double worst_f = 0, worst_s = 0;
       for (std::size_t i = 0; i < m.num_nodes; ++i) {
         for (int c = 0; c < (dim == 3 ? 9 : 8); ++c)
-          worst_f = std::max(worst_f, std::abs(sh[19 * i + 9 + c] - F.a[c]));
+          worst_f = std::max(worst_f, std::abs(sh[19 * i + 9 + c] - Hm.a[c]));
         for (int c = 0; c < 6; ++c)
           worst_s = std::max(worst_s, std::abs(sig[6 * i + c] - expect.sigma.v[c]));
       }
       const double scale = classical::von_mises(expect.sigma);
-      std::printf("%dD %s: max |F - (I + H)| = %.2e, max |sigma - sigma(F)| = %.2e of %.3e Pa\n",
+      std::printf("%dD %s: max |(F - I) - H| = %.2e, max |sigma - sigma(F)| = %.2e of %.3e Pa\n",
                   dim, dim == 2 ? plane : "", worst_f, worst_s, scale);
-      EXPECT_LT(worst_f, 1e-10);
+      EXPECT_LT(worst_f, 1e-10 * 2e-3);  // relative to |H|
       EXPECT_LT(worst_s, 1e-10 * scale);
     }
   }
@@ -185,6 +181,54 @@ TEST(Correspondence, YoungsModulusAndPoissonsRatioFromForceResultants) {
     EXPECT_NEAR(mod.E / kE, 1.0, 0.02) << dim << "D " << plane;
     EXPECT_NEAR(mod.nu / kNu, 1.0, 0.02) << dim << "D " << plane;
   }
+}
+
+TEST(Correspondence, UniaxialStressBarByRelaxation) {
+  // A bar 40 x 6 x 6 mm, fixed over x < 3 mm, pulled by a traction of 200 MPa spread as a body
+  // force over x > 37 mm, solved quasi-statically (dynamic relaxation, free lateral surfaces):
+  // E from the axial strain between x = 14.5 and 25.5 mm, nu from the lateral contraction of the
+  // section at x = 20.5 mm.
+  const double sigma = 2e8, layer = 3e-3, W = 6e-3;
+  const std::string deck = fmt::format(
+      "discretization: {{spacing: 1.0e-3, horizon_factor: 3.015}}\n"
+      "blocks: [{{name: bar, material: m, shape: {{box: {{min: [0, 0, 0], max: [0.04, {0}, "
+      "{0}]}}}}}}]\n"
+      "materials: {{m: {1}}}\n"
+      "node_sets:\n"
+      "  left: {{block: bar, box: {{min: [0, 0, 0], max: [0.003, {0}, {0}]}}}}\n"
+      "  right: {{block: bar, box: {{min: [0.037, 0, 0], max: [0.04, {0}, {0}]}}}}\n"
+      "boundary_conditions:\n"
+      "  - {{node_set: left, displacement: [0, 0, 0]}}\n"
+      "  - {{node_set: right, body_force: {{x: \"{2:.17g} * t\"}}}}\n"
+      "solver: {{type: quasi_static, steps: 1, method: relaxation, tolerance: 1e-6}}\n",
+      W, material(), sigma / layer);
+  const config::Config cfg = config::parse_deck(deck, "test.yaml", ".");
+  auto prob = build_problem(cfg);
+  QuasiStaticSolver qs = quasi_static_solver(*prob, quasi_static_options(cfg.solver, prob->steps));
+  ASSERT_TRUE(qs.initialize(false).converged);
+  const LoadStepReport rep = qs.step(false);
+  ASSERT_TRUE(rep.converged) << rep.message;
+  const Model& m = prob->model;
+  // Mean u_d over the nodes of the section x = x0 (side: 0 all, +1 top row y > yc, -1 bottom).
+  auto mean = [&](double x0, int d, int side) {
+    double s = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < m.num_nodes; ++i) {
+      const double y = m.x[3 * i + 1];
+      if (std::abs(m.x[3 * i] - x0) > 1e-5) continue;
+      if ((side > 0 && y < W - 1e-3) || (side < 0 && y > 1e-3)) continue;
+      s += m.u[3 * i + d];
+      ++n;
+    }
+    return s / n;
+  };
+  const double ex = (mean(0.0255, 0, 0) - mean(0.0145, 0, 0)) / 0.011;
+  const double ey = (mean(0.0205, 1, 1) - mean(0.0205, 1, -1)) / (W - 1e-3);
+  const double E = sigma / ex, nu = -ey / ex;
+  std::printf("bar by relaxation (%ld iterations): E = %.4g GPa (%+.2f%%), nu = %.4f (%+.2f%%)\n",
+              rep.iterations, E / 1e9, 100 * (E / kE - 1), nu, 100 * (nu / kNu - 1));
+  EXPECT_NEAR(E / kE, 1.0, 0.02);
+  EXPECT_NEAR(nu / kNu, 1.0, 0.02);
 }
 
 namespace {

@@ -55,6 +55,14 @@ double von_mises(const Sym6& s) {
   return std::sqrt(0.5 * (a * a + b * b + c * c) + 3.0 * (v[3] * v[3] + v[4] * v[4] + v[5] * v[5]));
 }
 
+double det_minus_one(const Mat3& H) {
+  const double i1 = H(0, 0) + H(1, 1) + H(2, 2);
+  double trh2 = 0;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) trh2 += H(r, c) * H(c, r);
+  return i1 + 0.5 * (i1 * i1 - trh2) + det(H);
+}
+
 namespace {
 
 // The symmetric part of A in (xx, yy, zz, xy, yz, xz), times s.
@@ -67,44 +75,67 @@ Mat3 from_sym6(const double* v) {
   return {{v[0], v[3], v[5], v[3], v[1], v[4], v[5], v[4], v[2]}};
 }
 
-}  // namespace
-
-bool svk_admissible(const SvkParams& p, Plane plane, const Mat3& F_in) {
-  Mat3 F = F_in;
-  if (plane != Plane::None) F(2, 2) = 1.0;
-  if (!finite(F) || !(det(F) > 0)) return false;
-  if (plane != Plane::Stress) return true;
-  const double exx = 0.5 * (F(0, 0) * F(0, 0) + F(1, 0) * F(1, 0) - 1.0),
-               eyy = 0.5 * (F(0, 1) * F(0, 1) + F(1, 1) * F(1, 1) - 1.0);
-  return 1.0 - 2.0 * p.lambda * (exx + eyy) / (p.lambda + 2.0 * p.mu) > 0;
+Mat3 plus_identity(const Mat3& H) {
+  Mat3 F = H;
+  F(0, 0) += 1.0;
+  F(1, 1) += 1.0;
+  F(2, 2) += 1.0;
+  return F;
 }
 
-bool j2_admissible(Plane plane, const Mat3& F_in) {
-  Mat3 F = F_in;
-  if (plane != Plane::None) F(2, 2) = 1.0;
-  return finite(F) && det(F) > 0;
+// H with its z row and column cleared (2D).
+Mat3 in_plane(const Mat3& H_in) {
+  Mat3 H = H_in;
+  H(0, 2) = H(1, 2) = H(2, 0) = H(2, 1) = H(2, 2) = 0.0;
+  return H;
 }
 
-bool svk(const SvkParams& p, Plane plane, const Mat3& F_in, Response& out) {
-  Mat3 F = F_in;
-  if (plane != Plane::None) F(2, 2) = 1.0;
-  if (!finite(F)) return false;
-  // E = (F^T F - I)/2.
+// E = (H + H^T + H^T H)/2.
+Mat3 green_strain(const Mat3& H) {
   Mat3 E;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c)
-      E(r, c) = 0.5 * (F(0, r) * F(0, c) + F(1, r) * F(1, c) + F(2, r) * F(2, c) - (r == c));
+      E(r, c) =
+          0.5 * (H(r, c) + H(c, r) + H(0, r) * H(0, c) + H(1, r) * H(1, c) + H(2, r) * H(2, c));
+  return E;
+}
+
+// x + x^2/2 - ln(1 + x) = (J^2 - 1)/2 - ln J for x = J - 1, without cancellation at small x.
+double volumetric(double x) {
+  if (std::abs(x) < 1e-3) return x * x * (1.0 - x * (1.0 / 3.0 - x * (0.25 - x * (0.2 - x / 6.0))));
+  return x + 0.5 * x * x - std::log1p(x);
+}
+
+}  // namespace
+
+bool svk_admissible(const SvkParams& p, Plane plane, const Mat3& H_in) {
+  const Mat3 H = plane == Plane::None ? H_in : in_plane(H_in);
+  if (!finite(H) || !(1.0 + det_minus_one(H) > 0)) return false;
+  if (plane != Plane::Stress) return true;
+  const Mat3 E = green_strain(H);
+  return 1.0 - 2.0 * p.lambda * (E(0, 0) + E(1, 1)) / (p.lambda + 2.0 * p.mu) > 0;
+}
+
+bool j2_admissible(Plane plane, const Mat3& H_in) {
+  const Mat3 H = plane == Plane::None ? H_in : in_plane(H_in);
+  return finite(H) && 1.0 + det_minus_one(H) > 0;
+}
+
+bool svk(const SvkParams& p, Plane plane, const Mat3& H_in, Response& out) {
+  Mat3 H = plane == Plane::None ? H_in : in_plane(H_in);
+  if (!finite(H)) return false;
+  Mat3 E = green_strain(H);
   double lambda = p.lambda;
   if (plane == Plane::Stress) {
     // S_zz = 0: E_zz = -lambda tr(E_2)/(lambda + 2 mu); the in-plane law takes lambda'.
     const double ezz = -p.lambda * (E(0, 0) + E(1, 1)) / (p.lambda + 2.0 * p.mu);
     const double fzz2 = 1.0 + 2.0 * ezz;
     if (!(fzz2 > 0)) return false;
-    F(2, 2) = std::sqrt(fzz2);
-    E(2, 2) = 0;  // the in-plane law below; S_zz is 0
+    H(2, 2) = 2.0 * ezz / (std::sqrt(fzz2) + 1.0);  // F_zz - 1
+    E(2, 2) = 0;                                    // the in-plane law below; S_zz is 0
     lambda = 2.0 * p.lambda * p.mu / (p.lambda + 2.0 * p.mu);
   }
-  const double J = det(F);
+  const double J = 1.0 + det_minus_one(H);
   if (!(J > 0)) return false;
   const double tr = E(0, 0) + E(1, 1) + E(2, 2);
   Mat3 S;
@@ -115,6 +146,7 @@ bool svk(const SvkParams& p, Plane plane, const Mat3& F_in, Response& out) {
       ee += E(r, c) * E(r, c);
     }
   if (plane == Plane::Stress) S(2, 2) = 0;
+  const Mat3 F = plus_identity(H);
   out.P = mul(F, S);
   out.sigma = sym6(mul_t(out.P, F), 1.0 / J);
   out.W = 0.5 * lambda * tr * tr + p.mu * ee;
@@ -123,99 +155,96 @@ bool svk(const SvkParams& p, Plane plane, const Mat3& F_in, Response& out) {
 
 namespace {
 
-// The 3D return mapping at F (F_zz included); returns tau_zz.
-double j2_3d(const J2Params& p, const Mat3& F, double J, const J2State& now, J2State& next,
+// The 3D return mapping at F = I + H (F_zz included), J - 1 = jm1 > -1; returns tau_zz.
+double j2_3d(const J2Params& p, const Mat3& H, double jm1, const J2State& now, J2State& next,
              Response& out, double& scale) {
-  const double Jm13 = std::cbrt(1.0 / J);
-  Mat3 Fb;
-  for (int k = 0; k < 9; ++k) Fb.a[k] = Jm13 * F.a[k];
-  Mat3 Cp = from_sym6(now.cp_inv);
-  Cp(0, 0) += 1.0;
-  Cp(1, 1) += 1.0;
-  Cp(2, 2) += 1.0;
-  const Mat3 b = mul_t(mul(Fb, Cp), Fb);
-  const double Ie = (b(0, 0) + b(1, 1) + b(2, 2)) / 3.0;
+  const double lnJ = std::log1p(jm1), J = 1.0 + jm1;
+  const double c = std::exp(-2.0 / 3.0 * lnJ), cm1 = std::expm1(-2.0 / 3.0 * lnJ);
+  // G = F C_p^-1 F^T - I = M + H^T + M H^T, M = (I + H)(I + D) - I = H + D + H D.
+  const Mat3 D = from_sym6(now.cp_inv);
+  Mat3 M = mul(H, D);
+  for (int k = 0; k < 9; ++k) M.a[k] += H.a[k] + D.a[k];
+  Mat3 G = mul_t(M, H);
+  for (int r = 0; r < 3; ++r)
+    for (int q = 0; q < 3; ++q) G(r, q) += M(r, q) + H(q, r);
+  // b_tr - I = c G + (c - 1) I; its deviator is c dev(G).
+  Mat3 Bd;
+  for (int k = 0; k < 9; ++k) Bd.a[k] = c * G.a[k] + (k % 4 == 0 ? cm1 : 0.0);
+  const double ie1 = (Bd(0, 0) + Bd(1, 1) + Bd(2, 2)) / 3.0;  // I_e - 1
   Mat3 s;
   double s2 = 0;
   for (int k = 0; k < 9; ++k) {
-    s.a[k] = p.mu * (b.a[k] - (k % 4 == 0 ? Ie : 0.0));
+    s.a[k] = p.mu * (Bd.a[k] - (k % 4 == 0 ? ie1 : 0.0));
     s2 += s.a[k] * s.a[k];
   }
   const double snorm = std::sqrt(s2), k23 = std::sqrt(2.0 / 3.0);
   const double f = snorm - k23 * (p.Y + p.H * now.alpha);
   next = now;
+  const Mat3 F = plus_identity(H);
+  const Mat3 Finv = inverse(F, J);
   if (f > 0) {
-    const double mubar = p.mu * Ie;
+    const double mubar = p.mu * (1.0 + ie1);
     const double dg = f / (2.0 * mubar + 2.0 * p.H / 3.0);
     const double shrink = 1.0 - 2.0 * mubar * dg / snorm;
     for (double& v : s.a) v *= shrink;
     next.alpha = now.alpha + k23 * dg;
     next.work = now.work + snorm * shrink * dg;
-  }
-  // b^e_bar = s/mu + x I, with x = I_e when elastic; after a return, x such that
-  // det b^e_bar = 1 (Newton on x^3 - x tr(D^2)/2 + det D = 1, D = s/mu, from I_e), so that the
-  // stored energy mu/2 (tr b^e_bar - 3) drops with the deviator and C_p^{-1} keeps det 1.
-  double x = Ie;
-  if (f > 0) {
-    Mat3 D;
+    // b^e_bar - I = s/mu + x I with det b^e_bar = 1: x (3 + 3x + x^2 - a) + d - a = 0, where
+    // a = tr(S^2)/2 and d = det S for S = s/mu (Newton from I_e - 1).
+    Mat3 S;
     double a = 0;
     for (int k = 0; k < 9; ++k) {
-      D.a[k] = s.a[k] / p.mu;
-      a += 0.5 * D.a[k] * D.a[k];
+      S.a[k] = s.a[k] / p.mu;
+      a += 0.5 * S.a[k] * S.a[k];
     }
-    const double d = det(D);
+    const double d = det(S);
+    double x = ie1;
     for (int it = 0; it < 30; ++it) {
-      const double dx = (x * x * x - a * x + d - 1.0) / (3.0 * x * x - a);
+      const double g = x * (3.0 + x * (3.0 + x) - a) + d - a;
+      const double dx = g / (3.0 + x * (6.0 + 3.0 * x) - a);
       x -= dx;
-      if (!(std::abs(dx) > 1e-15 * x)) break;
+      if (!(std::abs(dx) > 1e-16 * (1.0 + std::abs(x)))) break;
     }
-  }
-  Mat3 be;
-  for (int k = 0; k < 9; ++k) be.a[k] = s.a[k] / p.mu + (k % 4 == 0 ? x : 0.0);
-  const Mat3 Finv = inverse(F, J);
-  if (f > 0) {
-    Mat3 Fbinv;
-    const double J13 = 1.0 / Jm13;
-    for (int k = 0; k < 9; ++k) Fbinv.a[k] = J13 * Finv.a[k];
-    const Mat3 c = mul_t(mul(Fbinv, be), Fbinv);
-    const Sym6 cs = sym6(c, 1.0);
+    for (int k = 0; k < 9; ++k) Bd.a[k] = S.a[k] + (k % 4 == 0 ? x : 0.0);
+    // C_p^-1 = F_bar^-1 b^e_bar F_bar^-T = J^(2/3) F^-1 (I + Bd) F^-T.
+    const Mat3 be = plus_identity(Bd);
+    const Mat3 cp = mul_t(mul(Finv, be), Finv);
+    const Sym6 cs = sym6(cp, 1.0 / c);
     for (int k = 0; k < 6; ++k) next.cp_inv[k] = cs.v[k] - (k < 3 ? 1.0 : 0.0);
   }
   // Kirchhoff stress.
   Mat3 tau = s;
-  const double pJ = 0.5 * p.K * (J * J - 1.0);
+  const double pJ = 0.5 * p.K * jm1 * (2.0 + jm1);
   tau(0, 0) += pJ;
   tau(1, 1) += pJ;
   tau(2, 2) += pJ;
   out.P = mul_t(tau, Finv);
   out.sigma = sym6(tau, 1.0 / J);
-  out.W = 0.5 * p.K * (0.5 * (J * J - 1.0) - std::log(J)) +
-          0.5 * p.mu * (be(0, 0) + be(1, 1) + be(2, 2) - 3.0);
+  out.W = 0.5 * p.K * volumetric(jm1) + 0.5 * p.mu * (Bd(0, 0) + Bd(1, 1) + Bd(2, 2));
   scale = std::abs(tau(0, 0)) + std::abs(tau(1, 1)) + std::abs(tau(0, 1)) + k23 * p.Y;
   return tau(2, 2);
 }
 
 }  // namespace
 
-bool j2(const J2Params& p, Plane plane, const Mat3& F_in, const J2State& now, J2State& next,
+bool j2(const J2Params& p, Plane plane, const Mat3& H_in, const J2State& now, J2State& next,
         Response& out) {
-  Mat3 F = F_in;
-  if (plane != Plane::None) F(2, 2) = 1.0;
-  if (!finite(F)) return false;
+  Mat3 H = plane == Plane::None ? H_in : in_plane(H_in);
+  if (!finite(H)) return false;
   double scale = 0;
   if (plane != Plane::Stress) {
-    const double J = det(F);
-    if (!(J > 0)) return false;
-    j2_3d(p, F, J, now, next, out, scale);
+    const double jm1 = det_minus_one(H);
+    if (!(1.0 + jm1 > 0)) return false;
+    j2_3d(p, H, jm1, now, next, out, scale);
     return true;
   }
   // Plane stress: tau_zz(x) = 0 for x = ln F_zz, by secant steps from the last committed F_zz
-  // (the first step with the elastic slope K + 4 mu/3).
-  const double J2d = det(F);  // F_zz = 1 here
-  if (!(J2d > 0)) return false;
+  // (the first step with the elastic slope K + 4 mu/3). det F = det F_2 F_zz.
+  const double jm1_2d = det_minus_one(H);  // F_zz = 1 here
+  if (!(1.0 + jm1_2d > 0)) return false;
   auto eval = [&](double x) {
-    F(2, 2) = std::exp(x);
-    return j2_3d(p, F, J2d * F(2, 2), now, next, out, scale);
+    H(2, 2) = std::expm1(x);
+    return j2_3d(p, H, std::expm1(std::log1p(jm1_2d) + x), now, next, out, scale);
   };
   double xa = std::log1p(now.stretch_z), ga = eval(xa), x = xa;
   if (std::abs(ga) > 1e-13 * scale) {

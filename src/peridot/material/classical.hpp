@@ -1,8 +1,11 @@
 #pragma once
 // Classical (local) constitutive models for the correspondence material
 // (material/correspondence.hpp): the first Piola-Kirchhoff stress P, the Cauchy stress and the
-// elastic energy per unit reference volume of a deformation gradient F, objective at finite
-// strain and equal to isotropic linear elasticity (Lame lambda, mu) at small strain.
+// elastic energy per unit reference volume of a deformation gradient F = I + H, objective at
+// finite strain and equal to isotropic linear elasticity (Lame lambda, mu) at small strain. The
+// models take the displacement gradient H and form every strain measure from it without
+// subtracting I (E = (H + H^T + H^T H)/2, J - 1 from the invariants of H), so that small strains
+// keep their relative precision and H = 0 gives exactly zero stress.
 //
 //   linear_elastic: St. Venant-Kirchhoff. E = (F^T F - I)/2, S = lambda tr(E) I + 2 mu E,
 //     P = F S, W = lambda/2 tr(E)^2 + mu E:E, sigma = F S F^T / J.
@@ -22,7 +25,7 @@
 //     At small strain: s = 2 mu dev(eps - eps_p), von Mises yield at Y, the classical radial
 //     return dgamma = f/(2 mu + 2H/3).
 //
-// 2D (the deformation gradient in the x-y plane, F_xz = F_yz = F_zx = F_zy = 0):
+// 2D (H in the x-y plane: its z row and column are 0 on entry):
 //   plane strain: F_zz = 1, the 3D model;
 //   plane stress: F_zz such that the out-of-plane stress vanishes. St. Venant-Kirchhoff in
 //     closed form: E_zz = -lambda tr(E_2)/(lambda + 2 mu), which is the 2D model with
@@ -57,7 +60,7 @@ struct Sym6 {
 // von Mises equivalent of a symmetric stress.
 double von_mises(const Sym6& s);
 
-// What a model returns for F.
+// What a model returns for F = I + H.
 struct Response {
   Mat3 P;        // first Piola-Kirchhoff stress (Pa)
   Sym6 sigma;    // Cauchy stress (Pa)
@@ -67,10 +70,10 @@ struct Response {
 struct SvkParams {
   double lambda, mu;
 };
-// False when F is not admissible (svk_admissible).
-bool svk(const SvkParams& p, Plane plane, const Mat3& F, Response& out);
-// F finite, det F > 0 and, in plane stress, a real F_zz (1 + 2 E_zz > 0).
-bool svk_admissible(const SvkParams& p, Plane plane, const Mat3& F);
+// False when F = I + H is not admissible (svk_admissible).
+bool svk(const SvkParams& p, Plane plane, const Mat3& H, Response& out);
+// H finite, det F > 0 and, in plane stress, a real F_zz (1 + 2 E_zz > 0).
+bool svk_admissible(const SvkParams& p, Plane plane, const Mat3& H);
 
 struct J2Params {
   double K, mu, Y, H;  // bulk and shear moduli, initial yield stress, hardening modulus
@@ -83,11 +86,14 @@ struct J2State {
   double work = 0;       // plastic work per unit reference volume (J/m^3)
   double stretch_z = 0;  // plane stress: F_zz - 1 at the last committed step
 };
-// Advances now to next at F; false when F is not admissible (j2_admissible, or the plane-stress
-// iteration does not stay finite).
-bool j2(const J2Params& p, Plane plane, const Mat3& F, const J2State& now, J2State& next,
+// Advances now to next at F = I + H; false when F is not admissible (j2_admissible, or the
+// plane-stress iteration does not stay finite).
+bool j2(const J2Params& p, Plane plane, const Mat3& H, const J2State& now, J2State& next,
         Response& out);
-// F finite and det F > 0 (in 2D, of the in-plane block).
-bool j2_admissible(Plane plane, const Mat3& F);
+// H finite and det F > 0 (in 2D, of the in-plane block).
+bool j2_admissible(Plane plane, const Mat3& H);
+
+// det(I + H) - 1 = tr H + (tr(H)^2 - tr(H^2))/2 + det H, without cancellation.
+double det_minus_one(const Mat3& H);
 
 }  // namespace peridot::classical

@@ -101,9 +101,9 @@ std::vector<StateField> CorrespondenceMaterial::state_fields() const {
   failure.exchange = 0;
   StateField shape = node_state(
       "shape_inverse", K::Scratch, "–",
-      "K^-1 (9), F (9) and 1 where K is invertible (pass 0, pass 1 where bonds broke)", 19);
+      "K^-1 (9), H = F - I (9) and 1 where K is invertible (pass 0; pass 1 where bonds broke)", 19);
   StateField force = node_state("force_tensor", K::Scratch, "Pa/m^5",
-                                "B = P K^-1 - k F (silling), P K^-1 (otherwise), pass 1", 9);
+                                "B = P K^-1 - k H (silling), P K^-1 (otherwise), pass 1", 9);
   force.exchange = 1;
   StateField stress = node_state("stress", K::Scratch, "Pa",
                                  "Cauchy stress of the classical model at F (xx, yy, zz, xy, yz, "
@@ -115,7 +115,7 @@ std::vector<StateField> CorrespondenceMaterial::state_fields() const {
   vm.output = true;
   std::vector<StateField> out = {failure, shape, force, stress, vm};
   if (control_ == Control::Peridigm) {
-    StateField F = node_state("deformation_gradient", K::Scratch, "–", "F (pass 1)", 9);
+    StateField F = node_state("displacement_gradient", K::Scratch, "–", "H = F - I (pass 1)", 9);
     F.exchange = 1;
     out.push_back(F);
   }
@@ -146,7 +146,7 @@ void CorrespondenceMaterial::bind(MaterialState& state, std::size_t block) {
   force_ = state.find("force_tensor", block);
   stress_ = state.find("stress", block);
   von_mises_ = state.find("von_mises_stress", block);
-  defgrad_ = state.find("deformation_gradient", block);
+  defgrad_ = state.find("displacement_gradient", block);
   cp_ = state.find("plastic_deformation", block);
   eqps_ = state.find("plastic_strain", block);
   work_ = state.find("plastic_work", block);
@@ -155,20 +155,21 @@ void CorrespondenceMaterial::bind(MaterialState& state, std::size_t block) {
 
 namespace {
 
-// Reference and deformed bond i -> j.
+// Reference bond i -> j and its relative displacement eta = u_j - u_i (y = xi + eta).
 inline void bond_vectors(const double* X, const double* U, std::size_t i, std::size_t j, double* xi,
-                         double* y) {
+                         double* eta) {
   for (int d = 0; d < 3; ++d) {
     xi[d] = X[3 * j + d] - X[3 * i + d];
-    y[d] = xi[d] + (U[3 * j + d] - U[3 * i + d]);
+    eta[d] = U[3 * j + d] - U[3 * i + d];
   }
 }
 
-// Sums of a node's bonds: K (xx, yy, zz, xy, yz, xz) and N = sum q y (x) xi (row-major).
+// Sums of a node's bonds: K (xx, yy, zz, xy, yz, xz) and N = sum q eta (x) xi (row-major), so
+// that H = F - I = N K^-1 (sum q y (x) xi = K + N): no displacement gives exactly H = 0.
 struct Sums {
   double K[6] = {0, 0, 0, 0, 0, 0};
   double N[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-  void add(double q, const double* xi, const double* y) {
+  void add(double q, const double* xi, const double* eta) {
     const double a = q * xi[0], b = q * xi[1], c = q * xi[2];
     K[0] += a * xi[0];
     K[1] += b * xi[1];
@@ -177,18 +178,18 @@ struct Sums {
     K[4] += b * xi[2];
     K[5] += a * xi[2];
     for (int r = 0; r < 3; ++r) {
-      N[3 * r] += y[r] * a;
-      N[3 * r + 1] += y[r] * b;
-      N[3 * r + 2] += y[r] * c;
+      N[3 * r] += eta[r] * a;
+      N[3 * r + 1] += eta[r] * b;
+      N[3 * r + 2] += eta[r] * c;
     }
   }
 };
 
-// K^-1 of the sums (dimension d; in 2D the in-plane block, K^-1_zz = 0) and F = N K^-1 (2D:
-// F_zz = 1); false, K^-1 = 0 and F = I when K is singular.
-bool shape_of(const Sums& s, int d, Mat3& Kinv, Mat3& F) {
+// K^-1 of the sums (dimension d; in 2D the in-plane block, K^-1_zz = 0) and H = N K^-1; false,
+// K^-1 = 0 and H = 0 when K is singular.
+bool shape_of(const Sums& s, int d, Mat3& Kinv, Mat3& H) {
   const double* k = s.K;
-  Mat3 K = {{k[0], k[3], k[5], k[3], k[1], k[4], k[5], k[4], k[2]}};
+  const Mat3 K = {{k[0], k[3], k[5], k[3], k[1], k[4], k[5], k[4], k[2]}};
   bool ok;
   if (d == 3) {
     const double det = classical::det(K), t = (k[0] + k[1] + k[2]) / 3.0;
@@ -201,12 +202,11 @@ bool shape_of(const Sums& s, int d, Mat3& Kinv, Mat3& F) {
   }
   if (!ok) {
     Kinv = {{0, 0, 0, 0, 0, 0, 0, 0, 0}};
-    F = classical::identity();
+    H = Kinv;
     return false;
   }
   const Mat3 N = {{s.N[0], s.N[1], s.N[2], s.N[3], s.N[4], s.N[5], s.N[6], s.N[7], s.N[8]}};
-  F = classical::mul(N, Kinv);
-  if (d == 2) F(2, 2) = 1.0;
+  H = classical::mul(N, Kinv);
   return true;
 }
 
@@ -229,9 +229,14 @@ double smallest_eigenvalue(const double* k, int d) {
   return q + 2.0 * p * std::cos(phi + 2.0 * std::numbers::pi / 3.0);
 }
 
+// out += s A v.
 inline void matvec_add(const double* A, const double* v, double s, double* out) {
   for (int r = 0; r < 3; ++r)
     out[r] += s * (A[3 * r] * v[0] + A[3 * r + 1] * v[1] + A[3 * r + 2] * v[2]);
+}
+
+inline double dot3(const double* a, const double* b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
 }  // namespace
@@ -253,19 +258,18 @@ void CorrespondenceMaterial::setup(const Model& m, const BondPairs& pairs, std::
     for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
       const std::size_t j = nb[k];
       const double w = m.bond_scale.empty() ? 1.0 : m.bond_scale[k];
-      double xi[3], y[3];
-      bond_vectors(X, zeros, i, j, xi, y);
+      double xi[3];
+      for (int d = 0; d < 3; ++d) xi[d] = X[3 * j + d] - X[3 * i + d];
       if (m.block[j] != block) {
-        const double r = std::sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
-        springs += pairs.c_of(block, m.block[j]) * w * m.volume[j] / r;
+        springs += pairs.c_of(block, m.block[j]) * w * m.volume[j] / std::sqrt(dot3(xi, xi));
         continue;
       }
       const double q = w * m.volume[j];
-      s.add(q, xi, xi);
+      s.add(q, xi, zeros);
       Q += q;
     }
-    Mat3 Kinv, F;
-    if (!shape_of(s, m.dimension, Kinv, F)) {
+    Mat3 Kinv, H;
+    if (!shape_of(s, m.dimension, Kinv, H)) {
       ++singular;
       first = std::min(first, static_cast<double>(m.id[i]));
       continue;
@@ -304,27 +308,28 @@ double CorrespondenceMaterial::stable_time_step(double elastic_bound) const {
   return dt_ > 0 ? dt_ : elastic_bound;
 }
 
-// What one evaluation of a block reads and writes.
+// What one evaluation of a block reads and writes. The per-node scratch `shape` holds K^-1 (9),
+// H = F - I (9) and 1 where K is invertible; `force` holds B (9).
 struct CorrespondenceMaterial::Eval {
   ordinary::Block g;
   bool hold;
   const double* failure;  // this evaluation's (next)
   double* shape;
   double* force;
-  double* defgrad;
+  double* defgrad;  // peridigm: H of every node, exchanged after pass 1
   const double *cp_now, *eq_now, *wk_now, *sz_now;
   double *cp_next, *eq_next, *wk_next, *sz_next;
 };
 
-bool CorrespondenceMaterial::respond(const Eval& e, std::size_t i, const Mat3& F,
+bool CorrespondenceMaterial::respond(const Eval& e, std::size_t i, const Mat3& H,
                                      classical::Response& r, bool commit) const {
-  if (!plastic_) return classical::svk(svk_, plane_, F, r);
+  if (!plastic_) return classical::svk(svk_, plane_, H, r);
   classical::J2State now, next;
   for (int c = 0; c < 6; ++c) now.cp_inv[c] = e.cp_now[6 * i + c];
   now.alpha = e.eq_now[i];
   now.work = e.wk_now[i];
   now.stretch_z = e.sz_now ? e.sz_now[i] : 0.0;
-  const bool ok = classical::j2(j2_, plane_, F, now, next, r);
+  const bool ok = classical::j2(j2_, plane_, H, now, next, r);
   if (!commit) return ok;
   const classical::J2State& keep = ok ? next : now;
   for (int c = 0; c < 6; ++c) e.cp_next[6 * i + c] = keep.cp_inv[c];
@@ -346,34 +351,33 @@ double CorrespondenceMaterial::node_energy(const Eval& e, std::size_t i, bool wi
       springs += ordinary::spring_energy(g, j, g.weight(k), g.at(i, j));
       continue;
     }
-    double xi[3], y[3];
-    bond_vectors(g.X, g.U, i, j, xi, y);
-    s.add(g.weight(k) * g.V[j], xi, y);
+    double xi[3], eta[3];
+    bond_vectors(g.X, g.U, i, j, xi, eta);
+    s.add(g.weight(k) * g.V[j], xi, eta);
   }
-  Mat3 Kinv, F;
+  Mat3 Kinv, H;
   classical::Response r;
   double W = 0;
-  if (shape_of(s, dimension_, Kinv, F) && respond(e, i, F, r, false))
+  if (shape_of(s, dimension_, Kinv, H) && respond(e, i, H, r, false))
     W = r.W;
   else
-    F = classical::identity();  // as pass 1 takes it
+    H = Mat3{{0, 0, 0, 0, 0, 0, 0, 0, 0}};  // as pass 1 takes it
   double zem = 0;
   if (control_ != Control::None)
     for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
       if (!in_set(k) || !g.same(g.nb[k])) continue;
       const std::size_t j = g.nb[k];
-      double xi[3], y[3];
-      bond_vectors(g.X, g.U, i, j, xi, y);
-      double z[3] = {y[0], y[1], y[2]};
-      matvec_add(F.a, xi, -1.0, z);
+      double xi[3], eta[3];
+      bond_vectors(g.X, g.U, i, j, xi, eta);
+      double z[3] = {eta[0], eta[1], eta[2]};
+      matvec_add(H.a, xi, -1.0, z);
       const double q = g.weight(k) * g.V[j];
       if (control_ == Control::Silling) {
-        zem += q * (z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
+        zem += q * dot3(z, z);
       } else {
-        const double zy = z[0] * y[0] + z[1] * y[1] + z[2] * y[2];
-        const double r0 = std::sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
-        const double ry = std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
-        zem += q * zy * zy / (r0 * ry);
+        const double y[3] = {xi[0] + eta[0], xi[1] + eta[1], xi[2] + eta[2]};
+        const double zy = dot3(z, y);
+        zem += q * zy * zy / std::sqrt(dot3(xi, xi) * dot3(y, y));
       }
     }
   return W + 0.5 * k_zem_ * zem + springs;
@@ -401,7 +405,7 @@ void CorrespondenceMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
 
   if (pass == 0) {
     // Bonds past their critical stretch are marked 2 (broken in pass 1, where their energy is
-    // counted); K^-1 and F over the rest; the node's failure.
+    // counted); K^-1 and H over the rest; the node's failure.
     const bool stretch_test = std::isfinite(g.s0) || pairs.mixed(g.own);
     const double* fail_now = failure_->read();
     double* fail_next = failure_->write();
@@ -422,16 +426,16 @@ void CorrespondenceMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
         }
         kept += g.V[j];
         if (!g.same(j)) continue;
-        double xi[3], y[3];
-        bond_vectors(g.X, g.U, i, j, xi, y);
-        s.add(g.weight(k) * g.V[j], xi, y);
+        double xi[3], eta[3];
+        bond_vectors(g.X, g.U, i, j, xi, eta);
+        s.add(g.weight(k) * g.V[j], xi, eta);
       }
-      Mat3 Kinv, F;
-      const bool ok = shape_of(s, dim, Kinv, F);
+      Mat3 Kinv, H;
+      const bool ok = shape_of(s, dim, Kinv, H);
       double reason = fail_now[i];
       if (reason == 0 && !e.hold) {
-        const bool admissible = plastic_ ? classical::j2_admissible(plane_, F)
-                                         : classical::svk_admissible(svk_, plane_, F);
+        const bool admissible = plastic_ ? classical::j2_admissible(plane_, H)
+                                         : classical::svk_admissible(svk_, plane_, H);
         if (!ok)
           reason = 1;
         else if (!admissible)
@@ -443,7 +447,7 @@ void CorrespondenceMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
       double* sh = e.shape + 19 * i;
       for (int c = 0; c < 9; ++c) {
         sh[c] = Kinv.a[c];
-        sh[9 + c] = F.a[c];
+        sh[9 + c] = H.a[c];
       }
       sh[18] = ok ? 1.0 : 0.0;
     }
@@ -477,29 +481,28 @@ void CorrespondenceMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
           if (g.intact[k] == 2) g.intact[k] = kBondBroken;
           const std::size_t j = g.nb[k];
           if (!g.intact[k] || !g.same(j)) continue;
-          double xi[3], y[3];
-          bond_vectors(g.X, g.U, i, j, xi, y);
-          s.add(g.weight(k) * g.V[j], xi, y);
+          double xi[3], eta[3];
+          bond_vectors(g.X, g.U, i, j, xi, eta);
+          s.add(g.weight(k) * g.V[j], xi, eta);
         }
-        Mat3 Kinv, F;
-        const bool ok = shape_of(s, dim, Kinv, F);
+        Mat3 Kinv, H;
+        const bool ok = shape_of(s, dim, Kinv, H);
         for (int c = 0; c < 9; ++c) {
           sh[c] = Kinv.a[c];
-          sh[9 + c] = F.a[c];
+          sh[9 + c] = H.a[c];
         }
         sh[18] = ok ? 1.0 : 0.0;
       }
-      Mat3 Kinv, F;
+      Mat3 Kinv, H;
       for (int c = 0; c < 9; ++c) {
         Kinv.a[c] = sh[c];
-        F.a[c] = sh[9 + c];
+        H.a[c] = sh[9 + c];
       }
       classical::Response r;
-      const bool ok = sh[18] != 0 && !fails && respond(e, i, F, r, true);
+      const bool ok = sh[18] != 0 && !fails && respond(e, i, H, r, true);
       if (!ok) {
         // No classical stress; the control (of bonds that stay: no-fail, or held) sees F = I.
-        F = classical::identity();
-        for (int c = 0; c < 9; ++c) sh[9 + c] = F.a[c];
+        for (int c = 0; c < 9; ++c) H.a[c] = sh[9 + c] = 0.0;
         if (plastic_) {
           for (int c = 0; c < 6; ++c) e.cp_next[6 * i + c] = e.cp_now[6 * i + c];
           e.eq_next[i] = e.eq_now[i];
@@ -515,9 +518,9 @@ void CorrespondenceMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
         for (int c = 0; c < 9; ++c) B[c] = 0;
       }
       if (control_ == Control::Silling)
-        for (int c = 0; c < 9; ++c) B[c] -= k_zem_ * F.a[c];
+        for (int c = 0; c < 9; ++c) B[c] -= k_zem_ * H.a[c];
       if (e.defgrad)
-        for (int c = 0; c < 9; ++c) e.defgrad[9 * i + c] = F.a[c];
+        for (int c = 0; c < 9; ++c) e.defgrad[9 * i + c] = H.a[c];
       if (energy) {
         g.W[i] = ok ? r.W : 0.0;
         for (int c = 0; c < 6; ++c) stress[6 * i + c] = ok ? r.sigma.v[c] : 0.0;
@@ -527,14 +530,15 @@ void CorrespondenceMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
     return;
   }
 
-  // Pass 2: forces.
+  // Pass 2: forces. Silling: f_i = B_i sum q xi + sum_j q B_j xi + 2k sum q eta (B = A - k H,
+  // z = eta - H xi); otherwise f_i = A_i sum q xi + sum_j q A_j xi (+ Peridigm's hourglass force).
   const double* Bt = e.force;
   const double two_k = control_ == Control::Silling ? 2.0 * k_zem_ : 0.0;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = g.begin; i < g.end; ++i) {
-    double f[3] = {0, 0, 0}, sxi[3] = {0, 0, 0}, sy[3] = {0, 0, 0};
+    double f[3] = {0, 0, 0}, sxi[3] = {0, 0, 0}, seta[3] = {0, 0, 0};
     double zem = 0, springs = 0;
-    const double* Fi = e.shape + 19 * i + 9;
+    const double* Hi = e.shape + 19 * i + 9;
     for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
       if (!g.intact[k]) continue;
       const std::size_t j = g.nb[k];
@@ -548,37 +552,38 @@ void CorrespondenceMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
         if (energy) springs += ordinary::spring_energy(g, j, w, b);
         continue;
       }
-      double xi[3], y[3];
-      bond_vectors(g.X, g.U, i, j, xi, y);
+      double xi[3], eta[3];
+      bond_vectors(g.X, g.U, i, j, xi, eta);
       const double q = w * g.V[j];
       matvec_add(Bt + 9 * j, xi, q, f);
       for (int d = 0; d < 3; ++d) {
         sxi[d] += q * xi[d];
-        sy[d] += q * y[d];
+        seta[d] += q * eta[d];
       }
       if (control_ == Control::Peridigm) {
-        // -T_ji + T^hg_ij = k [((z_i + z_j) . y)/(|xi| |y|)] y.
-        double z2[3] = {2.0 * y[0], 2.0 * y[1], 2.0 * y[2]};
-        matvec_add(Fi, xi, -1.0, z2);
+        // T^hg_ij - T^hg_ji = k [((z_i + z_j) . y)/(|xi| |y|)] y, z_i + z_j = 2 eta - (H_i + H_j)
+        // xi.
+        const double y[3] = {xi[0] + eta[0], xi[1] + eta[1], xi[2] + eta[2]};
+        double z2[3] = {2.0 * eta[0], 2.0 * eta[1], 2.0 * eta[2]};
+        matvec_add(Hi, xi, -1.0, z2);
         matvec_add(e.defgrad + 9 * j, xi, -1.0, z2);
-        const double r0 = std::sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
-        const double ry = std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
-        const double h = q * k_zem_ * (z2[0] * y[0] + z2[1] * y[1] + z2[2] * y[2]) / (r0 * ry);
+        const double ry = std::sqrt(dot3(xi, xi) * dot3(y, y));
+        const double h = q * k_zem_ * dot3(z2, y) / ry;
         for (int d = 0; d < 3; ++d) f[d] += h * y[d];
         if (energy) {
-          double z[3] = {y[0], y[1], y[2]};
-          matvec_add(Fi, xi, -1.0, z);
-          const double zy = z[0] * y[0] + z[1] * y[1] + z[2] * y[2];
-          zem += q * zy * zy / (r0 * ry);
+          double z[3] = {eta[0], eta[1], eta[2]};
+          matvec_add(Hi, xi, -1.0, z);
+          const double zy = dot3(z, y);
+          zem += q * zy * zy / ry;
         }
       } else if (energy && control_ == Control::Silling) {
-        double z[3] = {y[0], y[1], y[2]};
-        matvec_add(Fi, xi, -1.0, z);
-        zem += q * (z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
+        double z[3] = {eta[0], eta[1], eta[2]};
+        matvec_add(Hi, xi, -1.0, z);
+        zem += q * dot3(z, z);
       }
     }
     matvec_add(Bt + 9 * i, sxi, 1.0, f);
-    for (int d = 0; d < 3; ++d) g.F[3 * i + d] = f[d] + two_k * sy[d];
+    for (int d = 0; d < 3; ++d) g.F[3 * i + d] = f[d] + two_k * seta[d];
     if (energy) g.W[i] += 0.5 * k_zem_ * zem + springs;
   }
 }

@@ -14,8 +14,9 @@
 //             Peridynamics.jl codes it; c the PMB micromodulus 18K/(pi delta^4) in 3D, its 2D
 //             value in 2D). It derives from the energy k/2 sum q |z|^2 (F_i is the
 //             least-squares fit of the bonds, so z does not vary with F_i to first order), so the
-//             model stays hyperelastic. f_i = B_i sum q xi + sum_j q B_j xi + 2k sum q y with
-//             B = A - k F: one 3x3 tensor per node is exchanged.
+//             model stays hyperelastic. With H = F - I and eta = y - xi, z = eta - H xi and
+//             f_i = B_i sum q xi + sum_j q B_j xi + 2k sum q eta, B = A - k H: one 3x3 tensor per
+//             node is exchanged.
 //   peridigm: T^hg_ij = C c [(z_ij . y)/(|xi| |y|)] y (Peridigm's hourglass force; C in 1/m).
 //   none:     no control.
 // Energy per unit volume: W = W_classical(F_i) + k/2 sum q |z|^2 (peridigm: k/2 sum q (z.y)^2 /
