@@ -2,6 +2,8 @@
 // single pass; LPS's dilatation pass then force pass) on a simple-cubic block with horizon
 // 3.015 dx, small random displacements, failure on but never triggering. The issue's aim: an
 // LPS step costs at most 2x a PMB step on the same bonds; the ratio is lps/pmb of the times.
+// The correspondence model (three passes; linear_elastic and j2_plastic, Silling's control) on
+// the same bonds: issue 17's aim is at most 3x the LPS cost.
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 #include <omp.h>
@@ -19,11 +21,17 @@ namespace {
 
 std::unique_ptr<peridot::Problem> build(const std::string& model, int cells) {
   const double dx = 1.0e-3, side = cells * dx;
+  const std::string moduli = "density: 8000, bulk_modulus: 1.6e11";
   const std::string material =
-      model == "lps" ? "{model: lps, density: 8000, bulk_modulus: 1.6e11, shear_modulus: 7.9e10, "
-                       "failure: {critical_stretch: 1.0}}"
-                     : "{model: pmb, density: 8000, bulk_modulus: 1.6e11, failure: "
-                       "{critical_stretch: 1.0}}";
+      model == "lps"
+          ? "{model: lps, " + moduli + ", shear_modulus: 7.9e10, failure: {critical_stretch: 1.0}}"
+      : model == "correspondence" ? "{model: correspondence, " + moduli +
+                                        ", shear_modulus: 7.9e10, failure: {critical_stretch: 1.0}}"
+      : model == "correspondence_j2"
+          ? "{model: correspondence, " + moduli +
+                ", shear_modulus: 7.9e10, classical: {model: j2_plastic, yield_stress: 4.0e8}, "
+                "failure: {critical_stretch: 1.0}}"
+          : "{model: pmb, " + moduli + ", failure: {critical_stretch: 1.0}}";
   const std::string deck = fmt::format(
       "discretization: {{spacing: {}, horizon_factor: 3.015}}\n"
       "blocks: [{{name: cube, material: m, shape: {{box: {{min: [0, 0, 0], max: [{s}, {s}, "
@@ -68,7 +76,7 @@ int main(int argc, char** argv) {
   const char* env = std::getenv("BENCH_LPS_CELLS");
   const int cells = env ? std::atoi(env) : 22;
   const std::string size = env ? fmt::format("cells{}", cells) : "1M";
-  for (const char* model : {"pmb", "lps"})
+  for (const char* model : {"pmb", "lps", "correspondence", "correspondence_j2"})
     for (int threads : {1, 2})
       benchmark::RegisterBenchmark(
           fmt::format("{}_forces/{}/threads:{}", model, size, threads).c_str(), bm_forces,

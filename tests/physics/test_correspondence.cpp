@@ -134,6 +134,51 @@ TEST(Correspondence, AffineFieldIsInEquilibriumAtInteriorNodes) {
   EXPECT_LT(interior, 1e-10 * surface);
 }
 
+TEST(Correspondence, ForceIsTheDerivativeOfTheEnergy) {
+  // f_i = -(1/V_i) d(sum_k V_k W_k)/du_i, W the classical energy plus Silling's control energy,
+  // by central differences at a random displacement of a jittered block: the model is
+  // hyperelastic (linear_elastic, and j2_plastic in its elastic range; 3D and plane stress,
+  // where F_zz comes from tau_zz = 0).
+  const std::string elastic = material();
+  const std::string j2_elastic = material(", classical: {model: j2_plastic, yield_stress: 1e12}");
+  for (const auto& [mat, nz] : {std::pair{elastic, 5}, std::pair{j2_elastic, 5},
+                                std::pair{elastic, 0}, std::pair{j2_elastic, 0}}) {
+    auto prob = test::problem_from_yaml(box_deck(6, 5, nz, mat,
+                                                 ", jitter: 0.2, seed: 4, partial_volume: "
+                                                 "overlap"));
+    Model& m = prob->model;
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> d(-1e-6, 1e-6);
+    for (std::size_t k = 0; k < 3 * m.num_nodes; ++k)
+      m.u[k] = m.dimension == 2 && k % 3 == 2 ? 0 : d(rng);
+    auto energy = [&] {
+      prob->compute_forces(true, nullptr);
+      double e = 0;
+      for (std::size_t i = 0; i < m.num_nodes; ++i) e += m.strain_energy_density[i] * m.volume[i];
+      return e;
+    };
+    energy();
+    const std::vector<double> f = m.f;
+    double worst = 0, scale = 0;
+    for (std::size_t n = 0; n < m.num_nodes; n += 5)
+      for (int c = 0; c < m.dimension; ++c) {
+        const double h = 1e-9, u0 = m.u[3 * n + c];
+        m.u[3 * n + c] = u0 + h;
+        const double ep = energy();
+        m.u[3 * n + c] = u0 - h;
+        const double em = energy();
+        m.u[3 * n + c] = u0;
+        const double fd = -(ep - em) / (2 * h) / m.volume[n];
+        worst = std::max(worst, std::abs(fd - f[3 * n + c]));
+        scale = std::max(scale, std::abs(f[3 * n + c]));
+      }
+    std::printf("%s, %dD: max |f + dE/du / V| = %.2e of max |f| %.3e\n",
+                mat == elastic ? "linear_elastic" : "j2_plastic (elastic)", m.dimension,
+                worst / scale, scale);
+    EXPECT_LT(worst, 1e-7 * scale);
+  }
+}
+
 namespace {
 
 struct Moduli {
