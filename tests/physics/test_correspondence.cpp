@@ -221,8 +221,8 @@ TEST(Correspondence, YoungsModulusAndPoissonsRatioFromForceResultants) {
        {std::pair{3, std::string("")}, std::pair{2, std::string("stress")},
         std::pair{2, std::string("strain")}}) {
     const Moduli mod = measured_moduli(dim, plane);
-    std::printf("%dD %s: E = %.4g GPa (%+.2f%%), nu = %.4f (%+.2f%%)\n", dim, plane.c_str(),
-                mod.E / 1e9, 100 * (mod.E / kE - 1), mod.nu, 100 * (mod.nu / kNu - 1));
+    std::printf("%dD %s: E/E0 - 1 = %.2e, nu/nu0 - 1 = %.2e\n", dim, plane.c_str(), mod.E / kE - 1,
+                mod.nu / kNu - 1);
     EXPECT_NEAR(mod.E / kE, 1.0, 0.02) << dim << "D " << plane;
     EXPECT_NEAR(mod.nu / kNu, 1.0, 0.02) << dim << "D " << plane;
   }
@@ -400,8 +400,9 @@ TEST(Correspondence, J2YieldsAtYUnderUniaxialStress) {
 }
 
 TEST(Correspondence, J2FlowsAtYPlusHardeningAndHydrostaticNeverYields) {
-  // Uniaxial strain to 10 yield strains: past the onset the von Mises stress is Y + H eps_p, and
-  // the plastic work grows; hydrostatic expansion of 20 yield strains stays elastic.
+  // Uniaxial strain to 10 yield strains: past the onset the von Mises stress is Y + H eps_p (of
+  // the Kirchhoff stress: J sigma_vm), the plastic work at least Y eps_p; hydrostatic expansion
+  // of 20 yield strains stays elastic.
   const double H = 20e9;
   auto prob = test::problem_from_yaml(box_deck(6, 6, 6, j2(H)));
   Model& m = prob->model;
@@ -415,17 +416,19 @@ TEST(Correspondence, J2FlowsAtYPlusHardeningAndHydrostaticNeverYields) {
       [&](int s) {
         const double eq = m.state.find("plastic_strain", 0)->read()[0];
         const double vm = m.state.find("von_mises_stress", 0)->read()[0];
-        if (s > 60) worst = std::max(worst, std::abs(vm / (kY + H * eq) - 1));
+        // The return keeps the Kirchhoff deviator on the yield surface: J sigma_vm = Y + H eps_p,
+        // with J = 1 + eps under uniaxial strain.
+        if (eq > 0) worst = std::max(worst, std::abs((1 + s * de) * vm / (kY + H * eq) - 1));
       });
   const double eq = m.state.find("plastic_strain", 0)->read()[0];
   const double wp = m.state.find("plastic_work", 0)->read()[0];
   std::printf(
-      "uniaxial strain to %.4f: eps_p = %.4g, plastic work %.4g J/m^3, worst |vm/(Y + H "
-      "eps_p) - 1| = %.2e\n",
+      "uniaxial strain to %.4f: eps_p = %.4g, plastic work %.4g J/m^3, in flow worst "
+      "|J sigma_vm/(Y + H eps_p) - 1| = %.2e\n",
       200 * de, eq, wp, worst);
   EXPECT_GT(eq, 0.0);
   EXPECT_GT(wp, kY * eq * 0.97);
-  EXPECT_LT(worst, 0.03);
+  EXPECT_LT(worst, 1e-10);
 
   auto hydro = test::problem_from_yaml(box_deck(6, 6, 6, j2()));
   const double s = 20 * kY / kE;
