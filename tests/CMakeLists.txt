@@ -10,12 +10,16 @@ add_executable(peridot_tests
   unit/test_frames.cpp
   unit/test_compare.cpp
   unit/test_cracks.cpp
+  unit/material/test_material_docs.cpp
+  unit/material/test_material_interface.cpp
   physics/test_pmb.cpp
   physics/test_waves.cpp
   physics/test_energy.cpp
   physics/test_lps.cpp
   physics/test_elastic_plastic.cpp
   physics/test_correspondence.cpp
+  physics/test_viscoelastic.cpp
+  physics/test_pmb_inelastic.cpp
   physics/test_pmb_options.cpp
   physics/test_thermal.cpp
   physics/test_fracture.cpp
@@ -56,7 +60,7 @@ if(PERIDOT_MPI)
     set_tests_properties(Mpi.InProcess.ranks${np} PROPERTIES ENVIRONMENT "${mpi_env}"
                          TIMEOUT 300 PROCESSORS 2)
   endforeach()
-  foreach(deck pmb_precrack lps_thermal quasi_static surfaces_rigid contact silling_askari
+  foreach(deck pmb_precrack lps_thermal quasi_static surfaces_rigid contact silling_askari materials
           correspondence)
     add_test(NAME Mpi.SameAnswers.${deck}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/compare_ranks.sh $<TARGET_FILE:peridot>

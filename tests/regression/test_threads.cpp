@@ -55,8 +55,9 @@ solver: {final_time: 4.0e-6}
 output: {fields: {every: 10}, history: {every: 5}}
 )yaml";
 
-// A correspondence plate (J2 plasticity, bond failure at a pre-crack tip, jitter) bonded to a
-// PMB tab: the three passes, the per-node history and the springs between blocks.
+// A correspondence plate (J2 plasticity, Peridigm's hourglass control, bond failure at a
+// pre-crack tip, jitter) bonded to a PMB tab: the three passes, the per-node history and the
+// springs between blocks (Silling's control: MaterialInterface).
 const char* kCorrespondenceDeck =
     R"yaml(discretization: {spacing: 1.0e-3, horizon_factor: 3.015, jitter: 0.1}
 blocks:
@@ -65,7 +66,7 @@ blocks:
 materials:
   metal: {model: correspondence, density: 7800, youngs_modulus: 200.0e9, poissons_ratio: 0.3,
           classical: {model: j2_plastic, yield_stress: 3.0e8, hardening_modulus: 2.0e9},
-          failure: {critical_stretch: 0.01}}
+          zero_energy_control: {form: peridigm, coefficient: 50}, failure: {critical_stretch: 0.01}}
   glass: {model: pmb, density: 2440, youngs_modulus: 72.0e9, failure: {critical_stretch: 0.004}}
 precracks:
   - {rectangle: {corner: [0, 0.006, -1], edge1: [0.008, 0, 0], edge2: [0, 0, 3]}}

@@ -40,13 +40,13 @@ std::vector<ParamSpec> CorrespondenceMaterial::parameters() {
 
 CorrespondenceMaterial::CorrespondenceMaterial(const MaterialParams& p, const MaterialContext& ctx)
     : density_(p.density), dimension_(ctx.dimension) {
-  const IsotropicModuli mod = isotropic_moduli(p);
-  K_ = mod.K;
-  G_ = mod.G;
+  const ordinary::Elastic el = ordinary::elastic_constants(p, ctx);
+  K_ = el.K;
+  G_ = el.G;
   lambda_ = K_ - 2.0 * G_ / 3.0;
-  kappa_ = plane_bulk_modulus(K_, G_, ctx);
-  c_ = pmb_micromodulus(kappa_, Influence::Constant, ctx);
-  s0_ = critical_stretch_of(p.failure, c_, Influence::Constant, ctx);
+  kappa_ = el.kappa;
+  c_ = el.c;
+  s0_ = el.s0;
   plane_ = ctx.dimension == 3 ? classical::Plane::None
            : ctx.plane_strain ? classical::Plane::Strain
                               : classical::Plane::Stress;
@@ -141,16 +141,20 @@ std::vector<StateField> CorrespondenceMaterial::state_fields() const {
 }
 
 void CorrespondenceMaterial::bind(MaterialState& state, std::size_t block) {
-  failure_ = state.find("node_failure", block);
-  shape_ = state.find("shape_inverse", block);
-  force_ = state.find("force_tensor", block);
-  stress_ = state.find("stress", block);
-  von_mises_ = state.find("von_mises_stress", block);
-  defgrad_ = state.find("displacement_gradient", block);
-  cp_ = state.find("plastic_deformation", block);
-  eqps_ = state.find("plastic_strain", block);
-  work_ = state.find("plastic_work", block);
-  stretch_z_ = state.find("thickness_stretch", block);
+  failure_ = &state.at("node_failure", block);
+  shape_ = &state.at("shape_inverse", block);
+  force_ = &state.at("force_tensor", block);
+  stress_ = &state.at("stress", block);
+  von_mises_ = &state.at("von_mises_stress", block);
+  // What only some variants declare (per-node arrays are shared by name across blocks, so bind
+  // only what this block declared).
+  defgrad_ = control_ == Control::Peridigm ? &state.at("displacement_gradient", block) : nullptr;
+  cp_ = plastic_ ? &state.at("plastic_deformation", block) : nullptr;
+  eqps_ = plastic_ ? &state.at("plastic_strain", block) : nullptr;
+  work_ = plastic_ ? &state.at("plastic_work", block) : nullptr;
+  stretch_z_ = plastic_ && plane_ == classical::Plane::Stress
+                   ? &state.at("thickness_stretch", block)
+                   : nullptr;
 }
 
 namespace {

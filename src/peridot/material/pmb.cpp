@@ -8,6 +8,7 @@
 #include <numbers>
 #include <vector>
 
+#include "peridot/material/pmb_law.hpp"
 #include "peridot/material/simd.hpp"
 
 namespace peridot {
@@ -25,6 +26,10 @@ std::vector<ParamSpec> PmbMaterial::parameters() {
                   "it.")}));
   p.push_back(influence_param());
   p.push_back(thermal_expansion_param());
+  p.push_back(number_param("yield_stress", "Pa", R::Positive,
+                           "Micro-plastic bonds: the uniaxial stress at which they flow."));
+  p.push_back(number_param("damping_time", "s", R::Positive,
+                           "Visco-micro-elastic bonds: f = c (s + τ ṡ) along the bond."));
   return p;
 }
 
@@ -58,6 +63,87 @@ PmbMaterial::PmbMaterial(const MaterialParams& p, const MaterialContext& ctx)
   if (p.failure.energy_criterion) wc_ = critical_bond_energy(p.failure.value, ctx);
   sa_alpha_ = p.failure.alpha;
   force_on_break_ = p.failure.force_on_breaking_step;
+
+  // EMU's inelastic bonds (pmb_inelastic.cpp).
+  const auto sigma_y = p.values.optional_number("yield_stress");
+  const auto tau = p.values.optional_number("damping_time");
+  for (const char* key : {"yield_stress", "damping_time"}) {
+    if (!p.values.has(key)) continue;
+    if (p.failure.energy_criterion || p.failure.alpha > 0 || p.failure.force_on_breaking_step)
+      p.values.fail(key, fmt::format("{} takes the stretch criterion with a constant critical "
+                                     "stretch: leave out criterion: energy, alpha and "
+                                     "force_on_breaking_step",
+                                     key));
+  }
+  if (sigma_y) {
+    s_yield_ = micro_plastic_yield_stretch(*sigma_y, plane_bulk_modulus(bulk_, G, ctx), ctx);
+    // With G0: the stretch at which the work to break every bond across a plane, each bond
+    // elastic to s_Y and then flowing at c s_Y, is G0 (the elastic s0 when s_Y >= it).
+    if (p.failure.kind == FailureParams::Kind::FractureEnergy && s_yield_ < s0_)
+      s0_ = 0.5 * (s0_ * s0_ + s_yield_ * s_yield_) / s_yield_;
+  }
+  if (tau) damping_time_ = *tau;
+}
+
+double micro_plastic_yield_stretch(double sigma_y, double kappa, const MaterialContext& ctx) {
+  // Fully yielded bonds (every bond at +-s_Y) under uniaxial stress: the bonds within a cone
+  // about the axis stretch, the others shorten, the cone's half-angle such that the lateral
+  // stress vanishes. 3D: cos^3 - 3 cos + 1 = 0 (cos = 2 cos(4 pi/9)), sigma = 3 K s_Y (1 - 2
+  // cos^3); 2D: th - sin th cos th = pi/4, sigma = 2 k2 s_Y (8 th/pi - 2). (Isotropic stretch
+  // of yielded bonds gives the mean stress 3 K s_Y, 2 k2 s_Y.)
+  double factor = 0;
+  if (ctx.dimension == 3) {
+    const double c0 = 2.0 * std::cos(4.0 * std::numbers::pi / 9.0);
+    factor = 3.0 * (1.0 - 2.0 * c0 * c0 * c0);
+  } else {
+    double th = 1.15;
+    for (int it = 0; it < 50; ++it)
+      th -= (th - std::sin(th) * std::cos(th) - std::numbers::pi / 4) / (1.0 - std::cos(2.0 * th));
+    factor = 2.0 * (8.0 * th / std::numbers::pi - 2.0);
+  }
+  return sigma_y / (factor * kappa);
+}
+
+std::vector<StateField> PmbMaterial::state_fields() const {
+  using K = StateField::Kind;
+  std::vector<StateField> out;
+  if (std::isfinite(s_yield_)) {
+    out.push_back(
+        bond_state("plastic_stretch", "–", "micro-plastic bonds: the bond's plastic stretch s_p"));
+    StateField w = node_state("plastic_work", K::History, "J/m^3",
+                              "plastic work per unit volume (counted in dissipated_energy)");
+    w.dissipation = true;
+    out.push_back(w);
+  }
+  if (damping_time_ > 0) {
+    out.push_back(bond_state("stretch_previous", "–",
+                             "visco-micro-elastic bonds: the bond's stretch at the last step"));
+    StateField w = node_state("viscous_dissipation", K::History, "J/m^3",
+                              "energy per unit volume dissipated by the dashpots (counted in "
+                              "dissipated_energy)");
+    w.dissipation = true;
+    out.push_back(w);
+  }
+  return out;
+}
+
+void PmbMaterial::bind(MaterialState& state, std::size_t block) {
+  if (std::isfinite(s_yield_)) {
+    plastic_ = &state.at("plastic_stretch", block);
+    plastic_work_ = &state.at("plastic_work", block);
+  }
+  if (damping_time_ > 0) {
+    stretch_prev_ = &state.at("stretch_previous", block);
+    viscous_work_ = &state.at("viscous_dissipation", block);
+  }
+}
+
+double PmbMaterial::stable_time_step(double elastic_bound) const {
+  // Velocity Verlet with a damping force from the half-step velocity: dt <= (2/w)(sqrt(1 + z^2)
+  // - z), z = tau w/2 the damping ratio of the highest mode, w = 2/dt_elastic.
+  if (damping_time_ <= 0) return elastic_bound;
+  const double z = damping_time_ / elastic_bound;
+  return elastic_bound * (std::sqrt(1.0 + z * z) - z);
 }
 
 void PmbMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
@@ -68,6 +154,17 @@ void PmbMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
   const BondPairs* mixed = pairs.mixed(own) ? &pairs : nullptr;
   // Quasi-static equilibrium iterations hold every bond (no failure law).
   const double s0 = m.hold_bonds ? kNoFailure : s0_;
+  if (plastic_ || stretch_prev_) {
+    InelasticBonds in;
+    in.s_yield = s_yield_;
+    in.tau = damping_time_;
+    in.plastic = plastic_;
+    in.plastic_work = plastic_work_;
+    in.stretch_prev = stretch_prev_;
+    in.viscous_work = viscous_work_;
+    pmb_forces_inelastic(m, blk.begin, blk.end, c_, s0, alpha_, mixed, energy, in);
+    return;
+  }
   const double wc = m.hold_bonds ? 0.0 : wc_;
   if ((sa_alpha_ > 0 || force_on_break_) && !m.hold_bonds) {
     // Silling-Askari: s0 per node from the previous evaluation (s00 before the first). A
@@ -181,19 +278,19 @@ void pmb_scalar(const KernelArgs& a, std::size_t begin, std::size_t end) {
                    ez = dz + (U[3 * j + 2] - wi);
       const double r0 = std::sqrt(madd(dz, dz, madd(dx, dx, dy * dy)));
       const double r = std::sqrt(madd(ez, ez, madd(ex, ex, ey * ey)));
-      const double s = (r - r0) / r0;
+      const double s = pmb_law::stretch(r, r0);
       double c = a.c, s0 = a.s0;
       if constexpr (Mixed) {
         c = a.pairs->c_of(bi, a.blk[j]);
         s0 = a.pairs->s0_of(bi, a.blk[j]);
       }
-      const double q = c * 0.25 * s * s * r0;
+      const double q = pmb_law::energy(c, s, r0);
       if (!(s <= s0) && a.intact[k] != kBondNoFail) {
         a.intact[k] = 0;
         lost += q * V[j] * previous_stretch_ratio(a, i, j, ex, ey, ez, r, r0);
         continue;
       }
-      const double t = c * s / r * V[j];
+      const double t = pmb_law::force(c, s, r, V[j]);
       fx = madd(t, ex, fx);
       fy = madd(t, ey, fy);
       fz = madd(t, ez, fz);
@@ -293,21 +390,19 @@ void pmb_avx512(const KernelArgs& a, const double* __restrict XV, const double* 
               _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy))));
           const __m512d r = _mm512_sqrt_pd(
               _mm512_fmadd_pd(ez, ez, _mm512_fmadd_pd(ex, ex, _mm512_mul_pd(ey, ey))));
-          const __m512d s = _mm512_div_pd(_mm512_sub_pd(r, r0), r0);
+          const __m512d s = pmb_law::stretch<simd::Vec8>(r, r0);
           const __m128i state = _mm_maskz_loadu_epi8(lanes, a.intact + k);
           const __mmask8 was = static_cast<__mmask8>(_mm_test_epi8_mask(state, state));
           const __mmask8 keep = static_cast<__mmask8>(
               _mm_mask_cmpeq_epi8_mask(lanes, state, _mm_set1_epi8(kBondNoFail)));
           const __mmask8 ok = was & (_mm512_cmp_pd_mask(s, s0, _CMP_LE_OQ) | keep);
           const __mmask8 breaks = was & ~ok;
-          _mm512_store_pd(tb + q,
-                          _mm512_maskz_mul_pd(ok, _mm512_div_pd(_mm512_mul_pd(c, s), r), Vj));
+          _mm512_store_pd(tb + q, _mm512_maskz_mov_pd(ok, pmb_law::force<simd::Vec8>(c, s, r, Vj)));
           _mm512_store_pd(xb + q, ex);
           _mm512_store_pd(yb + q, ey);
           _mm512_store_pd(zb + q, ez);
           if (Energy || breaks) {
-            const __m512d qv = _mm512_mul_pd(
-                _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(c, _mm512_set1_pd(0.25)), s), s), r0);
+            const __m512d qv = pmb_law::energy<simd::Vec8>(c, s, r0);
             if constexpr (Energy) {
               _mm512_store_pd(zb + stride + q, _mm512_maskz_mov_pd(ok, qv));
               _mm512_store_pd(zb + 2 * stride + q, Vj);

@@ -24,13 +24,13 @@ ViscoelasticMaterial::ViscoelasticMaterial(const MaterialParams& p, const Materi
       alpha_(p.thermal_expansion),
       lambda_(p.values.number("relaxation_fraction")),
       tau_(p.values.number("relaxation_time")) {
-  const IsotropicModuli mod = isotropic_moduli(p);
-  K_ = mod.K;
-  G_ = mod.G;
-  kappa_ = plane_bulk_modulus(K_, G_, ctx);
-  dev_ = ctx.dimension == 3 ? 15.0 * G_ : 8.0 * G_;
-  c_ = pmb_micromodulus(kappa_, Influence::Constant, ctx);
-  s0_ = critical_stretch_of(p.failure, c_, Influence::Constant, ctx);
+  const ordinary::Elastic e = ordinary::elastic_constants(p, ctx);
+  K_ = e.K;
+  G_ = e.G;
+  kappa_ = e.kappa;
+  dev_ = e.dev;
+  c_ = e.c;
+  s0_ = e.s0;
 }
 
 std::vector<StateField> ViscoelasticMaterial::state_fields() const {
@@ -59,12 +59,12 @@ std::vector<StateField> ViscoelasticMaterial::state_fields() const {
 }
 
 void ViscoelasticMaterial::bind(MaterialState& state, std::size_t block) {
-  eb_ = state.find("back_extension", block);
-  mirror_ = state.find("back_extension_mirror", block);
-  e_prev_ = state.find("extension_previous", block);
-  theta_prev_ = state.find("dilatation_previous", block);
-  work_ = state.find("viscous_dissipation", block);
-  stress_ = state.find("stress", block);
+  eb_ = &state.at("back_extension", block);
+  mirror_ = &state.at("back_extension_mirror", block);
+  e_prev_ = &state.at("extension_previous", block);
+  theta_prev_ = &state.at("dilatation_previous", block);
+  work_ = &state.at("viscous_dissipation", block);
+  stress_ = &state.at("stress", block);
 }
 
 void ViscoelasticMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
