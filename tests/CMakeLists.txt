@@ -19,6 +19,7 @@ add_executable(peridot_tests
   physics/test_energy.cpp
   physics/test_lps.cpp
   physics/test_elastic_plastic.cpp
+  physics/test_correspondence.cpp
   physics/test_viscoelastic.cpp
   physics/test_pmb_inelastic.cpp
   physics/test_pmb_options.cpp
@@ -66,7 +67,8 @@ if(PERIDOT_MPI)
     set_tests_properties(Mpi.InProcess.ranks${np} PROPERTIES ENVIRONMENT "${mpi_env}"
                          TIMEOUT 300 PROCESSORS 2)
   endforeach()
-  foreach(deck pmb_precrack lps_thermal quasi_static surfaces_rigid contact silling_askari materials)
+  foreach(deck pmb_precrack lps_thermal quasi_static surfaces_rigid contact silling_askari materials
+          correspondence)
     add_test(NAME Mpi.SameAnswers.${deck}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/compare_ranks.sh $<TARGET_FILE:peridot>
                      ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/${deck}.yaml

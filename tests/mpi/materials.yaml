@@ -9,6 +9,7 @@ blocks:
   - {name: ve, material: ve, shape: {box: {min: [0.008, 0, 0], max: [0.016, 0.006, 0.004]}}}
   - {name: mp, material: mp, shape: {box: {min: [0.016, 0, 0], max: [0.024, 0.006, 0.004]}}}
   - {name: lps, material: lps, shape: {box: {min: [0.024, 0, 0], max: [0.032, 0.006, 0.004]}}}
+  - {name: co, material: co, shape: {box: {min: [0.032, 0, 0], max: [0.040, 0.006, 0.004]}}}
 materials:
   ep: {model: elastic_plastic, density: 7800, youngs_modulus: 200.0e9, poissons_ratio: 0.3,
        yield_stress: 2.0e8, hardening_modulus: 2.0e9, failure: {critical_stretch: 8.0e-3}}
@@ -18,6 +19,9 @@ materials:
        damping_time: 2.0e-8, failure: {critical_stretch: 8.0e-3}}
   lps: {model: lps, density: 7800, youngs_modulus: 200.0e9, poissons_ratio: 0.3,
         failure: {critical_stretch: 8.0e-3}}
+  co: {model: correspondence, density: 7800, youngs_modulus: 200.0e9, poissons_ratio: 0.3,
+       classical: {model: j2_plastic, yield_stress: 2.0e8, hardening_modulus: 2.0e9},
+       failure: {critical_stretch: 8.0e-3}}
 precracks:
   - {rectangle: {corner: [0.004, 0.003, -1], edge1: [0.002, 0, 0], edge2: [0, 0, 3]}}
 initial_conditions:
@@ -25,5 +29,6 @@ initial_conditions:
   - {block: ve, velocity: ["60 * (x - 0.016) / 0.016", "20 * (y - 0.003) / 0.003", 0]}
   - {block: mp, velocity: ["60 * (x - 0.016) / 0.016", "20 * (y - 0.003) / 0.003", 0]}
   - {block: lps, velocity: ["60 * (x - 0.016) / 0.016", "20 * (y - 0.003) / 0.003", 0]}
+  - {block: co, velocity: ["60 * (x - 0.016) / 0.016", "20 * (y - 0.003) / 0.003", 0]}
 solver: {final_time: 5.0e-6}
 output: {fields: {every: 10}, history: {every: 5}}

@@ -38,6 +38,10 @@ const Example kExamples[] = {
     {"viscoelastic", "viscoelastic",
      "youngs_modulus: 70.0e9, poissons_ratio: 0.3, relaxation_fraction: 0.5, relaxation_time: "
      "2.0e-6"},
+    {"correspondence", "correspondence", "youngs_modulus: 70.0e9, poissons_ratio: 0.3"},
+    {"correspondence", "correspondence j2_plastic",
+     "youngs_modulus: 70.0e9, poissons_ratio: 0.3, classical: {model: j2_plastic, yield_stress: "
+     "6.0e7, hardening_modulus: 1.0e9}"},
 };
 
 std::string material(const Example& e, const std::string& more = "") {
