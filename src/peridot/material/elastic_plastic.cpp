@@ -1,6 +1,9 @@
 #include "peridot/material/elastic_plastic.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <type_traits>
+#include <vector>
 
 #include "peridot/material/ordinary_state.hpp"
 
@@ -133,17 +136,16 @@ void ElasticPlasticMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
     double* wk_next = work_->write();
     const double* tn_now = norm_->read();
     double* tn_next = norm_->write();
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = g.begin; i < g.end; ++i) {
-      const double a = dev * g.inv_m[i], th = g.theta[i];
-      double t2 = 0;
-      for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
-        const std::size_t j = g.nb[k];
-        if (!g.intact[k] || !g.same(j)) continue;
-        const ordinary::Bond b = g.at(i, j);
-        const double tr = a * (deviatoric(g, b, th) - edp[k - b0]);
-        t2 += g.weight(k) * tr * tr * g.V[j];
-      }
+    // Without thermal strain and with every bond inside the block, each node's terms are
+    // computed in a loop of their own, which the compiler vectorises, and then added in the
+    // family's order: the same operations as the general loop, so the same bits.
+    const bool split = !g.dT && !pairs.mixed(g.own);
+    const double *X = g.X, *U = g.U, *V = g.V;
+    const std::uint8_t* intact = g.intact;
+    const std::uint32_t* nb = g.nb;
+    const float* S = g.S;
+    const double tf = g.theta_factor;
+    auto yield_return = [&](std::size_t i, double t2, double a) {
       const double T = std::sqrt(t2);
       const double kk = std::sqrt(2.0 * psi_factor_ * g.inv_m[i]);  // psi0 = k^2 Y^2 / 2
       const double Yn = Y_ + H_ * eq_now[i];
@@ -163,7 +165,49 @@ void ElasticPlasticMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
       eq_next[i] = eq;
       wk_next[i] = wk;
       tn_next[i] = T * scale;
-    }
+    };
+    auto norms = [&](auto weighted) {
+      constexpr bool kWeighted = decltype(weighted)::value;
+#pragma omp parallel
+      {
+        std::vector<double> terms;
+#pragma omp for schedule(static)
+        for (std::size_t i = g.begin; i < g.end; ++i) {
+          const double a = dev * g.inv_m[i], th = g.theta[i];
+          double t2 = 0;
+          if (split) {
+            const std::uint64_t k0 = g.off[i], nk = g.off[i + 1] - k0;
+            if (terms.size() < nk) terms.resize(nk);
+            double* c = terms.data();
+#pragma omp simd
+            for (std::uint64_t q = 0; q < nk; ++q) {
+              const std::uint64_t k = k0 + q;
+              const std::size_t j = nb[k];
+              const ordinary::Bond b = ordinary::bond(X, U, i, j, 0.0);
+              double w = 1.0;
+              if constexpr (kWeighted) w = static_cast<double>(S[k]);
+              const double tr = a * ((b.e - th * b.r0 / tf) - edp[k - b0]);
+              c[q] = w * tr * tr * V[j];
+            }
+            for (std::uint64_t q = 0; q < nk; ++q)
+              if (intact[k0 + q]) t2 += c[q];
+          } else {
+            for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+              const std::size_t j = g.nb[k];
+              if (!g.intact[k] || !g.same(j)) continue;
+              const ordinary::Bond b = g.at(i, j);
+              const double tr = a * (deviatoric(g, b, th) - edp[k - b0]);
+              t2 += g.weight(k) * tr * tr * g.V[j];
+            }
+          }
+          yield_return(i, t2, a);
+        }
+      }
+    };
+    if (S)
+      norms(std::true_type{});
+    else
+      norms(std::false_type{});
     return;
   }
 
@@ -173,6 +217,77 @@ void ElasticPlasticMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
   double* mir_next = mirror_->write();
   double* stress = stress_->write();
   const double* inv_m = g.inv_m;
+  if (!energy && !g.dT && !pairs.mixed(g.own)) {
+    // The common case (no energy, no thermal strain, every bond inside the block) in two loops
+    // per node: the first computes each bond's force term and plastic extensions, independently
+    // of the other bonds, so that the compiler vectorises it; the second adds the terms in the
+    // family's order. The operations and their order per bond are those of the loop below, so
+    // the numbers are its bits.
+    auto forces = [&](auto weighted) {
+      constexpr bool kWeighted = decltype(weighted)::value;
+      const double *X = g.X, *U = g.U, *V = g.V, *theta = g.theta;
+      const std::uint64_t* off = g.off;
+      const std::uint32_t* nb = g.nb;
+      const std::uint8_t* intact = g.intact;
+      const float* S = g.S;
+      const double tf = g.theta_factor, pc = g.pressure_coef;
+#pragma omp parallel
+      {
+        std::vector<double> terms;
+#pragma omp for schedule(static)
+        for (std::size_t i = g.begin; i < g.end; ++i) {
+          const double th_i = theta[i], a_i = dev * inv_m[i];
+          const double p_i = pc * th_i * inv_m[i];
+          const double sc_i = yread[2 * i], dl_i = yread[2 * i + 1];
+          const std::uint64_t k0 = off[i], nk = off[i + 1] - k0;
+          if (terms.size() < 3 * nk) terms.resize(3 * nk);
+          double* hx = terms.data();
+          double* hy = hx + nk;
+          double* hz = hy + nk;
+#pragma omp simd
+          for (std::uint64_t q = 0; q < nk; ++q) {
+            const std::uint64_t k = k0 + q;
+            const std::size_t kb = k - b0;
+            const std::size_t j = nb[k];
+            const ordinary::Bond b = ordinary::bond(X, U, i, j, 0.0);
+            double w = 1.0;
+            if constexpr (kWeighted) w = static_cast<double>(S[k]);
+            const double td_i = sc_i * (a_i * ((b.e - th_i * b.r0 / tf) - edp[kb]));
+            const double th_j = theta[j], a_j = dev * inv_m[j];
+            const double td_j = yread[2 * j] * (a_j * ((b.e - th_j * b.r0 / tf) - mir[kb]));
+            // Broken bonds keep their committed state: the second loop copies it back.
+            edp_next[kb] = edp[kb] + dl_i * td_i;
+            mir_next[kb] = mir[kb] + yread[2 * j + 1] * td_j;
+            const double t = w * ((p_i + pc * th_j * inv_m[j]) * b.r0 + td_i + td_j);
+            const double h = t * V[j] / b.r;
+            hx[q] = h * b.ex;
+            hy[q] = h * b.ey;
+            hz[q] = h * b.ez;
+          }
+          double fx = 0, fy = 0, fz = 0;
+          for (std::uint64_t q = 0; q < nk; ++q) {
+            if (!intact[k0 + q]) {
+              const std::size_t kb = k0 + q - b0;
+              edp_next[kb] = edp[kb];
+              mir_next[kb] = mir[kb];
+              continue;
+            }
+            fx += hx[q];
+            fy += hy[q];
+            fz += hz[q];
+          }
+          g.F[3 * i] = fx;
+          g.F[3 * i + 1] = fy;
+          g.F[3 * i + 2] = fz;
+        }
+      }
+    };
+    if (g.S)
+      forces(std::true_type{});
+    else
+      forces(std::false_type{});
+    return;
+  }
 #pragma omp parallel for schedule(static)
   for (std::size_t i = g.begin; i < g.end; ++i) {
     const double th_i = g.theta[i], a_i = dev * inv_m[i];
