@@ -1,6 +1,9 @@
 #include "peridot/material/viscoelastic.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <type_traits>
+#include <vector>
 
 #include "peridot/material/ordinary_state.hpp"
 
@@ -123,6 +126,87 @@ void ViscoelasticMaterial::compute_forces(Model& m, const BlockInfo& blk, const 
   auto advance = [&](double ed0, double ed1, double b_old) {
     return ed0 * (1.0 - decay) + b_old * decay + beta * (ed1 - ed0);
   };
+  if (!energy && !g.dT && !pairs.mixed(g.own)) {
+    // The common case (no energy, no thermal strain, every bond inside the block) in two loops
+    // per node: the first computes each bond's terms and back extensions, independently of the
+    // other bonds, so that the compiler vectorises it; the second adds the terms in the
+    // family's order and keeps the committed state of broken bonds. The operations and their
+    // order per bond are those of the loop below, so the numbers are its bits.
+    auto forces = [&](auto weighted) {
+      constexpr bool kWeighted = decltype(weighted)::value;
+      const double *X = g.X, *U = g.U, *V = g.V, *theta = g.theta;
+      const std::uint64_t* off = g.off;
+      const std::uint32_t* nb = g.nb;
+      const std::uint8_t* intact = g.intact;
+      const float* S = g.S;
+      const double pc = g.pressure_coef;
+#pragma omp parallel
+      {
+        std::vector<double> terms;
+#pragma omp for schedule(static)
+        for (std::size_t i = g.begin; i < g.end; ++i) {
+          const double th_i = theta[i], a_i = dev * inv_m[i];
+          const double p_i = pc * th_i * inv_m[i];
+          const double thp_i = th_prev[i];
+          const std::uint64_t k0 = off[i], nk = off[i + 1] - k0;
+          if (terms.size() < 4 * nk) terms.resize(4 * nk);
+          double* hx = terms.data();
+          double* hy = hx + nk;
+          double* hz = hy + nk;
+          double* hd = hz + nk;
+#pragma omp simd
+          for (std::uint64_t q = 0; q < nk; ++q) {
+            const std::uint64_t k = k0 + q;
+            const std::size_t kb = k - b0;
+            const std::size_t j = nb[k];
+            const ordinary::Bond b = ordinary::bond(X, U, i, j, 0.0);
+            double w = 1.0;
+            if constexpr (kWeighted) w = static_cast<double>(S[k]);
+            const double ed_i = b.e - th_i * b.r0 / tf, ed0_i = e_prev[kb] - thp_i * b.r0 / tf;
+            const double eb_i = advance(ed0_i, ed_i, eb[kb]);
+            const double td_i = a_i * ((1 - lam) * ed_i + lam * (ed_i - eb_i));
+            const double th_j = theta[j], a_j = dev * inv_m[j];
+            const double ed_j = b.e - th_j * b.r0 / tf, ed0_j = e_prev[kb] - th_prev[j] * b.r0 / tf;
+            const double eb_j = advance(ed0_j, ed_j, mir[kb]);
+            const double td_j = a_j * ((1 - lam) * ed_j + lam * (ed_j - eb_j));
+            eb_next[kb] = eb_i;
+            mir_next[kb] = eb_j;
+            e_prev_next[kb] = b.e;
+            const double t = w * ((p_i + pc * th_j * inv_m[j]) * b.r0 + td_i + td_j);
+            hd[q] = w * lam * 0.5 * ((ed0_i - eb[kb]) + (ed_i - eb_i)) * (eb_i - eb[kb]) * V[j];
+            const double h = t * V[j] / b.r;
+            hx[q] = h * b.ex;
+            hy[q] = h * b.ey;
+            hz[q] = h * b.ez;
+          }
+          double fx = 0, fy = 0, fz = 0, dissipated = 0;
+          for (std::uint64_t q = 0; q < nk; ++q) {
+            if (!intact[k0 + q]) {
+              const std::size_t kb = k0 + q - b0;
+              eb_next[kb] = eb[kb];
+              mir_next[kb] = mir[kb];
+              e_prev_next[kb] = e_prev[kb];
+              continue;
+            }
+            dissipated += hd[q];
+            fx += hx[q];
+            fy += hy[q];
+            fz += hz[q];
+          }
+          g.F[3 * i] = fx;
+          g.F[3 * i + 1] = fy;
+          g.F[3 * i + 2] = fz;
+          th_prev_next[i] = th_i;
+          wk_next[i] = wk_now[i] + a_i * dissipated;
+        }
+      }
+    };
+    if (g.S)
+      forces(std::true_type{});
+    else
+      forces(std::false_type{});
+    return;
+  }
 #pragma omp parallel for schedule(static)
   for (std::size_t i = g.begin; i < g.end; ++i) {
     const double th_i = g.theta[i], a_i = dev * inv_m[i];
