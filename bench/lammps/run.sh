@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # LAMMPS PERI against Peridot on LAMMPS's examples/peri problem (see README.md).
-# Usage: bench/lammps/run.sh [pmb|lps|both] [extra compare.py options, e.g. --rounds 5]
+# Usage: bench/lammps/run.sh [pmb|lps|both|ves|eps|inelastic|all] [extra compare.py options,
+#        e.g. --rounds 5 --checks]   (both: pmb lps; inelastic: ves eps; all: the four)
 # Installs Debian's lammps package if lmp is missing (needs root), checks that it has the PERI
 # pair styles, builds Peridot if needed, then runs compare.py (alternating rounds, medians).
 set -euo pipefail
@@ -13,7 +14,7 @@ if ! command -v lmp >/dev/null; then
   apt-get install -y lammps
 fi
 help=$(lmp -h)
-for style in peri/pmb peri/lps; do
+for style in peri/pmb peri/lps peri/ves peri/eps; do
   if ! grep -q "$style" <<<"$help"; then
     echo "this lmp lacks pair style $style (the PERI package); lmp -h lists its pair styles" >&2
     exit 1
@@ -28,6 +29,8 @@ export OMP_NUM_THREADS=1
 echo "load average before: $(cat /proc/loadavg)"
 models=("$which")
 [[ $which == both ]] && models=(pmb lps)
+[[ $which == inelastic ]] && models=(ves eps)
+[[ $which == all ]] && models=(pmb lps ves eps)
 for m in "${models[@]}"; do
   /usr/bin/python3 "$here/compare.py" --model "$m" --peridot "$peridot" "$@"
 done
