@@ -4,6 +4,9 @@
 // advance the same per-bond state, so a bond yields, flows and breaks alike at both ends.
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <type_traits>
+#include <vector>
 
 #include "peridot/material/pmb.hpp"
 #include "peridot/material/simd.hpp"
@@ -38,6 +41,126 @@ void pmb_forces_inelastic(Model& m, std::size_t begin, std::size_t end, double c
   double* vw_next = viscous ? in.viscous_work->write() : nullptr;
   const double dt = m.history_dt, sy = in.s_yield, tau = in.tau;
   const std::size_t own = begin < end ? bk[begin] : 0;
+
+  if (!pairs && !dT) {
+    // One block without thermal strain: each node's bonds in two loops, the first computing
+    // each bond's stretch, plastic stretch, force and energy terms independently of the others
+    // (GCC vectorises it), the second breaking bonds and adding the terms in the family's order.
+    // The operations per bond are those of the general loop below, so the numbers are its bits.
+    // a or b by the bits, without a branch (a conditional expression of computed values may be
+    // compiled into one, which stops the vectoriser).
+    auto select = [](bool c, double a, double b) {
+      std::uint64_t ia, ib;
+      std::memcpy(&ia, &a, sizeof ia);
+      std::memcpy(&ib, &b, sizeof ib);
+      const std::uint64_t mask = std::uint64_t{0} - static_cast<std::uint64_t>(c);
+      const std::uint64_t r = (ia & mask) | (ib & ~mask);
+      double out;
+      std::memcpy(&out, &r, sizeof out);
+      return out;
+    };
+    auto run = [&](auto plastic_c, auto viscous_c, auto weighted_c, auto step_c) {
+      constexpr bool kPlastic = decltype(plastic_c)::value, kViscous = decltype(viscous_c)::value,
+                     kWeighted = decltype(weighted_c)::value, kStep = decltype(step_c)::value;
+      const double syl = sy, taul = tau, dtl = dt, s0l = s0_own, cl = c_own;
+#pragma omp parallel
+      {
+        std::vector<double> buf;
+#pragma omp for schedule(static)
+        for (std::size_t i = begin; i < end; ++i) {
+          const std::uint64_t k0 = off[i], nk = off[i + 1] - k0;
+          if (buf.size() < 8 * nk) buf.resize(8 * nk);
+          double *bs = buf.data(), *bt = bs + nk, *bx = bt + nk, *by = bx + nk, *bz = by + nk,
+                 *be = bz + nk, *bp = be + nk, *bv = bp + nk;
+#pragma omp simd
+          for (std::uint64_t q = 0; q < nk; ++q) {
+            const std::uint64_t k = k0 + q;
+            const std::size_t kb = k - b0;
+            const std::size_t j = nb[k];
+            const double dx = X[3 * j] - X[3 * i], dy = X[3 * j + 1] - X[3 * i + 1],
+                         dz = X[3 * j + 2] - X[3 * i + 2];
+            const double ex = dx + (U[3 * j] - U[3 * i]), ey = dy + (U[3 * j + 1] - U[3 * i + 1]),
+                         ez = dz + (U[3 * j + 2] - U[3 * i + 2]);
+            const double r0 = std::sqrt(madd(dz, dz, madd(dx, dx, dy * dy)));
+            const double r = std::sqrt(madd(ez, ez, madd(ex, ex, ey * ey)));
+            const double strain0 = 0.0;
+            const double s = madd(-strain0, r0, r - r0) / r0;
+            double cw = cl;
+            if constexpr (kWeighted) cw = cl * S[k];
+            const double q0 = 0.25 * cw * r0 * V[j];
+            double se = s;
+            if constexpr (kPlastic) {
+              const double p0 = sp[kb], d = s - p0, above = s - syl, below = s + syl;
+              const double p = select(d > syl, above, select(d < -syl, below, p0));
+              bp[q] = 2.0 * q0 * (s - p) * (p - p0);
+              sp_next[kb] = p;  // the second loop keeps the committed value of broken bonds
+              se = s - p;
+            }
+            double sv = se;
+            if constexpr (kViscous) {
+              double rate = 0.0;
+              if constexpr (kStep) rate = (s - sn[kb]) / dtl;
+              sv += taul * rate;
+              bv[q] = 2.0 * q0 * taul * rate * (s - sn[kb]);
+              sn_next[kb] = s;  // likewise, and of bonds that break now
+            }
+            bs[q] = s;
+            be[q] = q0 * se * se;
+            bt[q] = cw * sv / r * V[j];
+            bx[q] = ex;
+            by[q] = ey;
+            bz[q] = ez;
+          }
+          double fx = 0, fy = 0, fz = 0, w = 0, lost = 0, plastic_work = 0, viscous_work = 0;
+          for (std::uint64_t q = 0; q < nk; ++q) {
+            const std::uint64_t k = k0 + q;
+            const std::size_t kb = k - b0;
+            if (!intact[k]) {
+              if constexpr (kPlastic) sp_next[kb] = sp[kb];
+              if constexpr (kViscous) sn_next[kb] = sn[kb];
+              continue;
+            }
+            if constexpr (kPlastic) plastic_work += bp[q];
+            if (!(bs[q] <= s0l) && intact[k] != kBondNoFail) {
+              intact[k] = kBondBroken;
+              lost += be[q];
+              if constexpr (kViscous) sn_next[kb] = sn[kb];
+              continue;
+            }
+            if constexpr (kViscous) viscous_work += bv[q];
+            fx = madd(bt[q], bx[q], fx);
+            fy = madd(bt[q], by[q], fy);
+            fz = madd(bt[q], bz[q], fz);
+            if (energy) w += be[q];
+          }
+          F[3 * i] = fx;
+          F[3 * i + 1] = fy;
+          F[3 * i + 2] = fz;
+          if (energy) W[i] = w;
+          D[i] += lost;
+          if constexpr (kPlastic) pw_next[i] = pw[i] + plastic_work;
+          if constexpr (kViscous) vw_next[i] = vw[i] + viscous_work;
+        }
+      }
+    };
+    auto weights = [&](auto p, auto v) {
+      if (S && dt > 0)
+        run(p, v, std::true_type{}, std::true_type{});
+      else if (S)
+        run(p, v, std::true_type{}, std::false_type{});
+      else if (dt > 0)
+        run(p, v, std::false_type{}, std::true_type{});
+      else
+        run(p, v, std::false_type{}, std::false_type{});
+    };
+    if (plastic && viscous)
+      weights(std::true_type{}, std::true_type{});
+    else if (plastic)
+      weights(std::true_type{}, std::false_type{});
+    else
+      weights(std::false_type{}, std::true_type{});
+    return;
+  }
 
 #pragma omp parallel for schedule(static)
   for (std::size_t i = begin; i < end; ++i) {
