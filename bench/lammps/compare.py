@@ -11,7 +11,7 @@ physics (broken bonds and the target's kinetic energy at the end) of the two cod
 ves and eps (peri/ves against Peridot's viscoelastic, peri/eps against elastic_plastic): the same
 cylinder, lattice, horizon, edge ramp, moduli and time step, no indenter and a critical stretch
 nothing reaches (1.0); the target starts undeformed with a smooth linear velocity field (a pure
-shear and an expansion about its centre, FIELD below). The script prints the same timings, then
+shear and an expansion about its centre, RATE and FIELD_* below). The script prints the same timings, then
 the displacement agreement every 100 steps: max |u_Peridot - u_LAMMPS| over the nodes relative to
 max |u_LAMMPS|, and the RMS difference relative to the RMS displacement. --checks also runs, once
 each, the companion cases that explain the difference and prints their agreement (CHECKS):
@@ -51,10 +51,13 @@ INDENT_K = 1.0e17    # fix indent K; for atom_style peri f is a force density, s
 INDENT_R = 0.0015
 Y0, VY = 0.00155, -100.0
 DT = 1.0e-7
-# The smooth-deformation cases (ves, eps). Velocity gradient RATE * [[a, b, 0], [b, a, 0],
-# [0, 0, a]] about the target's centre (0, -H/2, 0): symmetric (no rotation, zero momentum), a
-# shear b = 1 that loads the deviatoric (viscous, plastic) part and an expansion a = 1/4 that
-# loads the dilatation. At 500 1/s the edge moves at about 5 m/s; strains stay near 1e-3.
+# The smooth-deformation cases (ves, eps). Velocity gradient RATE * diag(a + b, a - b, a) about
+# the target's centre (0, -H/2, 0): a pure shear b = 1 (stretching along x, shortening along y)
+# that loads the deviatoric (viscous, plastic) part, and an expansion a = 1/4 that loads the
+# dilatation. The field is odd in each coordinate, as the cylinder and its lattice are
+# symmetric, so the target keeps zero momentum and zero angular momentum (a symmetric gradient
+# with off-diagonal terms would give the cylinder, whose inertia is not isotropic, a spin). At
+# 500 1/s the edge moves at up to 5 m/s; strains stay near 1e-3.
 RATE, FIELD_A, FIELD_B = 500.0, 0.25, 1.0
 S_NEVER = 1.0        # critical stretch of the smooth cases: nothing reaches it
 VES_LAMBDA, VES_TAU = 0.5, 1.0e-6   # lambda, tau: tau near the target's vibration periods
@@ -137,9 +140,9 @@ def field_expr(height):
     """The velocity field of the smooth cases, (vx, vy, vz) as expressions in x, y, z (m, m/s),
     written alike for LAMMPS's atom-style variables and Peridot's muParser."""
     yc = f"(y + {height / 2!r})"
-    return (f"{RATE!r} * ({FIELD_A!r} * x + {FIELD_B!r} * {yc})",
-            f"{RATE!r} * ({FIELD_B!r} * x + {FIELD_A!r} * {yc})",
-            f"{RATE!r} * ({FIELD_A!r} * z)")
+    return (f"{RATE!r} * {FIELD_A + FIELD_B!r} * x",
+            f"{RATE!r} * ({FIELD_A - FIELD_B!r}) * {yc}",
+            f"{RATE!r} * {FIELD_A!r} * z")
 
 
 # Material variants of the smooth cases: (LAMMPS pair style and coefficients after the cutoff's
