@@ -12,7 +12,7 @@ ves and eps (peri/ves against Peridot's viscoelastic, peri/eps against elastic_p
 cylinder, lattice, horizon, edge ramp, moduli and time step, no indenter and a critical stretch
 nothing reaches (1.0); the target starts undeformed with a smooth linear velocity field (a pure
 shear and an expansion about its centre, RATE and FIELD_* below). The script prints the same timings, then
-the displacement agreement every 100 steps: max |u_Peridot - u_LAMMPS| over the nodes relative to
+the displacement agreement every 100 steps (--every): max |u_Peridot - u_LAMMPS| over the nodes relative to
 max |u_LAMMPS|, and the RMS difference relative to the RMS displacement. --checks also runs, once
 each, the companion cases that explain the difference and prints their agreement (CHECKS):
 Peridot's lps with LAMMPS's omega = delta/r against peri/lps (the same model: round-off), with
@@ -167,7 +167,7 @@ def field_material(variant):
     raise ValueError(variant)
 
 
-def lammps_field_input(variant, radius, height, steps):
+def lammps_field_input(variant, radius, height, steps, every=100):
     style, extra, _ = field_material(variant)
     vx, vy, vz = field_expr(height)
     return f"""# LAMMPS examples/peri lattice and target (radius {radius} m, height {height} m), {style}
@@ -199,16 +199,16 @@ compute         1 all damage/atom
 compute         ke all ke
 variable        M equal mass(all)
 timestep        {DT}
-thermo          100
+thermo          {every}
 thermo_style    custom step c_ke v_M
 thermo_modify   norm no format float %.17g
-dump            1 all custom 100 dump.peri id x y z c_1
+dump            1 all custom {every} dump.peri id x y z c_1
 dump_modify     1 format float %.17g sort id
 run             {steps}
 """
 
 
-def peridot_field_deck(variant, height, steps):
+def peridot_field_deck(variant, height, steps, every=100):
     _, _, mat = field_material(variant)
     vx, vy, vz = field_expr(height)
     return f"""title: LAMMPS examples/peri lattice, {variant}, smooth initial velocity field, no failure
@@ -224,7 +224,7 @@ contact: {{form: pmb, radius: {1.35 * LC!r}, spring_constant: {LPS_K}, horizon: 
 initial_conditions:
   - {{block: target, velocity: ["{vx}", "{vy}", "{vz}"]}}
 solver: {{type: explicit, time_step: {DT}, steps: {steps}}}
-output: {{fields: {{every: 100}}, history: {{every: 100}}}}
+output: {{fields: {{every: {every}}}, history: {{every: {every}}}}}
 """
 
 
@@ -342,6 +342,8 @@ def main():
     ap.add_argument("--work", default=None)
     ap.add_argument("--write-decks", action="store_true",
                     help="also copy the two inputs and nodes.txt into bench/lammps/")
+    ap.add_argument("--every", type=int, default=100,
+                    help="ves, eps, lps_field: frames and thermo every this many steps (100)")
     ap.add_argument("--checks", action="store_true",
                     help="ves, eps: also run the companion cases that explain the difference")
     a = ap.parse_args()
@@ -357,8 +359,9 @@ def main():
     (work / "peridot").mkdir()
     if field:
         (work / "lammps" / "in.peri").write_text(
-            lammps_field_input(a.model, radius, height, a.steps))
-        (work / "peridot" / "deck.yaml").write_text(peridot_field_deck(a.model, height, a.steps))
+            lammps_field_input(a.model, radius, height, a.steps, a.every))
+        (work / "peridot" / "deck.yaml").write_text(
+            peridot_field_deck(a.model, height, a.steps, a.every))
     else:
         (work / "lammps" / "in.peri").write_text(
             lammps_input(a.model, alpha, radius, height, a.steps))
@@ -474,7 +477,7 @@ def run_lammps_case(variant, a, work, env):
     d = work / "checks" / f"lammps-{variant}"
     d.mkdir(parents=True)
     radius, height = a.radius_cells * LC, a.height_cells * LC
-    (d / "in.peri").write_text(lammps_field_input(variant, radius, height, a.steps))
+    (d / "in.peri").write_text(lammps_field_input(variant, radius, height, a.steps, a.every))
     timed(["lmp", "-in", "in.peri", "-log", "log.lammps", "-screen", "none"], d, env)
     return read_dump(d / "dump.peri"), lammps_ke(d / "log.lammps")
 
@@ -483,7 +486,8 @@ def run_peridot_case(variant, a, work, env):
     """Peridot once on a smooth case: its output folder."""
     d = work / "checks" / f"peridot-{variant}"
     d.mkdir(parents=True)
-    (d / "deck.yaml").write_text(peridot_field_deck(variant, a.height_cells * LC, a.steps))
+    (d / "deck.yaml").write_text(
+        peridot_field_deck(variant, a.height_cells * LC, a.steps, a.every))
     shutil.copy(work / "peridot" / "nodes.txt", d / "nodes.txt")
     timed([a.peridot, "run", "deck.yaml", "-o", "out", "-q", "--threads", "1"], d, env)
     return d / "out"
