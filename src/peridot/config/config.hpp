@@ -101,6 +101,8 @@ struct Solver {
   std::optional<double> final_time, time_step;
   std::optional<long> steps;
   double safety_factor = 0.8;
+  // A time step above the stable one is an input error unless this is set (then a warning).
+  bool allow_unstable_time_step = false;
   // type quasi_static: load steps over the load parameter t in (0, final_time], equilibrium by
   // relaxation or newton, bonds broken between equilibrium solves (solver/quasi_static.hpp).
   std::string method = "relaxation";

@@ -871,10 +871,10 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
 
   // solver
   {
-    MapReader s =
-        top.map("solver", {"type", "final_time", "time_step", "steps", "safety_factor", "method",
-                           "tolerance", "max_iterations", "max_break_passes", "linear_solver",
-                           "density_factor", "on_failure", "break_during_relaxation"});
+    MapReader s = top.map("solver", {"type", "final_time", "time_step", "steps", "safety_factor",
+                                     "allow_unstable_time_step", "method", "tolerance",
+                                     "max_iterations", "max_break_passes", "linear_solver",
+                                     "density_factor", "on_failure", "break_during_relaxation"});
     c.solver.loc = s.loc();
     c.solver.type = s.string("type", "explicit");
     if (c.solver.type != "explicit" && c.solver.type != "quasi_static")
@@ -895,6 +895,12 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       c.solver.time_step_loc = s.loc("time_step");
       c.solver.steps_loc = s.loc("steps");
       c.solver.safety_factor = s.positive("safety_factor", 0.8);
+      if (s.has("allow_unstable_time_step") &&
+          (!s.value("allow_unstable_time_step").IsScalar() ||
+           !YAML::convert<bool>::decode(s.value("allow_unstable_time_step"),
+                                        c.solver.allow_unstable_time_step)))
+        s.fail("allow_unstable_time_step", "expected true or false");
+      s.record("allow_unstable_time_step", YAML::Node(c.solver.allow_unstable_time_step));
       if (c.solver.safety_factor > 1.0)
         s.fail("safety_factor",
                fmt::format("expected a value in (0, 1], got {}", c.solver.safety_factor));

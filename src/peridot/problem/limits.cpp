@@ -272,6 +272,74 @@ std::vector<std::string> overlap_warnings(const Model& m, const config::Config& 
   return out;
 }
 
+void check_coincident(const Model& m, const config::Config& cfg,
+                      const std::vector<std::int64_t>& first_id,
+                      const std::vector<std::vector<int>>& lines) {
+  // The first pair by the smaller global id, then the larger, over every rank: the same error
+  // for any threads and ranks. Each pair is found from the families (the bonds of owned nodes).
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  double lo = kNone, hi = kNone;
+  std::size_t at_i = 0, at_j = 0;
+  const auto& off = m.families.offset;
+  const auto& nbr = m.families.neighbor;
+  for (std::size_t i = 0; i < m.num_nodes; ++i) {
+    const double hi_b = m.blocks[m.block[i]].spacing;
+    for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
+      const std::size_t j = nbr[k];
+      const double tol = 1e-6 * std::min(hi_b, m.blocks[m.block[j]].spacing);
+      double r2 = 0;
+      for (int e = 0; e < 3; ++e)
+        r2 += (m.x[3 * j + e] - m.x[3 * i + e]) * (m.x[3 * j + e] - m.x[3 * i + e]);
+      if (!(r2 < tol * tol)) continue;
+      const double a = static_cast<double>(std::min(m.id[i], m.id[j]));
+      const double b = static_cast<double>(std::max(m.id[i], m.id[j]));
+      if (a < lo || (a == lo && b < hi)) {
+        lo = a;
+        hi = b;
+        at_i = m.id[i] < m.id[j] ? i : j;
+        at_j = m.id[i] < m.id[j] ? j : i;
+      }
+    }
+  }
+  const double first = par::min(lo);
+  if (first == kNone) return;
+  const double second = par::min(lo == first ? hi : kNone);
+  // A rank that holds the pair gives both nodes' positions and blocks (an element-wise max).
+  std::vector<double> d(8, -kNone);
+  if (lo == first && hi == second)
+    d = {m.x[3 * at_i], m.x[3 * at_i + 1], m.x[3 * at_i + 2], static_cast<double>(m.block[at_i]),
+         m.x[3 * at_j], m.x[3 * at_j + 1], m.x[3 * at_j + 2], static_cast<double>(m.block[at_j])};
+  d = par::max(std::move(d));
+  const std::int64_t ids[2] = {static_cast<std::int64_t>(first), static_cast<std::int64_t>(second)};
+  std::string names[2];
+  SourceLoc where;
+  double spacing = kNone;
+  for (int e = 0; e < 2; ++e) {
+    const std::size_t b = static_cast<std::size_t>(d[4 * e + 3]);
+    const config::Block& bc = cfg.blocks[b];
+    spacing = std::min(spacing, bc.spacing);
+    const std::int64_t index = ids[e] - first_id[b];
+    if (bc.node_file) {
+      const int line = lines[b][static_cast<std::size_t>(index)];
+      names[e] = fmt::format("the node of line {} of '{}' (block '{}') at ({:.6g}, {:.6g}, {:.6g})",
+                             line, *bc.node_file, bc.name, d[4 * e], d[4 * e + 1], d[4 * e + 2]);
+      where = SourceLoc{*bc.node_file, line, 1, ""};
+    } else {
+      names[e] = fmt::format(
+          "node {} of block '{}' (lattice point {} of the block) at ({:.6g}, "
+          "{:.6g}, {:.6g})",
+          ids[e], bc.name, index, d[4 * e], d[4 * e + 1], d[4 * e + 2]);
+      where = bc.loc;
+    }
+  }
+  const double dist = std::sqrt((d[4] - d[0]) * (d[4] - d[0]) + (d[5] - d[1]) * (d[5] - d[1]) +
+                                (d[6] - d[2]) * (d[6] - d[2]));
+  throw InputError(where, fmt::format("{} and {} coincide (distance {:.4g} m, less than 1e-6 of "
+                                      "the spacing {:.4g} m): a bond of zero length has no "
+                                      "direction and its force is not a number; remove one of them",
+                                      names[0], names[1], dist, spacing));
+}
+
 double contact_time_step(const Problem& p, const config::Config& cfg) {
   if (!p.contact || !p.contact->node_contact()) return std::numeric_limits<double>::infinity();
   const Model& m = p.model;
@@ -466,6 +534,19 @@ void time_step_and_steps(Problem& p, const config::Config& cfg) {
                                      "(the most a run can count exactly); {}",
                                      n, dt, why_dt));
   };
+  // A time step above the stable one: an error, or with allow_unstable_time_step a warning.
+  auto unstable = [&](const SourceLoc& at, const std::string& what) {
+    const std::string text =
+        fmt::format("{} is {:.3g} times the stable time step: {}; the run would diverge", what,
+                    p.time_step / p.stable_time_step, why_dt);
+    if (!s.allow_unstable_time_step)
+      throw InputError(at, text +
+                               "; lower it, leave it out (the run then takes safety_factor x "
+                               "the stable time step), or set "
+                               "'solver.allow_unstable_time_step: true' to run it anyway");
+    p.warnings.push_back(
+        format_warning(at, text + " (allowed by solver.allow_unstable_time_step)"));
+  };
   if (s.type == "quasi_static") {
     // Load steps: time_step is the increment of the load parameter t.
     if (static_cast<double>(*s.steps) > kMaxSteps)
@@ -489,20 +570,14 @@ void time_step_and_steps(Problem& p, const config::Config& cfg) {
       p.steps = std::max(1L, static_cast<long>(n));
     }
     if (*s.time_step > p.stable_time_step)
-      p.warnings.push_back(format_warning(
-          s.time_step_loc, fmt::format("time_step {:.4g} s exceeds the stable time step {:.4g} "
-                                       "s: the run may blow up",
-                                       *s.time_step, p.stable_time_step)));
+      unstable(s.time_step_loc, fmt::format("time_step {:.4g} s", *s.time_step));
   } else if (s.steps) {
     if (static_cast<double>(*s.steps) > kMaxSteps)
       too_many(s.steps_loc, static_cast<double>(*s.steps), *s.final_time / *s.steps);
     p.steps = *s.steps;
     p.time_step = *s.final_time / static_cast<double>(*s.steps);
     if (p.time_step > p.stable_time_step)
-      p.warnings.push_back(format_warning(
-          s.steps_loc, fmt::format("final_time / steps = {:.4g} s exceeds the stable time step "
-                                   "{:.4g} s: the run may blow up",
-                                   p.time_step, p.stable_time_step)));
+      unstable(s.steps_loc, fmt::format("final_time / steps = {:.4g} s", p.time_step));
   } else {
     p.time_step = s.safety_factor * p.stable_time_step;
     const double n = std::ceil(*s.final_time / p.time_step - 1e-9);

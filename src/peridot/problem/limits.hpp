@@ -46,6 +46,14 @@ void check_materials(const config::Config& cfg,
 // an earlier one (from the families, before unbonded interfaces drop bonds).
 std::vector<std::string> overlap_warnings(const Model& m, const config::Config& cfg);
 
+// Nodes closer than 1e-6 of the spacing (the smaller of their blocks') are an input error
+// naming both (node files: their file and line; lattices: block, index and position), found
+// from the families. first_id: per block, its first node's global id; lines: per block, the
+// node file's line of each node (empty for lattices).
+void check_coincident(const Model& m, const config::Config& cfg,
+                      const std::vector<std::int64_t>& first_id,
+                      const std::vector<std::vector<int>>& lines);
+
 // The stable time step of the contact: for each node of a deformable block in a contact pair,
 // sqrt(2 rho / (A W)), A the pair's contact coefficient and W the volume of the other block's
 // nodes within the contact radius, taken as a ball of radius R_c (a disk times the thickness

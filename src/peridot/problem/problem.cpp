@@ -501,8 +501,13 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   m.id.resize(total);
   std::size_t at = 0;
   std::int64_t next_id = 0;
+  // Where each node came from, for the errors that name a node (check_coincident).
+  std::vector<std::int64_t> first_id;
+  std::vector<std::vector<int>> lines;
   for (std::size_t b = 0; b < clouds.size(); ++b) {
-    const auto& cloud = clouds[b];
+    auto& cloud = clouds[b];
+    first_id.push_back(next_id);
+    lines.push_back(std::move(cloud.line));
     std::vector<double> xs(3 * cloud.position.size());
     for (std::size_t i = 0; i < cloud.position.size(); ++i)
       for (int d = 0; d < 3; ++d) xs[3 * i + d] = cloud.position[i][d];
@@ -545,6 +550,8 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   }
   const std::size_t nloc = m.num_local();
   m.halo = &prob->halo;
+  check_coincident(m, cfg, first_id, lines);
+  lines.clear();
   for (auto& w : overlap_warnings(m, cfg)) prob->warnings.push_back(std::move(w));
   for (const auto& in : cfg.interfaces)
     if (in.kind == config::Interface::Kind::Unbonded)

@@ -12,7 +12,7 @@ blocks:
     shape: {box: {min: [0, 0, 0], max: [0.01, 0.01, 0.002]}}
   - name: insert
     material: steel
-    shape: {box: {min: [0.004, 0.004, 0], max: [0.006, 0.006, 0.002]}}
+    shape: {box: {min: [0.0043, 0.0043, 0], max: [0.0063, 0.0063, 0.002]}}
 materials:
   steel:
     model: pmb

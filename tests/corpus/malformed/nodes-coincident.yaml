@@ -1,0 +1,34 @@
+# Two nodes of a node file at the same point: a bond of zero length, whose force is NaN
+# (the run used to end "complete" with a NaN strain energy).
+# expect: error
+# where: 4 -
+# file: nodes-coincident.txt
+# says: the node of line 2 of
+# says: and the node of line 4 of
+# says: coincide
+discretization:
+  spacing: 1.0e-3
+  horizon_factor: 3.015
+blocks:
+  - name: plate
+    material: steel
+    nodes: {file: nodes-coincident.txt}
+materials:
+  steel:
+    model: pmb
+    density: 8000
+    youngs_modulus: 191.0e9
+    failure: {critical_stretch: 0.01}
+node_sets:
+  left: {block: plate, box: {min: [0, 0, 0], max: [0.001, 0.01, 0.002]}}
+boundary_conditions:
+  - node_set: left
+    velocity: {x: "1"}
+solver:
+  type: explicit
+  time_step: 1.0e-8
+  steps: 5
+output:
+  directory: out-corpus
+  fields: {every: 5}
+  history: {every: 1}
