@@ -37,6 +37,7 @@ add_library(peridot_core
   peridot/solver/explicit.cpp
   peridot/solver/quasi_static.cpp
   peridot/solver/tangent.cpp
+  peridot/output/file.cpp
   peridot/output/vtu.cpp
   peridot/output/history.cpp
   peridot/output/record.cpp
@@ -44,6 +45,7 @@ add_library(peridot_core
   peridot/post/cracks.cpp
   peridot/post/impact.cpp
   peridot/post/compare.cpp
+  peridot/run/divergence.cpp
   peridot/run/simulation.cpp
   peridot/run/quasi_static_run.cpp
 )

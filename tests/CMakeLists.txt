@@ -4,6 +4,7 @@ add_executable(peridot_tests
   regression/test_deck_errors.cpp
   regression/test_malformed_corpus.cpp
   regression/test_output_folder.cpp
+  regression/test_trust.cpp
   unit/test_neighbor.cpp
   unit/test_geometry.cpp
   unit/test_pmb_kernel.cpp
@@ -49,7 +50,8 @@ set_property(SOURCE regression/test_malformed_corpus.cpp APPEND PROPERTY OBJECT_
 gtest_discover_tests(peridot_tests DISCOVERY_TIMEOUT 60)
 # GCC 12 reports a false -Wmaybe-uninitialized inside libstdc++'s std::regex (std::function
 # members of its NFA states) when optimising with the sanitizers on; the test uses std::regex.
-set_source_files_properties(regression/test_deck_errors.cpp regression/test_malformed_corpus.cpp PROPERTIES
+set_source_files_properties(regression/test_deck_errors.cpp regression/test_malformed_corpus.cpp
+  regression/test_trust.cpp PROPERTIES
   COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 
 # Distributed runs (tests/mpi): the in-process checks on 1 to 4 ranks, and decks whose outputs
@@ -76,6 +78,13 @@ if(PERIDOT_MPI)
     set_tests_properties(Mpi.SameAnswers.${deck} PROPERTIES ENVIRONMENT "${mpi_env}"
                          TIMEOUT 600 PROCESSORS 2)
   endforeach()
+  # An error met on one rank only: every rank ends with one message and exit status, no hang.
+  add_test(NAME Mpi.OneRankFails
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/one_rank_fails.sh $<TARGET_FILE:peridot>
+                   ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/one_rank.yaml
+                   ${CMAKE_CURRENT_BINARY_DIR}/mpi_out/one_rank)
+  set_tests_properties(Mpi.OneRankFails PROPERTIES ENVIRONMENT "${mpi_env}" TIMEOUT 400
+                       PROCESSORS 2)
   # Three nodes on five ranks: ranks that own nothing take part and finish.
   add_test(NAME Mpi.SameAnswers.empty_ranks
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/compare_ranks.sh $<TARGET_FILE:peridot>

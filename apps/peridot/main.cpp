@@ -78,6 +78,10 @@ int run_cli(int argc, char** argv) {
     std::signal(SIGTERM, on_signal);
     std::signal(SIGHUP, on_signal);
     return peridot::run_deck(deck, opts);
+  } catch (const peridot::RunFailure& e) {
+    // Met by every rank together (a collective decided it): rank 0 reports it, no abort.
+    if (peridot::par::is_root()) std::fprintf(stderr, "peridot: error: %s\n", e.what());
+    return 1;
   } catch (const peridot::NonFiniteValue& e) {
     // Met during the run, by the rank that owns the node: the others would wait for it.
     std::fprintf(stderr, "%s\n", e.what());

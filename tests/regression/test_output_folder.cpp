@@ -174,7 +174,8 @@ TEST_F(OutputFolder, LockOfAnotherHostIsRespected) {
   EXPECT_FALSE(fs::exists(out_ / "run.json"));
 }
 
-// A log.txt that cannot be written (here: a full disk) fails the run like any output.
+// A log.txt that cannot be written (here: a full disk) fails the run like any output, and
+// run.json says so.
 TEST_F(OutputFolder, LogThatCannotBeWrittenFailsTheRun) {
   if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
   fs::create_directories(out_);
@@ -184,7 +185,8 @@ TEST_F(OutputFolder, LogThatCannotBeWrittenFailsTheRun) {
   EXPECT_NE(r.err.find("peridot: error: writing '" + (out_ / "log.txt").string() + "' failed"),
             std::string::npos)
       << r.err;
-  EXPECT_FALSE(fs::exists(out_ / "run.json")) << "a failed run writes no run.json";
+  EXPECT_NE(slurp(out_ / "run.json").find("\"status\": \"failed\""), std::string::npos)
+      << "run.json, which can be written, says the run failed";
   EXPECT_FALSE(fs::exists(out_ / ".peridot.lock"));
 }
 

@@ -21,6 +21,20 @@ class InputError : public std::runtime_error {
   explicit InputError(const std::string& message) : std::runtime_error(message) {}
 };
 
+// A failure of the run that every rank meets together (decided by a collective: a run that
+// diverged, an output one rank could not write, shared by par::agree). Each rank returns exit
+// status 1 and rank 0 alone reports it, with no abort. status_written: the run has written
+// its run.json already (a diverged run's), else the run writes one with "status": "failed".
+class RunFailure : public std::runtime_error {
+ public:
+  explicit RunFailure(const std::string& message, bool status_written = false)
+      : std::runtime_error(message), status_written_(status_written) {}
+  bool status_written() const { return status_written_; }
+
+ private:
+  bool status_written_;
+};
+
 std::string format_location(const SourceLoc& loc);
 // "FILE:LINE:COL: warning: 'KEY': message", the form of an error's message.
 std::string format_warning(const SourceLoc& loc, const std::string& message);

@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "peridot/output/file.hpp"
 #include "peridot/output/record.hpp"
 #include "peridot/parallel/comm.hpp"
 
@@ -13,20 +14,28 @@ HistoryWriter::HistoryWriter(const std::filesystem::path& path, std::vector<std:
     : columns_(std::move(columns)) {
   if (!par::is_root()) return;  // rank 0 writes the history of a distributed run
   record(path);
-  out_.open(path, std::ios::trunc);
-  if (!out_) throw std::runtime_error(fmt::format("cannot write '{}'", path.string()));
-  for (std::size_t c = 0; c < columns_.size(); ++c) out_ << (c ? "," : "") << columns_[c];
-  out_ << '\n';
+  out_ = std::make_unique<OutFile>(path, OutFile::Mode::Truncate);
+  std::string header;
+  for (std::size_t c = 0; c < columns_.size(); ++c) header += (c ? "," : "") + columns_[c];
+  out_->write(header + '\n');
 }
 
+HistoryWriter::~HistoryWriter() = default;
+
 void HistoryWriter::row(const std::vector<double>& values) {
-  if (!par::is_root()) return;
-  std::string line;
-  for (std::size_t c = 0; c < values.size(); ++c)
-    line += fmt::format("{}{:.17g}", c ? "," : "", values[c]);
-  out_ << line << '\n';
-  out_.flush();
-  if (!out_) throw std::runtime_error("writing the history failed (disk full?)");
+  std::string error;
+  if (par::is_root()) {
+    std::string line;
+    for (std::size_t c = 0; c < values.size(); ++c)
+      line += fmt::format("{}{:.17g}", c ? "," : "", values[c]);
+    line += '\n';
+    try {
+      out_->write(line);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  if (par::distributed() || !error.empty()) par::agree(error);
 }
 
 }  // namespace peridot::output

@@ -8,10 +8,13 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+
+#include "peridot/output/file.hpp"
 
 namespace peridot::output {
 
@@ -21,7 +24,7 @@ namespace {
 
 struct Recorder {
   fs::path dir;  // absolute, normal
-  std::ofstream out;
+  std::unique_ptr<OutFile> out;
   std::set<std::string> seen;
 };
 std::optional<Recorder> g_recorder;
@@ -84,8 +87,7 @@ void start_recording(const fs::path& dir, bool append) {
     std::ifstream in(file);
     for (std::string line; std::getline(in, line);) r.seen.insert(line);
   }
-  r.out.open(file, append ? std::ios::app : std::ios::trunc);
-  if (!r.out) throw std::runtime_error(fmt::format("cannot write '{}'", file.string()));
+  r.out = std::make_unique<OutFile>(file, append ? OutFile::Mode::Append : OutFile::Mode::Truncate);
   g_recorder = std::move(r);
 }
 
@@ -101,11 +103,7 @@ void record(const fs::path& file) {
   if (!inside(rel)) return;
   const std::string line = rel.generic_string();
   if (!r.seen.insert(line).second) return;
-  r.out << line << '\n';
-  r.out.flush();
-  if (!r.out)
-    throw std::runtime_error(fmt::format("writing '{}' failed: {}", (r.dir / kRecordFile).string(),
-                                         std::strerror(errno)));
+  r.out->write(line + '\n');  // unbuffered: on disk before the file is written
 }
 
 FolderLock::FolderLock(const fs::path& dir) : path_(dir / kLockFile) {

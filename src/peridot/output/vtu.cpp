@@ -2,10 +2,10 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
 #include <numeric>
 #include <stdexcept>
 
+#include "peridot/output/file.hpp"
 #include "peridot/output/record.hpp"
 
 namespace peridot::output {
@@ -45,17 +45,6 @@ std::size_t elem_size(const PointArray& a) {
 
 const void* raw(const PointArray& a) {
   return std::visit([](auto p) { return static_cast<const void*>(p); }, a.data);
-}
-
-void open_checked(std::ofstream& out, const std::filesystem::path& p) {
-  out.open(p, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", p.string()));
-}
-
-void finish(std::ofstream& out, const std::filesystem::path& tmp, const std::filesystem::path& p) {
-  out.close();
-  if (!out) throw std::runtime_error(fmt::format("writing '{}' failed (disk full?)", tmp.string()));
-  std::filesystem::rename(tmp, p);
 }
 
 }  // namespace
@@ -99,26 +88,28 @@ void write_vtu(const std::filesystem::path& path, std::size_t n, const double* p
       "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n  <AppendedData encoding=\"raw\">\n"
       "   _";
 
+  // Written to a temporary name and renamed: a frame is complete or absent. On an error the
+  // temporary is removed and the frames written before stay as they were.
   const std::filesystem::path tmp = path.string() + ".tmp";
-  std::ofstream out;
-  open_checked(out, tmp);
-  out.write(xml.data(), static_cast<std::streamsize>(xml.size()));
-  for (const Blob& b : blobs) {
-    out.write(reinterpret_cast<const char*>(&b.bytes), sizeof(b.bytes));
-    out.write(static_cast<const char*>(b.data), static_cast<std::streamsize>(b.bytes));
+  try {
+    OutFile out(tmp, OutFile::Mode::Truncate);
+    out.write(xml);
+    for (const Blob& b : blobs) {
+      out.write(&b.bytes, sizeof(b.bytes));
+      out.write(b.data, b.bytes);
+    }
+    out.write("\n  </AppendedData>\n</VTKFile>\n");
+    out.close();
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw;
   }
-  const std::string tail = "\n  </AppendedData>\n</VTKFile>\n";
-  out.write(tail.data(), static_cast<std::streamsize>(tail.size()));
-  finish(out, tmp, path);
-}
-
-void write_atomically(const std::filesystem::path& path, const std::string& text) {
-  record(path);
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  std::ofstream out;
-  open_checked(out, tmp);
-  out << text;
-  finish(out, tmp, path);
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec)
+    throw std::runtime_error(
+        fmt::format("renaming '{}' to '{}' failed: {}", tmp.string(), path.string(), ec.message()));
 }
 
 void write_pvtu(const std::filesystem::path& path, const std::vector<PointArray>& arrays,

@@ -9,6 +9,8 @@
 #include <variant>
 #include <vector>
 
+#include "peridot/output/file.hpp"  // write_atomically
+
 namespace peridot::output {
 
 struct PointArray {
@@ -38,8 +40,5 @@ class PvdWriter {
   std::filesystem::path path_;
   std::vector<std::pair<double, std::string>> frames_;
 };
-
-// Writes text to path via a temporary file and a rename.
-void write_atomically(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace peridot::output

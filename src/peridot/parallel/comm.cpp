@@ -1,9 +1,13 @@
 #include "peridot/parallel/comm.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+
+#include "peridot/core/error.hpp"
 
 #ifdef PERIDOT_HAVE_MPI
 #include <mpi.h>
@@ -305,16 +309,30 @@ void broadcast(std::vector<double>& v) {
 #endif
 }
 
-void broadcast(std::string& s) {
+void broadcast(std::string& s, int root) {
 #ifdef PERIDOT_HAVE_MPI
   if (size() == 1) return;
   std::uint64_t n = s.size();
-  MPI_Bcast(&n, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+  MPI_Bcast(&n, 1, MPI_UINT64_T, root, MPI_COMM_WORLD);
   s.resize(n);
-  MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, 0, MPI_COMM_WORLD);
+  MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, root, MPI_COMM_WORLD);
 #else
   (void)s;
+  (void)root;
 #endif
+}
+
+void agree(const std::string& error) {
+  if (!distributed()) {
+    if (!error.empty()) throw RunFailure(error);
+    return;
+  }
+  const double first = min(error.empty() ? static_cast<double>(size()) : rank());
+  if (first >= size()) return;
+  const int root = static_cast<int>(first);
+  std::string message = error;
+  broadcast(message, root);
+  throw RunFailure(root == 0 ? message : fmt::format("rank {}: {}", root, message));
 }
 
 }  // namespace peridot::par

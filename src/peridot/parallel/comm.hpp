@@ -56,8 +56,14 @@ std::vector<std::int64_t> gatherv(const std::vector<std::int64_t>& mine);
 // Personalised exchange: to_rank[r] goes to rank r (to_rank has size() entries); returns, in
 // rank order, what each rank sent to this one.
 std::vector<std::vector<double>> alltoallv(const std::vector<std::vector<double>>& to_rank);
-// Broadcast from rank 0.
+// Broadcast from rank 0 (or root).
 void broadcast(std::vector<double>& v);
-void broadcast(std::string& s);
+void broadcast(std::string& s, int root = 0);
+
+// An error that one or more ranks met where every rank takes part (an output written at a
+// step every rank knows): error is this rank's message, empty when it met none. When any rank
+// met one, throws RunFailure on every rank with the message of the lowest such rank, so that
+// every rank ends with the same message and exit status, and none waits for another.
+void agree(const std::string& error);
 
 }  // namespace peridot::par

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "peridot/core/error.hpp"
-#include "peridot/output/record.hpp"
+#include "peridot/output/file.hpp"
 #include "peridot/post/frames.hpp"
 
 namespace peridot::post {
@@ -232,10 +232,9 @@ ImpactMeasure measure_impact(const fs::path& out_dir, const ImpactOptions& opt) 
   if (opt.write_faces)
     for (auto [name, face] : {std::pair{"front", top_is_front ? &top : &bottom},
                               std::pair{"back", top_is_front ? &bottom : &top}}) {
-      output::record(out_dir / fmt::format("impact_{}.csv", name));
-      std::ofstream out(out_dir / fmt::format("impact_{}.csv", name));
-      out << "x,y,damage\n";
-      for (const auto& n : *face) out << fmt::format("{},{},{}\n", n.x, n.y, n.damage);
+      std::string text = "x,y,damage\n";
+      for (const auto& n : *face) text += fmt::format("{},{},{}\n", n.x, n.y, n.damage);
+      output::write_atomically(out_dir / fmt::format("impact_{}.csv", name), text);
     }
   return m;
 }

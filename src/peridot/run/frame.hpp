@@ -59,7 +59,8 @@ class FrameWriter {
   }
 
  private:
-  // Runs f on this rank, then throws on every rank if it threw on any.
+  // Runs f on this rank, then, if it threw on any rank, throws the same RunFailure on every
+  // rank: the message of the lowest rank that failed (par::agree).
   template <class F>
   static void collective(F&& f) {
     std::string error;
@@ -68,9 +69,7 @@ class FrameWriter {
     } catch (const std::exception& e) {
       error = e.what();
     }
-    if (par::any(!error.empty()))
-      throw std::runtime_error(error.empty() ? std::string("writing a frame failed on another rank")
-                                             : fmt::format("rank {}: {}", par::rank(), error));
+    par::agree(error);
   }
 
   // Pointers into the model and this writer's buffers.

@@ -9,6 +9,7 @@
 #include "peridot/output/history.hpp"
 #include "peridot/output/vtu.hpp"
 #include "peridot/parallel/comm.hpp"
+#include "peridot/run/divergence.hpp"
 #include "peridot/run/frame.hpp"
 #include "peridot/run/node_set_history.hpp"
 #include "peridot/run/simulation.hpp"
@@ -66,7 +67,11 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
   FrameWriter frames(m, dir, false);
   const std::size_t broken_at_start = prob.global_precracked_bonds;
 
-  auto write_frame = [&](long s) { frames.write(s, solver.time()); };
+  long last_frame = -1;  // the step of the last frame written
+  auto write_frame = [&](long s) {
+    frames.write(s, solver.time());
+    last_frame = s;
+  };
 
   auto write_history = [&](long s, const LoadStepReport& rep) {
     std::vector<double> row = {static_cast<double>(s),
@@ -122,7 +127,35 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
   } catch (const NonFiniteValue& e) {
     throw e.at_step(0);
   }
+  // A load step whose state is not finite ends the run there (run/divergence.hpp): that step's
+  // frame and history row, run.json "diverged", the same RunFailure on every rank (exit 1).
+  // One scan of u and f per load step (a collective), far below an equilibrium solve's cost.
+  auto check_finite = [&](long s, const LoadStepReport& r) {
+    const auto node = first_non_finite(m, false);
+    if (!node) return;
+    const long last_finite = last_frame;
+    write_frame(s);
+    write_history(s, r);
+    const std::string message = divergence_message(*node, prob, cfg, s, solver.time(), "");
+    nlohmann::ordered_json j;
+    j["status"] = "diverged";
+    j["version"] = kVersion;
+    j["deck"] = cfg.file;
+    j["solver"] = "quasi_static";
+    j["method"] = sc.method;
+    j["nodes"] = prob.global_nodes;
+    j["bonds"] = prob.global_bonds;
+    j["steps"] = s;
+    j["final_time"] = solver.time();
+    j["diverged"] = divergence_record(node, prob, cfg, s, solver.time(), last_finite);
+    j["error"] = message;
+    j["threads"] = omp_get_max_threads();
+    j["ranks"] = par::size();
+    if (par::is_root()) output::write_atomically(dir / "run.json", j.dump(2) + "\n");
+    throw RunFailure(message, true);
+  };
   report(0, rep);
+  check_finite(0, rep);
   write_frame(0);
   write_history(0, rep);
 
@@ -140,6 +173,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     }
     done = s;
     report(s, rep);
+    check_finite(s, rep);
     stopped = !rep.converged && sc.stop_on_failure;
     if (fields_due || stopped) write_frame(s);
     if (history_due || !rep.converged) write_history(s, rep);

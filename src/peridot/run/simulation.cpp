@@ -11,12 +11,14 @@
 #include <nlohmann/json.hpp>
 
 #include "peridot/core/timer.hpp"
+#include "peridot/output/file.hpp"
 #include "peridot/output/history.hpp"
 #include "peridot/output/record.hpp"
 #include "peridot/output/vtu.hpp"
 #include "peridot/parallel/comm.hpp"
 #include "peridot/problem/distribute.hpp"
 #include "peridot/problem/limits.hpp"
+#include "peridot/run/divergence.hpp"
 #include "peridot/run/frame.hpp"
 #include "peridot/run/node_set_history.hpp"
 #include "peridot/run/quasi_static_run.hpp"
@@ -41,23 +43,21 @@ class Reporter {
   void open_log(const fs::path& p) {
     if (!par::is_root()) return;
     output::record(p);
-    log_path_ = p;
-    log_.open(p, std::ios::trunc);
-    if (!log_) throw std::runtime_error(fmt::format("cannot write '{}'", p.string()));
+    log_ = std::make_unique<output::OutFile>(p, output::OutFile::Mode::Truncate);
     log_text(pending_);
     pending_.clear();
   }
   void line(const std::string& s) {
     end_progress();
     if (!quiet_) std::fprintf(stream_, "%s\n", s.c_str());
-    if (log_.is_open())
+    if (log_)
       log_text(s + '\n');
     else
       pending_ += s + '\n';
   }
   // Progress: refreshed in place on a terminal; otherwise only lines marked `milestone`.
   void progress(const std::string& s, bool milestone) {
-    if (milestone && log_.is_open()) log_text(s + '\n');
+    if (milestone && log_) log_text(s + '\n');
     if (quiet_) return;
     if (tty_) {
       std::fprintf(stream_, "\r%s\033[K", s.c_str());
@@ -73,26 +73,29 @@ class Reporter {
   }
   // Text for the log only (rank 0; nothing before the log is open).
   void log_text(const std::string& s) {
-    if (!log_.is_open()) return;
-    log_ << s;
-    log_.flush();
-    if (!log_)
-      throw std::runtime_error(
-          fmt::format("writing '{}' failed: {}", log_path_.string(), std::strerror(errno)));
+    if (!log_) return;
+    try {
+      log_->write(s);  // unbuffered: each line is on disk when written
+    } catch (...) {
+      log_failed_ = true;
+      throw;
+    }
   }
-  // The error that ends the run, for the log too (the stream may be what failed: no throw).
+  // The error that ends the run, for the log too (the log may be what failed: no throw).
   void log_failure(const std::string& s) {
-    if (!log_.is_open() || !log_) return;
-    log_ << s << '\n';
-    log_.flush();
+    if (!log_ || log_failed_) return;
+    try {
+      log_->write(s + '\n');
+    } catch (const std::exception&) {
+    }
   }
 
  private:
   bool quiet_;
   std::FILE* stream_;
   bool tty_, open_progress_ = false;
-  std::ofstream log_;
-  fs::path log_path_;
+  std::unique_ptr<output::OutFile> log_;
+  bool log_failed_ = false;
   std::string pending_;
 };
 
@@ -195,6 +198,22 @@ void describe_model(Reporter& rep, const config::Config& cfg, const Problem& p,
     const double ghosts = static_cast<double>(par::sum(std::uint64_t{m.num_ghosts}));
     rep.line(fmt::format("  ranks {}: {:.1f} ghosts per owned node on average", par::size(),
                          ghosts / static_cast<double>(std::max<std::size_t>(1, p.global_nodes))));
+  }
+  if (m.blocks.size() > 1) {
+    // Bonds between every pair of blocks (each bond once): a projectile placed within a horizon
+    // of its target is bonded to it unless an unbonded interface says otherwise.
+    const std::size_t nb = m.blocks.size();
+    std::vector<std::uint64_t> between(nb * nb, 0);
+    for (std::size_t i = 0; i < m.num_nodes; ++i)
+      for (std::uint64_t k = m.families.offset[i]; k < m.families.offset[i + 1]; ++k) {
+        const std::size_t a = m.block[m.families.neighbor[k]], b = m.block[i];
+        if (a < b) ++between[a * nb + b];
+      }
+    between = par::sum(std::move(between));
+    for (std::size_t b = 1; b < nb; ++b)
+      for (std::size_t a = 0; a < b; ++a)
+        rep.line(fmt::format("  bonds between blocks {} and {}: {}", m.blocks[a].name,
+                             m.blocks[b].name, between[a * nb + b]));
   }
   for (const auto& ns : p.node_sets)
     rep.line(fmt::format("  node set {}: {} nodes", ns.name, ns.global_size));
@@ -349,8 +368,22 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
   par::broadcast(folder_error);
   if (!folder_error.empty()) throw std::runtime_error(folder_error);
   par::barrier();
-  rep.open_log(dir / "log.txt");
+  // A run that fails once its folder is ready says so in run.json, when that can be written
+  // (the failure may be the disk's): "status": "failed" and the error.
+  auto write_failed = [&](const std::string& error) {
+    if (!par::is_root()) return;
+    try {
+      nlohmann::ordered_json j;
+      j["status"] = "failed";
+      j["version"] = kVersion;
+      j["deck"] = cfg.file;
+      j["error"] = error;
+      output::write_atomically(dir / "run.json", j.dump(2) + "\n");
+    } catch (const std::exception&) {
+    }
+  };
   try {
+    rep.open_log(dir / "log.txt");
     if (!folder_note.empty()) rep.line(folder_note);
     rep.line(fmt::format("output: {}", dir.string()));
     const int status = run_steps(cfg, *prob, dir, rep, wall, threads);
@@ -358,9 +391,15 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
     return status;
   } catch (const InputError& e) {
     rep.log_failure(e.what());
+    write_failed(e.what());
+    throw;
+  } catch (const RunFailure& e) {
+    rep.log_failure(std::string("peridot: error: ") + e.what());
+    if (!e.status_written()) write_failed(e.what());
     throw;
   } catch (const std::exception& e) {
     rep.log_failure(std::string("peridot: error: ") + e.what());
+    write_failed(e.what());
     throw;
   }
 }
@@ -408,7 +447,11 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
   const std::size_t broken_at_start = prob->global_precracked_bonds;
   const std::vector<std::size_t> block_broken_at_start = count_broken_per_block(m);
 
-  auto write_frame = [&](long s) { frames.write(s, solver.time()); };
+  long last_frame = -1;  // the step of the last frame written
+  auto write_frame = [&](long s) {
+    frames.write(s, solver.time());
+    last_frame = s;
+  };
 
   auto write_history = [&](long s) {
     // One scan of the bonds gives the per-block counts and their total (blocks cover the nodes).
@@ -431,11 +474,42 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
     history.row(row);
   };
 
+  // A state that is not finite ends the run at that step (run/divergence.hpp): the frame and
+  // history row of that step follow the last finite ones, run.json says "diverged", and every
+  // rank throws the same RunFailure (exit status 1).
+  auto diverge = [&](long s, bool energy_done) {
+    const long last_finite = last_frame;
+    const auto node = first_non_finite(m, true);
+    if (!energy_done) prob->compute_forces(true, &solver.body_force());
+    write_frame(s);
+    write_history(s);
+    const std::string message =
+        node ? divergence_message(*node, *prob, cfg, s, solver.time(), "s")
+             : fmt::format("the run diverged at step {} (t = {:.6g} s)", s, solver.time());
+    nlohmann::ordered_json j;
+    j["status"] = "diverged";
+    j["version"] = kVersion;
+    j["deck"] = cfg.file;
+    j["nodes"] = prob->global_nodes;
+    j["bonds"] = prob->global_bonds;
+    j["stable_time_step"] = prob->stable_time_step;
+    j["time_step"] = prob->time_step;
+    j["steps"] = s;
+    j["final_time"] = solver.time();
+    j["diverged"] = divergence_record(node, *prob, cfg, s, solver.time(), last_finite);
+    j["error"] = message;
+    j["threads"] = threads;
+    j["ranks"] = par::size();
+    if (par::is_root()) output::write_atomically(dir / "run.json", j.dump(2) + "\n");
+    throw RunFailure(message, true);
+  };
+
   try {
     solver.initialize(true);
   } catch (const NonFiniteValue& e) {
     throw e.at_step(0);
   }
+  if (par::any(!solver.finite())) diverge(0, true);
   write_frame(0);
   write_history(0);
 
@@ -452,20 +526,24 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
       throw e.at_step(s);
     }
     done = s;
-    if (s % fields_every == 0 || s == steps) write_frame(s);
-    if (s % history_every == 0 || s == steps) write_history(s);
     const double t = loop.seconds();
     const bool milestone = s >= next_milestone || s == steps;
     if (milestone) next_milestone += std::max(1L, steps / 10);
     bool print = milestone || t - last_print > 0.25;
     bool stop = g_stop_requested.load();
+    bool bad = !solver.finite();
     if (par::distributed()) {
-      // Every rank takes rank 0's clock and stops at the same step when any rank is asked to.
-      const auto flags =
-          par::sum(std::vector<std::uint64_t>{stop ? 1u : 0u, par::is_root() && print ? 1u : 0u});
+      // Every rank takes rank 0's clock, stops at the same step when any rank is asked to, and
+      // learns whether any rank's state turned non-finite: one collective per step.
+      const auto flags = par::sum(std::vector<std::uint64_t>{
+          stop ? 1u : 0u, par::is_root() && print ? 1u : 0u, bad ? 1u : 0u});
       stop = flags[0] > 0;
       print = milestone || flags[1] > 0;
+      bad = flags[2] > 0;
     }
+    if (bad) diverge(s, need);
+    if (s % fields_every == 0 || s == steps) write_frame(s);
+    if (s % history_every == 0 || s == steps) write_history(s);
     if (print) {
       last_print = t;
       const double eta = t / static_cast<double>(s) * static_cast<double>(steps - s);

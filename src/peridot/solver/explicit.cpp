@@ -1,5 +1,7 @@
 #include "peridot/solver/explicit.hpp"
 
+#include <cmath>
+
 #include "peridot/core/reduce.hpp"
 
 namespace peridot {
@@ -74,6 +76,13 @@ void ExplicitSolver::initialize(bool energy) {
   forces_(energy, &body_);
   m_.state.commit();
   if (rigid_) rigid_->kick(m_, 0.0);
+  int bad = 0;
+  const std::size_t n3 = 3 * m_.num_nodes;
+#pragma omp parallel for schedule(static) reduction(| : bad)
+  for (std::size_t d = 0; d < n3; ++d)
+    bad |= static_cast<int>(
+        !(std::isfinite(m_.u[d]) && std::isfinite(m_.v[d]) && std::isfinite(m_.f[d])));
+  finite_ = bad == 0;
 }
 
 void ExplicitSolver::step(bool energy) {
@@ -130,11 +139,21 @@ void ExplicitSolver::step(bool energy) {
   forces_(energy, &body_);
   m_.state.commit();  // the materials' history advances once per step
 
-#pragma omp parallel for schedule(static)
+  // The last kick also checks the step's new state: a non-finite displacement, velocity or force
+  // (run/divergence.hpp). An OR of flags over the threads: the same for any thread count.
+  int bad = 0;
+#pragma omp parallel for schedule(static) reduction(| : bad)
   for (std::size_t i = 0; i < n; ++i) {
     const double inv = half / rho[i];
-    for (int c = 0; c < 3; ++c) v[3 * i + c] += inv * f[3 * i + c];
+    int ok = 1;
+    for (int c = 0; c < 3; ++c) {
+      v[3 * i + c] += inv * f[3 * i + c];
+      ok &= static_cast<int>(std::isfinite(v[3 * i + c])) &
+            static_cast<int>(std::isfinite(u[3 * i + c]));
+    }
+    bad |= ok ^ 1;
   }
+  finite_ = bad == 0;
   if (rigid_) rigid_->kick(m_, half);
 
   // Prescribed velocities at the end of the step; constraint work.

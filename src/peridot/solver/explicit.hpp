@@ -41,6 +41,10 @@ class ExplicitSolver {
   // so that it does not depend on how the dofs are split among ranks.
   double external_work() const;
   const std::vector<double>& body_force() const { return body_; }
+  // Whether this rank's displacements, velocities and forces were all finite at the end of the
+  // last step (or initialize); not a collective: the run combines the ranks' answers. A force
+  // that is not finite makes the kicked velocity non-finite, so u and v are what is checked.
+  bool finite() const { return finite_; }
   // Rigid blocks: their nodes follow the bodies (set before initialize).
   void set_rigid(rigid::RigidBodies* r) { rigid_ = r; }
 
@@ -51,6 +55,7 @@ class ExplicitSolver {
   ForceFn forces_;
   double dt_, time_ = 0;
   long step_ = 0;
+  bool finite_ = true;
   double external_work_ = 0;      // body forces on free dofs (already summed over the ranks)
   std::vector<double> dof_work_;  // per prescribed dof: cumulative constraint work
   std::vector<double> body_, body_prev_, u_prev_;
