@@ -1,6 +1,7 @@
 #include "peridot/solver/explicit.hpp"
 
-#include <cmath>
+#include <bit>
+#include <cstdint>
 
 #include "peridot/core/reduce.hpp"
 
@@ -31,6 +32,24 @@ double dissipated_energy(const Model& m) {
     return d * m.volume[i];
   });
 }
+
+namespace {
+// Whether a[0, n) and b[0, n) are all finite: a value is NaN or infinite when its exponent bits
+// are all set. An integer OR over the values (and threads), which vectorises and gives the same
+// answer for any thread count.
+bool all_finite(const double* a, const double* b, std::size_t n) {
+  constexpr std::uint64_t kExponent = 0x7ff0000000000000ULL;
+  std::uint64_t bad = 0;
+#pragma omp parallel for simd schedule(static) reduction(| : bad)
+  for (std::size_t d = 0; d < n; ++d) {
+    const std::uint64_t x = std::bit_cast<std::uint64_t>(a[d]);
+    const std::uint64_t y = std::bit_cast<std::uint64_t>(b[d]);
+    bad |= static_cast<std::uint64_t>((x & kExponent) == kExponent) |
+           static_cast<std::uint64_t>((y & kExponent) == kExponent);
+  }
+  return bad == 0;
+}
+}  // namespace
 
 ExplicitSolver::ExplicitSolver(Model& m, const Loads& loads, ForceFn forces, double dt)
     : m_(m), loads_(loads), forces_(std::move(forces)), dt_(dt) {
@@ -76,13 +95,8 @@ void ExplicitSolver::initialize(bool energy) {
   forces_(energy, &body_);
   m_.state.commit();
   if (rigid_) rigid_->kick(m_, 0.0);
-  int bad = 0;
-  const std::size_t n3 = 3 * m_.num_nodes;
-#pragma omp parallel for schedule(static) reduction(| : bad)
-  for (std::size_t d = 0; d < n3; ++d)
-    bad |= static_cast<int>(
-        !(std::isfinite(m_.u[d]) && std::isfinite(m_.v[d]) && std::isfinite(m_.f[d])));
-  finite_ = bad == 0;
+  finite_ = all_finite(m_.u.data(), m_.v.data(), 3 * m_.num_nodes) &&
+            all_finite(m_.f.data(), m_.f.data(), 3 * m_.num_nodes);
 }
 
 void ExplicitSolver::step(bool energy) {
@@ -139,21 +153,15 @@ void ExplicitSolver::step(bool energy) {
   forces_(energy, &body_);
   m_.state.commit();  // the materials' history advances once per step
 
-  // The last kick also checks the step's new state: a non-finite displacement, velocity or force
-  // (run/divergence.hpp). An OR of flags over the threads: the same for any thread count.
-  int bad = 0;
-#pragma omp parallel for schedule(static) reduction(| : bad)
+#pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const double inv = half / rho[i];
-    int ok = 1;
-    for (int c = 0; c < 3; ++c) {
-      v[3 * i + c] += inv * f[3 * i + c];
-      ok &= static_cast<int>(std::isfinite(v[3 * i + c])) &
-            static_cast<int>(std::isfinite(u[3 * i + c]));
-    }
-    bad |= ok ^ 1;
+    for (int c = 0; c < 3; ++c) v[3 * i + c] += inv * f[3 * i + c];
   }
-  finite_ = bad == 0;
+  // The step's new state must be finite (run/divergence.hpp): a non-finite force makes the
+  // kicked velocity non-finite, so u and v are checked, in one flat pass over both (about 0.5 ns
+  // per value, docs/validation.md).
+  finite_ = all_finite(u, v, 3 * n);
   if (rigid_) rigid_->kick(m_, half);
 
   // Prescribed velocities at the end of the step; constraint work.
