@@ -114,7 +114,9 @@ TEST(Rigid, FreeRotationConservesAngularMomentumAndEnergy) {
   auto prob = test::problem_from_yaml(box_deck(
       "initial_conditions:\n  - {block: body, velocity: [\"300*z - 500*y\", \"500*x - 1000*z\", "
       "\"1000*y - 300*x\"]}\n",
-      "final_time: 2.0e-2, time_step: 2.0e-6"));
+      // The body is rigid: its bonds carry no force, so the bonds' stable time step (8x below
+      // this one) does not bound it; the stable time step still counts a rigid block's bonds.
+      "final_time: 2.0e-2, time_step: 2.0e-6, allow_unstable_time_step: true"));
   Model& m = prob->model;
   auto solver = test::explicit_solver(*prob);
   solver.set_rigid(prob->rigid.get());
