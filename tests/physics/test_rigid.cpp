@@ -115,7 +115,8 @@ TEST(Rigid, FreeRotationConservesAngularMomentumAndEnergy) {
       "initial_conditions:\n  - {block: body, velocity: [\"300*z - 500*y\", \"500*x - 1000*z\", "
       "\"1000*y - 300*x\"]}\n",
       // The body is rigid: its bonds carry no force, so the bonds' stable time step (8x below
-      // this one) does not bound it; the stable time step still counts a rigid block's bonds.
+      // this one) does not bound it; in a deck of rigid blocks only that bound is still the
+      // stable time step (a scale for the step), hence the flag.
       "final_time: 2.0e-2, time_step: 2.0e-6, allow_unstable_time_step: true"));
   Model& m = prob->model;
   auto solver = test::explicit_solver(*prob);

@@ -387,8 +387,10 @@ struct Limiting {
   bool lowered_by_model = false;                 // the block's model lowered its bound
 };
 
-Limiting bond_time_step(const Model& m, const BondPairs& pairs,
-                        const std::vector<std::unique_ptr<Material>>& materials) {
+Limiting bond_time_step(const Problem& p) {
+  const Model& m = p.model;
+  const BondPairs& pairs = p.pairs;
+  const auto& materials = p.materials;
   std::vector<double> node_dt(m.num_nodes), node_k(m.num_nodes);
   const auto& off = m.families.offset;
   const auto& nb = m.families.neighbor;
@@ -408,11 +410,17 @@ Limiting bond_time_step(const Model& m, const BondPairs& pairs,
         sum > 0 ? std::sqrt(2.0 * m.density[i] / sum) : std::numeric_limits<double>::infinity();
   }
   // Per block: the Silling-Askari bound of its nodes (NaN, an overflow of inf over inf, counts
-  // as 0), which the block's model may lower (viscous bonds); the run's is the smallest.
+  // as 0), which the block's model may lower (viscous bonds); the run's is the smallest. A
+  // rigid block moves as one body under the resultant of its nodes' forces: its own bonds
+  // carry no force and do not bound the step (its bonds to deformable blocks count at their
+  // deformable ends). When every block is rigid their bound is kept, as a scale for the step.
   const double inf = std::numeric_limits<double>::infinity();
+  bool all_rigid = true;
+  for (std::size_t b = 0; b < m.blocks.size(); ++b) all_rigid = all_rigid && p.is_rigid(b);
   Limiting lim;
   std::size_t at = m.num_nodes;
   for (std::size_t b = 0; b < m.blocks.size(); ++b) {
+    if (p.is_rigid(b) && !all_rigid) continue;
     double local = inf;
     std::size_t where = m.num_nodes;
     for (std::size_t i = m.blocks[b].begin; i < m.blocks[b].end; ++i) {
@@ -478,7 +486,7 @@ std::string limiting_text(const Limiting& lim, const Model& m) {
 void time_step_and_steps(Problem& p, const config::Config& cfg) {
   const Model& m = p.model;
   const auto& s = cfg.solver;
-  const Limiting lim = bond_time_step(m, p.pairs, p.materials);
+  const Limiting lim = bond_time_step(p);
   p.bond_time_step = lim.dt;
   p.contact_time_step = contact_time_step(p, cfg);
   p.stable_time_step = std::min(p.bond_time_step, p.contact_time_step);
