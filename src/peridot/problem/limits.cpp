@@ -376,6 +376,21 @@ double contact_time_step(const Problem& p, const config::Config& cfg) {
   return dt;
 }
 
+double bond_stiffness(const Model& m, const BondPairs& pairs, std::size_t i) {
+  const auto& off = m.families.offset;
+  const auto& nb = m.families.neighbor;
+  double sum = 0;
+  for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
+    const std::size_t j = nb[k];
+    const double dx = m.x[3 * j] - m.x[3 * i], dy = m.x[3 * j + 1] - m.x[3 * i + 1],
+                 dz = m.x[3 * j + 2] - m.x[3 * i + 2];
+    const double w = m.bond_scale.empty() ? 1.0 : m.bond_scale[k];
+    sum += w * m.volume[j] * pairs.c_of(m.block[i], m.block[j]) /
+           std::sqrt(dx * dx + dy * dy + dz * dz);
+  }
+  return sum;
+}
+
 namespace {
 
 // The node that sets the bonds' stable time step, over every rank: its time step, global id,
@@ -396,15 +411,7 @@ Limiting bond_time_step(const Problem& p) {
   const auto& nb = m.families.neighbor;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < m.num_nodes; ++i) {
-    double sum = 0;
-    for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
-      const std::size_t j = nb[k];
-      const double dx = m.x[3 * j] - m.x[3 * i], dy = m.x[3 * j + 1] - m.x[3 * i + 1],
-                   dz = m.x[3 * j + 2] - m.x[3 * i + 2];
-      const double w = m.bond_scale.empty() ? 1.0 : m.bond_scale[k];
-      sum += w * m.volume[j] * pairs.c_of(m.block[i], m.block[j]) /
-             std::sqrt(dx * dx + dy * dy + dz * dz);
-    }
+    const double sum = bond_stiffness(m, pairs, i);
     node_k[i] = sum;
     node_dt[i] =
         sum > 0 ? std::sqrt(2.0 * m.density[i] / sum) : std::numeric_limits<double>::infinity();

@@ -42,6 +42,10 @@ void check_nodes(const config::Config& cfg, const std::vector<geometry::NodeClou
 void check_materials(const config::Config& cfg,
                      const std::vector<std::unique_ptr<Material>>& materials);
 
+// Node i's bond stiffness in the Silling-Askari bound sqrt(2 rho_i / k_i): k_i = sum over its
+// bonds of w V_j c_ij / |xi| (w the bond weight, c_ij the pair's micromodulus).
+double bond_stiffness(const Model& m, const BondPairs& pairs, std::size_t i);
+
 // Warnings for blocks that overlap: nodes of a later block within half a spacing of a node of
 // an earlier one (from the families, before unbonded interfaces drop bonds).
 std::vector<std::string> overlap_warnings(const Model& m, const config::Config& cfg);

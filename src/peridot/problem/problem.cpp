@@ -86,19 +86,9 @@ double stable_time_step(const Model& m, const BondPairs& pairs) {
 double stable_time_step(const Model& m, const BondPairs& pairs, std::size_t begin,
                         std::size_t end) {
   double dt = std::numeric_limits<double>::infinity();
-  const auto& off = m.families.offset;
-  const auto& nb = m.families.neighbor;
 #pragma omp parallel for reduction(min : dt) schedule(static)
   for (std::size_t i = begin; i < end; ++i) {
-    double sum = 0;
-    for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
-      const std::size_t j = nb[k];
-      const double dx = m.x[3 * j] - m.x[3 * i], dy = m.x[3 * j + 1] - m.x[3 * i + 1],
-                   dz = m.x[3 * j + 2] - m.x[3 * i + 2];
-      const double w = m.bond_scale.empty() ? 1.0 : m.bond_scale[k];
-      sum += w * m.volume[j] * pairs.c_of(m.block[i], m.block[j]) /
-             std::sqrt(dx * dx + dy * dy + dz * dz);
-    }
+    const double sum = bond_stiffness(m, pairs, i);
     if (sum > 0) dt = std::min(dt, std::sqrt(2.0 * m.density[i] / sum));
   }
   return dt;
