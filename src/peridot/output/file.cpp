@@ -80,10 +80,15 @@ void OutFile::close() {
 
 void write_atomically(const std::filesystem::path& path, std::string_view text) {
   record(path);
+  write_atomically(path, [&](OutFile& out) { out.write(text); });
+}
+
+void write_atomically(const std::filesystem::path& path,
+                      const std::function<void(OutFile&)>& fill) {
   const std::filesystem::path tmp = path.string() + ".tmp";
   try {
     OutFile out(tmp, OutFile::Mode::Truncate);
-    out.write(text);
+    fill(out);
     out.close();
   } catch (...) {
     std::error_code ec;

@@ -10,6 +10,7 @@
 // of a distributed run (default: every rank).
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <string_view>
 
 namespace peridot::output {
@@ -34,8 +35,12 @@ class OutFile {
   int fd_ = -1;
 };
 
-// Writes text to path through path.tmp and a rename: a reader (and a run stopped at any point)
-// sees the old file or the new one, never part of one. On an error the temporary is removed.
+// Writes path through path.tmp and a rename: a reader (and a run stopped at any point) sees the
+// old file or the new one, never part of one. fill writes the contents to the temporary; on an
+// error the temporary is removed and the error rethrown. The record (output/record.hpp) is the
+// caller's.
+void write_atomically(const std::filesystem::path& path, const std::function<void(OutFile&)>& fill);
+// The same for a text, and records path.
 void write_atomically(const std::filesystem::path& path, std::string_view text);
 
 }  // namespace peridot::output

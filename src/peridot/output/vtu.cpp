@@ -90,26 +90,14 @@ void write_vtu(const std::filesystem::path& path, std::size_t n, const double* p
 
   // Written to a temporary name and renamed: a frame is complete or absent. On an error the
   // temporary is removed and the frames written before stay as they were.
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  try {
-    OutFile out(tmp, OutFile::Mode::Truncate);
+  write_atomically(path, [&](OutFile& out) {
     out.write(xml);
     for (const Blob& b : blobs) {
       out.write(&b.bytes, sizeof(b.bytes));
       out.write(b.data, b.bytes);
     }
     out.write("\n  </AppendedData>\n</VTKFile>\n");
-    out.close();
-  } catch (...) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw;
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec)
-    throw std::runtime_error(
-        fmt::format("renaming '{}' to '{}' failed: {}", tmp.string(), path.string(), ec.message()));
+  });
 }
 
 void write_pvtu(const std::filesystem::path& path, const std::vector<PointArray>& arrays,
