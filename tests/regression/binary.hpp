@@ -139,4 +139,46 @@ inline std::string regex_escape(const std::string& s) {
   return o;
 }
 
+// 200 nodes of steel in a 10 x 10 x 2 mm plate, moving apart ("x" m/s) without failure, with the
+// given solver entry ("{time_step: 1.0e-8, steps: 20}"), frames every `every` steps and history
+// every step, into out-deck.
+inline std::string small_plate_deck(const std::string& solver, long every = 5) {
+  return R"(discretization: {spacing: 1.0e-3, horizon_factor: 3.015}
+blocks:
+  - {name: plate, material: steel, shape: {box: {min: [0, 0, 0], max: [0.01, 0.01, 0.002]}}}
+materials:
+  steel: {model: pmb, density: 8000, youngs_modulus: 191.0e9}
+initial_conditions:
+  - {block: plate, velocity: ["x", 0, 0]}
+solver: )" +
+         solver +
+         R"(
+output: {directory: out-deck, fields: {every: )" +
+         std::to_string(every) + R"(}, history: {every: 1}}
+)";
+}
+
+// A fresh folder for the running test (named after prefix, the process and the test), removed
+// with this object.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& prefix) {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = std::filesystem::temp_directory_path() /
+            (prefix + "-" + std::to_string(getpid()) + "-" + info->name());
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
 }  // namespace peridot::test

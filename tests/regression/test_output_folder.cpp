@@ -12,6 +12,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <thread>
 
@@ -28,34 +29,18 @@ using peridot::test::start_peridot;
 
 // 200 nodes; `steps` steps of 10 ns, a frame every `every`.
 std::string deck(long steps, long every = 5) {
-  return R"(discretization: {spacing: 1.0e-3, horizon_factor: 3.015}
-blocks:
-  - {name: plate, material: steel, shape: {box: {min: [0, 0, 0], max: [0.01, 0.01, 0.002]}}}
-materials:
-  steel: {model: pmb, density: 8000, youngs_modulus: 191.0e9}
-initial_conditions:
-  - {block: plate, velocity: ["x", 0, 0]}
-solver: {time_step: 1.0e-8, steps: )" +
-         std::to_string(steps) + R"(}
-output: {directory: out-deck, fields: {every: )" +
-         std::to_string(every) + R"(}, history: {every: 1}}
-)";
+  return peridot::test::small_plate_deck(
+      "{time_step: 1.0e-8, steps: " + std::to_string(steps) + "}", every);
 }
 
 class OutputFolder : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           (std::string("peridot-output-") + std::to_string(getpid()) + "-" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    scratch_ = std::make_unique<peridot::test::ScratchDir>("peridot-output");
+    dir_ = scratch_->path();
     out_ = dir_ / "out";
   }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
+  void TearDown() override { scratch_.reset(); }
   std::string write_deck(long steps, long every = 5) {
     const fs::path p = dir_ / ("deck-" + std::to_string(steps) + ".yaml");
     std::ofstream(p) << deck(steps, every);
@@ -71,6 +56,7 @@ class OutputFolder : public ::testing::Test {
     fs::create_directories(p.parent_path());
     std::ofstream(p) << text;
   }
+  std::unique_ptr<peridot::test::ScratchDir> scratch_;
   fs::path dir_, out_;
 };
 

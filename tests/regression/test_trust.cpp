@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
@@ -28,34 +29,16 @@ using peridot::test::slurp;
 // 200 nodes of steel, moving apart ("x" m/s), no failure: bonds never break, so a time step
 // above the stable one makes the motion grow until it overflows.
 std::string plate_deck(const std::string& solver, long every = 5) {
-  return R"(discretization: {spacing: 1.0e-3, horizon_factor: 3.015}
-blocks:
-  - {name: plate, material: steel, shape: {box: {min: [0, 0, 0], max: [0.01, 0.01, 0.002]}}}
-materials:
-  steel: {model: pmb, density: 8000, youngs_modulus: 191.0e9}
-initial_conditions:
-  - {block: plate, velocity: ["x", 0, 0]}
-solver: )" +
-         solver +
-         R"(
-output: {directory: out-deck, fields: {every: )" +
-         std::to_string(every) + R"(}, history: {every: 1}}
-)";
+  return peridot::test::small_plate_deck(solver, every);
 }
 
 class Trust : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           (std::string("peridot-trust-") + std::to_string(getpid()) + "-" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    scratch_ = std::make_unique<peridot::test::ScratchDir>("peridot-trust");
+    dir_ = scratch_->path();
   }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
+  void TearDown() override { scratch_.reset(); }
   std::string write(const std::string& name, const std::string& text) {
     std::ofstream(dir_ / name) << text;
     return (dir_ / name).string();
@@ -76,6 +59,7 @@ class Trust : public ::testing::Test {
     EXPECT_TRUE(std::regex_search(r.out, m, re)) << r.out;
     return m.empty() ? 0.0 : std::stod(m[1]);
   }
+  std::unique_ptr<peridot::test::ScratchDir> scratch_;
   fs::path dir_;
 };
 
