@@ -2,7 +2,8 @@
 // test_material_interface in spirit): each model has an example here and in the distributed
 // deck tests/mpi/materials.yaml, rejects an unknown key, closes its energy balance without
 // failure (dissipation counted), and gives bitwise the same fields, histories and state on 1 and
-// 2 threads, in 3D and 2D, with bonds breaking. (Ranks: Mpi.SameAnswers.materials.)
+// 2 threads, in 3D and 2D, with bonds breaking, and the same forces and history whether an
+// evaluation computes energy or not. (Ranks: Mpi.SameAnswers.materials.)
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -131,5 +132,33 @@ TEST(MaterialInterface, EveryModelGivesTheSameBitsOnOneAndTwoThreads) {
       for (std::size_t k = 0; k < a.state.size(); ++k)
         EXPECT_TRUE(same_bits(a.state[k].now, b.state[k].now))
             << what << " " << a.state[k].field.name;
+    }
+}
+
+// The force pass of a model may take a faster loop where no energy is asked for (the
+// vectorised common case of elastic_plastic, viscoelastic and the inelastic PMB bonds): from
+// the same committed state, an evaluation with energy and one without give the same forces
+// and the same next history, bit for bit, in 3D and 2D, with bonds broken.
+TEST(MaterialInterface, EveryModelGivesTheSameBitsWithAndWithoutEnergy) {
+  for (const Example& e : kExamples)
+    for (int dim : {3, 2}) {
+      auto prob = test::problem_from_yaml(plate(e, dim, ", failure: {critical_stretch: 1.0e-3}"));
+      ExplicitSolver solver = test::explicit_solver(*prob);
+      solver.initialize(false);
+      for (int s = 1; s <= 30; ++s) solver.step(false);
+      Model& m = prob->model;
+      const std::string what = fmt::format("{} {}D", e.name, dim);
+      ASSERT_GT(count_broken(m), 0u) << what << ": no bond broke";
+      prob->compute_forces(true, nullptr);
+      const std::vector<double> f_energy = m.f;
+      std::vector<std::vector<double>> next_energy;
+      for (std::size_t k = 0; k < m.state.size(); ++k) next_energy.push_back(m.state[k].next);
+      prob->compute_forces(false, nullptr);
+      EXPECT_TRUE(same_bits(f_energy, m.f)) << what;
+      for (std::size_t k = 0; k < m.state.size(); ++k) {
+        if (m.state[k].field.kind != StateField::Kind::History) continue;
+        EXPECT_TRUE(same_bits(next_energy[k], m.state[k].next))
+            << what << " " << m.state[k].field.name;
+      }
     }
 }
