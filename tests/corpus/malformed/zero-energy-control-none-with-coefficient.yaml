@@ -1,0 +1,32 @@
+# A coefficient for the form 'none', which has no control to scale.
+# expect: error
+# where: 18 materials.steel.zero_energy_control.coefficient
+# says: form none takes no coefficient
+discretization:
+  spacing: 1.0e-3
+  horizon_factor: 3.015
+blocks:
+  - name: plate
+    material: steel
+    shape: {box: {min: [0, 0, 0], max: [0.01, 0.01, 0.002]}}
+materials:
+  steel:
+    model: correspondence
+    density: 8000
+    youngs_modulus: 191.0e9
+    poissons_ratio: 0.3
+    zero_energy_control: {form: none, coefficient: 0.5}
+    failure: {critical_stretch: 0.01}
+node_sets:
+  left: {block: plate, box: {min: [0, 0, 0], max: [0.001, 0.01, 0.002]}}
+boundary_conditions:
+  - node_set: left
+    velocity: {x: "1"}
+solver:
+  type: explicit
+  time_step: 1.0e-8
+  steps: 5
+output:
+  directory: out-corpus
+  fields: {every: 5}
+  history: {every: 1}
