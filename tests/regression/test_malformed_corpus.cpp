@@ -166,9 +166,10 @@ TEST_P(MalformedInput, IsRefusedWithFileLineAndKey) {
 
 INSTANTIATE_TEST_SUITE_P(Corpus, MalformedInput, ::testing::ValuesIn(entry_names()), test_name);
 
-// The corpus exists and its entries are where the suite looks for them.
-TEST(MalformedCorpus, IsNotEmpty) {
-  EXPECT_GE(entry_names().size(), 30u) << kCorpus;
+// The corpus exists, its entries are where the suite looks for them, and it holds at least the
+// 100 entries issue 19 asks for (208 when this was written).
+TEST(MalformedCorpus, HoldsAtLeastAHundredEntries) {
+  EXPECT_GE(entry_names().size(), 100u) << kCorpus;
 }
 
 }  // namespace

@@ -467,6 +467,11 @@ void parse_quasi_static(const MapReader& s, Config& c) {
   q.max_iterations = s.integer("max_iterations", 0, 1);
   q.max_break_passes = s.integer("max_break_passes", 100, 1);
   q.density_factor = s.positive("density_factor", 1.5);
+  // Keys of the other method would be ignored: refuse them.
+  if (q.method != "newton" && s.has("linear_solver"))
+    s.fail("linear_solver", "applies to method newton only");
+  if (q.method != "relaxation" && s.has("density_factor"))
+    s.fail("density_factor", "applies to method relaxation only");
   if (s.has("break_during_relaxation")) {
     q.break_during_relaxation = s.positive("break_during_relaxation", 1e-3);
     if (q.break_during_relaxation >= 1)
@@ -665,6 +670,8 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       } else {
         MapReader r = e.map("rectangle", {"corner", "edge1", "edge2"});
         Precrack p{r.vec3("corner"), r.vec3("edge1"), r.vec3("edge2"), e.loc()};
+        if (norm(p.edge1) == 0) r.fail("edge1", "the rectangle's edge is zero: it has no area");
+        if (norm(p.edge2) == 0) r.fail("edge2", "the rectangle's edge is zero: it has no area");
         if (norm(cross(p.edge1, p.edge2)) == 0)
           r.fail("edge2", "the rectangle's edges are parallel or zero: it has no area");
         c.precracks.push_back(p);

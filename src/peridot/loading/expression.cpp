@@ -1,10 +1,15 @@
 #include "peridot/loading/expression.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <muParser.h>
 
+#include <cctype>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace peridot {
 
@@ -24,6 +29,26 @@ std::string non_finite_message(const std::string& text, double value, double t, 
       "expression '{}' gives {} at {}: a condition's value must be a finite "
       "number",
       text, std::isnan(value) ? std::string("NaN") : fmt::format("{}", value), where);
+}
+// "sinn(t)": muParser says only "Unexpected parenthesis"; name the word before the parenthesis
+// when it is not a function, and list the functions.
+std::optional<std::string> unknown_function(const mu::Parser& p, const std::string& text,
+                                            const mu::Parser::exception_type& e) {
+  if (e.GetCode() != mu::ecUNEXPECTED_PARENS) return std::nullopt;
+  std::size_t end = static_cast<std::size_t>(e.GetPos());
+  if (end > text.size() || end == 0 || text[end] != '(') return std::nullopt;
+  while (end > 0 && text[end - 1] == ' ') --end;
+  std::size_t begin = end;
+  while (begin > 0 &&
+         (std::isalnum(static_cast<unsigned char>(text[begin - 1])) || text[begin - 1] == '_'))
+    --begin;
+  if (begin == end) return std::nullopt;
+  const std::string word = text.substr(begin, end - begin);
+  const auto& functions = p.GetFunDef();
+  if (functions.count(word)) return std::nullopt;
+  std::vector<std::string> names;
+  for (const auto& [name, f] : functions) names.push_back(name);
+  return fmt::format("'{}' is not a function (the functions: {})", word, fmt::join(names, ", "));
 }
 }  // namespace
 
@@ -59,8 +84,14 @@ Expression::Expression(std::string text, SourceLoc origin)
         uses_space_ = true;
     }
     p.Eval();  // reports syntax errors that only show at evaluation
+    // muParser reads "1,5" as two results and returns the last: a decimal comma would pass as 5.
+    if (p.GetNumResults() > 1)
+      throw std::invalid_argument(fmt::format(
+          "it gives {} values separated by commas; a comma is not a decimal point (write 1.5 "
+          "for one and a half)",
+          p.GetNumResults()));
   } catch (const mu::Parser::exception_type& e) {
-    throw std::invalid_argument(e.GetMsg());
+    throw std::invalid_argument(unknown_function(impl_->parser, text_, e).value_or(e.GetMsg()));
   }
 }
 

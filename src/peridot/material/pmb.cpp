@@ -41,12 +41,14 @@ PmbMaterial::PmbMaterial(const MaterialParams& p, const MaterialContext& ctx)
   // Bond-based: Poisson's ratio is fixed, 1/4 in 3D and plane strain, 1/3 in plane stress.
   const double nu = ctx.dimension == 2 && !ctx.plane_strain ? 1.0 / 3.0 : 0.25;
   if (p.shear_modulus)
-    throw InputError(p.loc, fmt::format("model 'pmb' takes no shear_modulus (its Poisson ratio is "
-                                        "fixed at {:.4g}); give bulk_modulus or youngs_modulus",
-                                        nu));
+    p.values.fail("shear_modulus", fmt::format("model 'pmb' takes no shear_modulus (its Poisson "
+                                               "ratio is fixed at {:.4g}); give bulk_modulus or "
+                                               "youngs_modulus",
+                                               nu));
   if (p.poissons_ratio && std::abs(*p.poissons_ratio - nu) > 1e-12)
-    throw InputError(p.loc, fmt::format("model 'pmb' fixes poissons_ratio at {:.4g} here, got {}",
-                                        nu, *p.poissons_ratio));
+    p.values.fail("poissons_ratio", fmt::format("model 'pmb' fixes poissons_ratio at {:.4g} here, "
+                                                "got {}",
+                                                nu, *p.poissons_ratio));
   if (p.bulk_modulus && p.youngs_modulus)
     throw InputError(p.loc, "give either bulk_modulus or youngs_modulus for model 'pmb', not both");
   double E = 0;

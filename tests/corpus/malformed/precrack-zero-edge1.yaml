@@ -1,0 +1,35 @@
+# A pre-crack whose first edge is zero: the error names edge1, not edge2.
+# expect: error
+# where: 21 precracks[0].rectangle.edge1
+# says: the rectangle's edge is zero
+discretization:
+  spacing: 1.0e-3
+  horizon_factor: 3.015
+blocks:
+  - name: plate
+    material: steel
+    shape: {box: {min: [0, 0, 0], max: [0.01, 0.01, 0.002]}}
+materials:
+  steel:
+    model: pmb
+    density: 8000
+    youngs_modulus: 191.0e9
+    failure: {critical_stretch: 0.01}
+precracks:
+  - rectangle:
+      corner: [0.005, 0, -0.001]
+      edge1: [0, 0, 0]
+      edge2: [0, 0, 0.004]
+node_sets:
+  left: {block: plate, box: {min: [0, 0, 0], max: [0.001, 0.01, 0.002]}}
+boundary_conditions:
+  - node_set: left
+    velocity: {x: "1"}
+solver:
+  type: explicit
+  time_step: 1.0e-8
+  steps: 5
+output:
+  directory: out-corpus
+  fields: {every: 5}
+  history: {every: 1}
