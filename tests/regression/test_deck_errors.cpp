@@ -410,7 +410,7 @@ TEST_F(DeckErrors, UnknownMaterialName) {
 TEST_F(DeckErrors, UnknownNodeSetName) {
   const std::string text =
       replaced(kGood, "  - node_set: left\n    velocity: {", "  - node_set: lft\n    velocity: {");
-  expect_deck_error(text, line_of(text, "node_set: lft"), "boundary_conditions[0]",
+  expect_deck_error(text, line_of(text, "node_set: lft"), "boundary_conditions[0].node_set",
                     {"no node set named 'lft'", "did you mean 'left'"});
 }
 

@@ -805,7 +805,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       MapReader r(ics[i], fmt::format("initial_conditions[{}]", i), file, o,
                   {"node_set", "block", "velocity", "displacement"});
       const Target t = parse_target(r);
-      check_target(c, t, r.loc());
+      check_target(c, t, r.loc(t.node_set.empty() ? "block" : "node_set"));
       if (!r.has("velocity") && !r.has("displacement"))
         throw InputError(r.loc(), "give 'velocity' and/or 'displacement' ([x, y, z] expressions)");
       for (const char* key : {"velocity", "displacement"})
@@ -834,7 +834,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
           bcs[i], fmt::format("boundary_conditions[{}]", i), file, o,
           {"node_set", "block", "velocity", "displacement", "body_force", "temperature_change"});
       const Target t = parse_target(r);
-      check_target(c, t, r.loc());
+      check_target(c, t, r.loc(t.node_set.empty() ? "block" : "node_set"));
       int kinds = 0;
       if (r.has("temperature_change")) {
         ++kinds;
