@@ -139,12 +139,19 @@ TEST(Regression, OneAndTwoThreadsWriteIdenticalOutputs) {
   fs::remove_all(dir);
 }
 
-TEST(Regression, LpsOneAndTwoThreadsWriteIdenticalOutputs) {
-  const fs::path dir = fs::temp_directory_path() / "peridot_threads_lps_test";
+namespace {
+// Runs deck on 1 and 2 threads in a fresh folder under the temporary directory and expects
+// byte-identical frames (at least min_frames, each holding the named fields) and history. The
+// last history row, split at its commas, goes to last_row.
+void expect_same_outputs_on_one_and_two_threads(const std::string& name, const char* deck_text,
+                                                const std::vector<std::string>& fields,
+                                                std::size_t min_frames,
+                                                std::vector<std::string>& last_row) {
+  const fs::path dir = fs::temp_directory_path() / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path deck = dir / "deck.yaml";
-  std::ofstream(deck) << kLpsDeck;
+  std::ofstream(deck) << deck_text;
   ASSERT_EQ(run(deck, dir / "t1", 1), 0);
   ASSERT_EQ(run(deck, dir / "t2", 2), 0);
   std::size_t frames = 0;
@@ -152,50 +159,38 @@ TEST(Regression, LpsOneAndTwoThreadsWriteIdenticalOutputs) {
     const std::string a = slurp(e.path());
     EXPECT_TRUE(a == slurp(dir / "t2" / "fields" / e.path().filename()))
         << e.path().filename() << " differs between 1 and 2 threads";
-    EXPECT_NE(a.find("Name=\"dilatation\""), std::string::npos);
+    for (const auto& field : fields)
+      EXPECT_NE(a.find("Name=\"" + field + "\""), std::string::npos) << field;
     ++frames;
   }
-  EXPECT_GE(frames, 2u);
+  EXPECT_GE(frames, min_frames);
   const std::string h1 = slurp(dir / "t1" / "history.csv");
   EXPECT_EQ(h1, slurp(dir / "t2" / "history.csv"));
-  // Bonds broke: failure is exercised.
   const std::string last = h1.substr(h1.rfind('\n', h1.size() - 2) + 1);
-  std::vector<std::string> cells;
   std::stringstream ls(last);
-  for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+  last_row.clear();
+  for (std::string c; std::getline(ls, c, ',');) last_row.push_back(c);
+  fs::remove_all(dir);
+}
+}  // namespace
+
+TEST(Regression, LpsOneAndTwoThreadsWriteIdenticalOutputs) {
+  std::vector<std::string> cells;
+  expect_same_outputs_on_one_and_two_threads("peridot_threads_lps_test", kLpsDeck, {"dilatation"},
+                                             2, cells);
+  // Bonds broke: failure is exercised.
   ASSERT_GE(cells.size(), 7u);
   EXPECT_GT(std::stod(cells[6]), 0.0);
-  fs::remove_all(dir);
 }
 
 TEST(Regression, CorrespondenceOneAndTwoThreadsWriteIdenticalOutputs) {
-  const fs::path dir = fs::temp_directory_path() / "peridot_threads_correspondence_test";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const fs::path deck = dir / "deck.yaml";
-  std::ofstream(deck) << kCorrespondenceDeck;
-  ASSERT_EQ(run(deck, dir / "t1", 1), 0);
-  ASSERT_EQ(run(deck, dir / "t2", 2), 0);
-  std::size_t frames = 0;
-  for (const auto& e : fs::directory_iterator(dir / "t1" / "fields")) {
-    const std::string a = slurp(e.path());
-    EXPECT_TRUE(a == slurp(dir / "t2" / "fields" / e.path().filename()))
-        << e.path().filename() << " differs between 1 and 2 threads";
-    for (const char* field : {"stress", "von_mises_stress", "plastic_strain", "node_failure"})
-      EXPECT_NE(a.find(std::string("Name=\"") + field + "\""), std::string::npos) << field;
-    ++frames;
-  }
-  EXPECT_GE(frames, 3u);
-  const std::string h1 = slurp(dir / "t1" / "history.csv");
-  EXPECT_EQ(h1, slurp(dir / "t2" / "history.csv"));
+  std::vector<std::string> cells;
+  expect_same_outputs_on_one_and_two_threads(
+      "peridot_threads_correspondence_test", kCorrespondenceDeck,
+      {"stress", "von_mises_stress", "plastic_strain", "node_failure"}, 3, cells);
   // Bonds of the correspondence block broke (plate_broken_bonds, column 8), and plastic work was
   // dissipated (dissipated_energy, column 5).
-  const std::string last = h1.substr(h1.rfind('\n', h1.size() - 2) + 1);
-  std::vector<std::string> cells;
-  std::stringstream ls(last);
-  for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
   ASSERT_GE(cells.size(), 8u);
   EXPECT_GT(std::stod(cells[7]), 0.0);
   EXPECT_GT(std::stod(cells[4]), 0.0);
-  fs::remove_all(dir);
 }
