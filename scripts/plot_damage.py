@@ -16,7 +16,8 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
-TYPES = {"Float64": np.float64, "Int32": np.int32, "Int64": np.int64, "UInt8": np.uint8}
+TYPES = {"Float64": np.float64, "Int32": np.int32, "Int64": np.int64, "UInt8": np.uint8,
+         "UInt32": np.uint32, "UInt64": np.uint64}
 
 
 def read_vtu(path):

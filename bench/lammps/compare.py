@@ -65,6 +65,8 @@ EPS_YIELD = 5.0e6    # Y (Pa): Peridot's elastic_plastic yields over most of the
 NO_YIELD = 1.0e30    # a yield stress nothing reaches
 
 HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parents[1] / "scripts"))
+from plot_damage import read_vtu as read_frame  # noqa: E402
 
 
 def lammps_input(model, alpha, radius, height, steps):
@@ -229,23 +231,10 @@ output: {{fields: {{every: {every}}}, history: {{every: {every}}}}}
 
 
 def read_vtu(path):
-    """(id, displacement) of a Peridot .vtu frame (raw appended binary, as output/vtu.cpp
-    writes it)."""
-    import xml.etree.ElementTree as ET
-    types = {"Float64": np.float64, "Int32": np.int32, "Int64": np.int64, "UInt8": np.uint8,
-             "UInt64": np.uint64, "UInt32": np.uint32}
-    data = Path(path).read_bytes()
-    marker = data.index(b'<AppendedData encoding="raw">')
-    base = data.index(b"_", marker) + 1
-    root = ET.fromstring(data[:marker].decode() + "</VTKFile>")
-    arrays = {}
-    for da in root.iter("DataArray"):
-        off = base + int(da.get("offset"))
-        nbytes = int(np.frombuffer(data, np.uint64, 1, off)[0])
-        t = np.dtype(types[da.get("type")])
-        a = np.frombuffer(data, t, nbytes // t.itemsize, off + 8)
-        ncomp = int(da.get("NumberOfComponents", "1"))
-        arrays[da.get("Name")] = a.reshape(-1, ncomp) if ncomp > 1 else a
+    """{name: array} of a Peridot .vtu frame, its points included (scripts/plot_damage.py reads
+    it)."""
+    points, arrays = read_frame(path)
+    arrays["Points"] = points
     return arrays
 
 
