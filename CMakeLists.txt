@@ -22,6 +22,10 @@ find_package(nlohmann_json REQUIRED)
 find_package(EXPAT REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# HDF5 (checkpoints): Debian's serial library, found through its pkg-config file (FindHDF5
+# would need the C language enabled).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 # MPI: on by default when an MPI library is found; a build without it runs on one process.
 find_package(MPI COMPONENTS CXX QUIET)
 option(PERIDOT_MPI "Build with MPI (distributed runs: mpirun -np P peridot run deck.yaml)" ${MPI_CXX_FOUND})

@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(build-essential cmake ninja-build pkg-config clang-format
   libyaml-cpp-dev libmuparser-dev libcli11-dev libfmt-dev nlohmann-json3-dev libexpat1-dev
-  libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev libopenmpi-dev openmpi-bin
+  libeigen3-dev libhdf5-dev libgtest-dev libgmock-dev libbenchmark-dev libopenmpi-dev openmpi-bin
   python3-matplotlib python3-numpy)
 missing=()
 for p in "${packages[@]}"; do

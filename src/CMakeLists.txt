@@ -41,10 +41,12 @@ add_library(peridot_core
   peridot/output/vtu.cpp
   peridot/output/history.cpp
   peridot/output/record.cpp
+  peridot/output/hdf5.cpp
   peridot/post/frames.cpp
   peridot/post/cracks.cpp
   peridot/post/impact.cpp
   peridot/post/compare.cpp
+  peridot/run/checkpoint.cpp
   peridot/run/divergence.cpp
   peridot/run/simulation.cpp
   peridot/run/quasi_static_run.cpp
@@ -68,6 +70,8 @@ target_include_directories(peridot_core PUBLIC
 target_link_libraries(peridot_core PUBLIC
   EXPAT::EXPAT
   OpenMP::OpenMP_CXX Eigen3::Eigen fmt::fmt yaml-cpp muparser::muparser nlohmann_json::nlohmann_json)
+# Checkpoints: Debian's serial HDF5 (rank 0 writes; every rank reads).
+target_link_libraries(peridot_core PRIVATE PkgConfig::HDF5)
 if(PERIDOT_MPI)
   target_link_libraries(peridot_core PUBLIC MPI::MPI_CXX)
   target_compile_definitions(peridot_core PUBLIC PERIDOT_HAVE_MPI=1)

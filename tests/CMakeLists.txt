@@ -5,6 +5,7 @@ add_executable(peridot_tests
   regression/test_malformed_corpus.cpp
   regression/test_output_folder.cpp
   regression/test_trust.cpp
+  regression/test_restart.cpp
   unit/test_neighbor.cpp
   unit/test_geometry.cpp
   unit/test_pmb_kernel.cpp
@@ -77,6 +78,18 @@ if(PERIDOT_MPI)
                      ${CMAKE_CURRENT_BINARY_DIR}/mpi_out/${deck} 4)
     set_tests_properties(Mpi.SameAnswers.${deck} PROPERTIES ENVIRONMENT "${mpi_env}"
                          TIMEOUT 600 PROCESSORS 2)
+  endforeach()
+  # A checkpoint continued on another number of ranks (1 -> 3, 2 -> 1): the same outputs.
+  foreach(case "materials 5" "surfaces_rigid 30" "silling_askari 4" "contact 6" "quasi_static 1")
+    string(REPLACE " " ";" args "${case}")
+    list(GET args 0 deck)
+    list(GET args 1 every)
+    add_test(NAME Mpi.Restart.${deck}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/restart_ranks.sh $<TARGET_FILE:peridot>
+                     ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/${deck}.yaml
+                     ${CMAKE_CURRENT_BINARY_DIR}/mpi_out/restart_${deck} ${every})
+    set_tests_properties(Mpi.Restart.${deck} PROPERTIES ENVIRONMENT "${mpi_env}" TIMEOUT 600
+                         PROCESSORS 2)
   endforeach()
   # An error met on one rank only: every rank ends with one message and exit status, no hang.
   add_test(NAME Mpi.OneRankFails

@@ -43,6 +43,12 @@ int run_cli(int argc, char** argv) {
   run->add_option("-t,--threads", opts.threads, "OpenMP threads (default: all cores)")
       ->check(CLI::PositiveNumber);
   run->add_flag("-q,--quiet", opts.quiet, "No progress or messages on stderr");
+  std::string restart, resume;
+  auto* restart_opt = run->add_option(
+      "--restart", restart, "Continue from this checkpoint (OUT/checkpoints/step_N[.h5])");
+  run->add_option("--resume", resume,
+                  "Continue from the newest readable checkpoint of this output folder")
+      ->excludes(restart_opt);
 
   auto* check = app.add_subcommand("check", "Validate a deck and print the model's size");
   check->add_option("deck", deck, "Input deck (YAML)")->required();
@@ -68,6 +74,11 @@ int run_cli(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   if (!out_dir.empty()) opts.output_dir = out_dir;
+  if (!restart.empty()) opts.restart = restart;
+  if (!resume.empty()) {
+    opts.resume = true;
+    if (!opts.output_dir) opts.output_dir = resume;  // the folder it resumes is where it writes
+  }
 
   try {
     if (*check) return peridot::check_deck(deck, opts);

@@ -122,6 +122,13 @@ struct Output {
   long fields_every = 100;
   long history_every = 10;
   SourceLoc fields_loc;  // fields.every (or where it would be)
+  // Checkpoints (run/checkpoint.hpp): every `every` steps and/or every `wall_minutes` of wall
+  // time (0: not by that measure), the newest `keep` kept; a run stopped by a signal writes one
+  // whatever these say.
+  long checkpoint_every = 0;
+  double checkpoint_wall_minutes = 0;
+  long checkpoint_keep = 2;
+  bool checkpoints() const { return checkpoint_every > 0 || checkpoint_wall_minutes > 0; }
 };
 
 // Short-range contact between nodes (docs/input-reference.md, `contact`).
@@ -167,6 +174,9 @@ struct Config {
   Contact contact;
   std::vector<Surface> surfaces;
   std::string resolved_yaml;  // the deck with every default filled in
+  // The resolved deck less what a restart may change (run/checkpoint.hpp): the output section,
+  // and for explicit runs the final time and step count.
+  std::string physics_yaml;
 
   const MaterialParams& material(const std::string& name) const;
 };

@@ -942,7 +942,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
     }
     o.fields_loc = top.loc("output");
     if (top.has("output")) {
-      MapReader r = top.map("output", {"directory", "fields", "history"});
+      MapReader r = top.map("output", {"directory", "fields", "history", "checkpoint"});
       o.fields_loc = r.loc("fields");
       o.directory = r.string("directory", "out");
       if (o.directory.empty()) r.fail("directory", "expected a folder name, got an empty string");
@@ -955,17 +955,45 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
         MapReader h = r.map("history", {"every"});
         o.history_every = h.integer("every", qs ? 1 : 10, 1);
       }
+      if (r.has("checkpoint")) {
+        MapReader k = r.map("checkpoint", {"every", "wall_minutes", "keep"});
+        o.checkpoint_every = k.integer("every", 0, 0);
+        o.checkpoint_wall_minutes = k.number("wall_minutes", 0.0);
+        if (!(o.checkpoint_wall_minutes >= 0) || !std::isfinite(o.checkpoint_wall_minutes))
+          k.fail("wall_minutes", fmt::format("expected minutes >= 0 (0: not by wall time), got {}",
+                                             o.checkpoint_wall_minutes));
+        o.checkpoint_keep = k.integer("keep", 2, 1);
+        if (!o.checkpoints())
+          k.fail("every", "a checkpoint section needs every (steps) or wall_minutes above 0");
+      }
     }
     YAML::Node rec(YAML::NodeType::Map);
     rec["directory"] = o.directory;
     rec["fields"]["every"] = o.fields_every;
     rec["history"]["every"] = o.history_every;
+    if (o.checkpoints()) {
+      rec["checkpoint"]["every"] = o.checkpoint_every;
+      rec["checkpoint"]["wall_minutes"] = o.checkpoint_wall_minutes;
+      rec["checkpoint"]["keep"] = o.checkpoint_keep;
+    }
     top.record("output", rec);
   }
 
   YAML::Emitter em;
   em << out;
   c.resolved_yaml = em.c_str();
+  {
+    // What a restart must find unchanged: all but the output, and (explicit) the final time.
+    YAML::Node physics = YAML::Clone(out);
+    physics.remove("output");
+    if (c.solver.type != "quasi_static" && physics["solver"]) {
+      physics["solver"].remove("final_time");
+      physics["solver"].remove("steps");
+    }
+    YAML::Emitter pe;
+    pe << physics;
+    c.physics_yaml = pe.c_str();
+  }
   return c;
 }
 

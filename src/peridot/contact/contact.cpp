@@ -551,4 +551,25 @@ void Contact::add_forces(Model& m, bool energy) {
   ++evaluations_;
 }
 
+std::vector<double> Contact::saved() const {
+  std::vector<double> s = {energy_, work_, have_prev_ ? 1.0 : 0.0};
+  for (std::size_t w = 0; w < surfaces_.size(); ++w)
+    for (const Vec3& q : {surfaces_[w].at, surfaces_[w].force, prev_at_[w], prev_force_[w]})
+      for (int c = 0; c < 3; ++c) s.push_back(q[c]);
+  return s;
+}
+
+void Contact::restore(const std::vector<double>& s) {
+  if (s.size() != 3 + 12 * surfaces_.size())
+    throw std::runtime_error("the checkpoint's contact surfaces differ from the deck's");
+  energy_ = s[0];
+  work_ = s[1];
+  have_prev_ = s[2] != 0;
+  std::size_t at = 3;
+  for (std::size_t w = 0; w < surfaces_.size(); ++w)
+    for (Vec3* q : {&surfaces_[w].at, &surfaces_[w].force, &prev_at_[w], &prev_force_[w]})
+      for (int c = 0; c < 3; ++c) (*q)[c] = s[at++];
+  last_search_ = -1;  // the list was the one of the state before the restore
+}
+
 }  // namespace peridot::contact

@@ -89,6 +89,13 @@ class Contact {
   const std::vector<Surface>& surfaces() const { return surfaces_; }
   const Stats& stats() const { return stats_; }
   bool node_contact() const { return settings_.has_value(); }
+  // What a checkpoint keeps (run/checkpoint.hpp), as numbers: the energy, the surfaces' work
+  // and, per surface, its position and force and the trapezoid's previous values. The candidate
+  // list is not kept: after restore() the next evaluation searches anew, which gives the same
+  // forces, since a node sums only the candidates in reach, in ascending serial index, whatever
+  // else the list holds.
+  std::vector<double> saved() const;
+  void restore(const std::vector<double>& s);
   // The pair force's coefficient A between blocks a and b (0 without node contact).
   double coefficient(std::size_t a, std::size_t b) const {
     return coef_.empty() ? 0.0 : coef_[a * nb_ + b];

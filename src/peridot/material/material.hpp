@@ -145,6 +145,18 @@ class Material {
   // The stable time step of this model's nodes, given the elastic Silling-Askari bound of its
   // nodes (a viscous bond law lowers it).
   virtual double stable_time_step(double elastic_bound) const { return elastic_bound; }
+  // Per-node values the model keeps itself between force evaluations, outside MaterialState
+  // (PMB's Silling-Askari critical stretches, which advance with every evaluation, not with
+  // commits): what a checkpoint saves and restores (run/checkpoint.hpp). values[i - base] is
+  // node i's, for the block's owned nodes; allocated here when the model has not yet.
+  struct KeptValues {
+    std::string name;
+    std::vector<double>* values = nullptr;
+    std::size_t base = 0;
+  };
+  virtual std::vector<KeptValues> kept_values(const Model& /*m*/, const BlockInfo& /*blk*/) {
+    return {};
+  }
 };
 
 inline constexpr double kNoFailure = std::numeric_limits<double>::infinity();

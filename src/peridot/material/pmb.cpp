@@ -191,6 +191,18 @@ void PmbMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
     pmb_forces(m, blk.begin, blk.end, c_, s0, mixed, energy);
 }
 
+std::vector<Material::KeptValues> PmbMaterial::kept_values(const Model& m, const BlockInfo& blk) {
+  if (!(sa_alpha_ > 0 || force_on_break_)) return {};
+  // The layout compute_forces uses (every local node in a distributed run).
+  const bool ghosts = m.halo && !m.halo->empty();
+  const std::size_t size = ghosts ? m.num_local() : blk.size();
+  if (sa_prev_.size() != size) {
+    sa_prev_.assign(size, s0_);
+    sa_next_.assign(size, s0_);
+  }
+  return {{"silling_askari_s0", &sa_prev_, ghosts ? 0 : blk.begin}};
+}
+
 namespace {
 
 // The arithmetic of one directed bond i->j, spelled out: this file is compiled with

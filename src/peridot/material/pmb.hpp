@@ -34,6 +34,7 @@ class PmbMaterial final : public Material {
   // Silling-Askari: s0 of each node of the block for the next evaluation (empty before the
   // first, or with alpha = 0).
   const std::vector<double>& silling_askari_s0() const { return sa_prev_; }
+  std::vector<KeptValues> kept_values(const Model& m, const BlockInfo& blk) override;
   // Micro-plastic bonds: the yield stretch s_Y (+infinity: elastic bonds).
   double yield_stretch() const { return s_yield_; }
 

@@ -30,6 +30,12 @@ long long& injection_budget() {
   return budget;
 }
 
+// PERIDOT_FAIL_WRITE_PATH: whether the injection counts the writes to this file.
+bool injection_applies(const std::filesystem::path& p) {
+  static const char* only = std::getenv("PERIDOT_FAIL_WRITE_PATH");
+  return !only || !*only || p.string().find(only) != std::string::npos;
+}
+
 [[noreturn]] void fail(const std::filesystem::path& p, int err) {
   throw std::runtime_error(fmt::format("writing '{}' failed: {}", p.string(), std::strerror(err)));
 }
@@ -52,7 +58,9 @@ void OutFile::write(const void* data, std::size_t bytes) {
   const char* p = static_cast<const char*>(data);
   long long& budget = injection_budget();
   bool inject = false;
-  if (budget >= 0 && static_cast<long long>(bytes) > budget) {
+  if (budget >= 0 && !injection_applies(path_)) {
+    // Not a file the injection watches.
+  } else if (budget >= 0 && static_cast<long long>(bytes) > budget) {
     bytes = static_cast<std::size_t>(budget);  // what fits, then ENOSPC
     budget = -1;
     inject = true;
@@ -69,6 +77,10 @@ void OutFile::write(const void* data, std::size_t bytes) {
     bytes -= static_cast<std::size_t>(w);
   }
   if (inject) fail(path_, ENOSPC);
+}
+
+void OutFile::sync() {
+  if (fd_ >= 0 && ::fsync(fd_) != 0) fail(path_, errno);
 }
 
 void OutFile::close() {

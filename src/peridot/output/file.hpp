@@ -7,7 +7,8 @@
 // takes this process's output past N bytes fail with ENOSPC, after writing what fits (as a
 // full disk does), once: the writes after it succeed again, as when the run removes the
 // failed file's temporary and so frees its space. PERIDOT_FAIL_WRITE_RANK=R limits it to rank R
-// of a distributed run (default: every rank).
+// of a distributed run (default: every rank), and PERIDOT_FAIL_WRITE_PATH=TEXT to the files whose
+// path contains TEXT (only their bytes count).
 #include <cstddef>
 #include <filesystem>
 #include <functional>
@@ -26,6 +27,8 @@ class OutFile {
 
   void write(const void* data, std::size_t bytes);
   void write(std::string_view s) { write(s.data(), s.size()); }
+  // Flushes what was written to the disk (fsync), checked.
+  void sync();
   // Closes the descriptor, checked (some file systems report a failed write only here).
   void close();
   const std::filesystem::path& path() const { return path_; }

@@ -10,10 +10,16 @@
 
 namespace peridot::output {
 
-HistoryWriter::HistoryWriter(const std::filesystem::path& path, std::vector<std::string> columns)
+HistoryWriter::HistoryWriter(const std::filesystem::path& path, std::vector<std::string> columns,
+                             bool append)
     : columns_(std::move(columns)) {
   if (!par::is_root()) return;  // rank 0 writes the history of a distributed run
   record(path);
+  std::error_code ec;
+  if (append && std::filesystem::exists(path, ec)) {
+    out_ = std::make_unique<OutFile>(path, OutFile::Mode::Append);
+    return;
+  }
   out_ = std::make_unique<OutFile>(path, OutFile::Mode::Truncate);
   std::string header;
   for (std::size_t c = 0; c < columns_.size(); ++c) header += (c ? "," : "") + columns_[c];

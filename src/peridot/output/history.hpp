@@ -14,7 +14,10 @@ class OutFile;
 
 class HistoryWriter {
  public:
-  HistoryWriter(const std::filesystem::path& path, std::vector<std::string> columns);
+  // append: a continued run (run/checkpoint.hpp) adds its rows to the file, whose header and
+  // earlier rows are already there (a missing file is started anew).
+  HistoryWriter(const std::filesystem::path& path, std::vector<std::string> columns,
+                bool append = false);
   ~HistoryWriter();
   void row(const std::vector<double>& values);  // same order as the columns
   const std::vector<std::string>& columns() const { return columns_; }

@@ -124,8 +124,17 @@ void write_pvtu(const std::filesystem::path& path, const std::vector<PointArray>
   write_atomically(path, xml);
 }
 
+void PvdWriter::resume(std::vector<std::pair<double, std::string>> frames) {
+  frames_ = std::move(frames);
+  write();
+}
+
 void PvdWriter::add(double time, const std::string& file) {
   frames_.emplace_back(time, file);
+  write();
+}
+
+void PvdWriter::write() const {
   std::string xml =
       "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
       "byte_order=\"LittleEndian\">\n  <Collection>\n";

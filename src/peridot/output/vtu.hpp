@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -35,8 +36,12 @@ class PvdWriter {
   explicit PvdWriter(std::filesystem::path path) : path_(std::move(path)) {}
   // Adds a frame (file relative to the .pvd's folder) and rewrites the index.
   void add(double time, const std::string& file);
+  const std::vector<std::pair<double, std::string>>& frames() const { return frames_; }
+  // A continued run (run/checkpoint.hpp): the frames written before, and the index rewritten.
+  void resume(std::vector<std::pair<double, std::string>> frames);
 
  private:
+  void write() const;
   std::filesystem::path path_;
   std::vector<std::pair<double, std::string>> frames_;
 };

@@ -197,4 +197,25 @@ BlockMotion block_motion(const Model& m, const BlockInfo& b) {
   return out;
 }
 
+std::vector<double> RigidBodies::saved() const {
+  std::vector<double> s;
+  for (const Body& b : bodies_) {
+    for (const Vec3& q : {b.com, b.velocity, b.angular_momentum, b.force, b.torque})
+      for (int c = 0; c < 3; ++c) s.push_back(q[c]);
+    s.insert(s.end(), b.rotation.begin(), b.rotation.end());
+  }
+  return s;
+}
+
+void RigidBodies::restore(const std::vector<double>& s) {
+  if (s.size() != 24 * bodies_.size())
+    throw std::runtime_error("the checkpoint's rigid blocks differ from the deck's");
+  std::size_t at = 0;
+  for (Body& b : bodies_) {
+    for (Vec3* q : {&b.com, &b.velocity, &b.angular_momentum, &b.force, &b.torque})
+      for (int c = 0; c < 3; ++c) (*q)[c] = s[at++];
+    for (double& r : b.rotation) r = s[at++];
+  }
+}
+
 }  // namespace peridot::rigid

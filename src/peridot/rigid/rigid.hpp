@@ -42,6 +42,11 @@ class RigidBodies {
   void kick(Model& m, double half_dt);
 
   const std::vector<Body>& bodies() const { return bodies_; }
+  // What a checkpoint keeps (run/checkpoint.hpp), 24 numbers per body: centre, velocity,
+  // angular momentum, force, torque, rotation. restore() after initialize() (which sets the
+  // mass properties), with the nodes' u and v already the checkpoint's.
+  std::vector<double> saved() const;
+  void restore(const std::vector<double>& s);
   bool empty() const { return blocks_.empty(); }
 
  private:

@@ -32,6 +32,12 @@ class FrameWriter {
         with_state_(par::any(!m.dilatation.empty())),
         with_temperature_(par::any(!m.temperature_change.empty())) {}
 
+  // The frames fields.pvd lists (rank 0's; empty on the others).
+  const std::vector<std::pair<double, std::string>>& frames() const { return pvd_.frames(); }
+  // A continued run: fields.pvd lists these again (rank 0).
+  void resume(std::vector<std::pair<double, std::string>> frames) {
+    if (par::is_root()) pvd_.resume(std::move(frames));
+  }
   // Writes the frame of step s at time (or load parameter) t.
   void write(long s, double t) {
     compute_damage(m_, damage_);

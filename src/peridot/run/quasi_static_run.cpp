@@ -43,7 +43,8 @@ QuasiStaticSolver quasi_static_solver(Problem& prob, const QuasiStaticOptions& o
 }
 
 int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesystem::path& dir,
-                     const RunMessages& msg, double setup_seconds) {
+                     const RunMessages& msg, double setup_seconds,
+                     std::unique_ptr<CheckpointIn> ck) {
   Stopwatch wall;
   Model& m = prob.model;
   const auto& sc = cfg.solver;
@@ -63,17 +64,27 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
   for (const auto& ns : prob.node_sets)
     for (const char* q : {"force", "disp", "reaction"})
       for (const char* c : {"x", "y", "z"}) cols.push_back(fmt::format("{}_{}_{}", ns.name, q, c));
-  output::HistoryWriter history(dir / "history.csv", cols);
+  // A continued run: history.csv and the frames trimmed to the checkpoint's step first.
+  OutputPosition pos;
+  std::vector<std::pair<double, std::string>> frames_before;
+  if (ck) {
+    pos = read_position(*ck);
+    frames_before = restart_outputs(dir, pos, ck->step(), cols);
+  }
+  output::HistoryWriter history(dir / "history.csv", cols, ck != nullptr);
   FrameWriter frames(m, dir, false);
+  if (ck) frames.resume(frames_before);
   const std::size_t broken_at_start = prob.global_precracked_bonds;
 
-  long last_frame = -1;  // the step of the last frame written
+  long last_frame = -1;   // the step of the last frame written
+  long history_rows = 0;  // rows written
   auto write_frame = [&](long s) {
     frames.write(s, solver.time());
     last_frame = s;
   };
 
   auto write_history = [&](long s, const LoadStepReport& rep) {
+    ++history_rows;
     std::vector<double> row = {static_cast<double>(s),
                                solver.time(),
                                strain_energy(m),
@@ -154,16 +165,92 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     if (par::is_root()) output::write_atomically(dir / "run.json", j.dump(2) + "\n");
     throw RunFailure(message, true);
   };
-  report(0, rep);
-  check_finite(0, rep);
-  write_frame(0);
-  write_history(0, rep);
+  // Checkpoints (run/checkpoint.hpp): the state after load step s, with the outputs so far.
+  const double checkpoint_seconds = 60.0 * cfg.output.checkpoint_wall_minutes;
+  Stopwatch since_checkpoint;
+  std::string last_checkpoint;
+  auto write_checkpoint = [&](long s) {
+    Stopwatch sw;
+    CheckpointOut out(cfg, prob, "quasi_static", s, solver.time());
+    save_problem(out, prob);
+    const QuasiStaticSolver::Saved sv = solver.saved();
+    out.number("solver/time", sv.time);
+    out.integer("solver/step", sv.step);
+    out.number("solver/external_work", sv.external_work);
+    out.number("solver/peak_reaction", sv.peak_reaction);
+    out.nodes("solver/u_last", sv.u_last.data(), 3);
+    out.integer("solver/has_lambda", sv.lambda.empty() ? 0 : 1);
+    if (!sv.lambda.empty()) out.nodes("solver/lambda", sv.lambda.data(), 1);
+    out.dofs("solver/reaction", sv.reaction);
+    // Newton's kept factorisation (one process only): the state it was computed at.
+    out.integer("solver/has_factor", sv.factor_u.empty() ? 0 : 1);
+    if (!sv.factor_u.empty()) {
+      out.nodes("solver/factor_u", sv.factor_u.data(), 3);
+      out.bonds("solver/factor_intact", sv.factor_intact);
+    }
+    out.integer("run/total_iterations", total_iterations);
+    out.integer("run/fallbacks", fallbacks);
+    std::vector<double> failed_steps(failed.begin(), failed.end());
+    out.values("run/unconverged_steps", failed_steps);
+    save_position(out, {last_frame, history_rows, frames.frames()});
+    last_checkpoint = out.save(dir, cfg.output.checkpoint_keep).string();
+    since_checkpoint.reset();
+    msg.log(
+        fmt::format("checkpoint at load step {}: {} ({:.2f} s)", s, last_checkpoint, sw.seconds()));
+  };
+
+  long first = 1;
+  if (ck) {
+    restore_problem(*ck, prob);
+    QuasiStaticSolver::Saved sv;
+    sv.time = ck->number("solver/time");
+    sv.step = static_cast<long>(ck->integer("solver/step"));
+    sv.external_work = ck->number("solver/external_work");
+    sv.peak_reaction = ck->number("solver/peak_reaction");
+    sv.u_last.resize(3 * m.num_local());
+    ck->nodes("solver/u_last", sv.u_last.data(), 3);
+    sv.u_last.resize(3 * m.num_nodes);
+    if (ck->integer("solver/has_lambda")) {
+      sv.lambda.resize(m.num_local());
+      ck->nodes("solver/lambda", sv.lambda.data(), 1);
+      sv.lambda.resize(m.num_nodes);
+    }
+    sv.reaction = ck->dofs("solver/reaction");
+    if (ck->integer("solver/has_factor")) {
+      sv.factor_u.resize(3 * m.num_local());
+      ck->nodes("solver/factor_u", sv.factor_u.data(), 3);
+      sv.factor_intact = ck->bond_bytes("solver/factor_intact");
+    }
+    solver.restore(sv);
+    total_iterations = ck->integer("run/total_iterations");
+    fallbacks = ck->integer("run/fallbacks");
+    for (double f : ck->values("run/unconverged_steps")) failed.push_back(static_cast<long>(f));
+    if (ck->step() > steps)
+      throw InputError(fmt::format("checkpoint '{}' is at load step {}, past this deck's last {}",
+                                   ck->path().string(), ck->step(), steps));
+    last_frame = pos.last_frame;
+    history_rows = pos.history_rows;
+    first = ck->step() + 1;
+    msg.line(fmt::format("continuing from {} at load step {} (t = {:.6g})", ck->path().string(),
+                         ck->step(), solver.time()));
+    if (ck->peridot_version() != kVersion)
+      msg.line(fmt::format("warning: the checkpoint was written by Peridot {}; this is {}",
+                           ck->peridot_version(), kVersion));
+    ck.reset();
+  } else {
+    report(0, rep);
+    check_finite(0, rep);
+    write_frame(0);
+    write_history(0, rep);
+  }
+  const long restarted_at = first - 1;
 
   Stopwatch loop;
-  long done = 0;
-  bool interrupted = false, stopped = !rep.converged && sc.stop_on_failure;
+  long done = restarted_at;
+  bool interrupted = false, stopped = !rep.converged && sc.stop_on_failure && !restarted_at;
   long next_milestone = std::max(1L, steps / 10);
-  for (long s = 1; s <= steps && !stopped; ++s) {
+  while (next_milestone < first) next_milestone += std::max(1L, steps / 10);
+  for (long s = first; s <= steps && !stopped; ++s) {
     const bool fields_due = s % fields_every == 0 || s == steps;
     const bool history_due = s % history_every == 0 || s == steps;
     try {
@@ -180,7 +267,14 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     const bool milestone = s >= next_milestone || s == steps;
     if (milestone) next_milestone += std::max(1L, steps / 10);
     msg.progress(describe(s, rep) + fmt::format("  wall {:.1f} s", loop.seconds()), milestone);
-    if (par::any(g_stop_requested.load()) && !stopped) {
+    const bool stop = par::any(g_stop_requested.load()) && !stopped;
+    bool wall_due = checkpoint_seconds > 0 && since_checkpoint.seconds() >= checkpoint_seconds;
+    if (par::distributed()) wall_due = par::any(par::is_root() && wall_due);  // rank 0's clock
+    if (!stopped && (stop || wall_due ||
+                     (cfg.output.checkpoint_every > 0 && s % cfg.output.checkpoint_every == 0) ||
+                     (s == steps && cfg.output.checkpoints())))
+      write_checkpoint(s);
+    if (stop) {
       interrupted = s != steps;
       if (interrupted) {
         if (!fields_due) write_frame(s);
@@ -196,8 +290,11 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
                        interrupted ? "interrupted after"
                        : stopped   ? "stopped after"
                                    : "done:",
-                       done, loop_seconds, total_iterations,
+                       done - restarted_at, loop_seconds, total_iterations,
                        fallbacks ? fmt::format(", {} Newton fallbacks", fallbacks) : ""));
+  if (interrupted)
+    msg.line(fmt::format("checkpoint: {}; continue with: peridot run {} --resume {}",
+                         last_checkpoint, cfg.file, dir.string()));
   if (!failed.empty() && !sc.stop_on_failure)
     msg.line(
         fmt::format("warning: {} load step(s) did not converge (history column converged = "
@@ -225,6 +322,8 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
   j["peak_memory_bytes"] = peak;  // the largest rank's
   j["threads"] = omp_get_max_threads();
   j["ranks"] = par::size();
+  if (restarted_at > 0) j["restarted_at_step"] = restarted_at;
+  if (!last_checkpoint.empty()) j["checkpoint"] = last_checkpoint;
   if (par::is_root()) output::write_atomically(dir / "run.json", j.dump(2) + "\n");
   return interrupted ? 130 : stopped ? 3 : 0;
 }

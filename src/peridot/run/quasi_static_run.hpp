@@ -4,10 +4,12 @@
 // problem is built and the output folder is ready.
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "peridot/config/config.hpp"
 #include "peridot/problem/problem.hpp"
+#include "peridot/run/checkpoint.hpp"
 #include "peridot/solver/quasi_static.hpp"
 
 namespace peridot {
@@ -25,8 +27,9 @@ QuasiStaticOptions quasi_static_options(const config::Solver& s, long steps);
 QuasiStaticSolver quasi_static_solver(Problem& prob, const QuasiStaticOptions& opts);
 
 // Returns the exit status: 0; 3 when a load step did not converge and on_failure is stop;
-// 130 when interrupted.
+// 130 when interrupted. ck: continue from this checkpoint (null: from the start).
 int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesystem::path& dir,
-                     const RunMessages& msg, double setup_seconds);
+                     const RunMessages& msg, double setup_seconds,
+                     std::unique_ptr<CheckpointIn> ck = nullptr);
 
 }  // namespace peridot

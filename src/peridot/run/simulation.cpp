@@ -18,6 +18,7 @@
 #include "peridot/parallel/comm.hpp"
 #include "peridot/problem/distribute.hpp"
 #include "peridot/problem/limits.hpp"
+#include "peridot/run/checkpoint.hpp"
 #include "peridot/run/divergence.hpp"
 #include "peridot/run/frame.hpp"
 #include "peridot/run/node_set_history.hpp"
@@ -40,10 +41,12 @@ class Reporter {
  public:
   explicit Reporter(bool quiet, std::FILE* stream = stderr)
       : quiet_(quiet || !par::is_root()), stream_(stream), tty_(isatty(fileno(stream)) != 0) {}
-  void open_log(const fs::path& p) {
+  // append: a continued run adds to the log of the run it continues.
+  void open_log(const fs::path& p, bool append) {
     if (!par::is_root()) return;
     output::record(p);
-    log_ = std::make_unique<output::OutFile>(p, output::OutFile::Mode::Truncate);
+    log_ = std::make_unique<output::OutFile>(
+        p, append ? output::OutFile::Mode::Append : output::OutFile::Mode::Truncate);
     log_text(pending_);
     pending_.clear();
   }
@@ -308,7 +311,33 @@ namespace {
 // The run itself, once the output folder is ready: the explicit or quasi-static steps, frames,
 // history, run.json. Returns the exit status.
 int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, Reporter& rep,
-              const Stopwatch& wall, int threads);
+              const Stopwatch& wall, int threads, std::unique_ptr<CheckpointIn> ck);
+
+// The checkpoint a continued run starts from: --restart's file, or with --resume the newest in
+// DIR/checkpoints that can be read (damaged ones are skipped, with a note). Checked against the
+// deck before the output folder is touched.
+std::unique_ptr<CheckpointIn> open_checkpoint(const RunOptions& opts, const config::Config& cfg,
+                                              const Problem& prob, const fs::path& dir,
+                                              Reporter& rep) {
+  const std::string solver = cfg.solver.type == "quasi_static" ? "quasi_static" : "explicit";
+  if (opts.restart)
+    return std::make_unique<CheckpointIn>(resolve_checkpoint(*opts.restart), cfg, prob, solver);
+  const auto found = list_checkpoints(dir);
+  if (found.empty())
+    throw InputError(
+        fmt::format("--resume: '{}' holds no checkpoint (output.checkpoint writes "
+                    "them; a run stopped by a signal writes one)",
+                    (dir / "checkpoints").string()));
+  for (const fs::path& path : found) {
+    try {
+      return std::make_unique<CheckpointIn>(path, cfg, prob, solver);
+    } catch (const CheckpointDamaged& e) {
+      rep.line(fmt::format("note: skipping a checkpoint that cannot be read: {}", e.what()));
+    }
+  }
+  throw InputError(
+      fmt::format("--resume: no checkpoint in '{}' can be read", (dir / "checkpoints").string()));
+}
 }  // namespace
 
 int run_deck(const std::string& deck_path, const RunOptions& opts) {
@@ -327,6 +356,9 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
   const fs::path dir =
       opts.output_dir ? fs::path(*opts.output_dir) : fs::path(cfg.output.directory);
   describe_model(rep, cfg, *prob, dir);
+  std::unique_ptr<CheckpointIn> ck;
+  if (opts.restart || opts.resume) ck = open_checkpoint(opts, cfg, *prob, dir, rep);
+  const bool continued = ck != nullptr;
 
   // Rank 0 prepares the folder: takes its lock, removes what an earlier run recorded as its own
   // (output/record.hpp), and records what this run writes. The others wait for it (and learn
@@ -350,7 +382,8 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
             "note: the lock of process {}, which no longer runs, was taken "
             "over",
             lock->stale_pid());
-      if (output::remove_recorded(dir) < 0 && fs::exists(dir / "fields.pvd"))
+      // A continued run keeps the outputs it continues (run/checkpoint.hpp trims them).
+      if (!continued && output::remove_recorded(dir) < 0 && fs::exists(dir / "fields.pvd"))
         folder_note += fmt::format(
             "{}note: '{}' holds outputs of a run that left no record of "
             "its files ({}): they are left alone, and those this run "
@@ -360,7 +393,7 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
       if (ec)
         throw std::runtime_error(fmt::format("cannot create output folder '{}': {}",
                                              (dir / "fields").string(), ec.message()));
-      output::start_recording(dir, false);
+      output::start_recording(dir, continued);
     } catch (const std::exception& e) {
       folder_error = e.what();
     }
@@ -383,10 +416,10 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
     }
   };
   try {
-    rep.open_log(dir / "log.txt");
+    rep.open_log(dir / "log.txt", continued);
     if (!folder_note.empty()) rep.line(folder_note);
     rep.line(fmt::format("output: {}", dir.string()));
-    const int status = run_steps(cfg, *prob, dir, rep, wall, threads);
+    const int status = run_steps(cfg, *prob, dir, rep, wall, threads, std::move(ck));
     rep.log_text("\n# resolved deck (every default filled in)\n" + cfg.resolved_yaml + "\n");
     return status;
   } catch (const InputError& e) {
@@ -407,7 +440,7 @@ int run_deck(const std::string& deck_path, const RunOptions& opts) {
 namespace {
 
 int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, Reporter& rep,
-              const Stopwatch& wall, int threads) {
+              const Stopwatch& wall, int threads, std::unique_ptr<CheckpointIn> ck) {
   Problem* prob = &problem;
   Model& m = prob->model;
   if (cfg.solver.type == "quasi_static") {
@@ -416,7 +449,7 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
                          {[&](const std::string& s) { rep.line(s); },
                           [&](const std::string& s, bool milestone) { rep.progress(s, milestone); },
                           [&](const std::string& s) { rep.log_text(s + "\n"); }},
-                         wall.seconds());
+                         wall.seconds(), std::move(ck));
     rep.end_progress();
     return status;
   }
@@ -431,8 +464,16 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
     for (const char* q : {"force", "disp"})
       for (const char* c : {"x", "y", "z"}) cols.push_back(fmt::format("{}_{}_{}", ns.name, q, c));
   append_motion_columns(cols, *prob);
-  output::HistoryWriter history(dir / "history.csv", cols);
+  // A continued run: history.csv and the frames trimmed to the checkpoint's step first.
+  OutputPosition pos;
+  std::vector<std::pair<double, std::string>> frames_before;
+  if (ck) {
+    pos = read_position(*ck);
+    frames_before = restart_outputs(dir, pos, ck->step(), cols);
+  }
+  output::HistoryWriter history(dir / "history.csv", cols, ck != nullptr);
   FrameWriter frames(m, dir, true);
+  if (ck) frames.resume(frames_before);
 
   ExplicitSolver solver(
       m, prob->loads,
@@ -447,13 +488,15 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
   const std::size_t broken_at_start = prob->global_precracked_bonds;
   const std::vector<std::size_t> block_broken_at_start = count_broken_per_block(m);
 
-  long last_frame = -1;  // the step of the last frame written
+  long last_frame = -1;   // the step of the last frame written
+  long history_rows = 0;  // rows written (those of a stopped run's last step too)
   auto write_frame = [&](long s) {
     frames.write(s, solver.time());
     last_frame = s;
   };
 
   auto write_history = [&](long s) {
+    ++history_rows;
     // One scan of the bonds gives the per-block counts and their total (blocks cover the nodes).
     const auto per_block = count_broken_per_block(m);
     std::size_t broken = 0;
@@ -504,21 +547,67 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
     throw RunFailure(message, true);
   };
 
+  // Checkpoints (run/checkpoint.hpp): the state at the end of step s, with the outputs so far.
+  const double checkpoint_seconds = 60.0 * cfg.output.checkpoint_wall_minutes;
+  Stopwatch since_checkpoint;
+  std::string last_checkpoint;
+  auto write_checkpoint = [&](long s) {
+    Stopwatch sw;
+    CheckpointOut out(cfg, *prob, "explicit", s, solver.time());
+    save_problem(out, *prob);
+    const ExplicitSolver::Saved sv = solver.saved();
+    out.number("solver/time", sv.time);
+    out.integer("solver/step", sv.step);
+    out.number("solver/external_work", sv.external_work);
+    out.dofs("solver/dof_work", sv.dof_work);
+    save_position(out, {last_frame, history_rows, frames.frames()});
+    last_checkpoint = out.save(dir, cfg.output.checkpoint_keep).string();
+    since_checkpoint.reset();
+    rep.log_text(
+        fmt::format("checkpoint at step {}: {} ({:.2f} s)\n", s, last_checkpoint, sw.seconds()));
+  };
+
   try {
     solver.initialize(true);
   } catch (const NonFiniteValue& e) {
     throw e.at_step(0);
   }
-  if (par::any(!solver.finite())) diverge(0, true);
-  write_frame(0);
-  write_history(0);
+  long first = 1;
+  if (ck) {
+    // The state at t = 0 is in place (mass properties, contact, the materials' setup); the
+    // checkpoint's replaces what has changed since.
+    restore_problem(*ck, *prob);
+    solver.restore({ck->number("solver/time"), static_cast<long>(ck->integer("solver/step")),
+                    ck->number("solver/external_work"), ck->dofs("solver/dof_work")});
+    if (solver.step_count() != ck->step())
+      throw InputError(fmt::format("checkpoint '{}' is damaged: step {} holds the state of step {}",
+                                   ck->path().string(), ck->step(), solver.step_count()));
+    if (ck->step() > steps)
+      throw InputError(fmt::format("checkpoint '{}' is at step {}, past this deck's last step {}",
+                                   ck->path().string(), ck->step(), steps));
+    last_frame = pos.last_frame;
+    history_rows = pos.history_rows;
+    first = ck->step() + 1;
+    rep.line(fmt::format("continuing from {} at step {} (t = {:.6g} s)", ck->path().string(),
+                         ck->step(), solver.time()));
+    if (ck->peridot_version() != kVersion)
+      rep.line(fmt::format("warning: the checkpoint was written by Peridot {}; this is {}",
+                           ck->peridot_version(), kVersion));
+    ck.reset();
+  } else {
+    if (par::any(!solver.finite())) diverge(0, true);
+    write_frame(0);
+    write_history(0);
+  }
+  const long restarted_at = first - 1;
 
   Stopwatch loop;
   double last_print = -1;
   long next_milestone = std::max(1L, steps / 10);
-  long done = 0;
+  while (next_milestone < first) next_milestone += std::max(1L, steps / 10);
+  long done = restarted_at;
   bool interrupted = false;
-  for (long s = 1; s <= steps; ++s) {
+  for (long s = first; s <= steps; ++s) {
     const bool need = due(s);
     try {
       solver.step(need);
@@ -532,21 +621,30 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
     bool print = milestone || t - last_print > 0.25;
     bool stop = g_stop_requested.load();
     bool bad = !solver.finite();
+    bool wall_due = checkpoint_seconds > 0 && since_checkpoint.seconds() >= checkpoint_seconds;
     if (par::distributed()) {
       // Every rank takes rank 0's clock, stops at the same step when any rank is asked to, and
       // learns whether any rank's state turned non-finite: one collective per step.
-      const auto flags = par::sum(std::vector<std::uint64_t>{
-          stop ? 1u : 0u, par::is_root() && print ? 1u : 0u, bad ? 1u : 0u});
+      const auto flags =
+          par::sum(std::vector<std::uint64_t>{stop ? 1u : 0u, par::is_root() && print ? 1u : 0u,
+                                              bad ? 1u : 0u, par::is_root() && wall_due ? 1u : 0u});
       stop = flags[0] > 0;
       print = milestone || flags[1] > 0;
       bad = flags[2] > 0;
+      wall_due = flags[3] > 0;
     }
     if (bad) diverge(s, need);
     if (s % fields_every == 0 || s == steps) write_frame(s);
     if (s % history_every == 0 || s == steps) write_history(s);
+    // A stopped run always leaves a checkpoint; before the frame of its stop (below), whose
+    // extra force evaluation would advance the state.
+    if (stop || wall_due ||
+        (cfg.output.checkpoint_every > 0 && s % cfg.output.checkpoint_every == 0) ||
+        (s == steps && cfg.output.checkpoints()))
+      write_checkpoint(s);
     if (print) {
       last_print = t;
-      const double eta = t / static_cast<double>(s) * static_cast<double>(steps - s);
+      const double eta = t / static_cast<double>(s - restarted_at) * static_cast<double>(steps - s);
       rep.progress(fmt::format("step {}/{}  t = {:.4e} s  wall {}  eta {}  broken bonds {}", s,
                                steps, solver.time(), human_seconds(t), human_seconds(eta),
                                count_broken(m) - broken_at_start),
@@ -567,12 +665,15 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
   const double loop_seconds = par::max(loop.seconds());
   rep.end_progress();
   const double rate = loop_seconds > 0 ? static_cast<double>(prob->global_bonds) *
-                                             static_cast<double>(done) / loop_seconds
+                                             static_cast<double>(done - restarted_at) / loop_seconds
                                        : 0.0;
   const int workers = threads * par::size();
   rep.line(fmt::format("{} {} steps in {} ({:.3g} bond updates/s, {:.3g} per thread)",
-                       interrupted ? "interrupted after" : "done:", done,
+                       interrupted ? "interrupted after" : "done:", done - restarted_at,
                        human_seconds(loop_seconds), rate, rate / workers));
+  if (interrupted)
+    rep.line(fmt::format("checkpoint: {}; continue with: peridot run {} --resume {}",
+                         last_checkpoint, cfg.file, dir.string()));
   const std::size_t broken_now = count_broken(m) - broken_at_start;
   const double peak = static_cast<double>(peak_memory_bytes());
   const double peak_max = par::max(peak);
@@ -598,6 +699,8 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
   j["peak_memory_bytes"] = peak_max;  // the largest rank's
   j["threads"] = threads;             // per rank
   j["ranks"] = par::size();
+  if (restarted_at > 0) j["restarted_at_step"] = restarted_at;
+  if (!last_checkpoint.empty()) j["checkpoint"] = last_checkpoint;
   if (par::distributed()) {
     j["peak_memory_bytes_all_ranks"] = peak_sum;
     j["ghost_nodes"] = ghosts;

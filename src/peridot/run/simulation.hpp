@@ -18,6 +18,10 @@ struct RunOptions {
   bool quiet = false;
   // peridot check: decompositions to describe (ghosts, exchange per step), without running them.
   std::vector<int> partitions;
+  // Continue a run (run/checkpoint.hpp): from this checkpoint file, or (resume) from the newest
+  // readable one in the output folder's checkpoints/.
+  std::optional<std::string> restart;
+  bool resume = false;
 };
 
 // Prints the model's size and what the run would do (peridot check). Returns 0.

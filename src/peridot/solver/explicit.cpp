@@ -99,6 +99,20 @@ void ExplicitSolver::initialize(bool energy) {
             all_finite(m_.f.data(), m_.f.data(), 3 * m_.num_nodes);
 }
 
+void ExplicitSolver::restore(const Saved& s) {
+  time_ = s.time;
+  step_ = s.step;
+  external_work_ = s.external_work;
+  dof_work_ = s.dof_work;
+  dof_work_.resize(loads_.dofs.size(), 0.0);
+  if (loads_.has_body_force()) loads_.body_force(m_, time_, body_);
+  if (loads_.temperature_varies()) loads_.temperature_change(m_, time_, m_.temperature_change);
+  m_.step_dt = step_ > 0 ? dt_ : 0.0;
+  m_.history_dt = m_.step_dt;
+  m_.time = time_;
+  finite_ = true;
+}
+
 void ExplicitSolver::step(bool energy) {
   const double dt = dt_, half = 0.5 * dt_;
   const std::size_t n = m_.num_nodes;

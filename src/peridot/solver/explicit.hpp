@@ -48,6 +48,19 @@ class ExplicitSolver {
   // Rigid blocks: their nodes follow the bodies (set before initialize).
   void set_rigid(rigid::RigidBodies* r) { rigid_ = r; }
 
+  // What a checkpoint keeps of the integrator (run/checkpoint.hpp): the clock (accumulated,
+  // not step x dt), the step count and the work so far. dof_work follows Loads::dofs.
+  struct Saved {
+    double time = 0;
+    long step = 0;
+    double external_work = 0;
+    std::vector<double> dof_work;
+  };
+  Saved saved() const { return {time_, step_, external_work_, dof_work_}; }
+  // After initialize() and once the model's arrays hold the checkpoint's state: continues from
+  // s (the body forces and temperatures of its time are evaluated again, as the step did).
+  void restore(const Saved& s);
+
  private:
   void internal_force_of_dofs(std::vector<double>& out) const;
   Model& m_;

@@ -94,6 +94,22 @@ class QuasiStaticSolver {
   const std::vector<double>& body_force() const { return body_; }
   const QuasiStaticOptions& options() const { return opts_; }
 
+  // What a checkpoint keeps between load steps (run/checkpoint.hpp), in this process's node and
+  // dof order. Newton's kept factorisation is kept as the state it was computed at (factor_u,
+  // factor_intact; empty when none is kept) and computed again there on restore, so that the
+  // continued run reuses the same matrix as the uninterrupted one.
+  struct Saved {
+    double time = 0;
+    long step = 0;
+    double external_work = 0, peak_reaction = 0;
+    std::vector<double> u_last, lambda, reaction;
+    std::vector<double> factor_u;
+    std::vector<std::uint8_t> factor_intact;
+  };
+  Saved saved() const;
+  // After initialize() and once the model's arrays hold the checkpoint's state.
+  void restore(const Saved& s);
+
  private:
   struct Solve {
     long iterations = 0;
