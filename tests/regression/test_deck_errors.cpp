@@ -544,7 +544,7 @@ TEST_F(DeckErrors, NewtonNeedsATangent) {
                "solver:\n  type: quasi_static\n  method: newton\n  final_time: 1\n  steps: 5");
   text = replaced(replaced(text, "velocity: {x: \"1\"}", "displacement: {x: \"1.0e-6 * t\"}"),
                   "initial_conditions:\n  - node_set: left\n    velocity: [1, 0, 0]\n", "");
-  expect_deck_error(text, line_of(text, "type: quasi_static"), "solver",
+  expect_deck_error(text, line_of(text, "method: newton"), "solver.method",
                     {"method: newton needs the tangent", "block 'plate'", "elastic_plastic",
                      "method: relaxation"});
 }

@@ -132,6 +132,38 @@ TEST_F(Trust, UnstableRunStopsAsDivergedAtTheFirstBadNode) {
   }
 }
 
+// A quasi-static bar pulled by a body force of 1e300 N/m^3: the squares in the residual's norm
+// overflow. Before, infinity within a tolerance of infinity passed every load step as
+// converged in 0 iterations with a zero strain energy, and the run ended "complete". Now the
+// relaxation runs, its state overflows, and the run stops as diverged at load step 1, naming
+// the node, with quasi-static causes (not a time step).
+TEST_F(Trust, QuasiStaticOverflowStopsAsDiverged) {
+  std::string deck = slurp(fs::path(PERIDOT_SOURCE_DIR) / "tests" / "mpi" / "quasi_static.yaml");
+  const std::string pull = R"(displacement: {x: "1.2e-4 * t", y: "0", z: "0"})";
+  ASSERT_NE(deck.find(pull), std::string::npos);
+  deck.replace(deck.find(pull), pull.size(), R"(body_force: {x: "1e300 * t", y: "0", z: "0"})");
+  const fs::path out = dir_ / "out";
+  const Result r = run(write("qs.yaml", deck), out, 1);
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("the run diverged at step 1 (load parameter t = 0.25)"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("an equilibrium that does not exist"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("time step"), std::string::npos) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(slurp(out / "run.json"));
+  EXPECT_EQ(j["status"], "diverged") << j.dump(2);
+  EXPECT_EQ(j["diverged"]["step"], 1);
+  // No load step passes as converged: the history's converged column of step 1 is 0.
+  const std::string hist = slurp(out / "history.csv");
+  const std::size_t row = hist.find("\n1,");
+  ASSERT_NE(row, std::string::npos) << hist;
+  const std::string line = hist.substr(row + 1, hist.find('\n', row + 1) - row - 1);
+  std::vector<std::string> cols;
+  std::stringstream ss(line);
+  for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
+  ASSERT_GT(cols.size(), 8u);
+  EXPECT_EQ(cols[8], "0") << line;
+}
+
 // A frame that cannot be written (the injection fails the write that crosses its budget, as a
 // full disk does): exit status 1 naming the file, run.json "failed", the frames before it
 // intact and identical to an undisturbed run's, no temporary left.

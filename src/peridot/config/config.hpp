@@ -115,6 +115,7 @@ struct Solver {
   bool stop_on_failure = true;         // on_failure: stop | continue
   SourceLoc loc;
   SourceLoc final_time_loc, time_step_loc, steps_loc;
+  SourceLoc method_loc;  // solver.method (or the solver section when absent)
 };
 
 struct Output {

@@ -454,6 +454,7 @@ void parse_quasi_static(const MapReader& s, Config& c) {
   q.steps_loc = s.loc("steps");
   q.final_time_loc = s.loc("final_time");
   q.method = s.string("method", "relaxation");
+  q.method_loc = s.loc("method");
   if (q.method != "relaxation" && q.method != "newton")
     s.fail("method", fmt::format("expected 'relaxation' or 'newton', got '{}'{}", q.method,
                                  did_you_mean(q.method, {"relaxation", "newton"})));

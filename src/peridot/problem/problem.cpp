@@ -604,8 +604,8 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   if (cfg.solver.type == "quasi_static" && cfg.solver.method == "newton")
     for (std::size_t b = 0; b < cfg.blocks.size(); ++b)
       if (!cfg.blocks[b].rigid && !prob->materials[b]->has_tangent())
-        throw InputError(cfg.solver.loc,
-                         fmt::format("solver.method: newton needs the tangent stiffness of every "
+        throw InputError(cfg.solver.method_loc,
+                         fmt::format("method: newton needs the tangent stiffness of every "
                                      "block, and block '{}' (material '{}', model '{}') has none: "
                                      "use method: relaxation",
                                      cfg.blocks[b].name, cfg.blocks[b].material,
@@ -613,8 +613,8 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
 
   if (par::distributed()) {
     if (cfg.solver.type == "quasi_static" && cfg.solver.method == "newton")
-      throw InputError(cfg.solver.loc,
-                       "solver.method: newton runs on one process only: use relaxation with "
+      throw InputError(cfg.solver.method_loc,
+                       "method: newton runs on one process only: use relaxation with "
                        "mpirun, or run without mpirun");
   }
 

@@ -77,7 +77,13 @@ std::vector<std::string> likely_causes(const Problem& p, const config::Config& c
           "faster impact needs a shorter time step",
           cfg.contact.spring_constant));
   }
-  if (out.empty())
+  if (out.empty() && cfg.solver.type == "quasi_static")
+    out.push_back(
+        "an equilibrium that does not exist or that the solver cannot reach: look at the loads "
+        "(a body force or prescribed displacement of far more than the material can take, a "
+        "body that no displacement holds in place) and the materials' parameters near the "
+        "node");
+  else if (out.empty())
     out.push_back(fmt::format(
         "the time step {:.4g} s is within the stable bound {:.4g} s: look at the loads (a "
         "prescribed motion or body force that grows without bound) and the materials' "

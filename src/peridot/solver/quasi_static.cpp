@@ -75,6 +75,12 @@ double relative_residual(double res, double ref) {
   if (std::isnan(res) || std::isnan(ref)) return std::numeric_limits<double>::quiet_NaN();
   return ref > 0 ? res / ref : 0.0;
 }
+// Converged: the residual within the tolerance of the reference force, or zero. Norms that are
+// not finite (forces so large that their squares overflow) never converge: infinity within a
+// tolerance of infinity would pass a run whose equilibrium was never computed.
+bool within_tolerance(double res, double ref, double tolerance) {
+  return std::isfinite(res) && std::isfinite(ref) && (res <= tolerance * ref || res == 0);
+}
 }  // namespace
 
 double QuasiStaticSolver::reference_norm() {
@@ -160,7 +166,7 @@ QuasiStaticSolver::Solve QuasiStaticSolver::relax_once(long max_iterations) {
   forces();
   double res = residual_norm(), ref = reference_norm();
   out.residual = relative_residual(res, ref);
-  if (res <= opts_.tolerance * ref || res == 0) {
+  if (within_tolerance(res, ref, opts_.tolerance)) {
     out.converged = true;
     return out;
   }
@@ -186,7 +192,7 @@ QuasiStaticSolver::Solve QuasiStaticSolver::relax_once(long max_iterations) {
     ref = reference_norm();
     out.iterations = it;
     out.residual = relative_residual(res, ref);
-    if (res <= opts_.tolerance * ref || res == 0) {
+    if (within_tolerance(res, ref, opts_.tolerance)) {
       out.converged = true;
       if (released) hold_(true);
       return out;
@@ -301,7 +307,7 @@ QuasiStaticSolver::Solve QuasiStaticSolver::newton() {
       out.message = "Newton: the residual is not finite";
       return out;
     }
-    if (res <= opts_.tolerance * ref || res == 0) {
+    if (within_tolerance(res, ref, opts_.tolerance)) {
       out.converged = true;
       return out;
     }
