@@ -23,6 +23,7 @@ add_library(peridot_core
   peridot/material/registry.cpp
   peridot/material/parameters.cpp
   peridot/damage/precrack.cpp
+  peridot/damage/fragments.cpp
   peridot/loading/expression.cpp
   peridot/loading/loads.cpp
   peridot/config/reader.cpp

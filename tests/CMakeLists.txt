@@ -14,6 +14,7 @@ add_executable(peridot_tests
   unit/test_frames.cpp
   unit/test_compare.cpp
   unit/test_cracks.cpp
+  unit/test_fragments.cpp
   unit/material/test_material_docs.cpp
   unit/material/test_material_interface.cpp
   physics/test_pmb.cpp
@@ -71,7 +72,7 @@ if(PERIDOT_MPI)
                          TIMEOUT 300 PROCESSORS 2)
   endforeach()
   foreach(deck pmb_precrack lps_thermal quasi_static surfaces_rigid contact silling_askari materials
-          correspondence)
+          correspondence fragments)
     add_test(NAME Mpi.SameAnswers.${deck}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/compare_ranks.sh $<TARGET_FILE:peridot>
                      ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/${deck}.yaml
@@ -80,7 +81,8 @@ if(PERIDOT_MPI)
                          TIMEOUT 600 PROCESSORS 2)
   endforeach()
   # A checkpoint continued on another number of ranks (1 -> 3, 2 -> 1): the same outputs.
-  foreach(case "materials 5" "surfaces_rigid 30" "silling_askari 4" "contact 6" "quasi_static 1")
+  foreach(case "materials 5" "surfaces_rigid 30" "silling_askari 4" "contact 6" "quasi_static 1"
+               "fragments 8")
     string(REPLACE " " ";" args "${case}")
     list(GET args 0 deck)
     list(GET args 1 every)

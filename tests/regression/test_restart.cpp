@@ -34,6 +34,7 @@ using peridot::test::start_peridot;
 std::string with_output(const fs::path& path, long fields, long history, long checkpoint) {
   YAML::Node d = YAML::LoadFile(path.string());
   YAML::Node out(YAML::NodeType::Map);
+  if (d["output"] && d["output"]["fragments"]) out["fragments"] = d["output"]["fragments"];
   out["fields"]["every"] = fields;
   out["history"]["every"] = history;
   if (checkpoint > 0) {
@@ -55,6 +56,9 @@ bool same_bytes(const fs::path& a, const fs::path& b) {
 void expect_same_outputs(const fs::path& a, const fs::path& b) {
   EXPECT_EQ(slurp(a / "history.csv"), slurp(b / "history.csv")) << b;
   EXPECT_EQ(slurp(a / "fields.pvd"), slurp(b / "fields.pvd")) << b;
+  if (fs::exists(a / "fragments.csv")) {
+    EXPECT_EQ(slurp(a / "fragments.csv"), slurp(b / "fragments.csv")) << b;
+  }
   std::size_t frames = 0;
   for (const auto& e : fs::directory_iterator(a / "fields")) {
     ++frames;
@@ -151,6 +155,12 @@ TEST_F(Restart, ExplicitWithMaterialsInternalState) {
   scratch_ = std::make_unique<peridot::test::ScratchDir>("peridot-restart-corr");
   dir_ = scratch_->path();
   continue_and_compare(kMpiDecks / "correspondence.yaml", 4, 2, 5);
+}
+
+TEST_F(Restart, ExplicitWithFragments) {
+  // A plate torn into 20 pieces between steps 10 and 20: the fragment field and fragments.csv
+  // (trimmed to the checkpoint's step, then continued).
+  continue_and_compare(kMpiDecks / "fragments.yaml", 3, 2, 7, 1);
 }
 
 TEST_F(Restart, QuasiStaticRelaxation) {

@@ -129,6 +129,8 @@ struct Output {
   long checkpoint_every = 0;
   double checkpoint_wall_minutes = 0;
   long checkpoint_keep = 2;
+  // Fragments (damage/fragments.hpp) with every frame: a `fragment` field and fragments.csv.
+  bool fragments = false;
   bool checkpoints() const { return checkpoint_every > 0 || checkpoint_wall_minutes > 0; }
 };
 

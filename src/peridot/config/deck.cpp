@@ -943,7 +943,8 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
     }
     o.fields_loc = top.loc("output");
     if (top.has("output")) {
-      MapReader r = top.map("output", {"directory", "fields", "history", "checkpoint"});
+      MapReader r =
+          top.map("output", {"directory", "fields", "history", "checkpoint", "fragments"});
       o.fields_loc = r.loc("fields");
       o.directory = r.string("directory", "out");
       if (o.directory.empty()) r.fail("directory", "expected a folder name, got an empty string");
@@ -956,6 +957,9 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
         MapReader h = r.map("history", {"every"});
         o.history_every = h.integer("every", qs ? 1 : 10, 1);
       }
+      if (r.has("fragments") && (!r.value("fragments").IsScalar() ||
+                                 !YAML::convert<bool>::decode(r.value("fragments"), o.fragments)))
+        r.fail("fragments", "expected true or false");
       if (r.has("checkpoint")) {
         MapReader k = r.map("checkpoint", {"every", "wall_minutes", "keep"});
         o.checkpoint_every = k.integer("every", 0, 0);
@@ -972,6 +976,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
     rec["directory"] = o.directory;
     rec["fields"]["every"] = o.fields_every;
     rec["history"]["every"] = o.history_every;
+    if (o.fragments) rec["fragments"] = true;
     if (o.checkpoints()) {
       rec["checkpoint"]["every"] = o.checkpoint_every;
       rec["checkpoint"]["wall_minutes"] = o.checkpoint_wall_minutes;

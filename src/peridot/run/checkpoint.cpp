@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdlib>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -609,6 +610,26 @@ std::vector<std::pair<double, std::string>> trim_outputs(
           std::find(listed.begin(), listed.end(), stem + ".pvtu") != listed.end();
       if (s > step || (s == step && !is_listed)) fs::remove(e.path(), ec);
     }
+  // fragments.csv: the rows of the frames that stay (its first column is the step).
+  const fs::path frag = dir / "fragments.csv";
+  if (fs::exists(frag, ec)) {
+    const bool listed_at_step = std::any_of(
+        listed.begin(), listed.end(),
+        [&](const std::string& f) { return f.rfind(fmt::format("step_{:08}.", step), 0) == 0; });
+    std::ifstream in(frag, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::vector<std::string> lines = split_lines(ss.str());
+    std::string kept;
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      if (k > 0) {
+        const long s = std::atol(lines[k].c_str());
+        if (s > step || (s == step && !listed_at_step)) continue;
+      }
+      kept += lines[k] + '\n';
+    }
+    output::write_atomically(frag, kept);
+  }
   std::vector<std::pair<double, std::string>> keep;
   for (const auto& f : pos.frames)
     if (fs::exists(dir / f.second, ec)) keep.push_back(f);

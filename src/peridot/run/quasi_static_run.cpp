@@ -72,7 +72,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     frames_before = restart_outputs(dir, pos, ck->step(), cols);
   }
   output::HistoryWriter history(dir / "history.csv", cols, ck != nullptr);
-  FrameWriter frames(m, dir, false);
+  FrameWriter frames(m, dir, false, cfg.output.fragments, ck != nullptr);
   if (ck) frames.resume(frames_before);
   const std::size_t broken_at_start = prob.global_precracked_bonds;
 

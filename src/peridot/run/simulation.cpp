@@ -472,7 +472,7 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
     frames_before = restart_outputs(dir, pos, ck->step(), cols);
   }
   output::HistoryWriter history(dir / "history.csv", cols, ck != nullptr);
-  FrameWriter frames(m, dir, true);
+  FrameWriter frames(m, dir, true, cfg.output.fragments, ck != nullptr);
   if (ck) frames.resume(frames_before);
 
   ExplicitSolver solver(
