@@ -20,6 +20,6 @@ for p in $(seq 1 "$max"); do
   "$mpiexec" -n "$p" "$peridot" run "$deck" -o "$out/np$p" -q --threads "$threads"
   grep -q "\"ranks\": $p" "$out/np$p/run.json"
   "$peridot" post compare "$out/serial" "$out/np$p"
-  if [ -f "$out/serial/fragments.csv" ]; then cmp "$out/serial/fragments.csv" "$out/np$p/fragments.csv"; fi
+  if [ -d "$out/serial/fragments" ]; then diff -r "$out/serial/fragments" "$out/np$p/fragments"; fi
   echo "np $p: identical to the one-process run"
 done

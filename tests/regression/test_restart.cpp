@@ -56,8 +56,18 @@ bool same_bytes(const fs::path& a, const fs::path& b) {
 void expect_same_outputs(const fs::path& a, const fs::path& b) {
   EXPECT_EQ(slurp(a / "history.csv"), slurp(b / "history.csv")) << b;
   EXPECT_EQ(slurp(a / "fields.pvd"), slurp(b / "fields.pvd")) << b;
-  if (fs::exists(a / "fragments.csv")) {
-    EXPECT_EQ(slurp(a / "fragments.csv"), slurp(b / "fragments.csv")) << b;
+  if (fs::is_directory(a / "fragments")) {
+    std::size_t tables = 0;
+    for (const auto& e : fs::directory_iterator(a / "fragments")) {
+      ++tables;
+      EXPECT_EQ(slurp(e.path()), slurp(b / "fragments" / e.path().filename())) << e.path();
+    }
+    std::size_t in_b = 0;
+    for (const auto& e : fs::directory_iterator(b / "fragments")) {
+      (void)e;
+      ++in_b;
+    }
+    EXPECT_EQ(tables, in_b);
   }
   std::size_t frames = 0;
   for (const auto& e : fs::directory_iterator(a / "fields")) {
@@ -158,8 +168,8 @@ TEST_F(Restart, ExplicitWithMaterialsInternalState) {
 }
 
 TEST_F(Restart, ExplicitWithFragments) {
-  // A plate torn into 20 pieces between steps 10 and 20: the fragment field and fragments.csv
-  // (trimmed to the checkpoint's step, then continued).
+  // A plate pulled into four pieces and dust: the fragment field, the tables in
+  // fragments/ (later ones removed, then written again) and the history columns.
   continue_and_compare(kMpiDecks / "fragments.yaml", 3, 2, 7, 1);
 }
 

@@ -1,6 +1,7 @@
-// Fragments (damage/fragments.hpp): the connected components of the intact bonds, labelled by
-// their smallest serial index, with their node counts, masses, centres and momenta, checked on
-// a plate that pre-cracks cut into three pieces of known size and on bonds broken by hand.
+// Fragments (damage/fragments.hpp): the connected sets of intact bonds between nodes that are
+// not dust, labelled by their smallest serial index, with their node counts, masses, centres,
+// momenta, sizes and extents, checked on a plate that pre-cracks cut into three pieces of known
+// size and on bonds broken by hand; fragments and dust hold the body's mass.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -31,11 +32,19 @@ initial_conditions:
 solver: {time_step: 1.0e-8, steps: 1}
 )yaml";
 
+// Labels with the given dust threshold.
+std::vector<double> labels(const Model& m, double max_damage = 0.5) {
+  std::vector<double> damage, label;
+  compute_damage(m, damage);
+  label_fragments(m, damage, max_damage, label);
+  return label;
+}
+
 TEST(Fragments, PrecracksCutAPlateIntoThreeKnownPieces) {
   auto p = test::problem_from_yaml(kPlate);
   const Model& m = p->model;
-  std::vector<double> label;
-  label_fragments(m, label);
+  // Dust only at damage 1, which no node has here.
+  const std::vector<double> label = labels(m, 1.0);
   ASSERT_EQ(label.size(), m.num_local());
   // Each node's label is the smallest index of the nodes of its piece.
   auto piece = [&](std::size_t i) {
@@ -47,8 +56,10 @@ TEST(Fragments, PrecracksCutAPlateIntoThreeKnownPieces) {
     smallest[piece(i)] = std::min(smallest[piece(i)], static_cast<double>(i));
   for (std::size_t i = 0; i < m.num_nodes; ++i) ASSERT_EQ(label[i], smallest[piece(i)]) << i;
 
-  const std::vector<Fragment> f = fragment_statistics(m, label);
+  const FragmentSummary sum = fragment_statistics(m, label);
+  const std::vector<Fragment>& f = sum.fragments;
   ASSERT_EQ(f.size(), 3u);
+  EXPECT_EQ(sum.dust_mass, 0.0);
   EXPECT_EQ(f[0].nodes, 330u);  // the heaviest first
   EXPECT_EQ(f[1].nodes, 135u);
   EXPECT_EQ(f[2].nodes, 135u);
@@ -67,10 +78,15 @@ TEST(Fragments, PrecracksCutAPlateIntoThreeKnownPieces) {
   EXPECT_NEAR(f[1].velocity.x, 1.0, 1e-12);
   EXPECT_NEAR(f[1].velocity.y, -0.5, 1e-12);
   EXPECT_NEAR(f[2].velocity.y, 0.5, 1e-12);
-  EXPECT_NEAR(f[1].kinetic_energy, 0.5 * 135 * cell * rho * 1.25, 1e-15);
+  // Rigid motions: no kinetic energy about their own centres.
+  EXPECT_NEAR(f[1].kinetic_energy, 0.0, 1e-20);
+  EXPECT_NEAR(f[0].diameter, std::cbrt(6 * 330 * cell / M_PI), 1e-15);
+  EXPECT_NEAR(f[0].extent, 0.010, 1e-12);  // 11 columns at 1 mm: 10 mm between the outer ones
+  EXPECT_NEAR(f[1].extent, 0.008, 1e-12);
+  EXPECT_NEAR(sum.mean_mass(), 600 * cell * rho / 3, 1e-15);
 }
 
-TEST(Fragments, BrokenBondsIsolateANodeAndIntactOnesJoin) {
+TEST(Fragments, DustAndTheMassTheyHold) {
   auto p = test::problem_from_yaml(kPlate);
   Model& m = p->model;
   // Every bond of one node of the big piece broken (both directions): it is a fragment alone.
@@ -79,22 +95,34 @@ TEST(Fragments, BrokenBondsIsolateANodeAndIntactOnesJoin) {
     m.intact[k] = kBondBroken;
     m.intact[test::reverse_bond(m, lone, m.families.neighbor[k])] = kBondBroken;
   }
-  std::vector<double> label;
-  label_fragments(m, label);
-  std::vector<Fragment> f = fragment_statistics(m, label);
-  ASSERT_EQ(f.size(), 4u);
-  EXPECT_EQ(f[0].nodes, 329u);
-  EXPECT_EQ(f.back().nodes, 1u);
-  EXPECT_EQ(f.back().label, static_cast<std::int64_t>(lone));
+  // With max_damage 1 the node (damage 1) is dust; counted as a fragment it would need more.
+  std::vector<double> label = labels(m, 1.0);
+  EXPECT_EQ(label[lone], -1);
+  FragmentSummary sum = fragment_statistics(m, label);
+  ASSERT_EQ(sum.fragments.size(), 3u);
+  EXPECT_EQ(sum.fragments[0].nodes, 329u);
+  EXPECT_DOUBLE_EQ(sum.dust_mass, m.density[lone] * m.volume[lone]);
+  // Fragments and dust hold the body's mass, to the round-off of 600 additions in two orders.
+  double held = sum.dust_mass;
+  for (const Fragment& g : sum.fragments) held += g.mass;
+  EXPECT_NEAR(held, sum.total_mass, 600 * 2.3e-16 * sum.total_mass);
+  EXPECT_NEAR(sum.total_mass, 600 * 1e-9 * 2000, 1e-15);
+  // A low threshold makes dust of the nodes beside the cuts, which lost bonds.
+  label = labels(m, 0.05);
+  sum = fragment_statistics(m, label);
+  EXPECT_GT(sum.dust_mass, 100 * 1e-9 * 2000);
+  held = sum.dust_mass;
+  for (const Fragment& g : sum.fragments) held += g.mass;
+  EXPECT_NEAR(held, sum.total_mass, 600 * 2.3e-16 * sum.total_mass);
   // No pre-cracks: one fragment of every node, labelled 0.
   std::fill(m.intact.begin(), m.intact.end(), kBondIntact);
-  label_fragments(m, label);
-  f = fragment_statistics(m, label);
-  ASSERT_EQ(f.size(), 1u);
-  EXPECT_EQ(f[0].nodes, m.num_nodes);
-  EXPECT_EQ(f[0].label, 0);
-  const std::set<double> labels(label.begin(), label.end());
-  EXPECT_EQ(labels.size(), 1u);
+  label = labels(m);
+  sum = fragment_statistics(m, label);
+  ASSERT_EQ(sum.fragments.size(), 1u);
+  EXPECT_EQ(sum.fragments[0].nodes, m.num_nodes);
+  EXPECT_EQ(sum.fragments[0].label, 0);
+  const std::set<double> distinct(label.begin(), label.end());
+  EXPECT_EQ(distinct.size(), 1u);
 }
 
 }  // namespace

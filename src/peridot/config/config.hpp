@@ -129,8 +129,11 @@ struct Output {
   long checkpoint_every = 0;
   double checkpoint_wall_minutes = 0;
   long checkpoint_keep = 2;
-  // Fragments (damage/fragments.hpp) with every frame: a `fragment` field and fragments.csv.
-  bool fragments = false;
+  // Fragments (damage/fragments.hpp, run/fragment_output.hpp): off when fragments_every is 0;
+  // nodes of damage >= fragments_max_damage are dust.
+  long fragments_every = 0;
+  double fragments_max_damage = 0.5;
+  SourceLoc fragments_loc;
   bool checkpoints() const { return checkpoint_every > 0 || checkpoint_wall_minutes > 0; }
 };
 

@@ -957,9 +957,16 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
         MapReader h = r.map("history", {"every"});
         o.history_every = h.integer("every", qs ? 1 : 10, 1);
       }
-      if (r.has("fragments") && (!r.value("fragments").IsScalar() ||
-                                 !YAML::convert<bool>::decode(r.value("fragments"), o.fragments)))
-        r.fail("fragments", "expected true or false");
+      if (r.has("fragments")) {
+        MapReader fr = r.map("fragments", {"every", "max_damage"});
+        o.fragments_every = fr.integer("every", o.fields_every, 1);
+        o.fragments_max_damage = fr.number("max_damage", 0.5);
+        if (!(o.fragments_max_damage > 0 && o.fragments_max_damage <= 1))
+          fr.fail("max_damage", fmt::format("expected a damage in (0, 1] (nodes at or above it "
+                                            "are dust), got {}",
+                                            o.fragments_max_damage));
+        o.fragments_loc = r.loc("fragments");
+      }
       if (r.has("checkpoint")) {
         MapReader k = r.map("checkpoint", {"every", "wall_minutes", "keep"});
         o.checkpoint_every = k.integer("every", 0, 0);
@@ -976,7 +983,10 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
     rec["directory"] = o.directory;
     rec["fields"]["every"] = o.fields_every;
     rec["history"]["every"] = o.history_every;
-    if (o.fragments) rec["fragments"] = true;
+    if (o.fragments_every > 0) {
+      rec["fragments"]["every"] = o.fragments_every;
+      rec["fragments"]["max_damage"] = o.fragments_max_damage;
+    }
     if (o.checkpoints()) {
       rec["checkpoint"]["every"] = o.checkpoint_every;
       rec["checkpoint"]["wall_minutes"] = o.checkpoint_wall_minutes;

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <charconv>
-#include <cstdlib>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -610,26 +609,14 @@ std::vector<std::pair<double, std::string>> trim_outputs(
           std::find(listed.begin(), listed.end(), stem + ".pvtu") != listed.end();
       if (s > step || (s == step && !is_listed)) fs::remove(e.path(), ec);
     }
-  // fragments.csv: the rows of the frames that stay (its first column is the step).
-  const fs::path frag = dir / "fragments.csv";
-  if (fs::exists(frag, ec)) {
-    const bool listed_at_step = std::any_of(
-        listed.begin(), listed.end(),
-        [&](const std::string& f) { return f.rfind(fmt::format("step_{:08}.", step), 0) == 0; });
-    std::ifstream in(frag, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::vector<std::string> lines = split_lines(ss.str());
-    std::string kept;
-    for (std::size_t k = 0; k < lines.size(); ++k) {
-      if (k > 0) {
-        const long s = std::atol(lines[k].c_str());
-        if (s > step || (s == step && !listed_at_step)) continue;
-      }
-      kept += lines[k] + '\n';
+  // Fragment tables of later steps.
+  static const std::regex table(R"(step_(\d{8})\.csv)");
+  if (fs::is_directory(dir / "fragments", ec))
+    for (const auto& e : fs::directory_iterator(dir / "fragments", ec)) {
+      std::smatch mt;
+      const std::string f = e.path().filename().string();
+      if (std::regex_match(f, mt, table) && std::stol(mt[1].str()) > step) fs::remove(e.path(), ec);
     }
-    output::write_atomically(frag, kept);
-  }
   std::vector<std::pair<double, std::string>> keep;
   for (const auto& f : pos.frames)
     if (fs::exists(dir / f.second, ec)) keep.push_back(f);

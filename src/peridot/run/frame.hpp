@@ -4,25 +4,16 @@
 // A distributed run (par::distributed()) writes each rank's owned nodes to the piece
 // fields/step_NNNNNNNN_pRRRR.vtu, and rank 0 the index fields/step_NNNNNNNN.pvtu of the pieces,
 // which fields.pvd lists. The constructor and write are then collective (every rank, in order).
-//
-// With fragments (output.fragments), every frame also has a `fragment` field (the label of each
-// node's fragment, damage/fragments.hpp), and rank 0 appends one row per fragment to
-// OUT_DIR/fragments.csv: step, time, fragment (its label), nodes, mass, volume, the centre x, y,
-// z, the velocity vx, vy, vz and the kinetic energy, the heaviest first.
 #include <fmt/format.h>
 
 #include <cstdint>
 #include <exception>
 #include <filesystem>
-#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "peridot/damage/fragments.hpp"
 #include "peridot/model/model.hpp"
-#include "peridot/output/file.hpp"
-#include "peridot/output/record.hpp"
 #include "peridot/output/vtu.hpp"
 #include "peridot/parallel/comm.hpp"
 
@@ -30,10 +21,8 @@ namespace peridot {
 
 class FrameWriter {
  public:
-  // with_velocity: dynamic runs (a quasi-static state has no velocity). fragments: the
-  // fragment field and fragments.csv; append: a continued run adds to the fragments.csv there.
-  FrameWriter(const Model& m, const std::filesystem::path& dir, bool with_velocity,
-              bool fragments = false, bool append = false)
+  // with_velocity: dynamic runs (a quasi-static state has no velocity).
+  FrameWriter(const Model& m, const std::filesystem::path& dir, bool with_velocity)
       : m_(m),
         dir_(dir),
         with_velocity_(with_velocity),
@@ -41,23 +30,11 @@ class FrameWriter {
         block32_(m.block.begin(), m.block.end()),
         // Every piece has the same arrays, also a rank without nodes (its arrays are empty).
         with_state_(par::any(!m.dilatation.empty())),
-        with_temperature_(par::any(!m.temperature_change.empty())),
-        fragments_(fragments) {
-    if (!fragments_) return;
-    collective([&] {
-      if (!par::is_root()) return;
-      const std::filesystem::path p = dir_ / "fragments.csv";
-      output::record(p);
-      std::error_code ec;
-      const bool add = append && std::filesystem::exists(p, ec);
-      fragments_csv_ = std::make_unique<output::OutFile>(
-          p, add ? output::OutFile::Mode::Append : output::OutFile::Mode::Truncate);
-      if (!add)
-        fragments_csv_->write(
-            "step,time,fragment,nodes,mass,volume,x,y,z,vx,vy,vz,kinetic_energy\n");
-    });
-  }
+        with_temperature_(par::any(!m.temperature_change.empty())) {}
 
+  // Every frame also holds this per-owned-node field as `fragment` (run/fragment_output.hpp),
+  // which its owner refreshes before each write (on every rank, or on none).
+  void set_fragment_field(const std::vector<std::int64_t>* labels) { fragment_ = labels; }
   // The frames fields.pvd lists (rank 0's; empty on the others).
   const std::vector<std::pair<double, std::string>>& frames() const { return pvd_.frames(); }
   // A continued run: fields.pvd lists these again (rank 0).
@@ -67,7 +44,6 @@ class FrameWriter {
   // Writes the frame of step s at time (or load parameter) t.
   void write(long s, double t) {
     compute_damage(m_, damage_);
-    if (fragments_) write_fragments(s, t);
     if (!par::distributed()) {
       const std::string name = fmt::format("fields/step_{:08}.vtu", s);
       output::write_vtu(dir_ / name, m_.num_nodes, m_.x.data(), arrays());
@@ -92,23 +68,6 @@ class FrameWriter {
   }
 
  private:
-  // The fragment labels of this frame, and rank 0's rows of fragments.csv.
-  void write_fragments(long s, double t) {
-    label_fragments(m_, label_);
-    fragment_.assign(label_.begin(), label_.begin() + static_cast<std::ptrdiff_t>(m_.num_nodes));
-    const std::vector<Fragment> all = fragment_statistics(m_, label_);
-    collective([&] {
-      if (!fragments_csv_) return;
-      std::string rows;
-      for (const Fragment& f : all)
-        rows += fmt::format(
-            "{},{:.17g},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},"
-            "{:.17g},{:.17g},{:.17g}\n",
-            s, t, f.label, f.nodes, f.mass, f.volume, f.centre.x, f.centre.y, f.centre.z,
-            f.velocity.x, f.velocity.y, f.velocity.z, f.kinetic_energy);
-      fragments_csv_->write(rows);
-    });
-  }
   // Runs f on this rank, then, if it threw on any rank, throws the same RunFailure on every
   // rank: the message of the lowest rank that failed (par::agree).
   template <class F>
@@ -138,7 +97,7 @@ class FrameWriter {
       a.push_back({"weighted_volume", 1, m_.weighted_volume.data()});
     }
     if (with_temperature_) a.push_back({"temperature_change", 1, m_.temperature_change.data()});
-    if (fragments_) a.push_back({"fragment", 1, fragment_.data()});
+    if (fragment_) a.push_back({"fragment", 1, fragment_->data()});
     // The materials' declared output fields (model/state.hpp), in declaration order.
     for (std::size_t k = 0; k < m_.state.size(); ++k) {
       const StateArray& s = m_.state[k];
@@ -156,10 +115,7 @@ class FrameWriter {
   // VTK has no UInt16 reader in every version: blocks are written as Int32.
   std::vector<std::int32_t> block32_;
   bool with_state_, with_temperature_;
-  bool fragments_;
-  std::vector<double> label_;                       // per local node
-  std::vector<std::int64_t> fragment_;              // per owned node: its fragment's label
-  std::unique_ptr<output::OutFile> fragments_csv_;  // rank 0's
+  const std::vector<std::int64_t>* fragment_ = nullptr;
 };
 
 }  // namespace peridot

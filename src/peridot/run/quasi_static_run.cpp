@@ -10,6 +10,7 @@
 #include "peridot/output/vtu.hpp"
 #include "peridot/parallel/comm.hpp"
 #include "peridot/run/divergence.hpp"
+#include "peridot/run/fragment_output.hpp"
 #include "peridot/run/frame.hpp"
 #include "peridot/run/node_set_history.hpp"
 #include "peridot/run/simulation.hpp"
@@ -64,6 +65,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
   for (const auto& ns : prob.node_sets)
     for (const char* q : {"force", "disp", "reaction"})
       for (const char* c : {"x", "y", "z"}) cols.push_back(fmt::format("{}_{}_{}", ns.name, q, c));
+  if (cfg.output.fragments_every > 0) FragmentOutput::append_columns(cols);
   // A continued run: history.csv and the frames trimmed to the checkpoint's step first.
   OutputPosition pos;
   std::vector<std::pair<double, std::string>> frames_before;
@@ -72,13 +74,21 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     frames_before = restart_outputs(dir, pos, ck->step(), cols);
   }
   output::HistoryWriter history(dir / "history.csv", cols, ck != nullptr);
-  FrameWriter frames(m, dir, false, cfg.output.fragments, ck != nullptr);
+  FrameWriter frames(m, dir, false);
+  // Fragments (output.fragments): the frames' field, the tables, the history columns.
+  std::unique_ptr<FragmentOutput> frag;
+  if (cfg.output.fragments_every > 0) {
+    frag = std::make_unique<FragmentOutput>(m, dir, cfg.output.fragments_every,
+                                            cfg.output.fragments_max_damage);
+    frames.set_fragment_field(frag->field());
+  }
   if (ck) frames.resume(frames_before);
   const std::size_t broken_at_start = prob.global_precracked_bonds;
 
   long last_frame = -1;   // the step of the last frame written
   long history_rows = 0;  // rows written
   auto write_frame = [&](long s) {
+    if (frag) frag->compute(s);
     frames.write(s, solver.time());
     last_frame = s;
   };
@@ -97,6 +107,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
                                static_cast<double>(rep.break_passes)};
     const std::vector<double>& R = solver.reaction();
     for (const auto& ns : prob.node_sets) append_node_set_values(row, m, ns, &dof_of, &R);
+    if (frag) frag->append_values(s, row);
     history.row(row);
   };
   auto describe = [&](long s, const LoadStepReport& rep) {
@@ -242,6 +253,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     check_finite(0, rep);
     write_frame(0);
     write_history(0, rep);
+    if (frag) frag->write_table(0);
   }
   const long restarted_at = first - 1;
 
@@ -264,6 +276,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     stopped = !rep.converged && sc.stop_on_failure;
     if (fields_due || stopped) write_frame(s);
     if (history_due || !rep.converged) write_history(s, rep);
+    if (frag && frag->due(s, steps)) frag->write_table(s);
     const bool milestone = s >= next_milestone || s == steps;
     if (milestone) next_milestone += std::max(1L, steps / 10);
     msg.progress(describe(s, rep) + fmt::format("  wall {:.1f} s", loop.seconds()), milestone);

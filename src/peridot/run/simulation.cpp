@@ -20,6 +20,7 @@
 #include "peridot/problem/limits.hpp"
 #include "peridot/run/checkpoint.hpp"
 #include "peridot/run/divergence.hpp"
+#include "peridot/run/fragment_output.hpp"
 #include "peridot/run/frame.hpp"
 #include "peridot/run/node_set_history.hpp"
 #include "peridot/run/quasi_static_run.hpp"
@@ -464,6 +465,7 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
     for (const char* q : {"force", "disp"})
       for (const char* c : {"x", "y", "z"}) cols.push_back(fmt::format("{}_{}_{}", ns.name, q, c));
   append_motion_columns(cols, *prob);
+  if (cfg.output.fragments_every > 0) FragmentOutput::append_columns(cols);
   // A continued run: history.csv and the frames trimmed to the checkpoint's step first.
   OutputPosition pos;
   std::vector<std::pair<double, std::string>> frames_before;
@@ -472,7 +474,14 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
     frames_before = restart_outputs(dir, pos, ck->step(), cols);
   }
   output::HistoryWriter history(dir / "history.csv", cols, ck != nullptr);
-  FrameWriter frames(m, dir, true, cfg.output.fragments, ck != nullptr);
+  FrameWriter frames(m, dir, true);
+  // Fragments (output.fragments): the frames' field, the tables, the history columns.
+  std::unique_ptr<FragmentOutput> frag;
+  if (cfg.output.fragments_every > 0) {
+    frag = std::make_unique<FragmentOutput>(m, dir, cfg.output.fragments_every,
+                                            cfg.output.fragments_max_damage);
+    frames.set_fragment_field(frag->field());
+  }
   if (ck) frames.resume(frames_before);
 
   ExplicitSolver solver(
@@ -491,6 +500,7 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
   long last_frame = -1;   // the step of the last frame written
   long history_rows = 0;  // rows written (those of a stopped run's last step too)
   auto write_frame = [&](long s) {
+    if (frag) frag->compute(s);
     frames.write(s, solver.time());
     last_frame = s;
   };
@@ -514,6 +524,7 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
         row.push_back(static_cast<double>(per_block[b] - block_broken_at_start[b]));
     for (const auto& ns : prob->node_sets) append_node_set_values(row, m, ns);
     append_motion_values(row, *prob);
+    if (frag) frag->append_values(s, row);
     history.row(row);
   };
 
@@ -598,6 +609,7 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
     if (par::any(!solver.finite())) diverge(0, true);
     write_frame(0);
     write_history(0);
+    if (frag) frag->write_table(0);
   }
   const long restarted_at = first - 1;
 
@@ -636,6 +648,7 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
     if (bad) diverge(s, need);
     if (s % fields_every == 0 || s == steps) write_frame(s);
     if (s % history_every == 0 || s == steps) write_history(s);
+    if (frag && frag->due(s, steps)) frag->write_table(s);
     // A stopped run always leaves a checkpoint; before the frame of its stop (below), whose
     // extra force evaluation would advance the state.
     if (stop || wall_due ||

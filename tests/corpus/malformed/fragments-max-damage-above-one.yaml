@@ -1,7 +1,7 @@
-# Fragments asked for with a word that is not a boolean.
+# Dust above a damage of 1, which no node reaches.
 # expect: error
-# where: 31 output.fragments
-# says: expected true or false
+# where: 31 output.fragments.max_damage
+# says: expected a damage in (0, 1]
 discretization:
   dimension: 2
   thickness: 1.0e-3
@@ -28,4 +28,4 @@ output:
   directory: out-corpus
   fields: {every: 5}
   history: {every: 1}
-  fragments: maybe
+  fragments: {every: 5, max_damage: 1.5}
