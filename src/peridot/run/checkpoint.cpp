@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <charconv>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include "peridot/output/file.hpp"
@@ -30,6 +29,26 @@ std::uint64_t fnv1a(std::uint64_t h, const char* p, std::size_t n) {
 
 std::string hex(std::uint64_t h) {
   return fmt::format("{:016x}", h);
+}
+
+// The N of a file named step_N followed by `rest` (set to what follows the digits); -1 when
+// the name does not start so. (No std::regex: GCC 12 warns inside it under the sanitizers.)
+long step_in_name(const std::string& name, std::string& rest) {
+  if (name.rfind("step_", 0) != 0) return -1;
+  std::size_t k = 5;
+  while (k < name.size() && name[k] >= '0' && name[k] <= '9') ++k;
+  if (k == 5 || k - 5 > 18) return -1;
+  rest = name.substr(k);
+  return std::stol(name.substr(5, k - 5));
+}
+
+// A frame's file: step_N.vtu, step_N.pvtu or step_N_pRRRR.vtu.
+bool is_frame_tail(const std::string& rest) {
+  if (rest == ".vtu" || rest == ".pvtu") return true;
+  return rest.size() == 10 && rest.rfind("_p", 0) == 0 &&
+         std::all_of(rest.begin() + 2, rest.begin() + 6,
+                     [](char c) { return c >= '0' && c <= '9'; }) &&
+         rest.substr(6) == ".vtu";
 }
 
 std::int64_t serial_of(const Model& m, std::size_t i) {
@@ -244,11 +263,10 @@ std::vector<fs::path> list_checkpoints(const fs::path& dir) {
   std::error_code ec;
   const fs::path folder = dir / "checkpoints";
   if (!fs::is_directory(folder, ec)) return {};
-  static const std::regex name(R"(step_(\d+)\.h5)");
   for (const auto& e : fs::directory_iterator(folder, ec)) {
-    std::smatch mt;
-    const std::string f = e.path().filename().string();
-    if (std::regex_match(f, mt, name)) found.emplace_back(std::stol(mt[1].str()), e.path());
+    std::string rest;
+    const long s = step_in_name(e.path().filename().string(), rest);
+    if (s >= 0 && rest == ".h5") found.emplace_back(s, e.path());
   }
   std::sort(found.begin(), found.end(),
             [](const auto& a, const auto& b) { return a.first > b.first; });
@@ -595,14 +613,12 @@ std::vector<std::pair<double, std::string>> trim_outputs(
   // frame a stopped run adds) go.
   std::vector<std::string> listed;
   for (const auto& f : pos.frames) listed.push_back(fs::path(f.second).filename().string());
-  static const std::regex frame(R"(step_(\d{8})(_p\d{4})?\.(vtu|pvtu))");
   const fs::path fields = dir / "fields";
   if (fs::is_directory(fields, ec))
     for (const auto& e : fs::directory_iterator(fields, ec)) {
-      std::smatch mt;
-      const std::string f = e.path().filename().string();
-      if (!std::regex_match(f, mt, frame)) continue;
-      const long s = std::stol(mt[1].str());
+      std::string rest;
+      const long s = step_in_name(e.path().filename().string(), rest);
+      if (s < 0 || !is_frame_tail(rest)) continue;
       const std::string stem = fmt::format("step_{:08}", s);
       const bool is_listed =
           std::find(listed.begin(), listed.end(), stem + ".vtu") != listed.end() ||
@@ -610,12 +626,11 @@ std::vector<std::pair<double, std::string>> trim_outputs(
       if (s > step || (s == step && !is_listed)) fs::remove(e.path(), ec);
     }
   // Fragment tables of later steps.
-  static const std::regex table(R"(step_(\d{8})\.csv)");
   if (fs::is_directory(dir / "fragments", ec))
     for (const auto& e : fs::directory_iterator(dir / "fragments", ec)) {
-      std::smatch mt;
-      const std::string f = e.path().filename().string();
-      if (std::regex_match(f, mt, table) && std::stol(mt[1].str()) > step) fs::remove(e.path(), ec);
+      std::string rest;
+      const long s = step_in_name(e.path().filename().string(), rest);
+      if (s > step && rest == ".csv") fs::remove(e.path(), ec);
     }
   std::vector<std::pair<double, std::string>> keep;
   for (const auto& f : pos.frames)
