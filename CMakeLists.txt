@@ -39,6 +39,12 @@ endif()
 if(PERIDOT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Clang reports an `omp simd` loop it cannot vectorise as a failed transformation, which the
+  # sanitizers' checks on loads and stores cause in a few kernels (lps.cpp, explicit.cpp, ...);
+  # the builds without the sanitizers are unaffected.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    add_compile_options(-Wno-pass-failed)
+  endif()
 endif()
 
 add_subdirectory(src)

@@ -73,6 +73,6 @@ if(PERIDOT_MPI)
   target_compile_definitions(peridot_core PUBLIC PERIDOT_HAVE_MPI=1)
 endif()
 # GCC 12 reports a false -Wmaybe-uninitialized inside its AVX-512 intrinsics as Eigen's sparse
-# solvers use them (avx512fintrin.h, _mm512_undefined_pd).
+# solvers use them (avx512fintrin.h, _mm512_undefined_pd). (Clang has no such option.)
 set_source_files_properties(peridot/solver/quasi_static.cpp peridot/solver/tangent.cpp PROPERTIES
-  COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")

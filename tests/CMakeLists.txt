@@ -50,9 +50,10 @@ set_property(SOURCE regression/test_malformed_corpus.cpp APPEND PROPERTY OBJECT_
 gtest_discover_tests(peridot_tests DISCOVERY_TIMEOUT 60)
 # GCC 12 reports a false -Wmaybe-uninitialized inside libstdc++'s std::regex (std::function
 # members of its NFA states) when optimising with the sanitizers on; the test uses std::regex.
+# (Clang has no such option.)
 set_source_files_properties(regression/test_deck_errors.cpp regression/test_malformed_corpus.cpp
   regression/test_trust.cpp PROPERTIES
-  COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 
 # Distributed runs (tests/mpi): the in-process checks on 1 to 4 ranks, and decks whose outputs
 # must be bitwise identical on 1 to 4 ranks (more ranks than this machine's cores: mpirun
