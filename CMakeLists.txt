@@ -13,6 +13,15 @@ option(PERIDOT_NATIVE "Optimise for the building machine's CPU (-march=native)" 
 option(PERIDOT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PERIDOT_BUILD_TESTS "Build the test suite" ON)
 option(PERIDOT_BUILD_BENCH "Build the benchmarks (needs Google Benchmark)" ON)
+# The libFuzzer harnesses of tests/fuzz (clang, under the sanitizers): the same build then
+# serves the sanitized test suite and the fuzzers.
+option(PERIDOT_FUZZ "Build the libFuzzer harnesses (clang; needs PERIDOT_SANITIZE)" OFF)
+if(PERIDOT_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "PERIDOT_FUZZ needs clang's libFuzzer: configure with CXX=clang++")
+endif()
+if(PERIDOT_FUZZ AND NOT PERIDOT_SANITIZE)
+  message(FATAL_ERROR "PERIDOT_FUZZ runs the harnesses under ASan + UBSan: add -DPERIDOT_SANITIZE=ON")
+endif()
 
 find_package(yaml-cpp REQUIRED)
 find_package(muparser REQUIRED)

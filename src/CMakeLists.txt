@@ -76,3 +76,15 @@ endif()
 # solvers use them (avx512fintrin.h, _mm512_undefined_pd). (Clang has no such option.)
 set_source_files_properties(peridot/solver/quasi_static.cpp peridot/solver/tangent.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
+# PERIDOT_FUZZ: the code that reads input (decks, node files, expressions, frames) and the
+# checks that refuse a deck before its lattice is built carry libFuzzer's coverage
+# instrumentation; the physics kernels do not (its callbacks on every comparison would slow
+# the sanitized test suite that shares this build). The harnesses are tests/fuzz.
+if(PERIDOT_FUZZ)
+  set_property(SOURCE
+    peridot/config/reader.cpp peridot/config/deck.cpp peridot/config/material_reader.cpp
+    peridot/config/yaml_text.cpp peridot/loading/expression.cpp peridot/geometry/shape.cpp
+    peridot/geometry/lattice.cpp peridot/problem/limits.cpp peridot/material/parameters.cpp
+    peridot/material/registry.cpp peridot/damage/precrack.cpp peridot/post/frames.cpp
+    APPEND PROPERTY COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+endif()

@@ -94,3 +94,7 @@ if(PERIDOT_MPI)
   set_tests_properties(Mpi.SameAnswers.empty_ranks PROPERTIES ENVIRONMENT "${mpi_env}"
                        TIMEOUT 300 PROCESSORS 2)
 endif()
+
+if(PERIDOT_FUZZ)
+  add_subdirectory(fuzz)
+endif()
