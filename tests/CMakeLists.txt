@@ -5,6 +5,8 @@ add_executable(peridot_tests
   regression/test_malformed_corpus.cpp
   regression/test_output_folder.cpp
   regression/test_trust.cpp
+  regression/test_fuzz_found.cpp
+  fuzz/entry.cpp
   unit/test_neighbor.cpp
   unit/test_geometry.cpp
   unit/test_pmb_kernel.cpp

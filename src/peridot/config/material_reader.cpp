@@ -186,7 +186,9 @@ MaterialParams read_material(const YAML::Node& node, const std::string& name,
   const std::string path = "materials." + name;
   const auto models = material_models();
   std::string model;
-  if (node.IsMap() && node["model"].IsScalar()) model = node["model"].Scalar();
+  // A missing key of a const map is an invalid node, which throws if asked its type.
+  if (node.IsMap() && node["model"].IsDefined() && node["model"].IsScalar())
+    model = node["model"].Scalar();
   const std::vector<ParamSpec>* specs = material_parameters(model);
   std::vector<std::string> allowed = {"model"};
   if (specs) {

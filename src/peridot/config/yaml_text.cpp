@@ -1,10 +1,12 @@
 #include "peridot/config/yaml_text.hpp"
 
 #include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
 
 #include <algorithm>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <vector>
 
 #include "peridot/core/error.hpp"
@@ -229,19 +231,72 @@ void check_tree(const YAML::Node& n, const std::string& path, const std::string&
                                shown(q)));
 }
 
+// The documents of a text, from the parser's events: where each starts, and its first node.
+// yaml-cpp's LoadAll is not used to find them: on a token that cannot start a node (a deck
+// that starts with ',') its parser does not advance, and LoadAll appends the same empty
+// document forever (yaml-cpp 0.7, jbeder/yaml-cpp#1040).
+class Documents : public YAML::EventHandler {
+ public:
+  struct Document {
+    YAML::Mark start, node;  // node: its first node's
+    bool seen = false;       // a node
+    bool empty = true;       // nothing, or a null
+  };
+  std::vector<Document> list;
+
+  void OnDocumentStart(const YAML::Mark& mark) override { list.push_back({mark, mark}); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { node(mark, true); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { node(mark, false); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    node(mark, false);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    node(mark, false);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    node(mark, false);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void node(const YAML::Mark& mark, bool null) {
+    Document& d = list.back();
+    if (d.seen) return;
+    d = {d.start, mark, true, null};
+  }
+};
+
 }  // namespace
 
 YAML::Node load_yaml_deck(const std::string& text, const std::string& file_name) {
-  std::vector<YAML::Node> docs;
+  Documents docs;
+  YAML::Node root;
   try {
-    docs = YAML::LoadAll(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    while (parser.HandleNextDocument(docs)) {
+      const auto& d = docs.list;
+      if (d.size() < 2 || d[d.size() - 1].start.pos != d[d.size() - 2].start.pos) continue;
+      const YAML::Mark m = d.back().start;
+      throw InputError(SourceLoc{file_name, m.line + 1, m.column + 1, ""},
+                       fmt::format("malformed YAML: '{}' cannot start a value",
+                                   static_cast<std::size_t>(m.pos) < text.size()
+                                       ? std::string(1, text[static_cast<std::size_t>(m.pos)])
+                                       : std::string("the end of the file")));
+    }
+    if (!docs.list.empty()) root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     parse_failure(e, text, file_name);
   }
-  for (std::size_t d = 1; d < docs.size(); ++d) {
-    if (!docs[d].IsDefined() || docs[d].IsNull()) continue;
-    SourceLoc loc = place_of(docs[d], file_name, "");
-    const YAML::Mark m = docs[d].Mark();
+  for (std::size_t d = 1; d < docs.list.size(); ++d) {
+    if (docs.list[d].empty) continue;
+    const YAML::Mark m = docs.list[d].node;
+    SourceLoc loc{file_name, m.line + 1, m.column + 1, ""};
     if (m.pos > 0) {
       // Point at the '---' that starts the document.
       const std::size_t dash = text.rfind("---", static_cast<std::size_t>(m.pos));
@@ -255,7 +310,6 @@ YAML::Node load_yaml_deck(const std::string& text, const std::string& file_name)
                      "a second YAML document starts here ('---'): a deck is one document, and "
                      "what follows would be ignored");
   }
-  YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
   if (root.IsDefined()) check_tree(root, "", text, file_name);
   return root;
 }

@@ -1,0 +1,29 @@
+# A material without its model (fuzzing found it: yaml-cpp's "invalid node" escaped, exit 1).
+# expect: error
+# where: 14 materials.steel.model
+# says: required key is missing
+discretization:
+  spacing: 1.0e-3
+  horizon_factor: 3.015
+blocks:
+  - name: plate
+    material: steel
+    shape: {box: {min: [0, 0, 0], max: [0.01, 0.01, 0.002]}}
+materials:
+  steel:
+    density: 8000
+    youngs_modulus: 191.0e9
+    failure: {critical_stretch: 0.01}
+node_sets:
+  left: {block: plate, box: {min: [0, 0, 0], max: [0.001, 0.01, 0.002]}}
+boundary_conditions:
+  - node_set: left
+    velocity: {x: "1"}
+solver:
+  type: explicit
+  time_step: 1.0e-8
+  steps: 5
+output:
+  directory: out-corpus
+  fields: {every: 5}
+  history: {every: 1}
