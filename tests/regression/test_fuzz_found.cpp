@@ -48,3 +48,8 @@ TEST(FuzzFound, Decks) {
   replay("deck", peridot::fuzz::deck, 2);
 }
 
+// NumberOfPoints far beyond the file (1e11: the arrays were allocated before the file was
+// checked to hold them; 7.7e17: the block's size overflowed).
+TEST(FuzzFound, Frames) {
+  replay("frames", peridot::fuzz::frames, 2);
+}

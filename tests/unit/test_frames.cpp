@@ -185,6 +185,22 @@ TEST_F(FramesTest, ErrorsNameTheFileAndWhatWasExpected) {
   msg = error_of([&] { post::read_vtu(a); });
   EXPECT_NE(msg.find("DataArray 'displacement': its block holds"), std::string::npos) << msg;
 
+  // A NumberOfPoints beyond what the file holds (fuzzing found these): refused before the
+  // arrays are allocated, and without overflowing the size of a block (24 × 7.7e17 > 2^64).
+  for (const char* points : {"99999999999", "768614336404564651"}) {
+    std::string big = whole;
+    const std::string from = "NumberOfPoints=\"50\"";
+    big.replace(big.find(from), from.size(), std::string("NumberOfPoints=\"") + points + "\"");
+    std::ofstream(a, std::ios::binary | std::ios::trunc)
+        .write(big.data(), static_cast<std::streamsize>(big.size()));
+    msg = error_of([&] { post::read_vtu(a); });
+    EXPECT_NE(
+        msg.find(std::string("DataArray 'displacement' (") + points + " points × 3 × 8 bytes"),
+        std::string::npos)
+        << msg;
+    EXPECT_NE(msg.find("runs past the end of the file"), std::string::npos) << msg;
+  }
+
   // A missing array.
   write_frame("fields/a.vtu", 50, 1);
   msg = error_of([&] { post::read_vtu(a, {"damage", "velocity"}); });

@@ -8,6 +8,7 @@
 #include <bit>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 
@@ -52,6 +53,11 @@ std::vector<Element> parse_tags(const fs::path& file, const char* data, std::siz
         s->stack.emplace_back(name);
       },
       [](void* user, const XML_Char*) { static_cast<State*>(user)->stack.pop_back(); });
+  if (size > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw InputError(
+        fmt::format("{}: {} bytes of XML, more than an index or a frame's header "
+                    "can be (2 GiB)",
+                    file.string(), size));
   if (XML_Parse(parser.get(), data, static_cast<int>(size), final) != XML_STATUS_OK)
     throw InputError(fmt::format("{}:{}: not valid XML: {}", file.string(),
                                  XML_GetCurrentLineNumber(parser.get()),
@@ -300,18 +306,22 @@ Frame read_vtu(const fs::path& file, const std::vector<std::string>& only) {
         fmt::format("{}: expected exactly one <Piece>, found {}", file.string(), pieces));
   const std::uint64_t n = fr.num_points;
 
-  auto load = [&](const Element& e, std::size_t elem, int comps, unsigned char* dst) {
+  // Reads DataArray e's block (n × comps values of elem bytes) into dst, sized to hold it. The
+  // file must hold the block before anything is allocated: NumberOfPoints may say anything.
+  auto load = [&](const Element& e, std::size_t elem, int comps, auto& dst) {
     if (attr(file, e, "format") != "appended")
       throw InputError(fmt::format("{}:{}: DataArray '{}': expected format=\"appended\"",
                                    file.string(), e.line, attr_or(e, "Name", "")));
     const std::uint64_t off = to_uint(file, e, "offset");
-    const std::uint64_t want = n * static_cast<std::uint64_t>(comps) * elem;
-    std::uint64_t bytes = 0;
-    if (base + off + 8 + want > file_size)
+    const std::uint64_t value_bytes = static_cast<std::uint64_t>(comps) * elem;
+    const std::uint64_t room = file_size - std::min<std::uint64_t>(base, file_size);
+    if (off > room || room - off < 8 || (room - off - 8) / value_bytes < n)
       throw InputError(fmt::format(
-          "{}: DataArray '{}' ({} bytes at offset {}) runs past the end of the file ({} bytes): "
-          "the file is truncated or corrupt",
-          file.string(), attr_or(e, "Name", ""), want, off, file_size));
+          "{}: DataArray '{}' ({} points × {} × {} bytes at offset {}) runs past the end of the "
+          "file ({} bytes): the file is truncated or corrupt",
+          file.string(), attr_or(e, "Name", ""), n, comps, elem, off, file_size));
+    const std::uint64_t want = n * value_bytes;
+    std::uint64_t bytes = 0;
     in.clear();
     in.seekg(static_cast<std::streamoff>(base + off));
     in.read(reinterpret_cast<char*>(&bytes), 8);
@@ -320,7 +330,8 @@ Frame read_vtu(const fs::path& file, const std::vector<std::string>& only) {
           "{}: DataArray '{}': its block holds {} bytes, expected {} ({} points × {} × {} "
           "bytes): the file is corrupt",
           file.string(), attr_or(e, "Name", ""), bytes, want, n, comps, elem));
-    in.read(reinterpret_cast<char*>(dst), static_cast<std::streamsize>(want));
+    dst.resize(want / sizeof(dst[0]));
+    in.read(reinterpret_cast<char*>(dst.data()), static_cast<std::streamsize>(want));
     if (!in)
       throw InputError(
           fmt::format("{}: read error in DataArray '{}'", file.string(), attr_or(e, "Name", "")));
@@ -335,8 +346,7 @@ Frame read_vtu(const fs::path& file, const std::vector<std::string>& only) {
       if (attr(file, e, "type") != "Float64" || attr_or(e, "NumberOfComponents", "1") != "3")
         throw InputError(
             fmt::format("{}:{}: expected Float64 points with 3 components", file.string(), e.line));
-      fr.points.resize(3 * n);
-      load(e, 8, 3, reinterpret_cast<unsigned char*>(fr.points.data()));
+      load(e, 8, 3, fr.points);
       have_points = true;
     } else if (parent == "PointData") {
       PointData a;
@@ -362,8 +372,7 @@ Frame read_vtu(const fs::path& file, const std::vector<std::string>& only) {
         throw InputError(fmt::format("{}:{}: DataArray '{}': NumberOfComponents {} out of range",
                                      file.string(), e.line, a.name, comps));
       a.components = static_cast<int>(comps);
-      a.bytes.resize(n * comps * size_of(a.type));
-      load(e, size_of(a.type), a.components, a.bytes.data());
+      load(e, size_of(a.type), a.components, a.bytes);
       fr.arrays.push_back(std::move(a));
     }
   }
