@@ -110,10 +110,20 @@ class MalformedInput : public ::testing::TestWithParam<std::string> {
   fs::path dir_;
 };
 
+// AddressSanitizer reserves terabytes of address space for its shadow memory: no limit there.
+// GCC says it is on with __SANITIZE_ADDRESS__, clang with __has_feature.
+#if defined(__SANITIZE_ADDRESS__)
+#define PERIDOT_TESTS_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define PERIDOT_TESTS_ASAN 1
+#endif
+#endif
+
 RunLimits limits() {
   RunLimits l;
   l.seconds = 60;
-#if !defined(__SANITIZE_ADDRESS__)
+#if !defined(PERIDOT_TESTS_ASAN)
   l.address_space = std::size_t{8} << 30;  // a refusal must come before any large allocation
 #endif
   l.env = {"OMP_NUM_THREADS=2"};
