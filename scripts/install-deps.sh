@@ -4,7 +4,8 @@ set -euo pipefail
 packages=(build-essential cmake ninja-build pkg-config clang-format
   libyaml-cpp-dev libmuparser-dev libcli11-dev libfmt-dev nlohmann-json3-dev libexpat1-dev
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev libopenmpi-dev openmpi-bin
-  python3-matplotlib python3-numpy)
+  python3-matplotlib python3-numpy
+  clang libclang-rt-dev libomp-dev)  # CI's sanitizer and fuzzing build (clang, libFuzzer, OpenMP)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
