@@ -7,6 +7,8 @@
 //  - a quoted string must end on the line where it starts (an unterminated quote otherwise
 //    swallows the following lines silently);
 //  - a second document (after '---') is an error: it would be ignored;
+//  - a token that cannot start a value where the parser meets it (a deck that starts with ',')
+//    is an error there, where yaml-cpp's LoadAll would loop forever;
 //  - a key given twice in one map is an error naming both lines (yaml-cpp keeps the first).
 // Every error is an InputError naming the file, the line and column, and the dotted key where
 // there is one.
