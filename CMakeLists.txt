@@ -13,6 +13,15 @@ option(PERIDOT_NATIVE "Optimise for the building machine's CPU (-march=native)" 
 option(PERIDOT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PERIDOT_BUILD_TESTS "Build the test suite" ON)
 option(PERIDOT_BUILD_BENCH "Build the benchmarks (needs Google Benchmark)" ON)
+# The libFuzzer harnesses of tests/fuzz (clang, under the sanitizers): the same build then
+# serves the sanitized test suite and the fuzzers.
+option(PERIDOT_FUZZ "Build the libFuzzer harnesses (clang; needs PERIDOT_SANITIZE)" OFF)
+if(PERIDOT_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "PERIDOT_FUZZ needs clang's libFuzzer: configure with CXX=clang++")
+endif()
+if(PERIDOT_FUZZ AND NOT PERIDOT_SANITIZE)
+  message(FATAL_ERROR "PERIDOT_FUZZ runs the harnesses under ASan + UBSan: add -DPERIDOT_SANITIZE=ON")
+endif()
 
 find_package(yaml-cpp REQUIRED)
 find_package(muparser REQUIRED)
@@ -43,6 +52,12 @@ endif()
 if(PERIDOT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Clang reports an `omp simd` loop it cannot vectorise as a failed transformation, which the
+  # sanitizers' checks on loads and stores cause in a few kernels (lps.cpp, explicit.cpp, ...);
+  # the builds without the sanitizers are unaffected.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    add_compile_options(-Wno-pass-failed)
+  endif()
 endif()
 
 add_subdirectory(src)

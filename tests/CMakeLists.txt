@@ -6,6 +6,8 @@ add_executable(peridot_tests
   regression/test_output_folder.cpp
   regression/test_trust.cpp
   regression/test_restart.cpp
+  regression/test_fuzz_found.cpp
+  fuzz/entry.cpp
   unit/test_neighbor.cpp
   unit/test_geometry.cpp
   unit/test_pmb_kernel.cpp
@@ -52,9 +54,10 @@ set_property(SOURCE regression/test_malformed_corpus.cpp APPEND PROPERTY OBJECT_
 gtest_discover_tests(peridot_tests DISCOVERY_TIMEOUT 60)
 # GCC 12 reports a false -Wmaybe-uninitialized inside libstdc++'s std::regex (std::function
 # members of its NFA states) when optimising with the sanitizers on; the test uses std::regex.
+# (Clang has no such option.)
 set_source_files_properties(regression/test_deck_errors.cpp regression/test_malformed_corpus.cpp
   regression/test_trust.cpp PROPERTIES
-  COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 
 # Distributed runs (tests/mpi): the in-process checks on 1 to 4 ranks, and decks whose outputs
 # must be bitwise identical on 1 to 4 ranks (more ranks than this machine's cores: mpirun
@@ -107,4 +110,8 @@ if(PERIDOT_MPI)
                    ${CMAKE_CURRENT_BINARY_DIR}/mpi_out/tiny 5)
   set_tests_properties(Mpi.SameAnswers.empty_ranks PROPERTIES ENVIRONMENT "${mpi_env}"
                        TIMEOUT 300 PROCESSORS 2)
+endif()
+
+if(PERIDOT_FUZZ)
+  add_subdirectory(fuzz)
 endif()
