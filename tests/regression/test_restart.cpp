@@ -326,7 +326,7 @@ TEST_F(Restart, AFailedCheckpointWriteLeavesThePreviousOneValid) {
                        {120,
                         0,
                         {"PERIDOT_FAIL_WRITE_AFTER=" + std::to_string(size + size / 2),
-                         "PERIDOT_FAIL_WRITE_PATH=checkpoints"}});
+                         "PERIDOT_FAIL_WRITE_PATH=/checkpoints/step_"}});
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("step_00000020.h5.tmp"), std::string::npos) << r.err;
   EXPECT_NE(slurp(out / "run.json").find("\"failed\""), std::string::npos);
