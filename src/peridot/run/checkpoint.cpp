@@ -640,21 +640,30 @@ std::vector<std::pair<double, std::string>> trim_outputs(
 
 }  // namespace
 
-std::vector<std::pair<double, std::string>> restart_outputs(
-    const fs::path& dir, const OutputPosition& pos, long step,
-    const std::vector<std::string>& history_columns) {
-  std::vector<std::pair<double, std::string>> frames;
+Continuation begin_continuation(const CheckpointIn& ck, const fs::path& dir, long last_step,
+                                const std::vector<std::string>& history_columns,
+                                const std::string& step_word, const std::string& time_unit) {
+  if (ck.step() > last_step)
+    throw InputError(fmt::format("checkpoint '{}' is at {} {}, past this deck's last {} ({})",
+                                 ck.path().string(), step_word, ck.step(), step_word, last_step));
+  Continuation c;
+  c.position = read_position(ck);
   std::string error;
   if (par::is_root()) {
     try {
-      frames = trim_outputs(dir, pos, step, history_columns);
+      c.frames = trim_outputs(dir, c.position, ck.step(), history_columns);
     } catch (const std::exception& e) {
       error = e.what();
     }
   }
   if (par::distributed()) par::broadcast(error);
   if (!error.empty()) throw InputError(error);
-  return frames;
+  c.notes.push_back(fmt::format("continuing from {} at {} {} (t = {:.6g}{})", ck.path().string(),
+                                step_word, ck.step(), ck.time(), time_unit));
+  if (ck.peridot_version() != kVersion)
+    c.notes.push_back(fmt::format("warning: the checkpoint was written by Peridot {}; this is {}",
+                                  ck.peridot_version(), kVersion));
+  return c;
 }
 
 }  // namespace peridot

@@ -141,13 +141,22 @@ std::vector<std::filesystem::path> list_checkpoints(const std::filesystem::path&
 // --restart accepts the file with or without .h5.
 std::filesystem::path resolve_checkpoint(const std::string& given);
 
-// Before a continued run writes (collective; rank 0 does it): history.csv keeps its header and
-// the first pos.history_rows rows (an InputError on every rank when the file is not this run's:
+// Where a continued run starts, and what it says.
+struct Continuation {
+  OutputPosition position;                             // the checkpoint's
+  std::vector<std::pair<double, std::string>> frames;  // rank 0: for fields.pvd again
+  std::vector<std::string> notes;                      // "continuing from ...", warnings
+};
+
+// Before a continued run writes (collective; rank 0 trims): refuses (InputError) a checkpoint
+// past the deck's last step; then history.csv keeps its header and the first
+// position.history_rows rows (an InputError on every rank when the file is not this run's:
 // other columns, fewer rows); frame files of later steps (and of the checkpoint's step when
-// fields.pvd did not list them) are removed. Returns (rank 0) the frames to list again, those
-// whose files exist.
-std::vector<std::pair<double, std::string>> restart_outputs(
-    const std::filesystem::path& dir, const OutputPosition& pos, long step,
-    const std::vector<std::string>& history_columns);
+// fields.pvd did not list them) and fragment tables of later steps are removed. The frames to
+// list again are those whose files exist. step_word: "step" or "load step"; time_unit: " s" or
+// "".
+Continuation begin_continuation(const CheckpointIn& ck, const std::filesystem::path& dir,
+                                long last_step, const std::vector<std::string>& history_columns,
+                                const std::string& step_word, const std::string& time_unit);
 
 }  // namespace peridot

@@ -67,12 +67,8 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
       for (const char* c : {"x", "y", "z"}) cols.push_back(fmt::format("{}_{}_{}", ns.name, q, c));
   if (cfg.output.fragments_every > 0) FragmentOutput::append_columns(cols);
   // A continued run: history.csv and the frames trimmed to the checkpoint's step first.
-  OutputPosition pos;
-  std::vector<std::pair<double, std::string>> frames_before;
-  if (ck) {
-    pos = read_position(*ck);
-    frames_before = restart_outputs(dir, pos, ck->step(), cols);
-  }
+  Continuation cont;
+  if (ck) cont = begin_continuation(*ck, dir, prob.steps, cols, "load step", "");
   output::HistoryWriter history(dir / "history.csv", cols, ck != nullptr);
   FrameWriter frames(m, dir, false);
   // Fragments (output.fragments): the frames' field, the tables, the history columns.
@@ -82,7 +78,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
                                             cfg.output.fragments_max_damage);
     frames.set_fragment_field(frag->field());
   }
-  if (ck) frames.resume(frames_before);
+  if (ck) frames.resume(cont.frames);
   const std::size_t broken_at_start = prob.global_precracked_bonds;
 
   long last_frame = -1;   // the step of the last frame written
@@ -236,17 +232,10 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     total_iterations = ck->integer("run/total_iterations");
     fallbacks = ck->integer("run/fallbacks");
     for (double f : ck->values("run/unconverged_steps")) failed.push_back(static_cast<long>(f));
-    if (ck->step() > steps)
-      throw InputError(fmt::format("checkpoint '{}' is at load step {}, past this deck's last {}",
-                                   ck->path().string(), ck->step(), steps));
-    last_frame = pos.last_frame;
-    history_rows = pos.history_rows;
+    last_frame = cont.position.last_frame;
+    history_rows = cont.position.history_rows;
     first = ck->step() + 1;
-    msg.line(fmt::format("continuing from {} at load step {} (t = {:.6g})", ck->path().string(),
-                         ck->step(), solver.time()));
-    if (ck->peridot_version() != kVersion)
-      msg.line(fmt::format("warning: the checkpoint was written by Peridot {}; this is {}",
-                           ck->peridot_version(), kVersion));
+    for (const auto& note : cont.notes) msg.line(note);
     ck.reset();
   } else {
     report(0, rep);

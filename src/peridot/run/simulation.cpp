@@ -467,12 +467,8 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
   append_motion_columns(cols, *prob);
   if (cfg.output.fragments_every > 0) FragmentOutput::append_columns(cols);
   // A continued run: history.csv and the frames trimmed to the checkpoint's step first.
-  OutputPosition pos;
-  std::vector<std::pair<double, std::string>> frames_before;
-  if (ck) {
-    pos = read_position(*ck);
-    frames_before = restart_outputs(dir, pos, ck->step(), cols);
-  }
+  Continuation cont;
+  if (ck) cont = begin_continuation(*ck, dir, prob->steps, cols, "step", " s");
   output::HistoryWriter history(dir / "history.csv", cols, ck != nullptr);
   FrameWriter frames(m, dir, true);
   // Fragments (output.fragments): the frames' field, the tables, the history columns.
@@ -482,7 +478,7 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
                                             cfg.output.fragments_max_damage);
     frames.set_fragment_field(frag->field());
   }
-  if (ck) frames.resume(frames_before);
+  if (ck) frames.resume(cont.frames);
 
   ExplicitSolver solver(
       m, prob->loads,
@@ -593,17 +589,10 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
     if (solver.step_count() != ck->step())
       throw InputError(fmt::format("checkpoint '{}' is damaged: step {} holds the state of step {}",
                                    ck->path().string(), ck->step(), solver.step_count()));
-    if (ck->step() > steps)
-      throw InputError(fmt::format("checkpoint '{}' is at step {}, past this deck's last step {}",
-                                   ck->path().string(), ck->step(), steps));
-    last_frame = pos.last_frame;
-    history_rows = pos.history_rows;
+    last_frame = cont.position.last_frame;
+    history_rows = cont.position.history_rows;
     first = ck->step() + 1;
-    rep.line(fmt::format("continuing from {} at step {} (t = {:.6g} s)", ck->path().string(),
-                         ck->step(), solver.time()));
-    if (ck->peridot_version() != kVersion)
-      rep.line(fmt::format("warning: the checkpoint was written by Peridot {}; this is {}",
-                           ck->peridot_version(), kVersion));
+    for (const auto& note : cont.notes) rep.line(note);
     ck.reset();
   } else {
     if (par::any(!solver.finite())) diverge(0, true);
