@@ -102,6 +102,11 @@ class Restart : public ::testing::Test {
     std::ofstream(dir_ / name) << text;
     return dir_ / name;
   }
+  // A second case in the same test: a folder of its own.
+  void fresh_folder(const std::string& prefix) {
+    scratch_ = std::make_unique<peridot::test::ScratchDir>(prefix);
+    dir_ = scratch_->path();
+  }
   Result run(const std::vector<std::string>& args, const RunLimits& limits = {}) {
     std::vector<std::string> all = {"run"};
     all.insert(all.end(), args.begin(), args.end());
@@ -144,8 +149,7 @@ TEST_F(Restart, ExplicitWithFailureAndSillingAskariState) {
 
 TEST_F(Restart, ExplicitWithPrecrackAndLps) {
   continue_and_compare(kMpiDecks / "pmb_precrack.yaml", 4, 2, 5);
-  scratch_ = std::make_unique<peridot::test::ScratchDir>("peridot-restart-lps");
-  dir_ = scratch_->path();
+  fresh_folder("peridot-restart-lps");
   continue_and_compare(kMpiDecks / "lps_thermal.yaml", 4, 2, 5);
 }
 
@@ -153,8 +157,7 @@ TEST_F(Restart, ExplicitWithContactSurfacesAndRigidBodies) {
   // An indenter and a wall (their work's trapezoid), a rigid cube (its momentum and rotation),
   // node-node contact (the candidate list is searched anew after the restart).
   continue_and_compare(kMpiDecks / "surfaces_rigid.yaml", 20, 5, 30, 2);
-  scratch_ = std::make_unique<peridot::test::ScratchDir>("peridot-restart-contact");
-  dir_ = scratch_->path();
+  fresh_folder("peridot-restart-contact");
   continue_and_compare(kMpiDecks / "contact.yaml", 5, 2, 6);
 }
 
@@ -162,8 +165,7 @@ TEST_F(Restart, ExplicitWithMaterialsInternalState) {
   // Plastic extensions, viscoelastic back extensions, micro-plastic and viscous bonds, and the
   // correspondence model's J2 plastic strain: history arrays of every kind.
   continue_and_compare(kMpiDecks / "materials.yaml", 4, 2, 5);
-  scratch_ = std::make_unique<peridot::test::ScratchDir>("peridot-restart-corr");
-  dir_ = scratch_->path();
+  fresh_folder("peridot-restart-corr");
   continue_and_compare(kMpiDecks / "correspondence.yaml", 4, 2, 5);
 }
 
