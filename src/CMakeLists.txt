@@ -47,6 +47,8 @@ add_library(peridot_core
   peridot/post/cracks.cpp
   peridot/post/impact.cpp
   peridot/post/compare.cpp
+  peridot/post/csv.cpp
+  peridot/post/fragments.cpp
   peridot/run/checkpoint.cpp
   peridot/run/divergence.cpp
   peridot/run/simulation.cpp

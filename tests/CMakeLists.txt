@@ -35,6 +35,7 @@ add_executable(peridot_tests
   physics/test_rigid.cpp
   physics/test_impact.cpp
   unit/test_post_impact.cpp
+  unit/test_post_fragments.cpp
   physics/test_quasi_static.cpp
   physics/test_senb.cpp
   regression/test_threads.cpp

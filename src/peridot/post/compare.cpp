@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -14,6 +13,7 @@
 #include <utility>
 
 #include "peridot/core/error.hpp"
+#include "peridot/post/csv.hpp"
 #include "peridot/post/frames.hpp"
 
 namespace peridot::post {
@@ -101,54 +101,8 @@ std::vector<std::size_t> by_id(const Frame& f, const std::vector<std::int64_t>& 
   return order;
 }
 
-struct Csv {
-  fs::path file;
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-};
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    out.push_back(line.substr(start, comma == std::string::npos ? comma : comma - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
-Csv read_history(const fs::path& dir) {
-  Csv csv;
-  csv.file = dir / "history.csv";
-  std::ifstream in(csv.file);
-  if (!in)
-    throw InputError(fmt::format(
-        "cannot open '{}': expected the history.csv that `peridot run` writes", csv.file.string()));
-  std::string line;
-  if (!std::getline(in, line) || line.empty())
-    throw InputError(fmt::format("{}:1: expected a header row of column names", csv.file.string()));
-  csv.header = split(line);
-  for (int ln = 2; std::getline(in, line); ++ln) {
-    if (line.empty()) continue;
-    const auto cells = split(line);
-    if (cells.size() != csv.header.size())
-      throw InputError(fmt::format("{}:{}: {} values, expected {} (the header's columns)",
-                                   csv.file.string(), ln, cells.size(), csv.header.size()));
-    std::vector<double> row(cells.size());
-    std::size_t col = 1;
-    for (std::size_t c = 0; c < cells.size(); ++c) {
-      const std::string& s = cells[c];
-      const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), row[c]);
-      if (ec != std::errc() || end != s.data() + s.size() || s.empty())
-        throw InputError(fmt::format("{}:{}:{}: '{}' (column {}) is not a number",
-                                     csv.file.string(), ln, col, s, csv.header[c]));
-      col += s.size() + 1;
-    }
-    csv.rows.push_back(std::move(row));
-  }
-  return csv;
+NumericCsv read_history(const fs::path& dir) {
+  return read_numeric_csv(dir / "history.csv", "the history.csv that `peridot run` writes");
 }
 
 void compare_fields(const fs::path& a, const fs::path& b, double tol, Comparison& out) {
@@ -248,7 +202,7 @@ void compare_fields(const fs::path& a, const fs::path& b, double tol, Comparison
 }
 
 void compare_history(const fs::path& a, const fs::path& b, double tol, Comparison& out) {
-  const Csv ha = read_history(a), hb = read_history(b);
+  const NumericCsv ha = read_history(a), hb = read_history(b);
   auto& diff = out.differences;
   if (ha.header != hb.header) {
     std::vector<std::string> in_a, in_b;

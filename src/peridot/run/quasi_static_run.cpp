@@ -161,6 +161,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     j["deck"] = cfg.file;
     j["solver"] = "quasi_static";
     j["method"] = sc.method;
+    j["dimension"] = cfg.discretization.dimension;
     j["nodes"] = prob.global_nodes;
     j["bonds"] = prob.global_bonds;
     j["steps"] = s;
@@ -309,6 +310,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
   j["deck"] = cfg.file;
   j["solver"] = "quasi_static";
   j["method"] = sc.method;
+  j["dimension"] = cfg.discretization.dimension;
   j["nodes"] = prob.global_nodes;
   j["bonds"] = prob.global_bonds;
   j["precracked_bonds"] = prob.global_precracked_bonds;

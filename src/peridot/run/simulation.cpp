@@ -540,6 +540,7 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
     j["status"] = "diverged";
     j["version"] = kVersion;
     j["deck"] = cfg.file;
+    j["dimension"] = cfg.discretization.dimension;
     j["nodes"] = prob->global_nodes;
     j["bonds"] = prob->global_bonds;
     j["stable_time_step"] = prob->stable_time_step;
@@ -686,6 +687,7 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
   j["status"] = interrupted ? "interrupted" : "complete";
   j["version"] = kVersion;
   j["deck"] = cfg.file;
+  j["dimension"] = cfg.discretization.dimension;
   j["nodes"] = prob->global_nodes;
   j["bonds"] = prob->global_bonds;
   j["precracked_bonds"] = prob->global_precracked_bonds;

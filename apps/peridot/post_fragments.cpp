@@ -1,0 +1,79 @@
+// `peridot post fragments OUT_DIR`: the fragment-size distribution of a step, its Grady-Kipp
+// and Mott fits, and the Grady size.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <memory>
+
+#include "peridot/core/error.hpp"
+#include "peridot/output/record.hpp"
+#include "peridot/post/fragments.hpp"
+#include "post_commands.hpp"
+
+namespace peridot::cli {
+
+void add_post_fragments(CLI::App& post, std::function<int()>& action) {
+  struct Args {
+    std::string out_dir, output;
+    post::FragmentPostOptions opt;
+  };
+  auto a = std::make_shared<Args>();
+  auto* c = post.add_subcommand(
+      "fragments", "Fragment-size distribution of a step, its Grady-Kipp and Mott fits");
+  c->add_option("out_dir", a->out_dir, "Output folder of `peridot run` (with output.fragments)")
+      ->required();
+  c->add_option("--step", a->opt.step, "Step of the fragment table (the last)");
+  c->add_option("--min-nodes", a->opt.min_nodes,
+                "Fragments with fewer nodes are not counted (1: all)")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--dimension", a->opt.dimension, "2 or 3: Mott's exponent (run.json's, else 3)")
+      ->check(CLI::IsMember({2, 3}));
+  c->add_option("--grady-size", a->opt.grady_size, "Grady size s in m, to compare with")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--strain-rate", a->opt.strain_rate,
+                "Strain rate (1/s): with --fracture-energy, s = (24 G0/(rho edot^2))^(1/3)")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--fracture-energy", a->opt.fracture_energy, "G0 in J/m^2, for the Grady size")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--density", a->opt.density,
+                "Density for the Grady size (the fragments' mass over their volume)")
+      ->check(CLI::PositiveNumber);
+  c->add_option("-o,--output", a->output, "Folder for the CSV and JSON (OUT_DIR/fragment_stats)");
+  c->callback([a, &action] {
+    action = [a] {
+      if ((a->opt.strain_rate > 0) != (a->opt.fracture_energy > 0) && a->opt.grady_size <= 0)
+        throw InputError(
+            "--strain-rate and --fracture-energy go together: the Grady size needs both");
+      const std::filesystem::path out = a->out_dir;
+      if (std::filesystem::exists(out / output::kRecordFile)) output::start_recording(out, true);
+      const post::FragmentPost p = post::analyze_fragments(out, a->opt);
+      const auto files = post::write_fragment_post(
+          p, a->output.empty() ? out / "fragment_stats" : std::filesystem::path(a->output));
+      fmt::print("step {}{}: {} fragments, {} with at least {} node{}\n", p.step,
+                 std::isfinite(p.time) ? fmt::format(" (t = {:.6g} s)", p.time) : "", p.fragments,
+                 p.counted, p.min_nodes, p.min_nodes == 1 ? "" : "s");
+      fmt::print("mass: {:.6g} kg in fragments, {:.6g} kg counted{}\n", p.fragment_mass,
+                 p.counted_mass,
+                 std::isfinite(p.dust_mass) ? fmt::format(", {:.6g} kg dust", p.dust_mass) : "");
+      if (p.counted == 0) {
+        fmt::print("no fragment counted: no fits\n");
+      } else {
+        fmt::print("equivalent diameter: mean {:.6g} m, median {:.6g} m, mass-weighted {:.6g} m\n",
+                   p.mean_diameter, p.median_diameter, p.mass_weighted_diameter);
+        fmt::print("Grady-Kipp N(>m) = {} exp(-m/mu): mu = {:.6g} kg, KS distance {:.3f}\n",
+                   p.counted, p.grady_kipp.mu, p.grady_kipp.ks);
+        fmt::print("Mott N(>m) = {} exp(-(m/mu)^(1/{})): mu = {:.6g} kg, KS distance {:.3f}\n",
+                   p.counted, p.dimension, p.mott.mu, p.mott.ks);
+        fmt::print("KS distance that rejects a form at 5%: about {:.3f}\n",
+                   1.36 / std::sqrt(static_cast<double>(p.counted)));
+      }
+      if (p.grady_size > 0)
+        fmt::print("Grady size {:.6g} m: mean diameter / Grady size = {:.3f}\n", p.grady_size,
+                   p.mean_diameter / p.grady_size);
+      for (const auto& f : files) fmt::print("wrote {}\n", f.string());
+      return 0;
+    };
+  });
+}
+
+}  // namespace peridot::cli
