@@ -23,7 +23,11 @@ std::vector<ParamSpec> PmbMaterial::parameters() {
                     0.0),
        flag_param("force_on_breaking_step", false,
                   "LAMMPS PERI's order: a failing bond still acts in the evaluation that breaks "
-                  "it.")}));
+                  "it."),
+       number_param("weibull_modulus", "–", R::Positive,
+                    "Statistical strength: each node's s0 is Weibull with this modulus."),
+       number_param("strength_seed", "–", R::NonNegative,
+                    "The seed of the statistical strength (a whole number; 0 when absent).")}));
   p.push_back(influence_param());
   p.push_back(thermal_expansion_param());
   p.push_back(number_param("yield_stress", "Pa", R::Positive,
@@ -65,16 +69,33 @@ PmbMaterial::PmbMaterial(const MaterialParams& p, const MaterialContext& ctx)
   if (p.failure.energy_criterion) wc_ = critical_bond_energy(p.failure.value, ctx);
   sa_alpha_ = p.failure.alpha;
   force_on_break_ = p.failure.force_on_breaking_step;
+  if (p.values.has("failure")) {
+    const ParamValues& f = p.values.table("failure");
+    if (const auto k = f.optional_number("weibull_modulus")) {
+      if (p.failure.energy_criterion)
+        f.fail("weibull_modulus",
+               "the statistical strength scales the critical stretch: it takes the stretch "
+               "criterion, not criterion: energy");
+      weibull_ = *k;
+    }
+    const double seed = f.optional_number("strength_seed").value_or(0.0);
+    if (seed != std::floor(seed) || seed > 9007199254740992.0)
+      f.fail("strength_seed", fmt::format("expected a whole number from 0 to 2^53, got {}", seed));
+    if (f.has("strength_seed") && weibull_ <= 0)
+      f.fail("strength_seed", "strength_seed seeds the statistical strength: give weibull_modulus");
+    strength_seed_ = static_cast<std::uint64_t>(seed);
+  }
 
   // EMU's inelastic bonds (pmb_inelastic.cpp).
   const auto sigma_y = p.values.optional_number("yield_stress");
   const auto tau = p.values.optional_number("damping_time");
   for (const char* key : {"yield_stress", "damping_time"}) {
     if (!p.values.has(key)) continue;
-    if (p.failure.energy_criterion || p.failure.alpha > 0 || p.failure.force_on_breaking_step)
+    if (p.failure.energy_criterion || p.failure.alpha > 0 || p.failure.force_on_breaking_step ||
+        weibull_ > 0)
       p.values.fail(key, fmt::format("{} takes the stretch criterion with a constant critical "
-                                     "stretch: leave out criterion: energy, alpha and "
-                                     "force_on_breaking_step",
+                                     "stretch: leave out criterion: energy, alpha, "
+                                     "force_on_breaking_step and weibull_modulus",
                                      key));
   }
   if (sigma_y) {
@@ -168,19 +189,22 @@ void PmbMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
     return;
   }
   const double wc = m.hold_bonds ? 0.0 : wc_;
-  if ((sa_alpha_ > 0 || force_on_break_) && !m.hold_bonds) {
+  if (per_node_s0() && !m.hold_bonds) {
     // Silling-Askari: s0 per node from the previous evaluation (s00 before the first). A
     // distributed run keeps it for every local node, so that the ghosts' come by the exchange.
     const bool ghosts = m.halo && !m.halo->empty();
     const std::size_t size = ghosts ? m.num_local() : blk.size();
     const std::size_t base = ghosts ? 0 : blk.begin;
-    if (sa_prev_.size() != size) {
-      sa_prev_.assign(size, s0_);
-      sa_next_.assign(size, s0_);
-    }
+    size_per_node(m, blk);
     if (ghosts) m.halo->exchange(sa_prev_, 1);
-    const SillingAskari sa{s0_, sa_alpha_, base, sa_prev_.data(), sa_next_.data(), force_on_break_,
-                           size};
+    const SillingAskari sa{s0_,
+                           sa_alpha_,
+                           base,
+                           sa_prev_.data(),
+                           sa_next_.data(),
+                           force_on_break_,
+                           size,
+                           strength_.empty() ? nullptr : strength_.data()};
     pmb_forces_general(m, blk.begin, blk.end, c_, s0, alpha_, mixed, energy,
                        {wc, influence_, horizon_}, &sa);
     sa_prev_.swap(sa_next_);
@@ -191,16 +215,49 @@ void PmbMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
     pmb_forces(m, blk.begin, blk.end, c_, s0, mixed, energy);
 }
 
-std::vector<Material::KeptValues> PmbMaterial::kept_values(const Model& m, const BlockInfo& blk) {
-  if (!(sa_alpha_ > 0 || force_on_break_)) return {};
-  // The layout compute_forces uses (every local node in a distributed run).
+void PmbMaterial::size_per_node(const Model& m, const BlockInfo& blk) const {
+  // The layout compute_forces uses: the block's nodes, or every local node in a distributed
+  // run (so that the ghosts' values come by the exchange).
   const bool ghosts = m.halo && !m.halo->empty();
   const std::size_t size = ghosts ? m.num_local() : blk.size();
-  if (sa_prev_.size() != size) {
-    sa_prev_.assign(size, s0_);
-    sa_next_.assign(size, s0_);
+  const std::size_t base = ghosts ? 0 : blk.begin;
+  if (weibull_ > 0 && strength_.size() != size) {
+    strength_.resize(size);
+    for (std::size_t k = 0; k < size; ++k) {
+      const std::size_t i = base + k;
+      const std::uint64_t serial = m.global_index.empty() ? i : m.global_index[i];
+      strength_[k] = s0_ * weibull_strength(strength_seed_, serial, weibull_);
+    }
   }
+  if (sa_prev_.size() != size) {
+    if (strength_.empty()) {
+      sa_prev_.assign(size, s0_);
+    } else {
+      sa_prev_ = strength_;
+    }
+    sa_next_ = sa_prev_;
+  }
+}
+
+std::vector<Material::KeptValues> PmbMaterial::kept_values(const Model& m, const BlockInfo& blk) {
+  if (!per_node_s0()) return {};
+  size_per_node(m, blk);
+  const bool ghosts = m.halo && !m.halo->empty();
   return {{"silling_askari_s0", &sa_prev_, ghosts ? 0 : blk.begin}};
+}
+
+double weibull_strength(std::uint64_t seed, std::uint64_t node, double k) {
+  // splitmix64 of the pair: two rounds, so that neighbouring seeds and nodes decorrelate.
+  auto mix = [](std::uint64_t z) {
+    z += 0x9e3779b97f4a7c15ULL;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  };
+  const std::uint64_t h = mix(mix(seed) ^ node);
+  const double u = (static_cast<double>(h >> 11) + 0.5) * 0x1.0p-53;  // in (0, 1)
+  const double scale = std::pow(2.0, 1.0 / k) / std::tgamma(1.0 + 1.0 / k);
+  return scale * std::pow(-std::log(u), 1.0 / k);
 }
 
 namespace {

@@ -6,7 +6,11 @@
 // delta^4), plane stress c = 9E/(pi h delta^3), plane strain c = 48E/(5 pi h delta^3).
 // Critical stretch given, or from G0 (pmb_critical_stretch): 3D s0 = sqrt(5 G0/(9 K delta)),
 // plane stress sqrt(4 pi G0/(9 E delta)), plane strain sqrt(5 pi G0/(12 E delta)).
+// Statistical strength (failure.weibull_modulus k): node n carries s0_n = s0 w_n, w_n Weibull
+// with modulus k (weibull_strength), and a bond breaks when s > min(s0_i, s0_j), whose mean over
+// bonds is s0; with Silling-Askari, s0_n - alpha s_min,n.
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "peridot/material/material.hpp"
@@ -44,6 +48,15 @@ class PmbMaterial final : public Material {
   double sa_alpha_ = 0;  // Silling-Askari alpha (failure.alpha); 0: constant critical stretch
   bool force_on_break_ = false;                    // failure.force_on_breaking_step
   mutable std::vector<double> sa_prev_, sa_next_;  // per node of the block: s0 (previous, next)
+  // Statistical strength: the Weibull modulus (0: none), the seed, and each node's s00 (laid
+  // out as sa_prev_).
+  double weibull_ = 0;
+  std::uint64_t strength_seed_ = 0;
+  mutable std::vector<double> strength_;
+  // Whether the per-node criterion (Silling-Askari, force_on_breaking_step or the statistical
+  // strength) is on; the per-node arrays sized for the block's layout.
+  bool per_node_s0() const { return sa_alpha_ > 0 || force_on_break_ || weibull_ > 0; }
+  void size_per_node(const Model& m, const BlockInfo& blk) const;
   Influence influence_;
   // EMU's bond laws (pmb_inelastic.cpp): micro-plastic yield stretch (+infinity: elastic) and
   // the damping time of visco-micro-elastic bonds (0: none), and their state.
@@ -51,6 +64,12 @@ class PmbMaterial final : public Material {
   StateArray *plastic_ = nullptr, *plastic_work_ = nullptr, *stretch_prev_ = nullptr,
              *viscous_work_ = nullptr;
 };
+
+// Statistical strength: node n's factor on s0, Weibull with modulus k (k > 0) and scale
+// 2^(1/k) / Gamma(1 + 1/k), from a splitmix64 hash of (seed, n): the same for a node on any
+// number of ranks. A bond takes the smaller factor of its two nodes; the smaller of two such
+// draws is Weibull with modulus k and mean 1, so the bonds' critical stretches have mean s0.
+double weibull_strength(std::uint64_t seed, std::uint64_t node, double k);
 
 // The yield stretch of micro-plastic bonds whose fully yielded state under uniaxial stress
 // carries sigma_y (kappa the bulk-like modulus: 3D K, 2D k2): 3D s_Y = sigma_y / (2.749 K), 2D
@@ -106,6 +125,9 @@ struct SillingAskari {
   double* s0_next = nullptr;
   bool force_on_breaking_step = false;
   std::size_t size = 0;  // s0_prev holds the local nodes [base, base + size)
+  // Statistical strength (failure.weibull_modulus): each node's own s00, indexed like s0_prev;
+  // null: s00 for every node.
+  const double* s00_node = nullptr;
 };
 // Fills m.pmb_rows (see Model) for the AVX-512 kernels: (x, y, z, V) and (u, v, w, s0) per
 // local node, s0 from sa where it covers the node, else 0.

@@ -15,7 +15,8 @@
 //   W_i = W_i + q over the bonds intact after the pass, in order
 //   a breaking bond adds (q (s - de/|xi|)) / s to D_i in order, de = (dt madd(dv_z, e_z,
 //   madd(dv_x, e_x, dv_y e_y))) / |y| (breaking_loss)
-//   Silling-Askari: s0_next_i = madd(-alpha, smin_i, s00)
+//   Silling-Askari: s0_next_i = madd(-alpha, smin_i, s00) (s00 the node's own with a
+//   statistical strength)
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -128,7 +129,8 @@ void pmb_forces_general_scalar(Model& m, std::size_t begin, std::size_t end, dou
     D[i] += lost;
     if (sa)
       sa->s0_next[i - sa->base] =
-          any ? madd(-sa->alpha, smin, sa->s00) : std::numeric_limits<double>::infinity();
+          any ? madd(-sa->alpha, smin, sa->s00_node ? sa->s00_node[i - sa->base] : sa->s00)
+              : std::numeric_limits<double>::infinity();
   }
 }
 
@@ -300,7 +302,9 @@ void general_avx512(const GeneralArgs& a, std::size_t begin, std::size_t end) {
         if constexpr (SA) {
           const double m = std::isnan(first) ? first : _mm512_reduce_min_pd(smin);
           a.sa->s0_next[i - a.sa->base] =
-              any ? madd(-a.sa->alpha, m, a.sa->s00) : std::numeric_limits<double>::infinity();
+              any ? madd(-a.sa->alpha, m,
+                         a.sa->s00_node ? a.sa->s00_node[i - a.sa->base] : a.sa->s00)
+                  : std::numeric_limits<double>::infinity();
         }
       }
       double fx[kGroup] = {}, fy[kGroup] = {}, fz[kGroup] = {}, w[kGroup] = {};
