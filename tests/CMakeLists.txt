@@ -35,6 +35,7 @@ add_executable(peridot_tests
   physics/test_contact.cpp
   physics/test_rigid.cpp
   physics/test_impact.cpp
+  physics/test_sphere_fragmentation.cpp
   unit/test_post_impact.cpp
   unit/test_post_fragments.cpp
   physics/test_quasi_static.cpp

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# The rate sweep of the expanding sphere: sphere.yaml at each strain rate and spacing, each run
+# measured by `peridot post fragments`, one line per run in OUT/sweep.csv.
+# Usage: examples/sphere-fragmentation/sweep.sh PERIDOT OUT [RATES] [SPACINGS]
+#   RATES default "50 100 250 500 1000 5000" (1/s), SPACINGS default "3.0e-3 2.0e-3" (m).
+set -euo pipefail
+peridot=${1:?usage: sweep.sh PERIDOT OUT [RATES] [SPACINGS]}
+out=${2:?usage: sweep.sh PERIDOT OUT [RATES] [SPACINGS]}
+rates=${3:-50 100 250 500 1000 5000}
+spacings=${4:-3.0e-3 2.0e-3}
+here=$(cd "$(dirname "$0")" && pwd)
+mkdir -p "$out"
+echo "strain_rate,spacing,nodes,fragments,counted,dust_fraction,largest_fraction,mean_diameter,median_diameter,grady_size,wall_seconds" > "$out/sweep.csv"
+for dx in $spacings; do
+  for rate in $rates; do
+    run="$out/rate${rate}_dx${dx}"
+    sed -e "s/\"250\*x\", \"250\*y\", \"250\*z\"/\"$rate*x\", \"$rate*y\", \"$rate*z\"/" \
+        -e "s/spacing: 2.0e-3/spacing: $dx/" -e "s#directory: out/sphere-fragmentation#directory: $run#" \
+        "$here/sphere.yaml" > "$out/rate${rate}_dx${dx}.yaml"
+    grep -q "\"$rate\*x\"" "$out/rate${rate}_dx${dx}.yaml"
+    "$peridot" run "$out/rate${rate}_dx${dx}.yaml" -q
+    "$peridot" post fragments "$run" --strain-rate "$rate" --fracture-energy 53.5 --density 3900 --min-nodes 4 > /dev/null
+    python3 - "$run" "$rate" "$dx" >> "$out/sweep.csv" <<'PY'
+import glob, json, sys
+run, rate, dx = sys.argv[1:]
+s = json.load(open(sorted(glob.glob(run + "/fragment_stats/summary_step_*.json"))[-1]))
+r = json.load(open(run + "/run.json"))
+total = s["fragment_mass"] + s["dust_mass"]
+largest = 0.0
+import csv
+rows = list(csv.DictReader(open(s["table"])))
+if rows:
+    largest = float(rows[0]["mass"]) / total
+print(f"{rate},{dx},{r['nodes']},{s['fragments']},{s['counted']},{s['dust_mass'] / total:.4f},"
+      f"{largest:.4f},{s['mean_diameter']:.4g},{s['median_diameter']:.4g},{s['grady_size']:.4g},"
+      f"{r['wall_seconds']:.1f}")
+PY
+  done
+done
+cat "$out/sweep.csv"
