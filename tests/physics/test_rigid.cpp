@@ -1,8 +1,10 @@
 // Rigid blocks: translation under a constant force, rotation under an off-centre force, free
-// rotation, and rigid bodies in contact.
+// rotation, rigid bodies in contact, and a rigid ogive-nosed projectile from a deck.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 #include <string>
 
 #include "../support.hpp"
@@ -183,6 +185,62 @@ solver: {final_time: 8.0e-5}
                     B.mass * cross(B.com, B.velocity);
   const double L0 = 2 * A.mass * 20 * 1.0e-4;  // initial: offset 0.2 mm between the lines
   EXPECT_NEAR(std::abs(Ltot.z), L0, 1e-3 * L0);
+}
+
+}  // namespace
+}  // namespace peridot
+
+namespace peridot {
+namespace {
+
+// A rigid steel projectile: an ogive of radius 4 mm, a 10 mm shank and a CRH-3 nose, pointing
+// down -z, flying at 300 m/s. Its mass is the lattice's (at 8 nodes across the radius within 4%
+// of rho times the exact volume), its centre of mass lies on the axis where the profile's
+// moments put it (within half a spacing), and it flies as one body.
+TEST(Rigid, OgiveProjectileFromADeck) {
+  const double r = 4.0e-3, L = 1.0e-2, crh = 3.0, rho = 7850, top = 0.03;
+  auto prob = test::problem_from_yaml(fmt::format(R"(
+discretization: {{spacing: 5.0e-4, horizon_factor: 3.015}}
+materials:
+  steel: {{model: pmb, density: {}, bulk_modulus: 1.6e11}}
+blocks:
+  - {{name: projectile, material: steel, rigid: true,
+     shape: {{ogive: {{base: [0, 0, {}], axis: [0, 0, -1], radius: {}, length: {},
+                      caliber_radius_head: {}}}}}}}
+initial_conditions:
+  - {{block: projectile, velocity: [0, 0, -300]}}
+solver: {{final_time: 2.0e-6}}
+)",
+                                                  rho, top, r, L, crh));
+  ASSERT_TRUE(prob->rigid);
+  Model& m = prob->model;
+  // The exact volume and centroid (distance below the base) by quadrature of the profile.
+  const double R = 2 * crh * r, c = R - r, Ln = std::sqrt(R * R - c * c);
+  double vol = std::numbers::pi * r * r * L, moment = vol * L / 2;
+  const int n = 20000;
+  for (int k = 0; k < n; ++k) {
+    const double z = (k + 0.5) * Ln / n, rho_z = std::sqrt(R * R - z * z) - c;
+    const double dv = std::numbers::pi * rho_z * rho_z * Ln / n;
+    vol += dv;
+    moment += dv * (L + z);
+  }
+  const auto start = rigid::block_motion(m, m.blocks[0]);
+  std::printf(
+      "ogive projectile: %zu nodes, mass %.6g kg against rho V %.6g kg (%+.3f%%), centre "
+      "%.4g mm below the base against %.4g mm\n",
+      m.num_nodes, start.mass, rho * vol, 100 * (start.mass / (rho * vol) - 1),
+      1e3 * (top - start.position.z), 1e3 * moment / vol);
+  EXPECT_NEAR(start.mass, rho * vol, 0.04 * rho * vol);
+  EXPECT_NEAR(start.position.x, 0.0, 1e-12);
+  EXPECT_NEAR(start.position.y, 0.0, 1e-12);
+  EXPECT_NEAR(top - start.position.z, moment / vol, 0.25e-3);
+  auto solver = test::explicit_solver(*prob);
+  solver.set_rigid(prob->rigid.get());
+  solver.initialize(false);
+  for (long s = 1; s <= prob->steps; ++s) solver.step(false);
+  const auto end = rigid::block_motion(m, m.blocks[0]);
+  EXPECT_NEAR(end.velocity.z, -300.0, 1e-9);
+  EXPECT_NEAR(end.position.z - start.position.z, -300.0 * solver.time(), 1e-12);
 }
 
 }  // namespace

@@ -1,7 +1,9 @@
 // Primitives: node counts and volumes match their geometry; jitter; node files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -64,6 +66,80 @@ TEST(Geometry, CylinderSolidHollowAndTilted) {
   const Cylinder tilted({0, 0, 0}, {1, 1, 0}, 0.5, 0.0, 2.0);
   const auto t = fill_lattice(tilted, 0.025);
   EXPECT_NEAR(total_volume(t) / tilted.volume(), 1.0, 0.01);
+}
+
+namespace {
+// The nose's volume pi * integral of rho(z)^2, by composite Simpson quadrature of the profile
+// rho(z) = sqrt(R^2 - z^2) - (R - r), independently of the closed form.
+double ogive_nose_by_quadrature(double r, double crh) {
+  const double R = 2 * crh * r, c = R - r, Ln = std::sqrt(R * R - c * c);
+  const int n = 20000;  // even
+  const double h = Ln / n;
+  auto f = [&](double z) {
+    const double rho = std::sqrt(std::max(0.0, R * R - z * z)) - c;
+    return rho * rho;
+  };
+  double sum = f(0) + f(Ln);
+  for (int k = 1; k < n; ++k) sum += (k % 2 ? 4 : 2) * f(k * h);
+  return std::numbers::pi * sum * h / 3;
+}
+}  // namespace
+
+TEST(Geometry, OgiveVolumeMatchesQuadratureAndTheHemisphere) {
+  for (const double crh : {0.5, 0.75, 1.0, 3.0, 10.0}) {
+    const double r = 0.0127, L = 0.05;
+    const Ogive o({0, 0, 0}, {0, 0, 1}, r, L, crh);
+    const double nose = ogive_nose_by_quadrature(r, crh);
+    const double R = 2 * crh * r;
+    EXPECT_NEAR(o.nose_length(), std::sqrt(R * R - (R - r) * (R - r)), 1e-15) << crh;
+    EXPECT_NEAR(o.volume(), std::numbers::pi * r * r * L + nose, 1e-9 * o.volume()) << crh;
+  }
+  // CRH 0.5: a hemisphere on the shank.
+  const Ogive hemi({0, 0, 0}, {0, 0, 1}, 1.0, 0.0, 0.5);
+  EXPECT_NEAR(hemi.nose_length(), 1.0, 1e-15);
+  EXPECT_NEAR(hemi.volume(), 2.0 / 3.0 * std::numbers::pi, 1e-14);
+  for (const Vec3 p : {Vec3{0, 0, 0.999}, Vec3{0.7, 0, 0.7}, Vec3{0, -0.5, 0.85}})
+    EXPECT_EQ(hemi.contains(p, 0), norm(p) <= 1) << p.x << " " << p.y << " " << p.z;
+}
+
+TEST(Geometry, OgiveContainsItsProfileAndConvergesUnderFill) {
+  // The Hanchak projectile's nose (r = 12.7 mm, CRH 3) on a 0.1 m shank, axis along (1, 1, 1).
+  const double r = 0.0127, L = 0.1;
+  const Vec3 base{0.01, -0.02, 0.03}, axis = (1.0 / std::sqrt(3.0)) * Vec3{1, 1, 1};
+  const Ogive o(base, {1, 1, 1}, r, L, 3.0);
+  const double R = 6 * r, c = R - r, Ln = o.nose_length();
+  // Points on either side of the profile, the shank and the tip, in an off-axis direction.
+  const Vec3 side = (1.0 / std::sqrt(2.0)) * Vec3{1, -1, 0};
+  auto at = [&](double t, double rho) { return base + t * axis + rho * side; };
+  for (double z : {0.0, 0.3 * Ln, 0.7 * Ln, 0.95 * Ln}) {
+    const double rho = std::sqrt(R * R - z * z) - c;
+    EXPECT_TRUE(o.contains(at(L + z, rho * (1 - 1e-9)), 0)) << z;
+    EXPECT_FALSE(o.contains(at(L + z, rho + 1e-6), 0)) << z;
+    EXPECT_TRUE(o.contains(at(L + z, rho + 1e-6), 2e-6)) << z;  // within tol
+  }
+  EXPECT_TRUE(o.contains(at(0.5 * L, r), 0));
+  EXPECT_FALSE(o.contains(at(-1e-6, 0), 0));
+  EXPECT_TRUE(o.contains(at(L + Ln, 0), 1e-12));
+  EXPECT_FALSE(o.contains(at(L + Ln + 1e-6, 0), 0));
+  EXPECT_TRUE(o.contains(at(L + Ln + 1e-6, 0), 1.1e-6));  // beyond the tip: distance to it
+  EXPECT_FALSE(o.contains(at(L + Ln + 1e-6, 0), 0.9e-6));
+  // The bounds hold every node, and the filled volume converges to the exact one.
+  double first = -1, err = 1;
+  for (const double dx : {2.0e-3, 1.0e-3, 0.5e-3}) {
+    const auto cloud = fill_lattice(o, dx);
+    const Aabb b = o.bounds();
+    for (const Vec3& p : cloud.position) {
+      ASSERT_TRUE(o.contains(p, 1e-9 * dx));
+      for (int d = 0; d < 3; ++d) ASSERT_TRUE(p[d] >= b.lo[d] && p[d] <= b.hi[d]);
+    }
+    err = std::abs(total_volume(cloud) / o.volume() - 1);
+    if (first < 0) first = err;
+    std::printf("ogive fill dx %.1e: %zu nodes, volume error %.3g%%\n", dx, cloud.position.size(),
+                100 * err);
+    EXPECT_LT(err, 0.05) << dx;
+  }
+  EXPECT_LT(err, 0.005);
+  EXPECT_LT(err, first);
 }
 
 TEST(Geometry, UnionAndDifference) {

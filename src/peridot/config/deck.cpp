@@ -17,7 +17,8 @@ namespace peridot::config {
 
 namespace {
 
-const std::vector<std::string> kShapeKeys3 = {"box", "cylinder", "sphere", "union", "difference"};
+const std::vector<std::string> kShapeKeys3 = {"box",   "cylinder",   "sphere",
+                                              "union", "difference", "ogive"};
 const std::vector<std::string> kShapeKeys2 = {"rectangle", "disk",  "annulus",   "polygon",
                                               "half_disk", "union", "difference"};
 const std::vector<std::string>& shape_keys(int dim) {
@@ -60,6 +61,24 @@ geometry::ShapePtr parse_shape_entry(const MapReader& r, const std::string& key,
              fmt::format("expected 0 <= inner_radius < radius ({}), got {}", radius, inner));
     const double length = c.positive("length");
     return std::make_shared<geometry::Cylinder>(base, axis, radius, inner, length);
+  }
+  if (key == "ogive") {
+    MapReader c(v, path, file, r.out()[key],
+                {"base", "axis", "radius", "length", "caliber_radius_head"});
+    const Vec3 base = c.vec3("base"), axis = c.vec3("axis");
+    if (norm(axis) == 0) c.fail("axis", "axis must not be the zero vector");
+    const double radius = c.positive("radius");
+    const double length = c.number("length");
+    if (!(length >= 0))
+      c.fail("length",
+             fmt::format("expected a shank length >= 0 (0: the nose alone), got {}", length));
+    const double crh = c.number("caliber_radius_head");
+    if (!(crh >= 0.5))
+      c.fail("caliber_radius_head",
+             fmt::format("expected a caliber-radius-head ratio >= 0.5 (0.5: a hemisphere; below "
+                         "it no arc is tangent to the shank), got {}",
+                         crh));
+    return std::make_shared<geometry::Ogive>(base, axis, radius, length, crh);
   }
   if (key == "sphere") {
     MapReader s(v, path, file, r.out()[key], {"center", "radius"});

@@ -52,6 +52,51 @@ std::string Cylinder::describe() const {
   return fmt::format("cylinder R={} r={} L={}", radius_, inner_, length_);
 }
 
+Ogive::Ogive(Vec3 base, Vec3 axis, double radius, double length, double caliber_radius_head)
+    : base_(base),
+      axis_((1.0 / norm(axis)) * axis),
+      radius_(radius),
+      length_(length),
+      crh_(caliber_radius_head),
+      arc_(caliber_radius_head * 2.0 * radius),
+      offset_(arc_ - radius),
+      nose_(std::sqrt(std::max(0.0, arc_ * arc_ - offset_ * offset_))) {}
+
+bool Ogive::contains(Vec3 p, double tol) const {
+  const Vec3 d = p - base_;
+  const double t = dot(d, axis_);
+  if (t < -tol) return false;
+  const double rho = norm(d - t * axis_);
+  if (t <= length_) return rho <= radius_ + tol;                // the shank
+  if (rho <= radius_ + tol && t <= length_ + tol) return true;  // within tol of its end face
+  const double z = t - length_;
+  // Beyond the tip's normal cone (the line from the arc's centre through the tip): the tip is
+  // the nearest point.
+  if (offset_ * z > nose_ * (rho + offset_)) return std::hypot(z - nose_, rho) <= tol;
+  return std::hypot(z, rho + offset_) <= arc_ + tol;
+}
+
+Aabb Ogive::bounds() const {
+  // The nose lies inside the shank's cylinder continued to the tip.
+  Vec3 ext;
+  for (int d = 0; d < 3; ++d)
+    ext[d] = radius_ * std::sqrt(std::max(0.0, 1.0 - axis_[d] * axis_[d]));
+  const Vec3 tip = base_ + (length_ + nose_) * axis_;
+  return {min(base_, tip) - ext, max(base_, tip) + ext};
+}
+
+double Ogive::volume() const {
+  // asin(L_n / R) as atan2(L_n, c): accurate near the hemisphere (c -> 0) and for long noses.
+  const double R2 = arc_ * arc_;
+  const double nose = std::numbers::pi * (R2 * nose_ - nose_ * nose_ * nose_ / 3.0 -
+                                          offset_ * R2 * std::atan2(nose_, offset_));
+  return std::numbers::pi * radius_ * radius_ * length_ + nose;
+}
+std::string Ogive::describe() const {
+  return fmt::format("ogive R={} shank L={} CRH={} (nose length {:.6g}, total {:.6g})", radius_,
+                     length_, crh_, nose_, length_ + nose_);
+}
+
 bool Sphere::contains(Vec3 p, double tol) const {
   return norm(p - c_) <= r_ + tol;
 }

@@ -53,6 +53,32 @@ class Cylinder final : public Shape {
   double radius_, inner_, length_;
 };
 
+// A tangent-ogive-nosed cylinder (a projectile): a solid cylinder of radius r from the base
+// along the axis for the shank length L (>= 0), then a nose whose profile is an arc of radius
+// R = CRH * 2r (CRH, the caliber-radius-head ratio, >= 0.5) tangent to the shank, with its tip
+// on the axis. With c = R - r (the arc's centre lies c off the axis, on the far side, level with
+// the shank's end) and z the distance past the shank, the nose's radius is
+//   rho(z) = sqrt(R^2 - z^2) - c,   0 <= z <= L_n = sqrt(R^2 - c^2) = sqrt(2 R r - r^2),
+// and its volume, pi times the integral of rho^2 over [0, L_n],
+//   V_n = pi (R^2 L_n - L_n^3 / 3 - c R^2 asin(L_n / R)),
+// so that V = pi r^2 L + V_n. CRH = 0.5 is a hemisphere (c = 0, L_n = r, V_n = 2 pi r^3 / 3).
+// contains() grows the solid by tol: the distance to the nose is |P - C| - R from the arc's
+// centre C, or the distance to the tip for points beyond the tip's normal cone.
+class Ogive final : public Shape {
+ public:
+  Ogive(Vec3 base, Vec3 axis, double radius, double length, double caliber_radius_head);
+  bool contains(Vec3 p, double tol) const override;
+  Aabb bounds() const override;
+  double volume() const override;
+  std::string describe() const override;
+  double nose_length() const { return nose_; }
+  double ogive_radius() const { return arc_; }
+
+ private:
+  Vec3 base_, axis_;
+  double radius_, length_, crh_, arc_, offset_, nose_;
+};
+
 class Sphere final : public Shape {
  public:
   Sphere(Vec3 center, double radius) : c_(center), r_(radius) {}
