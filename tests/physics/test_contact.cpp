@@ -1,7 +1,11 @@
-// Contact between bodies: two elastic spheres colliding head-on.
+// Contact between bodies: two elastic spheres colliding head-on; walls and indenters; Coulomb
+// friction on a wall and between blocks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "../support.hpp"
@@ -421,4 +425,255 @@ TEST(Contact, BondedPairsRepelBelowNinetyPercentOfTheirLengthWhenAsked) {
   EXPECT_GT(on->contact->energy(), 0.0);
 }
 
+}  // namespace peridot
+
+namespace peridot {
+namespace {
+
+// Coulomb friction on a rigid plane: a 3 mm PMB cube resting on the wall z = 0 under gravity
+// (body force -rho g) slides along x. While it slides, the wall's friction is mu times its
+// normal force, whose impulse averages the weight, so the cube decelerates at mu g.
+struct Slide {
+  double deceleration = 0;   // least-squares slope of -v_x(t) of the centre of mass
+  double speed_change = 0;   // v_x(end) - v_x(0)
+  double worst_balance = 0;  // |KE + SE + contact + friction - E0 - external|, relative
+  double friction_work = 0;  // J
+  double slid_work = 0;      // mu M g times the distance slid, J
+  double initial_kinetic = 0;
+  double stop_distance = 0;  // x(end) - x(0)
+  double wander = 0;         // after stop_after: the largest |x - x(stop_after)|
+};
+constexpr double kGravity = 9.81;
+
+Slide slide(double mu, double v0, double final_time, double stop_after = INFINITY) {
+  auto prob = test::problem_from_yaml(fmt::format(R"(
+discretization: {{spacing: 5.0e-4, horizon_factor: 3.015}}
+materials:
+  m: {{model: pmb, density: 1000, bulk_modulus: 1.0e10}}
+blocks:
+  - {{name: cube, material: m, shape: {{box: {{min: [0, 0, -2.5e-4], max: [3.0e-3, 3.0e-3, 2.75e-3]}}}}}}
+initial_conditions:
+  - {{block: cube, velocity: [{}, 0, 0]}}
+boundary_conditions:
+  - {{block: cube, body_force: [0, 0, "-{} * 1000"]}}
+walls:
+  - {{name: floor, point: [0, 0, 0], normal: [0, 0, 1], stiffness: 1.0e20, friction: {}}}
+solver: {{final_time: {}}}
+)",
+                                                  v0, kGravity, mu, final_time));
+  Model& m = prob->model;
+  EXPECT_EQ(prob->contact->friction(), mu > 0);
+  auto solver = test::explicit_solver(*prob);
+  solver.initialize(true);
+  Slide out;
+  const double e0 = kinetic_energy(m) + strain_energy(m) + prob->contact->energy();
+  out.initial_kinetic = kinetic_energy(m);
+  const auto start = rigid::block_motion(m, m.blocks[0]);
+  double st = 0, sv = 0, stt = 0, stv = 0, count = 0, scale = 0, x_stop = NAN;
+  for (long s = 1; s <= prob->steps; ++s) {
+    solver.step(s % 20 == 0);
+    if (s % 20 != 0) continue;
+    const double t = solver.time();
+    const auto now = rigid::block_motion(m, m.blocks[0]);
+    st += t;
+    sv += now.velocity.x;
+    stt += t * t;
+    stv += t * now.velocity.x;
+    ++count;
+    const double e = kinetic_energy(m) + strain_energy(m) + prob->contact->energy() +
+                     prob->contact->friction_work();
+    const double w = solver.external_work() + prob->contact->surface_work();
+    out.worst_balance = std::max(out.worst_balance, std::abs(e - e0 - w));
+    scale = std::max({scale, e0, prob->contact->friction_work()});
+    if (t >= stop_after) {
+      if (std::isnan(x_stop)) x_stop = now.position.x;
+      out.wander = std::max(out.wander, std::abs(now.position.x - x_stop));
+    }
+  }
+  out.worst_balance /= scale;
+  out.deceleration = -(count * stv - st * sv) / (count * stt - st * st);
+  const auto end = rigid::block_motion(m, m.blocks[0]);
+  out.speed_change = end.velocity.x - start.velocity.x;
+  out.stop_distance = end.position.x - start.position.x;
+  out.friction_work = prob->contact->friction_work();
+  out.slid_work = mu * end.mass * kGravity * out.stop_distance;
+  return out;
+}
+
+TEST(Friction, BlockSlidingOnAPlaneDeceleratesAtMuG) {
+  const double mu = 0.3;
+  const Slide s = slide(mu, 1.0, 3.0e-3);
+  const double want = mu * kGravity;
+  std::printf(
+      "sliding on a wall, mu %.2g: deceleration %.6g m/s^2 against mu g %.6g (%+.3f%%), "
+      "energy balance %.2g, friction work %.4g J against mu M g d %.4g J\n",
+      mu, s.deceleration, want, 100 * (s.deceleration / want - 1), s.worst_balance, s.friction_work,
+      s.slid_work);
+  EXPECT_NEAR(s.deceleration, want, 0.02 * want);
+  EXPECT_NEAR(-s.speed_change / 3.0e-3, want, 0.02 * want);
+  // The dissipation closes the energy balance, and is the friction force times the distance.
+  EXPECT_LT(s.worst_balance, 1e-2);
+  EXPECT_NEAR(s.friction_work, s.slid_work, 0.02 * s.slid_work);
+}
+
+TEST(Friction, WithoutFrictionTheBlockKeepsItsSpeed) {
+  const Slide s = slide(0.0, 1.0, 1.0e-3);
+  EXPECT_LT(std::abs(s.speed_change), 1e-12);
+  EXPECT_LT(std::abs(s.deceleration), 1e-9);
+  EXPECT_EQ(s.friction_work, 0.0);
+}
+
+TEST(Friction, ABlockComingToRestStaysThere) {
+  // At 2 mm/s, mu g = 2.94 m/s^2 stops the cube after v0^2 / (2 mu g) = 0.68 um, in 0.68 ms;
+  // then the one-step stick limit holds it: its centre only rocks (by tens of nm: the cube
+  // rocks and bounces on the penalty wall, which has no damping), it does not slide on, and
+  // friction has taken the kinetic energy.
+  const double mu = 0.3, v0 = 2.0e-3;
+  const Slide s = slide(mu, v0, 1.4e-3, 0.8e-3);
+  const double want = v0 * v0 / (2 * mu * kGravity);
+  std::printf(
+      "stopping from %.3g m/s: slid %.4g um against %.4g um, then stays within %.3g um; "
+      "friction work %.4g of the kinetic energy\n",
+      v0, 1e6 * s.stop_distance, 1e6 * want, 1e6 * s.wander, s.friction_work / s.initial_kinetic);
+  EXPECT_NEAR(s.stop_distance, want, 0.06 * want);
+  EXPECT_LT(s.wander, 0.1 * want);
+  EXPECT_NEAR(s.friction_work, s.initial_kinetic, 0.1 * s.initial_kinetic);
+}
+
+}  // namespace
+}  // namespace peridot
+
+namespace peridot {
+namespace {
+
+// The pair law on two blocks of two nodes, a's 0.8 mm below b's (R_c = 0.9 mm: the diagonal
+// pairs, 0.94 mm apart, do not touch), at rest in their reference state (no bond force): the
+// normal force N = A V_i V_j (R - r) of each pair, the friction mu N against the relative
+// tangential velocity while it slides, the stick limit m* |w_t| / dt near rest, equal and
+// opposite forces, and none without a time step.
+TEST(Friction, PairForceIsMuTimesTheNormalOrTheStickLimit) {
+  auto prob = test::problem_from_yaml(R"(
+discretization: {spacing: 5.0e-4, horizon_factor: 3.015}
+materials:
+  m: {model: pmb, density: 1000, bulk_modulus: 1.0e10}
+  n: {model: pmb, density: 3000, bulk_modulus: 1.0e10}
+blocks:
+  - {name: a, material: m, shape: {box: {min: [0, 0, 0], max: [1.0e-3, 5.0e-4, 5.0e-4]}}}
+  - {name: b, material: n, shape: {box: {min: [0, 0, 8.0e-4], max: [1.0e-3, 5.0e-4, 1.3e-3]}}}
+interfaces:
+  - {blocks: [a, b], bonded: false}
+contact: {radius: 0.9e-3, spring_constant: 1.0e10, search_radius: 1.2e-3, friction: 0.35}
+solver: {time_step: 1.0e-7, steps: 1}
+)");
+  Model& m = prob->model;
+  ASSERT_EQ(m.num_nodes, 4u);
+  const double mu = 0.35, V = 1.25e-10, dt = 1.0e-7;
+  const double N = prob->contact->coefficient(0, 1) * V * V * (0.9e-3 - 0.8e-3);  // per pair
+  EXPECT_EQ(prob->contact->friction_coefficient(0, 1), mu);
+  const double mstar = (1000 * V) * (3000 * V) / (1000 * V + 3000 * V);
+  // The force on each block (two pairs), with velocities va on a's nodes and vb on b's.
+  auto forces = [&](const Vec3& va, const Vec3& vb, double step_dt) {
+    for (std::size_t i = 0; i < m.num_nodes; ++i)
+      for (int c = 0; c < 3; ++c) m.v[3 * i + c] = (m.block[i] == 0 ? va : vb)[c];
+    m.step_dt = step_dt;
+    prob->compute_forces(false, nullptr);
+    std::array<Vec3, 2> f{};
+    for (std::size_t i = 0; i < m.num_nodes; ++i)
+      for (int c = 0; c < 3; ++c) f[m.block[i]][c] += m.f[3 * i + c] * V;
+    return f;
+  };
+  // Sliding: a moves at (3, -4, 7) m/s relative to b, so w_t = (3, -4, 0).
+  auto f = forces({3, -4, 9}, {0, 0, 2}, dt);
+  EXPECT_NEAR(f[0].z, -2 * N, 1e-12 * N);  // the normal force pushes a down, away from b
+  EXPECT_NEAR(f[0].x, -2 * mu * N * 0.6, 1e-12 * N);
+  EXPECT_NEAR(f[0].y, 2 * mu * N * 0.8, 1e-12 * N);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(f[0][c], -f[1][c], 1e-15 * N) << c;
+  // Near rest: the force that stops the relative sliding within a step.
+  const double slow = 0.1 * mu * N * dt / mstar, stop = mstar * slow / dt;
+  f = forces({slow, 0, 0}, {0, 0, 0}, dt);
+  EXPECT_NEAR(f[0].x, -2 * stop, 1e-12 * stop);
+  EXPECT_NEAR(f[1].x, 2 * stop, 1e-12 * stop);
+  // No time step (the evaluation at t = 0): no friction.
+  f = forces({3, -4, 9}, {0, 0, 2}, 0.0);
+  EXPECT_NEAR(f[0].x, 0.0, 1e-15 * N);
+  EXPECT_NEAR(f[0].y, 0.0, 1e-15 * N);
+}
+
+// Friction between blocks: a 2 mm PMB cube sliding at 1 m/s along x on a PMB plate that lies on
+// a frictionless wall, pressed onto it by a body force of 1e5 rho (N/m^3); node contact between
+// them with friction mu. The cube's tangential impulse is at most mu times the normal impulse it
+// gets from the plate (the body force's impulse plus its change of vertical momentum), and the
+// plate gains exactly what the cube loses. The run is short (the cube slides 10 um): node
+// contact is rough on the scale of the lattice (the cube rides over the plate's nodes), and the
+// roughness's own tangential force grows with the distance slid.
+struct Rub {
+  double ratio = 0;       // the cube's tangential impulse over its normal impulse
+  double plate_gain = 0;  // the plate's x momentum over the cube's loss
+  double friction_work = 0;
+};
+Rub rub(const std::string& friction) {
+  constexpr double kPress = 1.0e5;  // m/s^2
+  auto prob = test::problem_from_yaml(fmt::format(R"(
+discretization: {{spacing: 5.0e-4, horizon_factor: 3.015}}
+materials:
+  m: {{model: pmb, density: 1000, bulk_modulus: 1.0e10}}
+blocks:
+  - {{name: plate, material: m, shape: {{box: {{min: [0, 0, -1.5e-3], max: [8.0e-3, 3.0e-3, 0]}}}}}}
+  - {{name: cube, material: m,
+     shape: {{box: {{min: [1.0e-3, 5.0e-4, 5.0e-4], max: [3.0e-3, 2.5e-3, 2.5e-3]}}}}}}
+interfaces:
+  - {{blocks: [plate, cube], bonded: false}}
+initial_conditions:
+  - {{block: cube, velocity: [1, 0, 0]}}
+boundary_conditions:
+  - {{block: cube, body_force: [0, 0, "-{} * 1000"]}}
+walls:
+  - {{name: floor, point: [0, 0, -1.25e-3], normal: [0, 0, 1], stiffness: 1.0e20, blocks: [plate]}}
+contact: {{radius: 1.0e-3, spring_constant: 1.0e10, search_radius: 1.3e-3, {}}}
+solver: {{final_time: 1.0e-5}}
+)",
+                                                  kPress, friction));
+  Model& m = prob->model;
+  auto solver = test::explicit_solver(*prob);
+  solver.initialize(false);
+  const BlockInfo &plate = m.blocks[0], &cube = m.blocks[1];
+  auto momentum = [&](const BlockInfo& b, int c) {
+    double p = 0;
+    for (std::size_t i = b.begin; i < b.end; ++i) p += m.density[i] * m.volume[i] * m.v[3 * i + c];
+    return p;
+  };
+  const double px0 = momentum(cube, 0), pz0 = momentum(cube, 2), plate0 = momentum(plate, 0);
+  for (long s = 1; s <= prob->steps; ++s) solver.step(false);
+  const double mass = rigid::block_motion(m, cube).mass;
+  const double tangential = px0 - momentum(cube, 0);
+  const double normal = momentum(cube, 2) - pz0 + mass * kPress * solver.time();
+  Rub out;
+  out.ratio = tangential / normal;
+  out.plate_gain = (momentum(plate, 0) - plate0) / tangential;
+  out.friction_work = prob->contact->friction_work();
+  std::printf(
+      "cube on plate (%s): tangential / normal impulse %.5g, plate's gain / cube's loss "
+      "%.15g, friction work %.3g J\n",
+      friction.c_str(), out.ratio, out.plate_gain, out.friction_work);
+  return out;
+}
+
+TEST(Friction, BetweenBlocksTheImpulsesAreAtMostMuTimesTheNormalAndOpposite) {
+  const double mu = 0.4;
+  const Rub r = rub("friction: 0.4, pairs: [[plate, cube]]");
+  const Rub smooth = rub("pairs: [[plate, cube]]");
+  EXPECT_LE(r.ratio, mu);
+  EXPECT_GT(r.ratio, 0.97 * mu);
+  EXPECT_NEAR(r.plate_gain, 1.0, 1e-9);  // equal and opposite
+  EXPECT_GT(r.friction_work, 0.0);
+  // Without friction the lattice's roughness alone, and friction adds mu times the normal.
+  EXPECT_LT(std::abs(smooth.ratio), 0.01);
+  EXPECT_NEAR(r.ratio - smooth.ratio, mu, 0.01 * mu);
+  EXPECT_EQ(smooth.friction_work, 0.0);
+  // A pair's own coefficient overrides the section's: the same run, bitwise.
+  const Rub own = rub("friction: 0.1, pairs: [{blocks: [plate, cube], friction: 0.4}]");
+  EXPECT_EQ(own.ratio, r.ratio);
+}
+
+}  // namespace
 }  // namespace peridot

@@ -159,6 +159,9 @@ TEST_F(Restart, ExplicitWithContactSurfacesAndRigidBodies) {
   continue_and_compare(kMpiDecks / "surfaces_rigid.yaml", 20, 5, 30, 2);
   fresh_folder("peridot-restart-contact");
   continue_and_compare(kMpiDecks / "contact.yaml", 5, 2, 6);
+  // Coulomb friction on node pairs and surfaces: no state but its accumulated work.
+  fresh_folder("peridot-restart-friction");
+  continue_and_compare(kMpiDecks / "friction.yaml", 5, 2, 6);
 }
 
 TEST_F(Restart, ExplicitWithMaterialsInternalState) {

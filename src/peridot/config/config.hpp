@@ -148,6 +148,10 @@ struct Contact {
   // then push once closer than min(R_c, 0.9 |xi|)), so that nodes cannot pass through each other.
   bool bonded = false;
   std::vector<std::array<std::string, 2>> pairs;  // resolved: every pair of distinct blocks
+  // Coulomb friction: the section's coefficient, and per pair (resolved: the pair's own or the
+  // section's).
+  double friction = 0;
+  std::vector<double> pair_friction;
   SourceLoc loc;
 };
 
@@ -159,6 +163,7 @@ struct Surface {
   std::array<SourceLoc, 3> position_loc;
   Vec3 normal;  // plane: unit normal out of the solid
   double radius = 0, stiffness = 0;
+  double friction = 0;              // Coulomb coefficient
   std::vector<std::string> blocks;  // empty: every block
   SourceLoc loc;
 };

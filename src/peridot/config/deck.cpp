@@ -337,6 +337,14 @@ YAML::Node sequence_at(const MapReader& top, const std::string& key) {
   return v;
 }
 
+// A Coulomb friction coefficient: finite and >= 0 (fallback when absent).
+double friction_coefficient(const MapReader& r, double fallback = 0) {
+  const double mu = r.number("friction", fallback);
+  if (!(mu >= 0))
+    r.fail("friction", fmt::format("expected a friction coefficient >= 0, got {}", mu));
+  return mu;
+}
+
 // contact, walls, indenters (after blocks: they name blocks).
 void parse_contact_and_surfaces(const MapReader& top, Config& c) {
   const auto blocks = names_of(c.blocks);
@@ -346,7 +354,7 @@ void parse_contact_and_surfaces(const MapReader& top, Config& c) {
   };
   if (top.has("contact")) {
     MapReader r = top.map("contact", {"form", "radius", "spring_constant", "search_radius",
-                                      "search_every", "horizon", "pairs", "bonded"});
+                                      "search_every", "horizon", "pairs", "bonded", "friction"});
     Contact& k = c.contact;
     k.enabled = true;
     k.loc = r.loc();
@@ -370,16 +378,32 @@ void parse_contact_and_surfaces(const MapReader& top, Config& c) {
         r.fail("bonded", "expected true or false");
     }
     r.record("bonded", YAML::Node(k.bonded));
+    k.friction = friction_coefficient(r);
     YAML::Node rec(YAML::NodeType::Sequence);
     if (r.has("pairs")) {
       const YAML::Node p = r.node()["pairs"];
       if (!p.IsSequence() || p.size() == 0)
         r.fail("pairs", "expected a list of block pairs [[a, b], ...]");
       for (std::size_t i = 0; i < p.size(); ++i) {
-        if (!p[i].IsSequence() || p[i].size() != 2 || !p[i][0].IsScalar() || !p[i][1].IsScalar())
-          throw InputError(location_of(p[i], r.file(), r.key_path("pairs")),
-                           fmt::format("pair {}: expected two block names [a, b]", i));
-        k.pairs.push_back({p[i][0].Scalar(), p[i][1].Scalar()});
+        // [a, b], or {blocks: [a, b], friction: mu} for a pair's own friction coefficient.
+        YAML::Node names = p[i];
+        double mu = k.friction;
+        if (p[i].IsMap()) {
+          YAML::Node o(YAML::NodeType::Map);
+          MapReader q(p[i], fmt::format("{}[{}]", r.key_path("pairs"), i), r.file(), o,
+                      {"blocks", "friction"});
+          if (!q.has("blocks")) q.fail("blocks", "required key is missing (expected [a, b])");
+          mu = friction_coefficient(q, k.friction);
+          names.reset(q.value("blocks"));  // rebinds (operator= would overwrite the pair's node)
+        }
+        if (!names.IsSequence() || names.size() != 2 || !names[0].IsScalar() ||
+            !names[1].IsScalar())
+          throw InputError(location_of(names, r.file(), r.key_path("pairs")),
+                           fmt::format("pair {}: expected two block names [a, b] or {{blocks: "
+                                       "[a, b], friction: mu}}",
+                                       i));
+        k.pairs.push_back({names[0].Scalar(), names[1].Scalar()});
+        k.pair_friction.push_back(mu);
         for (const auto& name : k.pairs.back())
           if (std::find(blocks.begin(), blocks.end(), name) == blocks.end())
             throw InputError(
@@ -393,15 +417,26 @@ void parse_contact_and_surfaces(const MapReader& top, Config& c) {
       }
     } else {
       for (std::size_t a = 0; a < c.blocks.size(); ++a)
-        for (std::size_t b = a + 1; b < c.blocks.size(); ++b)
+        for (std::size_t b = a + 1; b < c.blocks.size(); ++b) {
           k.pairs.push_back({c.blocks[a].name, c.blocks[b].name});
+          k.pair_friction.push_back(k.friction);
+        }
     }
-    for (const auto& p : k.pairs) {
+    for (std::size_t i = 0; i < k.pairs.size(); ++i) {
+      const auto& p = k.pairs[i];
       YAML::Node q(YAML::NodeType::Sequence);
       q.SetStyle(YAML::EmitterStyle::Flow);
       q.push_back(p[0]);
       q.push_back(p[1]);
-      rec.push_back(q);
+      if (k.pair_friction[i] == k.friction) {
+        rec.push_back(q);
+      } else {
+        YAML::Node m(YAML::NodeType::Map);
+        m.SetStyle(YAML::EmitterStyle::Flow);
+        m["blocks"] = q;
+        m["friction"] = k.pair_friction[i];
+        rec.push_back(m);
+      }
     }
     r.record("pairs", rec);
   }
@@ -415,9 +450,10 @@ void parse_contact_and_surfaces(const MapReader& top, Config& c) {
     for (std::size_t i = 0; i < list.size(); ++i) {
       YAML::Node o(YAML::NodeType::Map);
       MapReader r(list[i], fmt::format("{}[{}]", key, i), top.file(), o,
-                  sphere
-                      ? std::vector<std::string>{"name", "center", "radius", "stiffness", "blocks"}
-                      : std::vector<std::string>{"name", "point", "normal", "stiffness", "blocks"});
+                  sphere ? std::vector<std::string>{"name", "center", "radius", "stiffness",
+                                                    "blocks", "friction"}
+                         : std::vector<std::string>{"name", "point", "normal", "stiffness",
+                                                    "blocks", "friction"});
       Surface sf;
       sf.sphere = sphere;
       sf.loc = r.loc();
@@ -440,6 +476,7 @@ void parse_contact_and_surfaces(const MapReader& top, Config& c) {
         sf.normal = (1.0 / norm(n)) * n;
       }
       sf.stiffness = r.positive("stiffness");
+      sf.friction = friction_coefficient(r);
       if (r.has("blocks")) {
         const YAML::Node b = r.node()["blocks"];
         if (!b.IsSequence() || b.size() == 0) r.fail("blocks", "expected a list of block names");

@@ -104,12 +104,21 @@ Contact::Contact(const Model& m, std::optional<Settings> node_contact,
     const Settings& s = *settings_;
     if (!(s.search_radius > s.radius) || !(s.radius > 0) || !(s.spring_constant > 0))
       throw std::invalid_argument("contact: need 0 < radius < search_radius and k > 0");
+    if (!s.friction.empty() && s.friction.size() != s.pairs.size())
+      throw std::invalid_argument("contact: one friction coefficient per block pair");
     active_.assign(nb_ * nb_, 0);
     coef_.assign(nb_ * nb_, 0.0);
+    mu_.assign(nb_ * nb_, 0.0);
     in_contact_.assign(nb_, 0);
-    for (const auto& p : s.pairs) {
+    for (std::size_t q = 0; q < s.pairs.size(); ++q) {
+      const auto& p = s.pairs[q];
       active_[p[0] * nb_ + p[1]] = active_[p[1] * nb_ + p[0]] = 1;
       in_contact_[p[0]] = in_contact_[p[1]] = 1;
+      const double mu = s.friction.empty() ? 0.0 : s.friction[q];
+      if (!(mu >= 0) || !std::isfinite(mu))
+        throw std::invalid_argument("contact: a friction coefficient must be finite and >= 0");
+      mu_[p[0] * nb_ + p[1]] = mu_[p[1] * nb_ + p[0]] = mu;
+      node_friction_ |= mu > 0;
     }
     for (std::size_t a = 0; a < nb_; ++a)
       for (std::size_t b = 0; b < nb_; ++b) {
@@ -124,6 +133,12 @@ Contact::Contact(const Model& m, std::optional<Settings> node_contact,
                                  : 15.0 * 18.0 * k_pi / std::pow(std::max(da, db), 5);
       }
     off_.assign(m.num_nodes + 1, 0);
+  }
+  for (const Surface& sf : surfaces_) {
+    if (!(sf.friction >= 0) || !std::isfinite(sf.friction))
+      throw std::invalid_argument("surface " + sf.name +
+                                  ": a friction coefficient must be finite and >= 0");
+    surface_friction_ |= sf.friction > 0;
   }
   prev_at_.resize(surfaces_.size());
   prev_force_.resize(surfaces_.size());
@@ -163,6 +178,10 @@ void Contact::refresh_view(const Model& m) {
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
   for (std::size_t k = 0; k < 3 * n; ++k) y[k] = m.x[k] + m.u[k];
   remote_.exchange(view_y_, 3);
+  if (node_friction_) {
+    std::copy(m.v.begin(), m.v.begin() + static_cast<std::ptrdiff_t>(3 * n), view_v_.begin());
+    remote_.exchange(view_v_, 3);
+  }
 }
 
 void Contact::build_view(const Model& m) {
@@ -176,6 +195,10 @@ void Contact::build_view(const Model& m) {
   view_serial_.resize(n);
   for (std::size_t i = 0; i < n; ++i) view_serial_[i] = serial_index(m, i);
   for (std::size_t k = 0; k < 3 * n; ++k) view_y_[k] = m.x[k] + m.u[k];
+  if (node_friction_) {
+    view_v_.assign(m.v.begin(), m.v.begin() + static_cast<std::ptrdiff_t>(3 * n));
+    view_rho_.assign(m.density.begin(), m.density.begin() + static_cast<std::ptrdiff_t>(n));
+  }
   remote_.links.clear();
   if (!par::distributed()) return;
   // Remote nodes: every other rank's contact nodes within the search radius of the box of this
@@ -197,7 +220,8 @@ void Contact::build_view(const Model& m) {
   const auto p = static_cast<std::size_t>(par::size()), me = static_cast<std::size_t>(par::rank());
   std::vector<std::vector<double>> out(p);
   std::vector<std::vector<std::uint32_t>> send(p);
-  constexpr std::size_t kPack = 9;  // serial index, block, volume, x (3), y (3)
+  // serial index, block, volume, x (3), y (3), and with friction density, v (3)
+  const std::size_t kPack = node_friction_ ? 13 : 9;
   for (std::size_t r = 0; r < p; ++r) {
     if (r == me) continue;
     const double* b = &boxes[6 * r];
@@ -212,6 +236,8 @@ void Contact::build_view(const Model& m) {
                     {static_cast<double>(view_serial_[i]), static_cast<double>(m.block[i]),
                      m.volume[i], m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], view_y_[3 * i],
                      view_y_[3 * i + 1], view_y_[3 * i + 2]});
+      if (node_friction_)
+        out[r].insert(out[r].end(), {m.density[i], m.v[3 * i], m.v[3 * i + 1], m.v[3 * i + 2]});
     }
   }
   const auto in = par::alltoallv(out);
@@ -229,6 +255,10 @@ void Contact::build_view(const Model& m) {
       view_vol_.push_back(q[2]);
       view_x_.insert(view_x_.end(), {q[3], q[4], q[5]});
       view_y_.insert(view_y_.end(), {q[6], q[7], q[8]});
+      if (node_friction_) {
+        view_rho_.push_back(q[9]);
+        view_v_.insert(view_v_.end(), {q[10], q[11], q[12]});
+      }
     }
     link.recv_end = view_serial_.size();
     remote_.links.push_back(std::move(link));
@@ -439,7 +469,7 @@ void Contact::search(const Model& m) {
   stats_.candidate_pairs = off_[n];
 }
 
-double Contact::node_forces(Model& m, bool energy) {
+double Contact::node_forces(Model& m, bool energy, double* friction) {
   const std::size_t n = m.num_nodes;
   const double* y = view_y_.data();  // current positions: owned nodes, then remote ones
   const double* vol = view_vol_.data();
@@ -449,12 +479,19 @@ double Contact::node_forces(Model& m, bool energy) {
   double* f = m.f.data();
   std::vector<double>& e = scratch_;
   if (energy) e.assign(n, 0.0);
+  // Friction (see the header): the view's mid-step velocities and densities.
+  const double dt = m.step_dt;
+  const bool rubs = node_friction_ && dt > 0;
+  const double* vel = view_v_.data();
+  const double* rho = view_rho_.data();
+  std::vector<double>& d = friction_scratch_;
+  if (rubs) d.assign(n, 0.0);
 #pragma omp parallel for schedule(dynamic, 1024) if (n > kSerialBelow)
   for (std::size_t i = 0; i < n; ++i) {
     if (off_[i] == off_[i + 1]) continue;
     const std::size_t bi = m.block[i];
     const double yi[3] = {y[3 * i], y[3 * i + 1], y[3 * i + 2]};
-    double fx = 0, fy = 0, fz = 0, w = 0;
+    double fx = 0, fy = 0, fz = 0, w = 0, rubbed = 0;
     for (std::uint64_t k = off_[i]; k < off_[i + 1]; ++k) {
       if (!bonded && bond_[k] != kNoBond && intact[bond_[k]]) continue;
       const std::size_t j = partner_[k];
@@ -468,31 +505,64 @@ double Contact::node_forces(Model& m, bool energy) {
       fy -= s * dy;
       fz -= s * dz;
       if (energy) w += 0.25 * a * (reach - r);  // half of the pair's A V_j (R - r)^2 / 2
+      if (!rubs) continue;
+      const double mu = mu_[bi * nb_ + blk[j]];
+      if (mu == 0) continue;
+      // From the pair's own data, each step symmetric in i and j (a product or sum of two
+      // factors commutes; the negated differences at j's end are exact), so that the force on
+      // j is bitwise minus the force on i.
+      const double nrm[3] = {dx / r, dy / r, dz / r};
+      const double wv[3] = {vel[3 * i] - vel[3 * j], vel[3 * i + 1] - vel[3 * j + 1],
+                            vel[3 * i + 2] - vel[3 * j + 2]};
+      const double wn = wv[0] * nrm[0] + wv[1] * nrm[1] + wv[2] * nrm[2];
+      const double wt[3] = {wv[0] - wn * nrm[0], wv[1] - wn * nrm[1], wv[2] - wn * nrm[2]};
+      const double slip = std::sqrt(wt[0] * wt[0] + wt[1] * wt[1] + wt[2] * wt[2]);
+      if (slip == 0) continue;
+      const double normal = coef_[bi * nb_ + blk[j]] * (reach - r) * (vol[i] * vol[j]);
+      const double mi = rho[i] * vol[i], mj = rho[j] * vol[j];
+      const double stick = mi * mj / (mi + mj) * slip / dt;
+      const double ft = std::min(mu * normal, stick);  // the pair's friction force (N)
+      const double c = ft / slip / vol[i];
+      fx -= c * wt[0];
+      fy -= c * wt[1];
+      fz -= c * wt[2];
+      rubbed += 0.5 * ft * slip * dt;  // half of the pair's work, at each end
     }
     f[3 * i] += fx;
     f[3 * i + 1] += fy;
     f[3 * i + 2] += fz;
     if (energy) e[i] = w * vol[i];
+    if (rubs) d[i] = rubbed;
   }
+  if (rubs) *friction += par::reproducible_sum(d.data(), n);
   return energy ? deterministic_sum(n, [&](std::size_t i) { return e[i]; }) : 0.0;
 }
 
-double Contact::surface_forces(Model& m, bool energy) {
+double Contact::surface_forces(Model& m, bool energy, double* friction) {
   const std::size_t n = m.num_nodes;
   double potential = 0;
-  std::vector<double>& fe = scratch_;  // per node: force (x, y, z) and potential of a surface
-  fe.resize(4 * n);
+  // Per node: force (x, y, z), potential and friction work of a surface.
+  constexpr std::size_t kTerms = 5;
+  std::vector<double>& fe = scratch_;
+  fe.resize(kTerms * n);
+  const double dt = m.step_dt;
   for (std::size_t w = 0; w < surfaces_.size(); ++w) {
     Surface& sf = surfaces_[w];
-    const Vec3 p{sf.position[0].checked(0, 0, 0, m.time), sf.position[1].checked(0, 0, 0, m.time),
-                 sf.position[2].checked(0, 0, 0, m.time)};
+    auto at = [&](double t) {
+      return Vec3{sf.position[0].checked(0, 0, 0, t), sf.position[1].checked(0, 0, 0, t),
+                  sf.position[2].checked(0, 0, 0, t)};
+    };
+    const Vec3 p = at(m.time);
     const double K = sf.stiffness;
     const bool plane = sf.kind == Surface::Kind::Plane;
+    // Friction: the surface's velocity over the step, as the nodes' mid-step velocities are.
+    const double mu = dt > 0 ? sf.friction : 0.0;
+    const Vec3 vs = mu > 0 ? (1.0 / dt) * (p - at(m.time - dt)) : Vec3{};
     double* f = m.f.data();
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
     for (std::size_t i = 0; i < n; ++i) {
-      double* out = &fe[4 * i];
-      out[0] = out[1] = out[2] = out[3] = 0;
+      double* out = &fe[kTerms * i];
+      out[0] = out[1] = out[2] = out[3] = out[4] = 0;
       if (!sf.acts_on[m.block[i]]) continue;
       const double y[3] = {m.x[3 * i] + m.u[3 * i] - p.x, m.x[3 * i + 1] + m.u[3 * i + 1] - p.y,
                            m.x[3 * i + 2] + m.u[3 * i + 2] - p.z};
@@ -511,17 +581,31 @@ double Contact::surface_forces(Model& m, bool energy) {
         for (int c = 0; c < 3; ++c) g[c] = y[c] / r;
       }
       const double mag = K * pen * pen;
+      double fc[3] = {mag * g[0], mag * g[1], mag * g[2]};
+      if (mu > 0) {
+        const double wv[3] = {m.v[3 * i] - vs.x, m.v[3 * i + 1] - vs.y, m.v[3 * i + 2] - vs.z};
+        const double wn = wv[0] * g[0] + wv[1] * g[1] + wv[2] * g[2];
+        const double wt[3] = {wv[0] - wn * g[0], wv[1] - wn * g[1], wv[2] - wn * g[2]};
+        const double slip = std::sqrt(wt[0] * wt[0] + wt[1] * wt[1] + wt[2] * wt[2]);
+        if (slip > 0) {
+          // Force densities: mu N against the one-step stick limit rho |w_t| / dt.
+          const double ft = std::min(mu * mag, m.density[i] * slip / dt);
+          for (int c = 0; c < 3; ++c) fc[c] -= ft / slip * wt[c];
+          out[4] = ft * slip * dt * m.volume[i];
+        }
+      }
       for (int c = 0; c < 3; ++c) {
-        f[3 * i + c] += mag * g[c];
-        out[c] = mag * g[c] * m.volume[i];
+        f[3 * i + c] += fc[c];
+        out[c] = fc[c] * m.volume[i];
       }
       out[3] = K * pen * pen * pen / 3.0 * m.volume[i];
     }
-    // Force on the nodes and potential, summed over every rank (reproducible).
-    const std::vector<double> sums = par::reproducible_sums(fe.data(), n, 4);
+    // Force on the nodes, potential and friction work, summed over every rank (reproducible).
+    const std::vector<double> sums = par::reproducible_sums(fe.data(), n, kTerms);
     const Vec3 on_nodes{sums[0], sums[1], sums[2]};
     const double pot = sums[3];
     if (energy) potential += pot;
+    if (mu > 0) *friction += sums[4];
     // Work of the surface on the nodes: trapezoid of the force on them over its displacement.
     if (have_prev_) work_ += 0.5 * dot(prev_force_[w] + on_nodes, p - prev_at_[w]);
     prev_force_[w] = on_nodes;
@@ -534,7 +618,7 @@ double Contact::surface_forces(Model& m, bool energy) {
 }
 
 void Contact::add_forces(Model& m, bool energy) {
-  double e = 0;
+  double e = 0, rubbed = 0;
   if (settings_) {
     Stopwatch sw;
     if (must_search(m))
@@ -543,11 +627,16 @@ void Contact::add_forces(Model& m, bool energy) {
       refresh_view(m);
     stats_.search_seconds += sw.seconds();
     Stopwatch fw;
-    e += node_forces(m, energy);
+    e += node_forces(m, energy, &rubbed);
     stats_.force_seconds += fw.seconds();
   }
-  if (!surfaces_.empty()) e += surface_forces(m, energy);
+  if (!surfaces_.empty()) e += surface_forces(m, energy, &rubbed);
   if (energy) energy_ = e;
+  // A step's friction work counts once (an evaluation again at the same time counts none).
+  if (m.time != friction_counted_at_ && friction() && m.step_dt > 0) {
+    friction_work_ += rubbed;
+    friction_counted_at_ = m.time;
+  }
   ++evaluations_;
 }
 
@@ -556,12 +645,15 @@ std::vector<double> Contact::saved() const {
   for (std::size_t w = 0; w < surfaces_.size(); ++w)
     for (const Vec3& q : {surfaces_[w].at, surfaces_[w].force, prev_at_[w], prev_force_[w]})
       for (int c = 0; c < 3; ++c) s.push_back(q[c]);
+  s.push_back(friction_work_);
   return s;
 }
 
 void Contact::restore(const std::vector<double>& s) {
-  if (s.size() != 3 + 12 * surfaces_.size())
+  const std::size_t base = 3 + 12 * surfaces_.size();
+  if (s.size() != base && s.size() != base + 1)
     throw std::runtime_error("the checkpoint's contact surfaces differ from the deck's");
+  friction_work_ = s.size() > base ? s[base] : 0.0;
   energy_ = s[0];
   work_ = s[1];
   have_prev_ = s[2] != 0;

@@ -27,8 +27,32 @@
 //     potential density K (R - r)^3 / 3 (LAMMPS fix indent's K (r - R)^2, per unit volume).
 // The work a moving surface does on the nodes, sum of F . dp by the trapezoidal rule over force
 // evaluations, is external work.
+//
+// Coulomb friction (coefficient mu per surface and per block pair; Peridigm's "Friction
+// Coefficient"). With N the magnitude of the normal (penalty) force and w_t the tangential
+// velocity of the node relative to the surface, or of node i relative to node j,
+//   F_t = -min(mu N, m* |w_t| / dt) w_t / |w_t|          (0 where w_t = 0),
+// with m* the node's mass rho_i V_i against a surface and the pair's reduced mass
+// m_i m_j / (m_i + m_j) between nodes; a surface's velocity is (p(t) - p(t - dt)) / dt from its
+// position expressions. Why these: during a force evaluation at t(n+1) the explicit solver's
+// velocities are the mid-step v(n+1/2) = (u(n+1) - u(n)) / dt, so the difference of the
+// surface's positions over the same step is the relative velocity the integrator sees, exactly
+// and deterministically (no state: a restart evaluates the same two expressions), where the
+// derivative p'(t(n+1)) would be half a step off. The force F_t changes w_t by dt F_t / m*
+// until the next evaluation (the two half kicks), so the cap m* |w_t| / dt (the one-step stick
+// limit) is the largest force that cannot reverse the sliding direction: a node at rest on the
+// surface feels nothing and one coming to rest stops instead of chattering; a sliding node
+// (|w_t| > mu N dt / m*) feels exactly mu N. No parameter needs choosing, unlike a smooth
+// min(1, |w_t| / v_reg) factor. A tangential load T below mu N leaves a creep velocity
+// |w_t| = T dt / m* (the limit's only trace). Between nodes the force is computed from the pair's
+// own data (symmetric in i, j, bitwise), so F_t on j is -F_t on i. Without a time step (the
+// evaluation at t = 0, quasi-static runs, where velocities mean nothing) there is no friction.
+// The energy friction dissipates, sum over evaluations of |F_t| |w_t| dt (per pair, half at
+// each end), is friction_work(): kinetic + strain + contact energy + friction work = initial
+// energy + external work (the moving surfaces' work includes their friction).
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -53,6 +77,7 @@ struct Settings {
   bool bonded = false;
   // Block pairs in contact (a, b); a == b: self-contact of a block's nodes with no intact bond.
   std::vector<std::array<std::size_t, 2>> pairs;
+  std::vector<double> friction;  // per pair: Coulomb coefficient mu (empty: 0 for every pair)
 };
 
 struct Surface {
@@ -63,6 +88,7 @@ struct Surface {
   Vec3 normal{0, 0, 1};               // plane: unit normal pointing out of the solid
   double radius = 0;                  // sphere
   double stiffness = 0;               // K (N/m^5)
+  double friction = 0;                // Coulomb coefficient mu
   std::vector<std::uint8_t> acts_on;  // per block
   // State after the last force evaluation.
   Vec3 at{};     // position
@@ -86,11 +112,16 @@ class Contact {
 
   double energy() const { return energy_; }      // at the last energy evaluation (J)
   double surface_work() const { return work_; }  // work of moving surfaces on the nodes (J)
+  // Energy dissipated by friction so far (J), over every rank.
+  double friction_work() const { return friction_work_; }
+  // Whether some surface or block pair has a friction coefficient above 0.
+  bool friction() const { return node_friction_ || surface_friction_; }
   const std::vector<Surface>& surfaces() const { return surfaces_; }
   const Stats& stats() const { return stats_; }
   bool node_contact() const { return settings_.has_value(); }
   // What a checkpoint keeps (run/checkpoint.hpp), as numbers: the energy, the surfaces' work
-  // and, per surface, its position and force and the trapezoid's previous values. The candidate
+  // and, per surface, its position and force and the trapezoid's previous values, then the
+  // friction work (a checkpoint written before friction existed lacks it: 0). The candidate
   // list is not kept: after restore() the next evaluation searches anew, which gives the same
   // forces, since a node sums only the candidates in reach, in ascending serial index, whatever
   // else the list holds.
@@ -100,6 +131,10 @@ class Contact {
   double coefficient(std::size_t a, std::size_t b) const {
     return coef_.empty() ? 0.0 : coef_[a * nb_ + b];
   }
+  // The friction coefficient between blocks a and b (0 without node contact).
+  double friction_coefficient(std::size_t a, std::size_t b) const {
+    return mu_.empty() ? 0.0 : mu_[a * nb_ + b];
+  }
 
  private:
   void search(const Model& m);
@@ -108,14 +143,18 @@ class Contact {
   void build_view(const Model& m);
   void refresh_view(const Model& m);
   bool must_search(const Model& m) const;
-  double node_forces(Model& m, bool energy);
-  double surface_forces(Model& m, bool energy);
+  // Each returns the potential energy (when asked) and adds the step's friction work, over
+  // every rank, to *friction.
+  double node_forces(Model& m, bool energy, double* friction);
+  double surface_forces(Model& m, bool energy, double* friction);
 
   std::optional<Settings> settings_;
   std::vector<Surface> surfaces_;
   std::size_t nb_ = 0;
-  std::vector<std::uint8_t> active_;      // nb x nb: pair in contact
-  std::vector<double> coef_;              // nb x nb: A
+  std::vector<std::uint8_t> active_;  // nb x nb: pair in contact
+  std::vector<double> coef_;          // nb x nb: A
+  std::vector<double> mu_;            // nb x nb: friction coefficient
+  bool node_friction_ = false, surface_friction_ = false;
   std::vector<std::uint8_t> in_contact_;  // per block: takes part in some pair
   // Candidate list (full, CSR over all nodes).
   std::vector<std::uint64_t> off_;
@@ -125,6 +164,7 @@ class Contact {
   std::vector<double> y_search_;     // positions at the last search, 3 n
   // The view (see build_view); partner_ indexes it.
   std::vector<double> view_y_, view_x_, view_vol_;
+  std::vector<double> view_v_, view_rho_;  // velocities and densities (with node friction)
   std::vector<std::uint16_t> view_block_;
   std::vector<std::uint32_t> view_serial_;
   par::Halo remote_;
@@ -141,7 +181,12 @@ class Contact {
   bool have_prev_ = false;
   std::vector<Vec3> prev_at_, prev_force_;
   double energy_ = 0, work_ = 0;
-  std::vector<double> scratch_;  // per node energies / surface forces
+  double friction_work_ = 0;
+  // The time of the last evaluation whose friction work was counted: an evaluation again at the
+  // same state (a diverged run's last frame) counts none.
+  double friction_counted_at_ = -std::numeric_limits<double>::infinity();
+  std::vector<double> scratch_;           // per node energies / surface forces
+  std::vector<double> friction_scratch_;  // per node: node contact's friction work of a step
   Stats stats_;
 };
 

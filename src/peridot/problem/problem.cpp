@@ -410,6 +410,7 @@ void build_contact(Problem& prob, const config::Config& cfg) {
     s.bonded = cfg.contact.bonded;
     for (const auto& p : cfg.contact.pairs)
       s.pairs.push_back({block_index(cfg, p[0]), block_index(cfg, p[1])});
+    s.friction = cfg.contact.pair_friction;
     settings = s;
   }
   std::vector<contact::Surface> surfaces;
@@ -424,6 +425,7 @@ void build_contact(Problem& prob, const config::Config& cfg) {
     sf.normal = sc.normal;
     sf.radius = sc.radius;
     sf.stiffness = sc.stiffness;
+    sf.friction = sc.friction;
     sf.acts_on.assign(cfg.blocks.size(), sc.blocks.empty() ? 1 : 0);
     for (const auto& b : sc.blocks) sf.acts_on[block_index(cfg, b)] = 1;
     surfaces.push_back(std::move(sf));

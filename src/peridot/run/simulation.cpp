@@ -239,13 +239,15 @@ void describe_model(Reporter& rep, const config::Config& cfg, const Problem& p,
   for (const auto& w : p.warnings) rep.line(w);
 }
 
-// History columns of contact and bodies: contact_energy (with contact or surfaces), per surface
-// the force the nodes exert on it, per block its centre-of-mass motion, per rigid block its
-// angular velocity and the resultant force on it.
+// History columns of contact and bodies: contact_energy (with contact or surfaces),
+// friction_work (with a friction coefficient above 0), per surface the force the nodes exert on
+// it, per block its centre-of-mass motion, per rigid block its angular velocity and the
+// resultant force on it.
 const char* const kXyz[] = {"x", "y", "z"};
 void append_motion_columns(std::vector<std::string>& cols, const Problem& p) {
   if (p.contact) {
     cols.push_back("contact_energy");
+    if (p.contact->friction()) cols.push_back("friction_work");
     for (const auto& s : p.contact->surfaces())
       for (const char* c : kXyz) cols.push_back(fmt::format("{}_force_{}", s.name, c));
   }
@@ -261,6 +263,7 @@ void append_motion_columns(std::vector<std::string>& cols, const Problem& p) {
 void append_motion_values(std::vector<double>& row, const Problem& p) {
   if (p.contact) {
     row.push_back(p.contact->energy());
+    if (p.contact->friction()) row.push_back(p.contact->friction_work());
     for (const auto& s : p.contact->surfaces())
       for (int c = 0; c < 3; ++c) row.push_back(s.force[c]);
   }
