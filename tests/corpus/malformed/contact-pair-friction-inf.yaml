@@ -1,7 +1,7 @@
 # A contact pair's friction coefficient is infinite.
 # expect: error
 # where: 30 contact.pairs[0].friction
-# says: expected a number, got .inf
+# says: expected a number, got '.inf'
 discretization:
   spacing: 1.0e-3
   horizon_factor: 3.015

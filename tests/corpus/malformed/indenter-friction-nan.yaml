@@ -1,7 +1,7 @@
 # An indenter whose friction coefficient is not a number.
 # expect: error
 # where: 25 indenters[0].friction
-# says: expected a number, got .nan
+# says: expected a number, got '.nan'
 discretization:
   spacing: 1.0e-3
   horizon_factor: 3.015
