@@ -765,6 +765,17 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
     prob->global_precracked_bonds = g[2];
   }
   time_step_and_steps(*prob, cfg);
+  // Friction acts on velocities over a time step: a quasi-static run has neither.
+  if (cfg.solver.type == "quasi_static" && prob->contact && prob->contact->friction()) {
+    SourceLoc where = cfg.contact.loc;
+    for (const auto& sf : cfg.surfaces)
+      if (sf.friction > 0) {
+        where = sf.loc;
+        break;
+      }
+    prob->warnings.push_back(format_warning(
+        where, "friction acts in explicit runs only: this quasi-static run ignores it"));
+  }
   std::size_t lonely = 0;
   for (std::size_t i = 0; i < total; ++i)
     lonely += m.families.offset[i + 1] == m.families.offset[i] ? 1 : 0;
