@@ -509,8 +509,8 @@ double Contact::node_forces(Model& m, bool energy, double* friction) {
       const double mu = mu_[bi * nb_ + blk[j]];
       if (mu == 0) continue;
       // From the pair's own data, each step symmetric in i and j (a product or sum of two
-      // factors commutes; the negated differences at j's end are exact), so that the force on
-      // j is bitwise minus the force on i.
+      // factors commutes; the negated differences at j's end are exact), so that both ends
+      // compute the same friction force ft and w_t up to its sign, bitwise.
       const double nrm[3] = {dx / r, dy / r, dz / r};
       const double wv[3] = {vel[3 * i] - vel[3 * j], vel[3 * i + 1] - vel[3 * j + 1],
                             vel[3 * i + 2] - vel[3 * j + 2]};

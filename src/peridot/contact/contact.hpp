@@ -44,9 +44,10 @@
 // surface feels nothing and one coming to rest stops instead of chattering; a sliding node
 // (|w_t| > mu N dt / m*) feels exactly mu N. No parameter needs choosing, unlike a smooth
 // min(1, |w_t| / v_reg) factor. A tangential load T below mu N leaves a creep velocity
-// |w_t| = T dt / m* (the limit's only trace). Between nodes the force is computed from the pair's
-// own data (symmetric in i, j, bitwise), so F_t on j is -F_t on i. Without a time step (the
-// evaluation at t = 0, quasi-static runs, where velocities mean nothing) there is no friction.
+// |w_t| = T dt / m* (the limit's only trace). Between nodes the force is computed from the
+// pair's own data (symmetric in i, j, bitwise), so F_t on j is -F_t on i (but for the rounding
+// of each end's division by its own volume). Without a time step (the evaluation at t = 0,
+// quasi-static runs, where velocities mean nothing) there is no friction.
 // The energy friction dissipates, sum over evaluations of |F_t| |w_t| dt (per pair, half at
 // each end), is friction_work(): kinetic + strain + contact energy + friction work = initial
 // energy + external work (the moving surfaces' work includes their friction).
