@@ -410,6 +410,7 @@ void build_contact(Problem& prob, const config::Config& cfg) {
     s.bonded = cfg.contact.bonded;
     for (const auto& p : cfg.contact.pairs)
       s.pairs.push_back({block_index(cfg, p[0]), block_index(cfg, p[1])});
+    s.friction = cfg.contact.pair_friction;
     settings = s;
   }
   std::vector<contact::Surface> surfaces;
@@ -424,6 +425,7 @@ void build_contact(Problem& prob, const config::Config& cfg) {
     sf.normal = sc.normal;
     sf.radius = sc.radius;
     sf.stiffness = sc.stiffness;
+    sf.friction = sc.friction;
     sf.acts_on.assign(cfg.blocks.size(), sc.blocks.empty() ? 1 : 0);
     for (const auto& b : sc.blocks) sf.acts_on[block_index(cfg, b)] = 1;
     surfaces.push_back(std::move(sf));
@@ -763,6 +765,17 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
     prob->global_precracked_bonds = g[2];
   }
   time_step_and_steps(*prob, cfg);
+  // Friction acts on velocities over a time step: a quasi-static run has neither.
+  if (cfg.solver.type == "quasi_static" && prob->contact && prob->contact->friction()) {
+    SourceLoc where = cfg.contact.loc;
+    for (const auto& sf : cfg.surfaces)
+      if (sf.friction > 0) {
+        where = sf.loc;
+        break;
+      }
+    prob->warnings.push_back(format_warning(
+        where, "friction acts in explicit runs only: this quasi-static run ignores it"));
+  }
   std::size_t lonely = 0;
   for (std::size_t i = 0; i < total; ++i)
     lonely += m.families.offset[i + 1] == m.families.offset[i] ? 1 : 0;
