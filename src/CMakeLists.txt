@@ -26,6 +26,7 @@ add_library(peridot_core
   peridot/damage/fragments.cpp
   peridot/loading/expression.cpp
   peridot/loading/loads.cpp
+  peridot/loading/surface.cpp
   peridot/config/reader.cpp
   peridot/config/deck.cpp
   peridot/config/material_reader.cpp

@@ -33,6 +33,7 @@ add_executable(peridot_tests
   physics/test_fracture_examples.cpp
   physics/test_contact.cpp
   physics/test_rigid.cpp
+  physics/test_pressure.cpp
   physics/test_impact.cpp
   unit/test_post_impact.cpp
   physics/test_quasi_static.cpp

@@ -75,12 +75,15 @@ struct InitialCondition {
 };
 
 struct BoundaryCondition {
-  enum class Kind { Velocity, Displacement, BodyForce, Temperature };
+  enum class Kind { Velocity, Displacement, BodyForce, Temperature, Pressure };
   Kind kind = Kind::Velocity;
   Target target;
-  // Per component; absent: not prescribed. Temperature: expr[0] is the temperature change.
+  // Per component; absent: not prescribed. Temperature: expr[0] is the temperature change;
+  // pressure: expr[0] is the pressure (Pa, positive into the body) on the surface facets.
   std::array<std::optional<std::string>, 3> expr;
   std::array<SourceLoc, 3> expr_loc;  // where each is given (for errors in their values)
+  // Pressure only: keep the facets whose outward normal has a positive dot product with it.
+  std::optional<Vec3> facing;
   SourceLoc loc;
 };
 

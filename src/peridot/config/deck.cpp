@@ -831,12 +831,44 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
     YAML::Node seq(YAML::NodeType::Sequence);
     for (std::size_t i = 0; i < bcs.size(); ++i) {
       YAML::Node o(YAML::NodeType::Map);
-      MapReader r(
-          bcs[i], fmt::format("boundary_conditions[{}]", i), file, o,
-          {"node_set", "block", "velocity", "displacement", "body_force", "temperature_change"});
+      MapReader r(bcs[i], fmt::format("boundary_conditions[{}]", i), file, o,
+                  {"node_set", "block", "velocity", "displacement", "body_force",
+                   "temperature_change", "pressure", "facing"});
       const Target t = parse_target(r);
       check_target(c, t, r.loc(t.node_set.empty() ? "block" : "node_set"));
       int kinds = 0;
+      if (r.has("facing") && !r.has("pressure"))
+        r.fail("facing", "applies to 'pressure' only (it picks the surface facets it pushes on)");
+      if (r.has("pressure")) {
+        // A pressure acts on the set's surface facets, the other conditions on all its nodes:
+        // one entry holds one of them.
+        for (const char* other : {"velocity", "displacement", "body_force", "temperature_change"})
+          if (r.has(other))
+            r.fail("pressure", fmt::format("a pressure acts on the set's surface facets and '{}' "
+                                           "on all its nodes: give them in two entries",
+                                           other));
+        ++kinds;
+        BoundaryCondition bc;
+        bc.kind = BoundaryCondition::Kind::Pressure;
+        bc.target = t;
+        const YAML::Node v = r.node()["pressure"];
+        bc.expr[0] = r.expression_text(v, "pressure");
+        check_expression(r, v, "pressure", *bc.expr[0]);
+        bc.expr_loc[0] = r.loc("pressure");
+        r.record("pressure", YAML::Node(*bc.expr[0]));
+        if (r.has("facing")) {
+          const Vec3 f = r.vec3("facing", c.discretization.dimension);
+          const bool zero = c.discretization.dimension == 2 ? f.x == 0 && f.y == 0 : norm(f) == 0;
+          if (zero)
+            r.fail("facing", c.discretization.dimension == 2
+                                 ? "expected a direction with a nonzero x or y component (a 2D "
+                                   "model's facets face +-x and +-y)"
+                                 : "expected a direction, got the zero vector");
+          bc.facing = f;
+        }
+        bc.loc = r.loc("pressure");
+        c.boundary_conditions.push_back(bc);
+      }
       if (r.has("temperature_change")) {
         ++kinds;
         BoundaryCondition bc;
@@ -866,8 +898,8 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
         }
       if (kinds == 0)
         throw InputError(r.loc(),
-                         "give one of 'velocity', 'displacement', 'body_force' or "
-                         "'temperature_change'");
+                         "give one of 'velocity', 'displacement', 'body_force', "
+                         "'temperature_change' or 'pressure'");
       if (r.has("velocity") && r.has("displacement"))
         r.fail("displacement",
                "a condition prescribes velocity or displacement, not both; "
@@ -928,9 +960,11 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
   parse_contact_and_surfaces(top, c);
   for (const auto& bc : c.boundary_conditions)
     for (const auto& b : c.blocks)
-      if (b.rigid && bc.target.block == b.name && bc.kind != BoundaryCondition::Kind::BodyForce)
-        throw InputError(bc.loc, fmt::format("block '{}' is rigid: it takes body forces but no "
-                                             "prescribed velocity, displacement or temperature",
+      if (b.rigid && bc.target.block == b.name && bc.kind != BoundaryCondition::Kind::BodyForce &&
+          bc.kind != BoundaryCondition::Kind::Pressure)
+        throw InputError(bc.loc, fmt::format("block '{}' is rigid: it takes body forces and "
+                                             "pressures but no prescribed velocity, "
+                                             "displacement or temperature",
                                              b.name));
 
   // output

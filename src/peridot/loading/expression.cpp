@@ -6,6 +6,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -30,6 +31,16 @@ std::string non_finite_message(const std::string& text, double value, double t, 
       "number",
       text, std::isnan(value) ? std::string("NaN") : fmt::format("{}", value), where);
 }
+// The Friedlander blast wave (REFERENCE.md, "Pressure and blast"): p_s (1 - tau) e^(-b tau),
+// tau = t / t_d, for t >= 0 and 0 before; past t_d it goes on into its negative phase. NaN
+// (a non-finite condition, an input error) unless t_d > 0.
+double friedlander(double t, double p_s, double t_d, double b) {
+  if (!(t_d > 0)) return std::numeric_limits<double>::quiet_NaN();
+  if (t < 0) return 0.0;
+  const double tau = t / t_d;
+  return p_s * (1.0 - tau) * std::exp(-b * tau);
+}
+
 // "sinn(t)": muParser says only "Unexpected parenthesis"; name the word before the parenthesis
 // when it is not a function, and list the functions.
 std::optional<std::string> unknown_function(const mu::Parser& p, const std::string& text,
@@ -75,6 +86,7 @@ Expression::Expression(std::string text, SourceLoc origin)
     p.DefineVar("z", &impl_->z);
     p.DefineVar("t", &impl_->t);
     p.DefineConst("pi", 3.14159265358979323846);
+    p.DefineFun("friedlander", friedlander);
     p.SetExpr(text_);
     for (const auto& [name, ptr] : p.GetUsedVar()) {
       (void)ptr;

@@ -1,5 +1,7 @@
 #pragma once
-// A scalar expression of x, y, z (reference coordinates) and t, parsed by muParser.
+// A scalar expression of x, y, z (reference coordinates) and t, parsed by muParser, with
+// muParser's functions and friedlander(t, p_s, t_d, b) = p_s (1 - t/t_d) e^(-b t/t_d) for t >= 0,
+// 0 for t < 0 (NaN unless t_d > 0); its positive phase ends at t = t_d.
 // Copyable; each copy owns its own parser (muParser binds variables by address).
 #include <cstdint>
 #include <memory>

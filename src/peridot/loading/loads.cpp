@@ -23,7 +23,7 @@ double Loads::prescribed_value(const Model& m, std::size_t k, double t) const {
 }
 
 void Loads::body_force(const Model& m, double t, std::vector<double>& b) const {
-  if (body_forces.empty()) return;
+  if (!has_body_force()) return;
   b.assign(3 * m.num_nodes, 0.0);
   for (const BodyForceTerm& term : body_forces) {
     if (!term.expr.uses_space()) {
@@ -37,6 +37,16 @@ void Loads::body_force(const Model& m, double t, std::vector<double>& b) const {
     for (std::uint32_t i : term.nodes)
       b[3 * i + term.component] +=
           term.expr.checked(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], t, m.id[i]);
+  }
+  for (const PressureTerm& term : pressures) {
+    const bool uniform = !term.expr.uses_space();
+    double p = 0;
+    for (std::size_t k = 0; k < term.nodes.size(); ++k) {
+      const std::uint32_t i = term.nodes[k];
+      if (!uniform || k == 0)
+        p = term.expr.checked(m.x[3 * i], m.x[3 * i + 1], m.x[3 * i + 2], t, m.id[i]);
+      for (int c = 0; c < 3; ++c) b[3 * i + c] -= p * term.w[3 * k + c];
+    }
   }
 }
 

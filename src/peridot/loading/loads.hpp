@@ -3,7 +3,12 @@
 //
 // Prescribed velocity and displacement act on degrees of freedom (node, component); where two
 // conditions name the same one, the later in the deck wins. Body forces (force per unit
-// volume) add up.
+// volume) add up, and so do pressures, which enter as body forces on surface nodes:
+//
+//   b_i = -p(X_i, t) (A / V_i) sum_f n_f
+//
+// over node i's exposed facets f (outward unit normals n_f, each of area A; loading/surface.hpp),
+// so that b_i V_i = -p A sum_f n_f is the force of the pressure on the node's facets.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -39,6 +44,13 @@ struct BodyForceTerm {
   Expression expr;
 };
 
+// A pressure on surface nodes: per node, w = (A / V) sum_f n_f (1/m), and b = -p w.
+struct PressureTerm {
+  std::vector<std::uint32_t> nodes;  // ascending local indices (owned nodes)
+  std::vector<double> w;             // 3 per node
+  Expression expr;                   // pressure (Pa), expression of x, y, z, t
+};
+
 struct TemperatureTerm {
   std::vector<std::uint32_t> nodes;
   Expression expr;  // temperature change (K), expression of x, y, z, t
@@ -49,12 +61,14 @@ class Loads {
   std::vector<Prescription> rules;
   std::vector<PrescribedDof> dofs;  // sorted by (node, component), unique
   std::vector<BodyForceTerm> body_forces;
+  std::vector<PressureTerm> pressures;
 
   // Value of a prescribed dof's expression at time t (cached when independent of t).
   double prescribed_value(const Model& m, std::size_t k, double t) const;
-  // Body force density b (3 n) at time t; zero where no term applies. No-op without terms.
+  // Body force density b (3 n) at time t, pressures included; zero where no term applies. No-op
+  // without terms. Terms add in deck order, the body forces first.
   void body_force(const Model& m, double t, std::vector<double>& b) const;
-  bool has_body_force() const { return !body_forces.empty(); }
+  bool has_body_force() const { return !body_forces.empty() || !pressures.empty(); }
 
   // Temperature changes: later terms override earlier ones on the same node; nodes no term
   // names have dT = 0. dT is sized to the node count.

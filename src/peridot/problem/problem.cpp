@@ -11,6 +11,7 @@
 
 #include "peridot/damage/precrack.hpp"
 #include "peridot/geometry/lattice.hpp"
+#include "peridot/loading/surface.hpp"
 #include "peridot/neighbor/families.hpp"
 #include "peridot/parallel/comm.hpp"
 #include "peridot/problem/distribute.hpp"
@@ -113,6 +114,63 @@ std::size_t block_index(const config::Config& cfg, const std::string& name) {
   for (std::size_t b = 0; b < cfg.blocks.size(); ++b)
     if (cfg.blocks[b].name == name) return b;
   throw std::out_of_range("no block " + name);
+}
+
+// A pressure condition on the given nodes: the nodes with exposed facets (facets: per serial
+// index) that face `facing`, each with w = (A / V) sum_f n_f. Throws InputError for a node of a
+// node-file block (it has no lattice facets) and when no facet is kept on any rank.
+PressureTerm pressure_term(const Model& m, const config::Config& cfg,
+                           const config::BoundaryCondition& bc,
+                           const std::vector<std::uint32_t>& nodes,
+                           const std::vector<std::uint8_t>& facets) {
+  const auto& disc = cfg.discretization;
+  PressureTerm term{{}, {}, Expression(*bc.expr[0], bc.expr_loc[0])};
+  std::vector<std::uint64_t> from_file(cfg.blocks.size(), 0);  // per block, nodes of the set
+  std::uint64_t kept = 0;
+  for (std::uint32_t i : nodes) {
+    const config::Block& blk = cfg.blocks[m.block[i]];
+    if (blk.node_file) {
+      ++from_file[m.block[i]];
+      continue;
+    }
+    const std::uint8_t bits = facets[m.global_index.empty() ? i : m.global_index[i]];
+    Vec3 normal;
+    bool any = false;
+    for (int k = 0; k < disc.dimension; ++k)
+      for (int s : {1, -1}) {
+        if (!(bits & facet_bit(k, s))) continue;
+        if (bc.facing && !(s * (*bc.facing)[k] > 0)) continue;
+        normal[k] += s;
+        any = true;
+        ++kept;
+      }
+    if (!any) continue;
+    const double area =
+        disc.dimension == 2 ? blk.spacing * disc.thickness : blk.spacing * blk.spacing;
+    term.nodes.push_back(i);
+    for (int c = 0; c < 3; ++c) term.w.push_back(area / m.volume[i] * normal[c]);
+  }
+  const std::string what = bc.target.node_set.empty()
+                               ? fmt::format("block '{}'", bc.target.block)
+                               : fmt::format("node set '{}'", bc.target.node_set);
+  from_file = par::sum(std::move(from_file));
+  for (std::size_t b = 0; b < from_file.size(); ++b)
+    if (from_file[b])
+      throw InputError(bc.loc, fmt::format("a pressure needs the surface of a lattice, and {} "
+                                           "holds nodes of block '{}', which comes from a node "
+                                           "file (its nodes carry no facets): give the load as a "
+                                           "body_force on the surface nodes",
+                                           what, cfg.blocks[b].name));
+  if (par::sum(kept) == 0)
+    throw InputError(
+        bc.loc,
+        fmt::format("{} has no surface facet{}: a pressure pushes on the exposed faces of the "
+                    "lattice cells of its nodes (docs/theory.md, \"Pressure loads\")",
+                    what,
+                    bc.facing ? fmt::format(" facing ({}, {}, {}) (key 'facing')", bc.facing->x,
+                                            bc.facing->y, bc.facing->z)
+                              : std::string(" (none of its nodes is on the body's surface)")));
+  return term;
 }
 
 std::vector<std::uint32_t> target_nodes(const Problem& p, const config::Config& cfg,
@@ -454,6 +512,12 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   check_lattices(cfg);
   std::vector<geometry::NodeCloud> clouds;
   std::size_t total = 0;
+  // Pressures need the lattice points before jitter (loading/surface.hpp).
+  const bool pressure = std::any_of(cfg.boundary_conditions.begin(), cfg.boundary_conditions.end(),
+                                    [](const config::BoundaryCondition& bc) {
+                                      return bc.kind == config::BoundaryCondition::Kind::Pressure;
+                                    });
+  std::vector<std::vector<Vec3>> lattice_points;
   for (std::size_t b = 0; b < cfg.blocks.size(); ++b) {
     const auto& bc = cfg.blocks[b];
     geometry::NodeCloud cloud = bc.node_file
@@ -464,6 +528,7 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
                                             : fmt::format("the block has no nodes: its shape "
                                                           "holds no lattice point at spacing {}",
                                                           bc.spacing));
+    if (pressure) lattice_points.push_back(cloud.position);
     if (!bc.node_file)
       geometry::apply_jitter(cloud, bc.spacing, disc.jitter, disc.seed + 0x9e3779b97f4a7c15ULL * b,
                              disc.dimension);
@@ -494,6 +559,9 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   // Where each node came from, for the errors that name a node (check_coincident).
   std::vector<std::int64_t> first_id;
   std::vector<std::vector<int>> lines;
+  // Pressures: every node's lattice point and spacing, in the serial order.
+  std::vector<Vec3> serial_points(pressure ? total : 0);
+  std::vector<double> serial_spacing(pressure ? total : 0);
   for (std::size_t b = 0; b < clouds.size(); ++b) {
     auto& cloud = clouds[b];
     first_id.push_back(next_id);
@@ -515,6 +583,10 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
       m.density[at] = rho;
       m.block[at] = static_cast<std::uint16_t>(b);
       m.id[at] = next_id + src;
+      if (pressure) {
+        serial_points[at] = lattice_points[b][src];
+        serial_spacing[at] = cfg.blocks[b].spacing;
+      }
       ++at;
     }
     next_id += static_cast<std::int64_t>(cloud.position.size());
@@ -522,6 +594,13 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
     m.blocks.push_back(info);
   }
   clouds.clear();
+  lattice_points.clear();
+  // Every node's exposed facets, on the whole body before distribution: the same on any number
+  // of ranks.
+  const std::vector<std::uint8_t> facets =
+      exposed_facets(serial_points, serial_spacing, disc.dimension);
+  serial_points = {};
+  serial_spacing = {};
 
   // 3. Families (distributed runs: this rank's nodes, its ghosts and the exchange plan).
   {
@@ -720,6 +799,10 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
     std::vector<std::int64_t> owner(3 * total, -1);  // dof -> rule (last one wins)
     for (const auto& bc : cfg.boundary_conditions) {
       const auto nodes = target_nodes(*prob, cfg, bc.target);
+      if (bc.kind == config::BoundaryCondition::Kind::Pressure) {
+        L.pressures.push_back(pressure_term(m, cfg, bc, nodes, facets));
+        continue;
+      }
       for (int d = 0; d < 3; ++d) {
         if (!bc.expr[d]) continue;
         Expression e(*bc.expr[d], bc.expr_loc[d]);

@@ -1,0 +1,30 @@
+#pragma once
+// The surface of a body made of cubic lattices, as facets of the lattice cells (the surface that
+// pressures push on, loading/loads.hpp).
+//
+// A node at lattice point p (its position before jitter) of spacing dx owns the cell
+// |x - p|_inf <= dx/2. Its facet in direction s e_k (s = +1 or -1; k = x, y, z, or x, y in 2D) is
+// exposed when no node of the body lies in the neighbouring cell, |q - (p + s dx e_k)|_inf < dx/2.
+// An exposed facet has outward unit normal s e_k and area dx^2 (dx times the thickness in 2D). On
+// one lattice the facets of all the nodes make a closed staircase surface; docs/theory.md says
+// why a uniform pressure on it has zero resultant.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "peridot/core/vec3.hpp"
+
+namespace peridot {
+
+// Bit of the facet in direction s e_k: bit 2k for s = +1, 2k + 1 for s = -1.
+constexpr std::uint8_t facet_bit(int k, int s) {
+  return std::uint8_t(1u << (2 * k + (s > 0 ? 0 : 1)));
+}
+
+// Per node, the bits of its exposed facets. position: every node of the body (lattice points,
+// before jitter); spacing: per node, its lattice's spacing (> 0). Depends only on the positions
+// and spacings, not on their order.
+std::vector<std::uint8_t> exposed_facets(std::span<const Vec3> position,
+                                         std::span<const double> spacing, int dimension);
+
+}  // namespace peridot

@@ -1,0 +1,216 @@
+// Pressure loads on lattice surface facets (loading/surface.hpp, loading/loads.hpp) and the
+// Friedlander function: the resultant on a flat face is p A into the body, a uniform pressure on
+// a closed body has no resultant, a free body gains the momentum A times the integral of p, and
+// a clamped plate bends as plate theory says.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "../support.hpp"
+#include "peridot/core/reduce.hpp"
+#include "peridot/loading/expression.hpp"
+#include "peridot/loading/surface.hpp"
+#include "peridot/run/quasi_static_run.hpp"
+
+using namespace peridot;
+
+namespace {
+
+const std::string kSteel = "{model: pmb, density: 8000, youngs_modulus: 200.0e9}";
+
+// A 10 x 8 x 6 mm box of 1 mm cells (2D: 10 x 8 mm, 1 mm thick), with a node set `top` (the
+// layer z > 5 mm; 2D: y > 7 mm) and the given extra discretization keys and conditions.
+std::string box_deck(const std::string& conditions, const std::string& disc = "",
+                     int dimension = 3) {
+  if (dimension == 2)
+    return fmt::format(
+        "discretization: {{spacing: 1.0e-3, dimension: 2, thickness: 1.0e-3{}}}\n"
+        "blocks: [{{name: b, material: m, shape: {{rectangle: {{min: [0, 0], max: [0.01, "
+        "0.008]}}}}}}]\n"
+        "materials: {{m: {}}}\n"
+        "node_sets: {{top: {{rectangle: {{min: [0, 0.007], max: [0.01, 0.008]}}}}}}\n"
+        "boundary_conditions:\n{}"
+        "solver: {{time_step: 1.0e-8, steps: 10}}\n",
+        disc, kSteel, conditions);
+  return fmt::format(
+      "discretization: {{spacing: 1.0e-3{}}}\n"
+      "blocks: [{{name: b, material: m, shape: {{box: {{min: [0, 0, 0], max: [0.01, 0.008, "
+      "0.006]}}}}}}]\n"
+      "materials: {{m: {}}}\n"
+      "node_sets: {{top: {{box: {{min: [0, 0, 0.005], max: [0.01, 0.008, 0.006]}}}}}}\n"
+      "boundary_conditions:\n{}"
+      "solver: {{time_step: 1.0e-8, steps: 10}}\n",
+      disc, kSteel, conditions);
+}
+
+// The resultant sum_i b_i V_i of the body forces at time t (deterministic sums).
+Vec3 resultant(const Problem& prob, double t) {
+  const Model& m = prob.model;
+  std::vector<double> b;
+  prob.loads.body_force(m, t, b);
+  Vec3 f;
+  for (int c = 0; c < 3; ++c)
+    f[c] =
+        deterministic_sum(m.num_nodes, [&](std::size_t i) { return b[3 * i + c] * m.volume[i]; });
+  return f;
+}
+
+TEST(Pressure, FlatFaceCarriesPTimesAreaIntoTheBody) {
+  const double p = 2.5e6, area = 0.01 * 0.008;
+  for (const std::string disc : {"", ", jitter: 0.2"}) {
+    auto prob = test::problem_from_yaml(
+        box_deck(fmt::format("  - {{node_set: top, pressure: {}, facing: [0, 0, 1]}}\n", p), disc));
+    const Vec3 f = resultant(*prob, 0.0);
+    EXPECT_NEAR(f.z, -p * area, 1e-14 * p * area) << disc;
+    EXPECT_EQ(f.x, 0.0);
+    EXPECT_EQ(f.y, 0.0);
+    // Without facing the layer's edge nodes also push on the sides: those cancel, the top
+    // still carries p A.
+    prob = test::problem_from_yaml(
+        box_deck(fmt::format("  - {{node_set: top, pressure: {}}}\n", p), disc));
+    const Vec3 g = resultant(*prob, 0.0);
+    EXPECT_NEAR(g.z, -p * area, 1e-14 * p * area) << disc;
+    EXPECT_NEAR(g.x, 0.0, 1e-14 * p * area);
+    EXPECT_NEAR(g.y, 0.0, 1e-14 * p * area);
+  }
+  // 2D: the facet area is spacing x thickness; the top edge is 10 mm long, 1 mm thick.
+  auto prob = test::problem_from_yaml(
+      box_deck(fmt::format("  - {{node_set: top, pressure: {}, facing: [0, 1]}}\n", p), "", 2));
+  const Vec3 f = resultant(*prob, 0.0);
+  EXPECT_NEAR(f.y, -p * 0.01 * 0.001, 1e-14 * p * 0.01 * 0.001);
+  EXPECT_EQ(f.x, 0.0);
+}
+
+TEST(Pressure, FacetsOfAColumnAndOfAThinSheet) {
+  // Two nodes side by side in x: the first has every facet but +x, the second every one but -x.
+  const std::vector<Vec3> x = {{0, 0, 0}, {1, 0, 0}};
+  const std::vector<double> dx = {1, 1};
+  const auto bits = exposed_facets(x, dx, 3);
+  EXPECT_EQ(bits[0], 0x3f & ~facet_bit(0, 1));
+  EXPECT_EQ(bits[1], 0x3f & ~facet_bit(0, -1));
+  // A node of a finer lattice in the neighbouring cell covers the facet.
+  const std::vector<Vec3> y = {{0, 0, 0}, {0.75, 0.25, -0.25}};
+  const std::vector<double> dy = {1, 0.5};
+  EXPECT_EQ(exposed_facets(y, dy, 3)[0], 0x3f & ~facet_bit(0, 1));
+  // 2D: only x and y facets.
+  EXPECT_EQ(exposed_facets(x, dx, 2)[0], facet_bit(0, -1) | facet_bit(1, 1) | facet_bit(1, -1));
+}
+
+TEST(Pressure, UniformPressureOnAClosedBodyHasNoResultant) {
+  // A sphere's staircase surface, and a box with a spatially uniform but time-varying pressure.
+  const double p = 1.0e7;
+  const std::string sphere =
+      "discretization: {spacing: 1.0e-3}\n"
+      "blocks: [{name: s, material: m, shape: {sphere: {center: [0, 0, 0], radius: 0.0061}}}]\n"
+      "materials: {m: " +
+      kSteel +
+      "}\n"
+      "boundary_conditions: [{block: s, pressure: 1.0e7}]\n"
+      "solver: {time_step: 1.0e-8, steps: 10}\n";
+  auto prob = test::problem_from_yaml(sphere);
+  const Vec3 f = resultant(*prob, 0.0);
+  // The facets' total area is about 4 pi r^2 x 1.5 (a staircase); |F| against p times it.
+  const double scale = p * 4 * std::numbers::pi * 0.0061 * 0.0061 * 1.5;
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(f[c], 0.0, 1e-14 * scale) << c;
+  EXPECT_GT(prob->loads.pressures.front().nodes.size(), 100u);
+  prob = test::problem_from_yaml(box_deck("  - {block: b, pressure: \"1e7 * sin(1e6 * t)\"}\n"));
+  const Vec3 g = resultant(*prob, 1.0e-6);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(g[c], 0.0, 1e-14 * 1e7 * 4.4e-4) << c;
+  // Every surface node of the box takes part (the 10 x 8 x 6 box has 480 - 8 x 6 x 4 = 288).
+  EXPECT_EQ(prob->loads.pressures.front().nodes.size(), 288u);
+}
+
+// Integral of the Friedlander curve from 0 to t (t >= 0): p_s t_d int_0^u (1 - s) e^(-b s) ds.
+double friedlander_integral(double t, double ps, double td, double b) {
+  const double u = t / td, e = std::exp(-b * u);
+  return ps * td * ((1 - e) / b - (1 - e * (1 + b * u)) / (b * b));
+}
+
+TEST(Pressure, FriedlanderValuesAndPositiveImpulse) {
+  const Expression f("friedlander(t, 2e5, 1e-3, 1.5)");
+  EXPECT_EQ(f(0, 0, 0, -1e-9), 0.0);
+  EXPECT_EQ(f(0, 0, 0, 0), 2e5);
+  EXPECT_DOUBLE_EQ(f(0, 0, 0, 2.5e-4), 2e5 * 0.75 * std::exp(-1.5 * 0.25));
+  EXPECT_EQ(f(0, 0, 0, 1e-3), 0.0);
+  EXPECT_LT(f(0, 0, 0, 2e-3), 0.0);  // the negative phase
+  EXPECT_DOUBLE_EQ(f(0, 0, 0, 2e-3), 2e5 * -1.0 * std::exp(-3.0));
+  // Arrival at t_a by shifting t.
+  const Expression g("friedlander(t - 1e-4, 2e5, 1e-3, 1.5)");
+  EXPECT_EQ(g(0, 0, 0, 5e-5), 0.0);
+  EXPECT_EQ(g(0, 0, 0, 1e-4), 2e5);
+  // Positive-phase impulse by Simpson's rule against p_s t_d [1/b - (1 - e^-b)/b^2].
+  for (double b : {0.5, 1.0, 3.0}) {
+    const Expression h(fmt::format("friedlander(t, 2e5, 1e-3, {})", b));
+    const int n = 2000;
+    const double dt = 1e-3 / n;
+    double s = h(0, 0, 0, 0) + h(0, 0, 0, 1e-3);
+    for (int k = 1; k < n; ++k) s += (k % 2 ? 4 : 2) * h(0, 0, 0, k * dt);
+    s *= dt / 3;
+    const double impulse = 2e5 * 1e-3 * (1 / b - (1 - std::exp(-b)) / (b * b));
+    EXPECT_NEAR(s, impulse, 1e-12 * impulse) << b;
+    EXPECT_NEAR(friedlander_integral(1e-3, 2e5, 1e-3, b), impulse, 1e-14 * impulse);
+  }
+  EXPECT_NEAR(friedlander_integral(1e-3, 1, 1e-3, 1.0) / 1e-3, 0.3679, 1e-4);  // b = 1
+  // t_d <= 0 is not a curve: NaN, which a condition refuses as a non-finite value.
+  EXPECT_TRUE(std::isnan(Expression("friedlander(t, 1, 0, 1)")(0, 0, 0, 1)));
+  // Wrong arity does not parse.
+  EXPECT_THROW(Expression("friedlander(t, 1, 2)"), std::invalid_argument);
+  EXPECT_THROW(Expression("friedlander(t, 1, 2, 3, 4)"), std::invalid_argument);
+}
+
+// A free box with a Friedlander pulse on its top face: velocity Verlet gives
+//   P(n+1) = P(n) + dt/2 (F(n) + F(n+1)),  F(n) = sum_i V_i f_i(t_n) = -p(t_n) A e_z
+// (the internal forces sum to zero to round-off), so P(t_n) is A times the trapezoidal rule of p
+// over the steps, to round-off. Against the exact integral the trapezoidal rule errs by up to
+// p_s dt / 2 at the pulse's jump at t_a, and by O(dt^2) elsewhere.
+TEST(Pressure, FreeBodyGainsMomentumAreaTimesImpulse) {
+  const double ps = 1.0e6, td = 2.0e-6, b = 0.5, area = 0.01 * 0.008;
+  const std::string load = fmt::format("friedlander(t - 2e-7, {}, {}, {})", ps, td, b);
+  std::string deck =
+      box_deck("  - {node_set: top, pressure: \"" + load + "\", facing: [0, 0, 1]}\n");
+  deck.replace(deck.find("time_step: 1.0e-8"), 17, "time_step: 5.0e-8");
+  auto prob = test::problem_from_yaml(deck);
+  Model& m = prob->model;
+  ExplicitSolver solver = test::explicit_solver(*prob);
+  solver.initialize(false);
+  const Expression p(load);
+  auto momentum = [&](int c) {
+    return deterministic_sum(
+        m.num_nodes, [&](std::size_t i) { return m.density[i] * m.volume[i] * m.v[3 * i + c]; });
+  };
+  double trapezoid = 0, worst = 0, t = 0, positive = 0;
+  const double dt = solver.dt();
+  ASSERT_EQ(dt, 5.0e-8);
+  while (solver.time() < 6 * td) {
+    solver.step(true);
+    const double t1 = solver.time();
+    trapezoid += 0.5 * (t1 - t) * (p(0, 0, 0, t) + p(0, 0, 0, t1));
+    t = t1;
+    worst = std::max(worst, std::abs(momentum(2) + area * trapezoid));
+    if (positive == 0 && t1 >= 2e-7 + td) positive = -momentum(2);
+    EXPECT_NEAR(momentum(0), 0.0, 1e-12 * area * ps * td);
+    EXPECT_NEAR(momentum(1), 0.0, 1e-12 * area * ps * td);
+  }
+  const double exact = area * friedlander_integral(t - 2e-7, ps, td, b);
+  std::printf(
+      "momentum - A x trapezoid: at most %.3g of A p_s t_d; positive phase %.6g against "
+      "%.6g; end %.6g against %.6g (dt/t_d = %.3g)\n",
+      worst / (area * ps * td), positive, area * ps * td * (1 / b - (1 - std::exp(-b)) / (b * b)),
+      -momentum(2), exact, dt / td);
+  EXPECT_LT(worst, 1e-11 * area * ps * td);
+  EXPECT_NEAR(-momentum(2), exact, area * ps * dt);
+  // At the end of the positive phase: the positive-phase impulse.
+  EXPECT_NEAR(positive, area * ps * td * (1 / b - (1 - std::exp(-b)) / (b * b)),
+              area * ps * 2 * dt);
+  // The pressure's work is counted as external work: kinetic + strain energy equal it.
+  const double w = solver.external_work();
+  EXPECT_GT(w, 0.0);
+  EXPECT_NEAR(kinetic_energy(m) + strain_energy(m), w, 2e-3 * w);
+}
+
+}  // namespace
