@@ -76,7 +76,7 @@ if(PERIDOT_MPI)
                          TIMEOUT 300 PROCESSORS 2)
   endforeach()
   foreach(deck pmb_precrack lps_thermal quasi_static surfaces_rigid contact silling_askari materials
-          correspondence fragments)
+          correspondence fragments pressure)
     add_test(NAME Mpi.SameAnswers.${deck}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/compare_ranks.sh $<TARGET_FILE:peridot>
                      ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/${deck}.yaml

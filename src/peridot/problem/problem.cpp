@@ -156,11 +156,15 @@ PressureTerm pressure_term(const Model& m, const config::Config& cfg,
   from_file = par::sum(std::move(from_file));
   for (std::size_t b = 0; b < from_file.size(); ++b)
     if (from_file[b])
-      throw InputError(bc.loc, fmt::format("a pressure needs the surface of a lattice, and {} "
-                                           "holds nodes of block '{}', which comes from a node "
-                                           "file (its nodes carry no facets): give the load as a "
-                                           "body_force on the surface nodes",
-                                           what, cfg.blocks[b].name));
+      throw InputError(
+          bc.loc,
+          fmt::format(
+              "a pressure needs the surface of a lattice, and {} comes from a node file "
+              "(its nodes carry no facets): give the load as a body_force on the surface "
+              "nodes",
+              bc.target.node_set.empty()
+                  ? what
+                  : fmt::format("{} holds nodes of block '{}', which", what, cfg.blocks[b].name)));
   if (par::sum(kept) == 0)
     throw InputError(
         bc.loc,

@@ -1,0 +1,29 @@
+# A 3D facing of two components.
+# expect: error
+# where: 23 boundary_conditions[0].facing
+# says: expected a list of 3 numbers
+discretization:
+  spacing: 1.0e-3
+  horizon_factor: 3.015
+blocks:
+  - name: plate
+    material: steel
+    shape: {box: {min: [0, 0, 0], max: [0.01, 0.01, 0.004]}}
+materials:
+  steel:
+    model: pmb
+    density: 8000
+    youngs_modulus: 191.0e9
+node_sets:
+  inside: {block: plate, box: {min: [0.004, 0.004, 0.0015], max: [0.006, 0.006, 0.0025]}}
+  top: {block: plate, box: {min: [0, 0, 0.003], max: [0.01, 0.01, 0.004]}}
+boundary_conditions:
+  - node_set: top
+    pressure: 1.0e6
+    facing: [0, 1]
+solver:
+  type: explicit
+  time_step: 1.0e-8
+  steps: 5
+output:
+  directory: out-corpus
