@@ -214,3 +214,112 @@ TEST(Pressure, FreeBodyGainsMomentumAreaTimesImpulse) {
 }
 
 }  // namespace
+
+namespace {
+
+constexpr double kE = 200.0e9, kNu = 0.25;  // PMB in 3D: nu = 1/4
+
+// A clamped body under a pressure p t on its top face (t the load parameter, 2 load steps),
+// solved quasi-statically by Newton; returns the mean z displacement of the set `centre` at
+// t = 1/2 and t = 1, and checks that the clamps carry the whole load.
+struct Bent {
+  double half = 0, full = 0;
+};
+Bent bend(const std::string& geometry, double p, double loaded_area) {
+  const std::string deck = geometry + fmt::format(
+                                          "  - {{node_set: top, pressure: \"{:.17g} * t\", "
+                                          "facing: [0, 0, 1]}}\n"
+                                          "solver: {{type: quasi_static, steps: 2, method: "
+                                          "newton, tolerance: 1.0e-8}}\n",
+                                          p);
+  const config::Config cfg = config::parse_deck(deck, "test.yaml", ".");
+  auto prob = build_problem(cfg);
+  QuasiStaticSolver qs = quasi_static_solver(*prob, quasi_static_options(cfg.solver, 2));
+  EXPECT_TRUE(qs.initialize(false).converged);
+  const NodeSetData* centre = nullptr;
+  for (const auto& ns : prob->node_sets)
+    if (ns.name == "centre") centre = &ns;
+  auto mean_w = [&] {
+    double s = 0;
+    for (std::uint32_t i : centre->nodes) s += prob->model.u[3 * i + 2];
+    return s / static_cast<double>(centre->nodes.size());
+  };
+  Bent out;
+  for (int k = 0; k < 2; ++k) {
+    const LoadStepReport rep = qs.step(false);
+    EXPECT_TRUE(rep.converged) << rep.message;
+    (k == 0 ? out.half : out.full) = -mean_w();
+  }
+  // The reactions balance the pressure's resultant p A.
+  double rz = 0;
+  for (std::size_t k = 0; k < prob->loads.dofs.size(); ++k)
+    if (prob->loads.dofs[k].component == 2) rz += qs.reaction()[k];
+  EXPECT_NEAR(rz, p * loaded_area, 1e-6 * p * loaded_area);
+  return out;
+}
+
+// A beam of 80 x 4 x 4 cells clamped over 3 cells at each end, a uniform pressure on its top
+// face: Timoshenko's clamped-clamped beam, w0 = q L^4 / (384 E I) + q L^2 / (8 kappa G A),
+// kappa = 5/6 (the shear term is 3% here). A narrow plate strip; delta = 2 dx.
+TEST(Pressure, ClampedBeamUnderPressureBendsAsTimoshenkoSays) {
+  const double dx = 1e-3, L = 0.08, h = 0.004, b = 0.004, c = 3 * dx;
+  const double I = b * h * h * h / 12, G = kE / (2 * (1 + kNu));
+  const double p = 4.0e4, q = p * b;
+  const double w_euler = q * L * L * L * L / (384 * kE * I);
+  const double w_theory = w_euler + q * L * L / (8 * (5.0 / 6.0) * G * b * h);
+  const std::string geometry = fmt::format(
+      "discretization: {{spacing: {0}, horizon_factor: 2.015, surface_correction: true}}\n"
+      "blocks: [{{name: beam, material: m, shape: {{box: {{min: [{1}, 0, 0], max: [{2}, {3}, "
+      "{4}]}}}}}}]\n"
+      "materials: {{m: {{model: pmb, density: 8000, youngs_modulus: {5}}}}}\n"
+      "node_sets:\n"
+      "  left: {{box: {{min: [{1}, 0, 0], max: [0, {3}, {4}]}}}}\n"
+      "  right: {{box: {{min: [{6}, 0, 0], max: [{2}, {3}, {4}]}}}}\n"
+      "  top: {{box: {{min: [0, 0, {7}], max: [{6}, {3}, {4}]}}}}\n"
+      "  centre: {{box: {{min: [{8}, 0, 0], max: [{9}, {3}, {4}]}}}}\n"
+      "boundary_conditions:\n"
+      "  - {{node_set: left, displacement: [0, 0, 0]}}\n"
+      "  - {{node_set: right, displacement: [0, 0, 0]}}\n",
+      dx, -c, L + c, b, h, kE, L, h - dx, L / 2 - dx, L / 2 + dx);
+  const Bent w = bend(geometry, p, L * b);
+  std::printf(
+      "clamped beam: w0 / Timoshenko = %.4f (/ Euler-Bernoulli %.4f); w(t/2) / w(t) = %.6f\n",
+      w.full / w_theory, w.full / w_euler, w.half / w.full);
+  EXPECT_NEAR(w.full / w_theory, 1.0, 0.05);
+  EXPECT_NEAR(w.half / w.full, 0.5, 1e-3);  // small deflection: linear in p
+}
+
+// A square plate, span a = 40 cells, h = 4 cells (a/h = 10), clamped by a frame of 2 cells,
+// uniform pressure on the top: thin-plate theory gives w0 = 0.00126 p a^4 / D,
+// D = E h^3 / (12 (1 - nu^2)). At a/h = 10 transverse shear adds about 18% (Mindlin plate, Reddy
+// 2006, clamped square plate 1.499 against 1.265 for nu = 0.3), and the peridynamic plate with
+// delta = 1.5 dx and 4 layers is softer still: w0 / w_thin = 1.33 here, 1.46 at delta = 2 dx,
+// 1.33 at delta = 2 dx with 6 layers (a = 60 cells; docs/validation.md). The test keeps the plate
+// small enough for a unit test and checks that band.
+TEST(Pressure, ClampedSquarePlateUnderPressureBendsNearPlateTheory) {
+  const double dx = 1e-3, a = 0.04, h = 0.004, c = 2 * dx;
+  const double D = kE * h * h * h / (12 * (1 - kNu * kNu));
+  const double p = 1.0e-3 * h * D / (0.00126 * a * a * a * a);  // w_thin = h / 1000
+  const double w_thin = 0.00126 * p * a * a * a * a / D;
+  const std::string geometry = fmt::format(
+      "discretization: {{spacing: {0}, horizon_factor: 1.515, surface_correction: true}}\n"
+      "blocks: [{{name: plate, material: m, shape: {{box: {{min: [{1}, {1}, 0], max: [{2}, {2}, "
+      "{3}]}}}}}}]\n"
+      "materials: {{m: {{model: pmb, density: 8000, youngs_modulus: {4}}}}}\n"
+      "node_sets:\n"
+      "  frame: {{difference: [{{box: {{min: [{1}, {1}, 0], max: [{2}, {2}, {3}]}}}}, {{box: "
+      "{{min: [0, 0, 0], max: [{5}, {5}, {3}]}}}}]}}\n"
+      "  top: {{box: {{min: [0, 0, {6}], max: [{5}, {5}, {3}]}}}}\n"
+      "  centre: {{box: {{min: [{7}, {7}, 0], max: [{8}, {8}, {3}]}}}}\n"
+      "boundary_conditions:\n"
+      "  - {{node_set: frame, displacement: [0, 0, 0]}}\n",
+      dx, -c, a + c, h, kE, a, h - dx, a / 2 - dx, a / 2 + dx);
+  const Bent w = bend(geometry, p, a * a);
+  std::printf("clamped square plate: w0 / thin-plate theory = %.4f; w(t/2) / w(t) = %.6f\n",
+              w.full / w_thin, w.half / w.full);
+  EXPECT_GT(w.full / w_thin, 1.15);
+  EXPECT_LT(w.full / w_thin, 1.45);
+  EXPECT_NEAR(w.half / w.full, 0.5, 1e-3);
+}
+
+}  // namespace
