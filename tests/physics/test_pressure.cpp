@@ -292,10 +292,9 @@ TEST(Pressure, ClampedBeamUnderPressureBendsAsTimoshenkoSays) {
 // A square plate, span a = 40 cells, h = 4 cells (a/h = 10), clamped by a frame of 2 cells,
 // uniform pressure on the top: thin-plate theory gives w0 = 0.00126 p a^4 / D,
 // D = E h^3 / (12 (1 - nu^2)). At a/h = 10 transverse shear adds about 18% (Mindlin plate, Reddy
-// 2006, clamped square plate 1.499 against 1.265 for nu = 0.3), and the peridynamic plate with
-// delta = 1.5 dx and 4 layers is softer still: w0 / w_thin = 1.33 here, 1.46 at delta = 2 dx,
-// 1.33 at delta = 2 dx with 6 layers (a = 60 cells; docs/validation.md). The test keeps the plate
-// small enough for a unit test and checks that band.
+// 2006, clamped square plate 1.499 against 1.265 for nu = 0.3), and a peridynamic plate of few
+// layers is softer still: w0 / w_thin = 1.33 here, 1.25 with 6 layers (examples/clamped-plate,
+// too slow for a unit test; docs/validation.md). The test checks the band between the two.
 TEST(Pressure, ClampedSquarePlateUnderPressureBendsNearPlateTheory) {
   const double dx = 1e-3, a = 0.04, h = 0.004, c = 2 * dx;
   const double D = kE * h * h * h / (12 * (1 - kNu * kNu));

@@ -49,6 +49,8 @@ struct PressureTerm {
   std::vector<std::uint32_t> nodes;  // ascending local indices (owned nodes)
   std::vector<double> w;             // 3 per node
   Expression expr;                   // pressure (Pa), expression of x, y, z, t
+  std::string target;                // "node set 'top'", "block 'plate'" (for reports)
+  double area = 0;                   // the total area of this rank's kept facets (m^2)
 };
 
 struct TemperatureTerm {

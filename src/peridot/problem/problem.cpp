@@ -124,7 +124,7 @@ PressureTerm pressure_term(const Model& m, const config::Config& cfg,
                            const std::vector<std::uint32_t>& nodes,
                            const std::vector<std::uint8_t>& facets) {
   const auto& disc = cfg.discretization;
-  PressureTerm term{{}, {}, Expression(*bc.expr[0], bc.expr_loc[0])};
+  PressureTerm term{{}, {}, Expression(*bc.expr[0], bc.expr_loc[0]), {}, 0.0};
   std::vector<std::uint64_t> from_file(cfg.blocks.size(), 0);  // per block, nodes of the set
   std::uint64_t kept = 0;
   for (std::uint32_t i : nodes) {
@@ -135,24 +135,26 @@ PressureTerm pressure_term(const Model& m, const config::Config& cfg,
     }
     const std::uint8_t bits = facets[m.global_index.empty() ? i : m.global_index[i]];
     Vec3 normal;
-    bool any = false;
+    int count = 0;
     for (int k = 0; k < disc.dimension; ++k)
       for (int s : {1, -1}) {
         if (!(bits & facet_bit(k, s))) continue;
         if (bc.facing && !(s * (*bc.facing)[k] > 0)) continue;
         normal[k] += s;
-        any = true;
-        ++kept;
+        ++count;
       }
-    if (!any) continue;
+    if (count == 0) continue;
+    kept += static_cast<std::uint64_t>(count);
     const double area =
         disc.dimension == 2 ? blk.spacing * disc.thickness : blk.spacing * blk.spacing;
     term.nodes.push_back(i);
+    term.area += area * count;
     for (int c = 0; c < 3; ++c) term.w.push_back(area / m.volume[i] * normal[c]);
   }
   const std::string what = bc.target.node_set.empty()
                                ? fmt::format("block '{}'", bc.target.block)
                                : fmt::format("node set '{}'", bc.target.node_set);
+  term.target = what;
   from_file = par::sum(std::move(from_file));
   for (std::size_t b = 0; b < from_file.size(); ++b)
     if (from_file[b])

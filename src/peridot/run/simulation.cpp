@@ -221,6 +221,12 @@ void describe_model(Reporter& rep, const config::Config& cfg, const Problem& p,
   }
   for (const auto& ns : p.node_sets)
     rep.line(fmt::format("  node set {}: {} nodes", ns.name, ns.global_size));
+  for (const auto& term : p.loads.pressures) {
+    const double area = par::reproducible_sum(&term.area, 1);  // over the ranks
+    rep.line(fmt::format("  pressure on {} (line {}): {} surface nodes, facets of {:.6g} m^2",
+                         term.target, term.expr.origin().line,
+                         par::sum(std::uint64_t{term.nodes.size()}), area));
+  }
   rep.line(fmt::format("  memory (model arrays{}): {}", par::distributed() ? ", all ranks" : "",
                        human_bytes(double(sizes.back()))));
   if (cfg.solver.type == "quasi_static")
