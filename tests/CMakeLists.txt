@@ -34,6 +34,7 @@ add_executable(peridot_tests
   physics/test_fracture_examples.cpp
   physics/test_contact.cpp
   physics/test_rigid.cpp
+  physics/test_pressure.cpp
   physics/test_impact.cpp
   physics/test_sphere_fragmentation.cpp
   unit/test_post_impact.cpp
@@ -78,7 +79,7 @@ if(PERIDOT_MPI)
                          TIMEOUT 300 PROCESSORS 2)
   endforeach()
   foreach(deck pmb_precrack lps_thermal quasi_static surfaces_rigid contact silling_askari materials
-          correspondence fragments weibull friction)
+          correspondence fragments weibull friction pressure)
     add_test(NAME Mpi.SameAnswers.${deck}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/compare_ranks.sh $<TARGET_FILE:peridot>
                      ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/${deck}.yaml
