@@ -1,6 +1,7 @@
 // Contact between bodies: two elastic spheres colliding head-on; walls and indenters; Coulomb
 // friction on a wall and between blocks.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <array>
@@ -446,6 +447,14 @@ struct Slide {
 constexpr double kGravity = 9.81;
 
 Slide slide(double mu, double v0, double final_time, double stop_after = INFINITY) {
+  // 216 nodes for tens of thousands of steps: one thread, since a thread team's barriers at
+  // every step cost more than the work, and far more when the suite's jobs share the cores.
+  const int threads_before = omp_get_max_threads();
+  omp_set_num_threads(1);
+  struct Restore {
+    int n;
+    ~Restore() { omp_set_num_threads(n); }
+  } restore{threads_before};
   auto prob = test::problem_from_yaml(fmt::format(R"(
 discretization: {{spacing: 5.0e-4, horizon_factor: 3.015}}
 materials:
