@@ -86,6 +86,7 @@ TEST(StatisticalStrength, AUniformStretchBreaksExactlyTheWeakerBonds) {
       wrong += weak != !m.intact[b];
     }
   EXPECT_EQ(wrong, 0u);
+  EXPECT_EQ(broken, weaker);
   // Bond strengths are Weibull with modulus k and scale s0 / Gamma(1 + 1/k): the fraction
   // weaker than eps. Bonds share nodes, so the count scatters more than independent draws do.
   const double scale = s0 / std::tgamma(1 + 1 / k);
