@@ -37,6 +37,7 @@ add_executable(peridot_tests
   physics/test_pressure.cpp
   physics/test_impact.cpp
   physics/test_sphere_fragmentation.cpp
+  physics/test_blast_panel.cpp
   unit/test_post_impact.cpp
   unit/test_post_fragments.cpp
   physics/test_quasi_static.cpp
