@@ -38,6 +38,7 @@ add_executable(peridot_tests
   physics/test_impact.cpp
   physics/test_sphere_fragmentation.cpp
   physics/test_blast_panel.cpp
+  physics/test_perforation.cpp
   unit/test_post_impact.cpp
   unit/test_post_fragments.cpp
   physics/test_quasi_static.cpp
