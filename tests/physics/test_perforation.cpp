@@ -1,7 +1,8 @@
-// The concrete perforation of examples/concrete-perforation on a coarse grid (slab at 15 mm,
-// projectile at 5 mm: 5,333 nodes, 341 steps): the rigid ogive projectile goes through the free
-// slab at 500 m/s and comes out slower, and the momentum it loses is the slab's, to round-off
-// (contact forces are equal and opposite, and a rigid body sums its nodes' forces).
+// The concrete perforation of examples/concrete-perforation on a coarse grid and a 300 mm
+// slab (slab at 15 mm, projectile at 5 mm: 5,333 nodes, 341 steps): the rigid ogive projectile
+// goes through the free slab at 500 m/s and comes out slower, and the momentum it loses is the
+// slab's, to round-off (contact forces are equal and opposite, and a rigid body sums its nodes'
+// forces).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -31,6 +32,8 @@ TEST(Perforation, TheProjectileSlowsAndMomentumIsConserved) {
   edit("radius: 4.0e-3", "radius: 8.0e-3");
   edit("search_radius: 6.0e-3", "search_radius: 1.2e-2");
   edit("base: [0, 0, 0.34778]", "base: [0, 0, 0.37278]");  // the tip 50 mm up: above the horizon
+  edit("min: [-0.305, -0.305, 0], max: [0.305, 0.305, 0.178]",
+       "min: [-0.15, -0.15, 0], max: [0.15, 0.15, 0.178]");  // a 300 mm slab
   std::ofstream(dir.path() / "coarse.yaml") << deck;
   const auto r =
       test::run_peridot({"run", "coarse.yaml", "-q", "-o", "out"}, dir.path(), {.seconds = 600});
