@@ -177,6 +177,11 @@ TEST_F(PostFragmentsRun, TheCommandWritesItsFilesAndNamesAMissingStep) {
   EXPECT_TRUE(fs::exists(out() / "fragment_stats" / "distribution_step_00000002.csv"));
   EXPECT_TRUE(fs::exists(out() / "fragment_stats" / "summary_step_00000002.json"));
 
+  // A file whose step does not fit a long is no table (it used to stop the command: "stol").
+  std::ofstream(out() / "fragments" / "step_123456789012345678901.csv") << "x\n";
+  r = test::run_peridot({"post", "fragments", "out"}, dir_->path());
+  EXPECT_EQ(r.status, 0) << r.err;
+
   r = test::run_peridot({"post", "fragments", "out", "--step", "7"}, dir_->path());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--step 7"), std::string::npos) << r.err;

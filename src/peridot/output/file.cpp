@@ -114,4 +114,13 @@ void write_atomically(const std::filesystem::path& path,
         fmt::format("renaming '{}' to '{}' failed: {}", tmp.string(), path.string(), ec.message()));
 }
 
+long step_in_name(const std::string& name, std::string& rest) {
+  if (name.rfind("step_", 0) != 0) return -1;
+  std::size_t k = 5;
+  while (k < name.size() && name[k] >= '0' && name[k] <= '9') ++k;
+  if (k == 5 || k - 5 > 18) return -1;
+  rest = name.substr(k);
+  return std::stol(name.substr(5, k - 5));
+}
+
 }  // namespace peridot::output

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <string>
 #include <string_view>
 
 namespace peridot::output {
@@ -45,5 +46,11 @@ class OutFile {
 void write_atomically(const std::filesystem::path& path, const std::function<void(OutFile&)>& fill);
 // The same for a text, and records path.
 void write_atomically(const std::filesystem::path& path, std::string_view text);
+
+// The N of an output file named step_N followed by `rest` (frames step_N.vtu, fragment tables
+// step_N.csv, checkpoints step_N.h5), rest set to what follows the digits; -1 when the name
+// does not start so, or has more than 18 digits. (No std::regex: GCC 12 warns inside it under
+// the sanitizers.)
+long step_in_name(const std::string& name, std::string& rest);
 
 }  // namespace peridot::output

@@ -46,13 +46,9 @@ std::vector<long> table_steps(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return steps;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.size() <= 9 || name.rfind("step_", 0) != 0 || !name.ends_with(".csv")) continue;
-    const std::string digits = name.substr(5, name.size() - 9);
-    if (digits.empty() ||
-        !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
-      continue;
-    steps.push_back(std::stol(digits));
+    std::string rest;
+    const long s = output::step_in_name(e.path().filename().string(), rest);
+    if (s >= 0 && rest == ".csv") steps.push_back(s);
   }
   std::sort(steps.begin(), steps.end());
   return steps;

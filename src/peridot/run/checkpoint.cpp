@@ -31,17 +31,6 @@ std::string hex(std::uint64_t h) {
   return fmt::format("{:016x}", h);
 }
 
-// The N of a file named step_N followed by `rest` (set to what follows the digits); -1 when
-// the name does not start so. (No std::regex: GCC 12 warns inside it under the sanitizers.)
-long step_in_name(const std::string& name, std::string& rest) {
-  if (name.rfind("step_", 0) != 0) return -1;
-  std::size_t k = 5;
-  while (k < name.size() && name[k] >= '0' && name[k] <= '9') ++k;
-  if (k == 5 || k - 5 > 18) return -1;
-  rest = name.substr(k);
-  return std::stol(name.substr(5, k - 5));
-}
-
 // A frame's file: step_N.vtu, step_N.pvtu or step_N_pRRRR.vtu.
 bool is_frame_tail(const std::string& rest) {
   if (rest == ".vtu" || rest == ".pvtu") return true;
@@ -265,7 +254,7 @@ std::vector<fs::path> list_checkpoints(const fs::path& dir) {
   if (!fs::is_directory(folder, ec)) return {};
   for (const auto& e : fs::directory_iterator(folder, ec)) {
     std::string rest;
-    const long s = step_in_name(e.path().filename().string(), rest);
+    const long s = output::step_in_name(e.path().filename().string(), rest);
     if (s >= 0 && rest == ".h5") found.emplace_back(s, e.path());
   }
   std::sort(found.begin(), found.end(),
@@ -617,7 +606,7 @@ std::vector<std::pair<double, std::string>> trim_outputs(
   if (fs::is_directory(fields, ec))
     for (const auto& e : fs::directory_iterator(fields, ec)) {
       std::string rest;
-      const long s = step_in_name(e.path().filename().string(), rest);
+      const long s = output::step_in_name(e.path().filename().string(), rest);
       if (s < 0 || !is_frame_tail(rest)) continue;
       const std::string stem = fmt::format("step_{:08}", s);
       const bool is_listed =
@@ -629,7 +618,7 @@ std::vector<std::pair<double, std::string>> trim_outputs(
   if (fs::is_directory(dir / "fragments", ec))
     for (const auto& e : fs::directory_iterator(dir / "fragments", ec)) {
       std::string rest;
-      const long s = step_in_name(e.path().filename().string(), rest);
+      const long s = output::step_in_name(e.path().filename().string(), rest);
       if (s > step && rest == ".csv") fs::remove(e.path(), ec);
     }
   std::vector<std::pair<double, std::string>> keep;
