@@ -1,12 +1,15 @@
 #pragma once
-// Helpers shared by the tests: build a problem from deck text, find a node, the reverse bond.
+// Helpers shared by the tests: read and edit an example's deck, build a problem from deck text,
+// find a node, the reverse bond.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <memory>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include "peridot/config/config.hpp"
@@ -14,6 +17,26 @@
 #include "peridot/solver/explicit.hpp"
 
 namespace peridot::test {
+
+// The text of a deck in examples/ (path relative to it).
+inline std::string example_deck(const std::string& path) {
+  std::ifstream in(std::string(PERIDOT_SOURCE_DIR) + "/examples/" + path);
+  EXPECT_TRUE(in.good()) << "cannot read examples/" << path;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Replaces every occurrence of what (which must occur).
+inline std::string edit(std::string text, const std::string& what, const std::string& with) {
+  std::size_t at = text.find(what);
+  EXPECT_NE(at, std::string::npos) << "'" << what << "' is not in the deck";
+  while (at != std::string::npos) {
+    text.replace(at, what.size(), with);
+    at = text.find(what, at + with.size());
+  }
+  return text;
+}
 
 inline std::unique_ptr<Problem> problem_from_yaml(const std::string& yaml) {
   const config::Config cfg = config::parse_deck(yaml, "test.yaml", ".");

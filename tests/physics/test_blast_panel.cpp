@@ -6,9 +6,9 @@
 
 #include <cmath>
 #include <fstream>
-#include <sstream>
 
 #include "../regression/binary.hpp"
+#include "../support.hpp"
 #include "peridot/post/csv.hpp"
 #include "peridot/post/fragments.hpp"
 
@@ -22,18 +22,10 @@ struct Panel {
 };
 
 Panel run_at(const test::ScratchDir& dir, const std::string& peak) {
-  std::ifstream in(std::string(PERIDOT_SOURCE_DIR) + "/examples/blast-panel/blast-panel.yaml");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string deck = ss.str();
-  auto edit = [&](const std::string& what, const std::string& with) {
-    const auto at = deck.find(what);
-    EXPECT_NE(at, std::string::npos) << what;
-    if (at != std::string::npos) deck.replace(at, what.size(), with);
-  };
-  edit("spacing: 1.0e-2", "spacing: 2.0e-2");
-  edit("friedlander(t, 10.0e6,", "friedlander(t, " + peak + ",");
-  edit("final_time: 2.0e-3", "final_time: 1.5e-3");
+  std::string deck = test::example_deck("blast-panel/blast-panel.yaml");
+  deck = test::edit(deck, "spacing: 1.0e-2", "spacing: 2.0e-2");
+  deck = test::edit(deck, "friedlander(t, 10.0e6,", "friedlander(t, " + peak + ",");
+  deck = test::edit(deck, "final_time: 2.0e-3", "final_time: 1.5e-3");
   const std::string name = "p" + peak;
   std::ofstream(dir.path() / (name + ".yaml")) << deck;
   const auto r =

@@ -19,24 +19,8 @@ using namespace peridot;
 
 namespace {
 
-std::string example_deck(const std::string& path) {
-  std::ifstream in(std::string(PERIDOT_SOURCE_DIR) + "/examples/" + path);
-  EXPECT_TRUE(in.good()) << "cannot read examples/" << path;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Replaces every occurrence of what (which must occur).
-std::string edit(std::string text, const std::string& what, const std::string& with) {
-  std::size_t at = text.find(what);
-  EXPECT_NE(at, std::string::npos) << "'" << what << "' is not in the deck";
-  while (at != std::string::npos) {
-    text.replace(at, what.size(), with);
-    at = text.find(what, at + with.size());
-  }
-  return text;
-}
+using test::edit;
+using test::example_deck;
 
 // The 2D top view of a field on the lattice: cell (ix, iy) of spacing dx from the lowest node.
 struct Grid {

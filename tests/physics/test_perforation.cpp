@@ -7,9 +7,9 @@
 
 #include <cmath>
 #include <fstream>
-#include <sstream>
 
 #include "../regression/binary.hpp"
+#include "../support.hpp"
 #include "peridot/post/csv.hpp"
 
 namespace peridot {
@@ -17,23 +17,15 @@ namespace {
 
 TEST(Perforation, TheProjectileSlowsAndMomentumIsConserved) {
   test::ScratchDir dir("peridot-perforation");
-  std::ifstream in(std::string(PERIDOT_SOURCE_DIR) +
-                   "/examples/concrete-perforation/perforation.yaml");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string deck = ss.str();
-  auto edit = [&](const std::string& what, const std::string& with) {
-    const auto at = deck.find(what);
-    ASSERT_NE(at, std::string::npos) << what;
-    deck.replace(at, what.size(), with);
-  };
-  edit("spacing: 7.5e-3, horizon_factor", "spacing: 1.5e-2, horizon_factor");
-  edit("    spacing: 2.5e-3", "    spacing: 5.0e-3");
-  edit("radius: 4.0e-3", "radius: 8.0e-3");
-  edit("search_radius: 6.0e-3", "search_radius: 1.2e-2");
-  edit("base: [0, 0, 0.34778]", "base: [0, 0, 0.37278]");  // the tip 50 mm up: above the horizon
-  edit("min: [-0.305, -0.305, 0], max: [0.305, 0.305, 0.178]",
-       "min: [-0.15, -0.15, 0], max: [0.15, 0.15, 0.178]");  // a 300 mm slab
+  std::string deck = test::example_deck("concrete-perforation/perforation.yaml");
+  deck = test::edit(deck, "spacing: 7.5e-3, horizon_factor", "spacing: 1.5e-2, horizon_factor");
+  deck = test::edit(deck, "    spacing: 2.5e-3", "    spacing: 5.0e-3");
+  deck = test::edit(deck, "radius: 4.0e-3", "radius: 8.0e-3");
+  deck = test::edit(deck, "search_radius: 6.0e-3", "search_radius: 1.2e-2");
+  // The tip 50 mm up (above the coarse horizon), and a 300 mm slab.
+  deck = test::edit(deck, "base: [0, 0, 0.34778]", "base: [0, 0, 0.37278]");
+  deck = test::edit(deck, "min: [-0.305, -0.305, 0], max: [0.305, 0.305, 0.178]",
+                    "min: [-0.15, -0.15, 0], max: [0.15, 0.15, 0.178]");
   std::ofstream(dir.path() / "coarse.yaml") << deck;
   const auto r =
       test::run_peridot({"run", "coarse.yaml", "-q", "-o", "out"}, dir.path(), {.seconds = 600});

@@ -7,9 +7,9 @@
 
 #include <cmath>
 #include <fstream>
-#include <sstream>
 
 #include "../regression/binary.hpp"
+#include "../support.hpp"
 #include "peridot/post/fragments.hpp"
 
 namespace peridot {
@@ -21,18 +21,11 @@ struct Outcome {
 };
 
 Outcome run_at(const test::ScratchDir& dir, int rate) {
-  std::ifstream in(std::string(PERIDOT_SOURCE_DIR) + "/examples/sphere-fragmentation/sphere.yaml");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string deck = ss.str();
-  auto edit = [&](const std::string& what, const std::string& with) {
-    const auto at = deck.find(what);
-    EXPECT_NE(at, std::string::npos) << what;
-    if (at != std::string::npos) deck.replace(at, what.size(), with);
-  };
+  std::string deck = test::example_deck("sphere-fragmentation/sphere.yaml");
   const std::string r = std::to_string(rate);
-  edit("\"250*x\", \"250*y\", \"250*z\"", "\"" + r + "*x\", \"" + r + "*y\", \"" + r + "*z\"");
-  edit("spacing: 2.0e-3", "spacing: 3.0e-3");
+  deck = test::edit(deck, "\"250*x\", \"250*y\", \"250*z\"",
+                    "\"" + r + "*x\", \"" + r + "*y\", \"" + r + "*z\"");
+  deck = test::edit(deck, "spacing: 2.0e-3", "spacing: 3.0e-3");
   const std::string name = "rate" + r;
   std::ofstream(dir.path() / (name + ".yaml")) << deck;
   const auto res =
