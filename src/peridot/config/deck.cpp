@@ -893,6 +893,19 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       const Target t = parse_target(r);
       check_target(c, t, r.loc(t.node_set.empty() ? "block" : "node_set"));
       int kinds = 0;
+      // A condition given by one expression of x, y, z and t (a pressure, a temperature change).
+      auto scalar_condition = [&](BoundaryCondition::Kind kind, const char* key) {
+        BoundaryCondition bc;
+        bc.kind = kind;
+        bc.target = t;
+        const YAML::Node v = r.node()[key];
+        bc.expr[0] = r.expression_text(v, key);
+        check_expression(r, v, key, *bc.expr[0]);
+        bc.expr_loc[0] = r.loc(key);
+        r.record(key, YAML::Node(*bc.expr[0]));
+        bc.loc = r.loc(key);
+        return bc;
+      };
       if (r.has("facing") && !r.has("pressure"))
         r.fail("facing", "applies to 'pressure' only (it picks the surface facets it pushes on)");
       if (r.has("pressure")) {
@@ -904,14 +917,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
                                            "on all its nodes: give them in two entries",
                                            other));
         ++kinds;
-        BoundaryCondition bc;
-        bc.kind = BoundaryCondition::Kind::Pressure;
-        bc.target = t;
-        const YAML::Node v = r.node()["pressure"];
-        bc.expr[0] = r.expression_text(v, "pressure");
-        check_expression(r, v, "pressure", *bc.expr[0]);
-        bc.expr_loc[0] = r.loc("pressure");
-        r.record("pressure", YAML::Node(*bc.expr[0]));
+        BoundaryCondition bc = scalar_condition(BoundaryCondition::Kind::Pressure, "pressure");
         if (r.has("facing")) {
           const Vec3 f = r.vec3("facing", c.discretization.dimension);
           const bool zero = c.discretization.dimension == 2 ? f.x == 0 && f.y == 0 : norm(f) == 0;
@@ -922,21 +928,12 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
                                  : "expected a direction, got the zero vector");
           bc.facing = f;
         }
-        bc.loc = r.loc("pressure");
         c.boundary_conditions.push_back(bc);
       }
       if (r.has("temperature_change")) {
         ++kinds;
-        BoundaryCondition bc;
-        bc.kind = BoundaryCondition::Kind::Temperature;
-        bc.target = t;
-        const YAML::Node v = r.node()["temperature_change"];
-        bc.expr[0] = r.expression_text(v, "temperature_change");
-        check_expression(r, v, "temperature_change", *bc.expr[0]);
-        bc.expr_loc[0] = r.loc("temperature_change");
-        r.record("temperature_change", YAML::Node(*bc.expr[0]));
-        bc.loc = r.loc("temperature_change");
-        c.boundary_conditions.push_back(bc);
+        c.boundary_conditions.push_back(
+            scalar_condition(BoundaryCondition::Kind::Temperature, "temperature_change"));
       }
       for (const char* key : {"velocity", "displacement", "body_force"})
         if (r.has(key)) {
