@@ -12,12 +12,15 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "peridot/config/config.hpp"
 #include "peridot/damage/fragments.hpp"
 #include "peridot/output/file.hpp"
 #include "peridot/parallel/comm.hpp"
+#include "peridot/run/frame.hpp"
 
 namespace peridot {
 
@@ -25,6 +28,15 @@ class FragmentOutput {
  public:
   FragmentOutput(const Model& m, const std::filesystem::path& dir, long every, double max_damage)
       : m_(m), dir_(dir), every_(every), max_damage_(max_damage) {}
+  // A run's fragments, whose labels the frames also hold; null without output.fragments.
+  static std::unique_ptr<FragmentOutput> for_run(const Model& m, const std::filesystem::path& dir,
+                                                 const config::Output& out, FrameWriter& frames) {
+    if (out.fragments_every <= 0) return nullptr;
+    auto frag =
+        std::make_unique<FragmentOutput>(m, dir, out.fragments_every, out.fragments_max_damage);
+    frames.set_fragment_field(frag->field());
+    return frag;
+  }
 
   // Labels and statistics at step s (again only when s changed).
   void compute(long s) {

@@ -481,12 +481,7 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
   output::HistoryWriter history(dir / "history.csv", cols, ck != nullptr);
   FrameWriter frames(m, dir, true);
   // Fragments (output.fragments): the frames' field, the tables, the history columns.
-  std::unique_ptr<FragmentOutput> frag;
-  if (cfg.output.fragments_every > 0) {
-    frag = std::make_unique<FragmentOutput>(m, dir, cfg.output.fragments_every,
-                                            cfg.output.fragments_max_damage);
-    frames.set_fragment_field(frag->field());
-  }
+  const std::unique_ptr<FragmentOutput> frag = FragmentOutput::for_run(m, dir, cfg.output, frames);
   if (ck) frames.resume(cont.frames);
 
   ExplicitSolver solver(
