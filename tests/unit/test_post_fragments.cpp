@@ -37,7 +37,7 @@ post::FragmentPost stats(const std::vector<double>& m, FragmentPostOptions opt =
     d.push_back(std::cbrt(6 * v.back() / std::numbers::pi));
     nodes.push_back(static_cast<std::size_t>(std::ceil(x / 1e-6)));
   }
-  return post::fragment_statistics(m, d, nodes, v, opt);
+  return post::fragment_distribution(m, d, nodes, v, opt);
 }
 
 TEST(PostFragments, FitsRecoverAGradyKippSampleAndRejectMott) {
@@ -71,7 +71,7 @@ TEST(PostFragments, CumulativeDistributionsAsCountedByHand) {
   const std::vector<std::size_t> nodes = {9, 4, 1, 2, 4};
   FragmentPostOptions opt;
   opt.min_nodes = 2;
-  const auto p = post::fragment_statistics(m, d, nodes, v, opt);
+  const auto p = post::fragment_distribution(m, d, nodes, v, opt);
   EXPECT_EQ(p.fragments, 5u);
   EXPECT_EQ(p.counted, 4u);
   EXPECT_DOUBLE_EQ(p.fragment_mass, 10.5);

@@ -56,11 +56,11 @@ std::vector<long> table_steps(const fs::path& dir) {
 
 }  // namespace
 
-FragmentPost fragment_statistics(const std::vector<double>& mass,
-                                 const std::vector<double>& diameter,
-                                 const std::vector<std::size_t>& nodes,
-                                 const std::vector<double>& volume,
-                                 const FragmentPostOptions& opt) {
+FragmentPost fragment_distribution(const std::vector<double>& mass,
+                                   const std::vector<double>& diameter,
+                                   const std::vector<std::size_t>& nodes,
+                                   const std::vector<double>& volume,
+                                   const FragmentPostOptions& opt) {
   FragmentPost p;
   p.dimension = opt.dimension == 2 ? 2 : 3;
   p.min_nodes = opt.min_nodes;
@@ -172,7 +172,7 @@ FragmentPost analyze_fragments(const fs::path& out_dir, const FragmentPostOption
     volume.push_back(row[cv]);
     nodes.push_back(static_cast<std::size_t>(row[cn]));
   }
-  FragmentPost p = fragment_statistics(mass, diameter, nodes, volume, o);
+  FragmentPost p = fragment_distribution(mass, diameter, nodes, volume, o);
   p.step = step;
   p.table = file;
   if (fs::exists(out_dir / "history.csv")) {

@@ -69,10 +69,11 @@ struct FragmentPost {
 
 // The statistics of one sample: per fragment its mass, equivalent diameter, node count and
 // volume (same lengths). time, dust and step are left for the caller.
-FragmentPost fragment_statistics(const std::vector<double>& mass,
-                                 const std::vector<double>& diameter,
-                                 const std::vector<std::size_t>& nodes,
-                                 const std::vector<double>& volume, const FragmentPostOptions& opt);
+FragmentPost fragment_distribution(const std::vector<double>& mass,
+                                   const std::vector<double>& diameter,
+                                   const std::vector<std::size_t>& nodes,
+                                   const std::vector<double>& volume,
+                                   const FragmentPostOptions& opt);
 
 // Reads OUT_DIR/fragments/step_N.csv (the step's, or the last), and history.csv and run.json
 // when present; every file error is an InputError naming the file.
