@@ -8,6 +8,7 @@ add_library(peridot_core
   peridot/geometry/shape.cpp
   peridot/geometry/lattice.cpp
   peridot/neighbor/families.cpp
+  peridot/neighbor/periodic.cpp
   peridot/model/model.cpp
   peridot/model/state.cpp
   peridot/material/pmb.cpp
@@ -33,6 +34,7 @@ add_library(peridot_core
   peridot/config/yaml_text.cpp
   peridot/contact/contact.cpp
   peridot/rigid/rigid.cpp
+  peridot/problem/periodic.cpp
   peridot/problem/problem.cpp
   peridot/problem/distribute.cpp
   peridot/problem/limits.cpp

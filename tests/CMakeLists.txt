@@ -35,6 +35,7 @@ add_executable(peridot_tests
   physics/test_contact.cpp
   physics/test_rigid.cpp
   physics/test_pressure.cpp
+  physics/test_periodic.cpp
   physics/test_impact.cpp
   physics/test_sphere_fragmentation.cpp
   physics/test_blast_panel.cpp
@@ -81,7 +82,7 @@ if(PERIDOT_MPI)
                          TIMEOUT 300 PROCESSORS 2)
   endforeach()
   foreach(deck pmb_precrack lps_thermal quasi_static surfaces_rigid contact silling_askari materials
-          correspondence fragments weibull friction pressure)
+          correspondence fragments weibull friction pressure periodic)
     add_test(NAME Mpi.SameAnswers.${deck}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/compare_ranks.sh $<TARGET_FILE:peridot>
                      ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/${deck}.yaml
@@ -91,7 +92,7 @@ if(PERIDOT_MPI)
   endforeach()
   # A checkpoint continued on another number of ranks (1 -> 3, 2 -> 1): the same outputs.
   foreach(case "materials 5" "surfaces_rigid 30" "silling_askari 4" "contact 6" "quasi_static 1"
-               "fragments 8" "weibull 10" "friction 6")
+               "fragments 8" "weibull 10" "friction 6" "periodic 10")
     string(REPLACE " " ";" args "${case}")
     list(GET args 0 deck)
     list(GET args 1 every)

@@ -30,8 +30,14 @@ struct Discretization {
   std::optional<double> horizon;  // overrides horizon_factor * spacing
   double jitter = 0;              // fraction of the spacing
   std::uint64_t seed = 1;
-  // Where the spacing, the horizon (horizon or horizon_factor) and the thickness are set.
-  SourceLoc spacing_loc, horizon_loc, thickness_loc;
+  // Periodic cell (neighbor/periodic.hpp): the axes along which the blocks' bounding box
+  // repeats, and the cell's engineering strain rate (1/s) along them.
+  std::array<bool, 3> periodic{};
+  double periodic_strain_rate = 0;
+  // Where the spacing, the horizon (horizon or horizon_factor), the thickness and the periodic
+  // axes are set.
+  SourceLoc spacing_loc, horizon_loc, thickness_loc, periodic_loc;
+  bool is_periodic() const { return periodic[0] || periodic[1] || periodic[2]; }
 };
 
 struct Block {

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <optional>
 #include <set>
@@ -329,6 +330,47 @@ void check_target(const Config& c, const Target& t, const SourceLoc& loc) {
   }
 }
 
+// discretization.periodic: a list of axes ([x, y, z], any subset), or a map of them and the
+// cell's strain rate ({axes: [x, y, z], strain_rate: 250}).
+void read_periodic(const MapReader& d, config::Discretization& disc) {
+  YAML::Node axes = d.value("periodic");
+  std::string key = d.key_path("periodic");
+  disc.periodic_loc = d.loc("periodic");
+  if (axes.IsMap()) {
+    MapReader p = d.map("periodic", {"axes", "strain_rate"});
+    if (!p.has("axes"))
+      p.fail("axes", "required key is missing (expected a list of axes, as [x, y, z])");
+    disc.periodic_strain_rate = p.number("strain_rate", 0.0);
+    axes = p.value("axes");
+    key = p.key_path("axes");
+    disc.periodic_loc = p.loc("axes");
+  }
+  if (!axes.IsSequence() || axes.size() == 0)
+    throw InputError(disc.periodic_loc, "expected a list of axes, as [x, y, z] or [x]");
+  YAML::Node list(YAML::NodeType::Sequence);
+  for (const auto& a : axes) {
+    const SourceLoc at = location_of(a, d.file(), key);
+    const std::string name = a.IsScalar() ? a.Scalar() : std::string();
+    const int axis = name == "x" ? 0 : name == "y" ? 1 : name == "z" ? 2 : -1;
+    if (axis < 0)
+      throw InputError(at, fmt::format("expected x, y or z, got {}",
+                                       a.IsScalar() ? "'" + name + "'"
+                                                    : std::string(a.IsMap() ? "a map" : "a list")));
+    if (disc.periodic[static_cast<std::size_t>(axis)])
+      throw InputError(at, fmt::format("axis {} is listed twice", name));
+    if (axis == 2 && disc.dimension == 2)
+      throw InputError(at,
+                       "a 2D model (dimension: 2) has one layer of nodes in z: only x and y can "
+                       "be periodic");
+    disc.periodic[static_cast<std::size_t>(axis)] = true;
+    list.push_back(name);
+  }
+  YAML::Node rec(YAML::NodeType::Map);
+  rec["axes"] = list;
+  rec["strain_rate"] = disc.periodic_strain_rate;
+  d.record("periodic", rec);
+}
+
 YAML::Node sequence_at(const MapReader& top, const std::string& key) {
   if (!top.has(key)) return YAML::Node(YAML::NodeType::Sequence);
   const YAML::Node v = top.node()[key];
@@ -586,9 +628,9 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
 
   // discretization
   {
-    MapReader d = top.map("discretization",
-                          {"spacing", "horizon_factor", "horizon", "jitter", "seed", "dimension",
-                           "thickness", "plane", "partial_volume", "surface_correction"});
+    MapReader d = top.map("discretization", {"spacing", "horizon_factor", "horizon", "jitter",
+                                             "seed", "dimension", "thickness", "plane",
+                                             "partial_volume", "surface_correction", "periodic"});
     auto& disc = c.discretization;
     disc.dimension = static_cast<int>(d.integer("dimension", 3, 2));
     if (disc.dimension != 2 && disc.dimension != 3)
@@ -630,6 +672,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       d.fail("jitter", fmt::format("expected a fraction of the spacing in [0, 0.5), got {}",
                                    c.discretization.jitter));
     c.discretization.seed = static_cast<std::uint64_t>(d.integer("seed", 1, 0));
+    if (d.has("periodic")) read_periodic(d, disc);
   }
 
   // materials

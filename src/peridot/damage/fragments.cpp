@@ -81,7 +81,8 @@ void label_fragments(const Model& m, const std::vector<double>& damage, double m
         label[i] = smallest[root[i]];
         changed = true;
       }
-    if (!par::distributed()) break;
+    // Labels cross to other ranks, and across a periodic cell's faces, through the ghosts.
+    if (!ghosts && !par::distributed()) break;
     if (ghosts) {
       const std::vector<double> before(label.begin() + static_cast<std::ptrdiff_t>(m.num_nodes),
                                        label.end());

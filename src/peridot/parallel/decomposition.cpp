@@ -79,22 +79,31 @@ std::size_t Halo::send_count() const {
 }
 
 void Halo::exchange(double* field, int width) const {
-#ifdef PERIDOT_HAVE_MPI
   if (links.empty()) return;
   const auto w = static_cast<std::size_t>(width);
+  // This rank's own nodes that it also holds as ghosts (a periodic cell's images): copied.
+  const int me = rank();
+  for (const auto& l : links) {
+    if (l.rank != me) continue;
+    for (std::size_t k = 0; k < l.send.size(); ++k)
+      for (std::size_t c = 0; c < w; ++c)
+        field[(l.recv_begin + k) * w + c] = field[l.send[k] * w + c];
+  }
+#ifdef PERIDOT_HAVE_MPI
+  if (size() == 1) return;
   sendbuf_.resize(send_count() * w);
   std::vector<MPI_Request> req;
   req.reserve(2 * links.size());
   for (const auto& l : links) {
     const std::size_t count = (l.recv_end - l.recv_begin) * w;
-    if (count == 0) continue;
+    if (count == 0 || l.rank == me) continue;
     req.emplace_back();
     MPI_Irecv(field + l.recv_begin * w, static_cast<int>(count), MPI_DOUBLE, l.rank, 7,
               MPI_COMM_WORLD, &req.back());
   }
   std::size_t at = 0;
   for (const auto& l : links) {
-    if (l.send.empty()) continue;
+    if (l.send.empty() || l.rank == me) continue;
     double* buf = sendbuf_.data() + at;
     for (std::size_t k = 0; k < l.send.size(); ++k)
       for (std::size_t c = 0; c < w; ++c) buf[k * w + c] = field[l.send[k] * w + c];
@@ -104,20 +113,46 @@ void Halo::exchange(double* field, int width) const {
     at += l.send.size() * w;
   }
   MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
-#else
-  (void)field;
-  (void)width;
 #endif
 }
+
+namespace {
+// Local indices of the owned nodes named by their global indices (ascending owned_global).
+std::vector<std::uint32_t> owned_locals(std::span<const std::uint32_t> owned_global,
+                                        std::span<const std::uint32_t> wanted) {
+  std::vector<std::uint32_t> out;
+  out.reserve(wanted.size());
+  for (std::uint32_t g : wanted) {
+    const auto it = std::lower_bound(owned_global.begin(), owned_global.end(), g);
+    if (it == owned_global.end() || *it != g)
+      throw std::logic_error("build_halo: a rank asked for a node this rank does not own");
+    out.push_back(static_cast<std::uint32_t>(it - owned_global.begin()));
+  }
+  return out;
+}
+}  // namespace
 
 Halo build_halo(std::span<const std::uint32_t> owned_global,
                 std::span<const std::uint32_t> ghost_global, std::span<const int> ghost_owner) {
   Halo h;
-#ifdef PERIDOT_HAVE_MPI
   const int p = size();
-  if (p == 1) return h;
   const std::size_t owned = owned_global.size();
-  // What this rank needs from each owner: its ghosts, grouped by owner (contiguous).
+  if (p == 1) {
+    // One process: every ghost is an image of an owned node.
+    if (ghost_global.empty()) return h;
+    for (int r : ghost_owner)
+      if (r != 0) throw std::logic_error("build_halo: a ghost owned by a rank that does not exist");
+    Halo::Link l;
+    l.rank = 0;
+    l.recv_begin = owned;
+    l.recv_end = owned + ghost_global.size();
+    l.send = owned_locals(owned_global, ghost_global);
+    h.links.push_back(std::move(l));
+    return h;
+  }
+#ifdef PERIDOT_HAVE_MPI
+  // What this rank needs from each owner: its ghosts, grouped by owner (contiguous). A rank's
+  // own entry (images of nodes it owns) goes through the same exchange of requests.
   std::vector<int> need(static_cast<std::size_t>(p), 0), give(static_cast<std::size_t>(p), 0);
   for (int r : ghost_owner) ++need[static_cast<std::size_t>(r)];
   MPI_Alltoall(need.data(), 1, MPI_INT, give.data(), 1, MPI_INT, MPI_COMM_WORLD);
@@ -139,18 +174,12 @@ Halo build_halo(std::span<const std::uint32_t> owned_global,
     l.rank = r;
     l.recv_begin = owned + static_cast<std::size_t>(sdispl[ur]);
     l.recv_end = l.recv_begin + static_cast<std::size_t>(need[ur]);
-    for (int k = 0; k < give[ur]; ++k) {
-      const std::uint32_t g = asked[static_cast<std::size_t>(rdispl[ur] + k)];
-      const auto it = std::lower_bound(owned_global.begin(), owned_global.end(), g);
-      if (it == owned_global.end() || *it != g)
-        throw std::logic_error("build_halo: a rank asked for a node this rank does not own");
-      l.send.push_back(static_cast<std::uint32_t>(it - owned_global.begin()));
-    }
+    l.send = owned_locals(owned_global, std::span<const std::uint32_t>(asked).subspan(
+                                            static_cast<std::size_t>(rdispl[ur]),
+                                            static_cast<std::size_t>(give[ur])));
     h.links.push_back(std::move(l));
   }
 #else
-  (void)owned_global;
-  (void)ghost_global;
   (void)ghost_owner;
 #endif
   return h;

@@ -20,7 +20,9 @@ std::vector<int> rcb_partition(std::span<const double> x, std::span<const double
                                int dims);
 
 // Owned values to the ranks that hold them as ghosts. A rank's local arrays hold its owned
-// nodes first, then its ghosts grouped by owner rank.
+// nodes first, then its ghosts grouped by owner rank. A periodic cell's images of a rank's own
+// nodes are ghosts of that rank too: their link names the rank itself, and the exchange copies
+// them in memory (also on one process, where they are the only ghosts).
 class Halo {
  public:
   struct Link {
@@ -43,8 +45,9 @@ class Halo {
 };
 
 // Build the plan: owned_global (ascending global indices this rank owns) and ghost_global
-// (ghosts in local order: grouped by owner rank, ascending within) with their owners. A
-// collective: each rank tells the owners which of their nodes it needs.
+// (ghosts in local order, grouped by owner rank: the global index of the node whose values
+// each receives, an image's source for an image) with their owners. A collective: each rank
+// tells the owners which of their nodes it needs.
 Halo build_halo(std::span<const std::uint32_t> owned_global,
                 std::span<const std::uint32_t> ghost_global, std::span<const int> ghost_owner);
 

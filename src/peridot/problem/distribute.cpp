@@ -19,9 +19,13 @@ std::vector<T> pick(const std::vector<T>& from, const std::vector<std::uint32_t>
 }
 }  // namespace
 
-void distribute(Model& m, std::span<const double> horizon, par::Halo& halo) {
-  const std::size_t n = m.num_nodes;
+void distribute(Model& m, std::span<const double> horizon, par::Halo& halo,
+                std::span<const std::uint32_t> image_source,
+                std::vector<std::uint32_t>* ghost_points) {
+  const std::size_t n = m.num_nodes, total = n + image_source.size();
   const int parts = par::size(), me = par::rank();
+  // The serial index of the node whose values a point takes: itself, or an image's source.
+  auto source = [&](std::size_t j) { return j < n ? j : std::size_t{image_source[j - n]}; };
   // Bond counts: each rank counts a slice, then all share them.
   const std::size_t b0 = n * static_cast<std::size_t>(me) / static_cast<std::size_t>(parts);
   const std::size_t b1 = n * static_cast<std::size_t>(me + 1) / static_cast<std::size_t>(parts);
@@ -29,31 +33,38 @@ void distribute(Model& m, std::span<const double> horizon, par::Halo& halo) {
       par::allgatherv(neighbor::count_neighbors(m.x, horizon, b0, b1));
   std::vector<double> weight(n);
   for (std::size_t i = 0; i < n; ++i) weight[i] = 1.0 + counts[i];  // bonds, and the node
-  const std::vector<int> owner = par::rcb_partition(m.x, weight, parts, m.dimension);
+  const std::vector<int> owner =
+      par::rcb_partition(std::span<const double>(m.x.data(), 3 * n), weight, parts, m.dimension);
 
   std::vector<std::uint32_t> owned;
   for (std::size_t i = 0; i < n; ++i)
     if (owner[i] == me) owned.push_back(static_cast<std::uint32_t>(i));
   neighbor::Families fam = neighbor::find_families(m.x, horizon, owned);
 
-  // Ghosts: the other ranks' nodes the families reach, grouped by owner, ascending within.
+  // Ghosts: the other ranks' nodes the families reach and every image they reach, grouped by
+  // owner (an image's is its source's), ascending within.
   std::vector<std::uint32_t> ghosts;
   {
-    std::vector<std::uint8_t> seen(n, 0);
+    std::vector<std::uint8_t> seen(total, 0);
     for (std::uint32_t j : fam.neighbor)
-      if (owner[j] != me && !seen[j]) {
+      if ((j >= n || owner[j] != me) && !seen[j]) {
         seen[j] = 1;
         ghosts.push_back(j);
       }
   }
   std::sort(ghosts.begin(), ghosts.end(), [&](std::uint32_t a, std::uint32_t b) {
-    return owner[a] < owner[b] || (owner[a] == owner[b] && a < b);
+    const int oa = owner[source(a)], ob = owner[source(b)];
+    return oa < ob || (oa == ob && a < b);
   });
   std::vector<int> ghost_owner(ghosts.size());
-  for (std::size_t k = 0; k < ghosts.size(); ++k) ghost_owner[k] = owner[ghosts[k]];
+  std::vector<std::uint32_t> ghost_source(ghosts.size());
+  for (std::size_t k = 0; k < ghosts.size(); ++k) {
+    ghost_source[k] = static_cast<std::uint32_t>(source(ghosts[k]));
+    ghost_owner[k] = owner[ghost_source[k]];
+  }
 
   // Local numbering: owned, then ghosts. Rows keep their ascending global order.
-  std::vector<std::uint32_t> local(n, std::numeric_limits<std::uint32_t>::max());
+  std::vector<std::uint32_t> local(total, std::numeric_limits<std::uint32_t>::max());
   for (std::size_t k = 0; k < owned.size(); ++k) local[owned[k]] = static_cast<std::uint32_t>(k);
   for (std::size_t k = 0; k < ghosts.size(); ++k)
     local[ghosts[k]] = static_cast<std::uint32_t>(owned.size() + k);
@@ -76,9 +87,12 @@ void distribute(Model& m, std::span<const double> horizon, par::Halo& halo) {
   }
   m.num_nodes = owned.size();
   m.num_ghosts = ghosts.size();
+  if (ghost_points) *ghost_points = ghosts;
   m.global_index = std::move(all);
+  std::copy(ghost_source.begin(), ghost_source.end(),
+            m.global_index.begin() + static_cast<std::ptrdiff_t>(m.num_nodes));
   m.families = std::move(fam);
-  halo = par::build_halo(owned, ghosts, ghost_owner);
+  halo = par::build_halo(owned, ghost_source, ghost_owner);
 }
 
 PartitionStats partition_stats(const Model& m, int parts) {
@@ -99,7 +113,10 @@ PartitionStats partition_stats(const Model& m, int parts) {
     const auto r = static_cast<std::uint64_t>(owner[i]);
     bonds[r] += m.families.offset[i + 1] - m.families.offset[i];
     for (std::uint64_t k = m.families.offset[i]; k < m.families.offset[i + 1]; ++k) {
-      const std::uint32_t j = m.families.neighbor[k];
+      // An image stands for its source (images of a rank's own nodes are copied, not sent).
+      const std::uint32_t j = m.families.neighbor[k] < n || m.global_index.empty()
+                                  ? m.families.neighbor[k]
+                                  : m.global_index[m.families.neighbor[k]];
       if (owner[j] != owner[i]) pairs.push_back(r << 32 | j);
     }
   }

@@ -16,6 +16,7 @@
 #include "peridot/parallel/comm.hpp"
 #include "peridot/problem/distribute.hpp"
 #include "peridot/problem/limits.hpp"
+#include "peridot/problem/periodic.hpp"
 
 namespace peridot {
 
@@ -34,6 +35,7 @@ void Problem::compute_forces(bool energy, const std::vector<double>* body_force)
   if (!halo.empty()) {
     halo.exchange(model.u, 3);
     halo.exchange(model.v, 3);
+    cell.move_images(model.u.data(), model.v.data(), model.num_nodes, model.time);
     if (!model.temperature_change.empty()) halo.exchange(model.temperature_change, 1);
     exchange_state(StateField::kBeforeForces);
   }
@@ -197,6 +199,18 @@ std::vector<std::uint32_t> target_nodes(const Problem& p, const config::Config& 
 double cell_radius(double spacing, int dimension) {
   return dimension == 3 ? spacing * std::cbrt(3.0 / (4.0 * std::numbers::pi))
                         : spacing / std::sqrt(std::numbers::pi);
+}
+
+// The farthest any node's family reaches: its horizon, and with overlap partial volumes the
+// cells that reach into it.
+double search_reach(const Model& m, const config::Discretization& disc) {
+  double r = 0;
+  for (const auto& b : m.blocks)
+    r = std::max(r,
+                 b.horizon + (disc.partial_volume == config::Discretization::PartialVolume::Overlap
+                                  ? cell_radius(b.spacing, disc.dimension)
+                                  : 0.0));
+  return r;
 }
 
 // Fraction of a neighbour's cell inside the horizon, the cell taken as a sphere (disk in 2D)
@@ -610,7 +624,26 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   serial_points = {};
   serial_spacing = {};
 
-  // 3. Families (distributed runs: this rank's nodes, its ghosts and the exchange plan).
+  // A periodic cell's images (neighbor/periodic.hpp), after the nodes: x shifted, the rest the
+  // sources'.
+  const double reach = search_reach(m, disc);
+  if (disc.is_periodic()) prob->periodic = periodic_box(cfg, m, reach);
+  const neighbor::Images images = disc.is_periodic()
+                                      ? neighbor::periodic_images(m.x, prob->periodic, reach)
+                                      : neighbor::Images{};
+  if (images.size() > std::numeric_limits<std::uint32_t>::max() - total)
+    throw InputError(disc.periodic_loc, "more than 2^32 nodes and images");
+  for (std::size_t k = 0; k < images.size(); ++k) {
+    const std::size_t src = images.source[k];
+    for (int d = 0; d < 3; ++d) m.x.push_back(m.x[3 * src + d] + images.shift[3 * k + d]);
+    m.volume.push_back(m.volume[src]);
+    m.density.push_back(m.density[src]);
+    m.block.push_back(m.block[src]);
+    m.id.push_back(m.id[src]);
+  }
+
+  // 3. Families (distributed runs: this rank's nodes, its ghosts and the exchange plan;
+  //    periodic cells: the images the families reach are ghosts too, on any number of ranks).
   {
     // With overlap partial volumes, cells that reach into the horizon are bonded too.
     std::vector<double> horizon(total);
@@ -620,10 +653,22 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
                 b.horizon + (disc.partial_volume == config::Discretization::PartialVolume::Overlap
                                  ? cell_radius(b.spacing, disc.dimension) * (1 - 1e-12)
                                  : 0.0));
-    if (par::distributed())
-      distribute(m, horizon, prob->halo);
-    else
+    for (std::uint32_t src : images.source) horizon.push_back(horizon[src]);
+    if (par::distributed() || images.size() > 0) {
+      std::vector<std::uint32_t> points;
+      distribute(m, horizon, prob->halo, images.source, &points);
+      if (images.size() > 0) {
+        // Each ghost's offset from its source: an image's shift, zero for another rank's node.
+        prob->cell.strain_rate = disc.periodic_strain_rate;
+        prob->cell.ghost_shift.assign(3 * points.size(), 0.0);
+        for (std::size_t g = 0; g < points.size(); ++g)
+          if (points[g] >= total)
+            for (int d = 0; d < 3; ++d)
+              prob->cell.ghost_shift[3 * g + d] = images.shift[3 * (points[g] - total) + d];
+      }
+    } else {
       m.families = neighbor::find_families(m.x, horizon);
+    }
   }
   const std::size_t nloc = m.num_local();
   m.halo = &prob->halo;
@@ -698,6 +743,22 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
                                      cfg.blocks[b].name, cfg.blocks[b].material,
                                      prob->materials[b]->model_name()));
 
+  // What periodic cells do not do yet.
+  if (disc.is_periodic()) {
+    if (cfg.contact.enabled)
+      throw InputError(cfg.contact.loc,
+                       "node-to-node contact does not reach across a periodic cell's faces yet: "
+                       "a periodic model (discretization.periodic) runs without `contact`");
+    if (cfg.solver.type == "quasi_static" && cfg.solver.method == "newton")
+      throw InputError(cfg.solver.method_loc,
+                       "method: newton assembles its tangent over the nodes and not yet over a "
+                       "periodic cell's images: use method: relaxation");
+    if (cfg.solver.type == "quasi_static" && disc.periodic_strain_rate != 0)
+      throw InputError(disc.periodic_loc,
+                       "the periodic cell's strain_rate moves its images with time, which only "
+                       "the explicit solver follows: a quasi-static periodic cell keeps its size");
+  }
+
   if (par::distributed()) {
     if (cfg.solver.type == "quasi_static" && cfg.solver.method == "newton")
       throw InputError(cfg.solver.method_loc,
@@ -709,11 +770,20 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   //    weighted volumes.
   compute_bond_scales(m, prob->materials, disc);
   if (disc.surface_correction) apply_surface_correction(m, prob->materials, cfg, prob->halo);
+  // In a periodic cell each pre-crack also stands at its periodic copies, so that a bond and
+  // its twin across a face (the partner's bond to the node's image) are cut alike.
   std::vector<CrackPlane> planes;
-  for (const auto& p : cfg.precracks) planes.push_back({p.corner, p.edge1, p.edge2});
+  std::vector<std::size_t> plane_of;  // the pre-crack of each plane
+  for (std::size_t c = 0; c < cfg.precracks.size(); ++c)
+    for (const Vec3& shift : periodic_copies(prob->periodic)) {
+      const auto& p = cfg.precracks[c];
+      planes.push_back({p.corner + shift, p.edge1, p.edge2});
+      plane_of.push_back(c);
+    }
   {
-    std::vector<std::size_t> crossing;
-    m.precracked_bonds = cut_bonds(m, planes, &crossing);
+    std::vector<std::size_t> cuts, crossing(cfg.precracks.size(), 0);
+    m.precracked_bonds = cut_bonds(m, planes, &cuts);
+    for (std::size_t k = 0; k < cuts.size(); ++k) crossing[plane_of[k]] += cuts[k];
     const auto global = par::sum(std::vector<std::uint64_t>(crossing.begin(), crossing.end()));
     for (std::size_t c = 0; c < global.size(); ++c)
       if (global[c] == 0)

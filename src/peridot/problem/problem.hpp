@@ -11,6 +11,7 @@
 #include "peridot/loading/loads.hpp"
 #include "peridot/material/material.hpp"
 #include "peridot/model/model.hpp"
+#include "peridot/neighbor/periodic.hpp"
 #include "peridot/parallel/decomposition.hpp"
 #include "peridot/rigid/rigid.hpp"
 
@@ -35,6 +36,10 @@ struct Problem {
   // displacements, velocities and temperatures before the force pass and the state between
   // passes; setup exchanges the fixed per-node data (weighted volumes).
   par::Halo halo;
+  // A periodic cell (neighbor/periodic.hpp): its box (no axis periodic otherwise) and the motion
+  // of its images, which compute_forces applies after the exchange of u and v.
+  neighbor::PeriodicBox periodic;
+  neighbor::CellMotion cell;
   // Global figures, summed over the ranks (the model's own counts are this rank's).
   std::size_t global_nodes = 0, global_bonds = 0, global_precracked_bonds = 0;
 

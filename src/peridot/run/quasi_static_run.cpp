@@ -13,6 +13,7 @@
 #include "peridot/run/fragment_output.hpp"
 #include "peridot/run/frame.hpp"
 #include "peridot/run/node_set_history.hpp"
+#include "peridot/run/run_record.hpp"
 #include "peridot/run/simulation.hpp"
 #include "peridot/solver/explicit.hpp"
 #include "peridot/solver/quasi_static.hpp"
@@ -306,6 +307,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
   j["solver"] = "quasi_static";
   j["method"] = sc.method;
   j["dimension"] = cfg.discretization.dimension;
+  if (auto per = periodic_record(prob); !per.is_null()) j["periodic"] = per;
   j["nodes"] = prob.global_nodes;
   j["bonds"] = prob.global_bonds;
   j["precracked_bonds"] = prob.global_precracked_bonds;

@@ -24,6 +24,7 @@
 #include "peridot/run/frame.hpp"
 #include "peridot/run/node_set_history.hpp"
 #include "peridot/run/quasi_static_run.hpp"
+#include "peridot/run/run_record.hpp"
 #include "peridot/solver/explicit.hpp"
 #include "peridot/version.hpp"
 
@@ -198,6 +199,17 @@ void describe_model(Reporter& rep, const config::Config& cfg, const Problem& p,
                      : 0.0;
   rep.line(fmt::format("  nodes {}, bonds {} (directed; {:.1f} per node), pre-cracked bonds {}",
                        p.global_nodes, p.global_bonds, per_node, p.global_precracked_bonds));
+  if (const auto per = periodic_record(p); !per.is_null()) {
+    std::string axes;
+    for (const auto& a : per["axes"]) axes += (axes.empty() ? "" : ", ") + a.get<std::string>();
+    const auto& len = p.periodic.length;
+    rep.line(fmt::format(
+        "  periodic along {}: box {:.6g} x {:.6g} x {:.6g} m, {} images of nodes "
+        "within a horizon of its faces{}",
+        axes, len[0], len[1], len[2], per["images"].get<std::uint64_t>(),
+        p.cell.strain_rate != 0 ? fmt::format(", stretching at {:.6g} 1/s", p.cell.strain_rate)
+                                : ""));
+  }
   if (par::distributed()) {
     const double ghosts = static_cast<double>(par::sum(std::uint64_t{m.num_ghosts}));
     rep.line(fmt::format("  ranks {}: {:.1f} ghosts per owned node on average", par::size(),
@@ -692,6 +704,7 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
   j["version"] = kVersion;
   j["deck"] = cfg.file;
   j["dimension"] = cfg.discretization.dimension;
+  if (auto per = periodic_record(*prob); !per.is_null()) j["periodic"] = per;
   j["nodes"] = prob->global_nodes;
   j["bonds"] = prob->global_bonds;
   j["precracked_bonds"] = prob->global_precracked_bonds;
