@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# The rate sweep of the expanding sphere: sphere.yaml at each strain rate and spacing, each run
-# measured by `peridot post fragments`, one line per run in OUT/sweep.csv.
-# Usage: examples/sphere-fragmentation/sweep.sh PERIDOT OUT [RATES] [SPACINGS]
+# The rate sweep of the expanding sphere: sphere.yaml (or, with DECK=cell.yaml, the periodic
+# cell) at each strain rate and spacing, each run measured by `peridot post fragments`, one line
+# per run in OUT/sweep.csv.
+# Usage: [DECK=cell.yaml] examples/sphere-fragmentation/sweep.sh PERIDOT OUT [RATES] [SPACINGS]
 #   RATES default "50 100 250 500 1000 5000" (1/s), SPACINGS default "3.0e-3 2.0e-3" (m).
 set -euo pipefail
 peridot=${1:?usage: sweep.sh PERIDOT OUT [RATES] [SPACINGS]}
@@ -9,15 +10,18 @@ out=${2:?usage: sweep.sh PERIDOT OUT [RATES] [SPACINGS]}
 rates=${3:-50 100 250 500 1000 5000}
 spacings=${4:-3.0e-3 2.0e-3}
 here=$(cd "$(dirname "$0")" && pwd)
+deck=${DECK:-sphere.yaml}
 mkdir -p "$out"
 echo "strain_rate,spacing,nodes,fragments,counted,dust_fraction,largest_fraction,mean_diameter,median_diameter,grady_size,wall_seconds" > "$out/sweep.csv"
 for dx in $spacings; do
   for rate in $rates; do
     run="$out/rate${rate}_dx${dx}"
     sed -e "s/\"250\*x\", \"250\*y\", \"250\*z\"/\"$rate*x\", \"$rate*y\", \"$rate*z\"/" \
-        -e "s/spacing: 2.0e-3/spacing: $dx/" -e "s#directory: out/sphere-fragmentation#directory: $run#" \
-        "$here/sphere.yaml" > "$out/rate${rate}_dx${dx}.yaml"
+        -e "s/strain_rate: 250/strain_rate: $rate/" \
+        -e "s/spacing: 2.0e-3/spacing: $dx/" -e "s#directory: out/[a-z-]*#directory: $run#" \
+        "$here/$deck" > "$out/rate${rate}_dx${dx}.yaml"
     grep -q "\"$rate\*x\"" "$out/rate${rate}_dx${dx}.yaml"
+    if grep -q "strain_rate:" "$here/$deck"; then grep -q "strain_rate: $rate}" "$out/rate${rate}_dx${dx}.yaml"; fi
     "$peridot" run "$out/rate${rate}_dx${dx}.yaml" -q
     "$peridot" post fragments "$run" --strain-rate "$rate" --fracture-energy 53.5 --density 3900 --min-nodes 4 > /dev/null
     python3 - "$run" "$rate" "$dx" >> "$out/sweep.csv" <<'PY'

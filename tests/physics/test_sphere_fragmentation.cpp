@@ -2,7 +2,9 @@
 // nodes): at 50 1/s the sphere cracks but holds together, at 100 1/s it breaks into fragments
 // whose mean size is the distance an unloading wave runs while the bonds are loaded to s0
 // (c s0 / edot, the example's README), and at 1000 1/s it turns to dust; fragments and dust
-// hold the sphere's mass.
+// hold the sphere's mass. The periodic cell of the same material (cell.yaml, reduced to a
+// 40 mm cube) has no free surface: it breaks everywhere, into Grady-Kipp-distributed fragments
+// that shrink as the rate rises.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -20,13 +22,22 @@ struct Outcome {
   double total = 0, largest = 0;  // mass; largest fragment's share
 };
 
-Outcome run_at(const test::ScratchDir& dir, int rate) {
-  std::string deck = test::example_deck("sphere-fragmentation/sphere.yaml");
+// The example deck at the given rate (the sphere at 3 mm; the cell at its 2 mm, 40 mm wide and
+// for 20 us).
+Outcome run_at(const test::ScratchDir& dir, int rate, bool cell = false) {
+  std::string deck = test::example_deck(cell ? "sphere-fragmentation/cell.yaml"
+                                             : "sphere-fragmentation/sphere.yaml");
   const std::string r = std::to_string(rate);
   deck = test::edit(deck, "\"250*x\", \"250*y\", \"250*z\"",
                     "\"" + r + "*x\", \"" + r + "*y\", \"" + r + "*z\"");
-  deck = test::edit(deck, "spacing: 2.0e-3", "spacing: 3.0e-3");
-  const std::string name = "rate" + r;
+  if (cell) {
+    deck = test::edit(deck, "strain_rate: 250", "strain_rate: " + r);
+    deck = test::edit(deck, "0.024", "0.02");
+    deck = test::edit(deck, "final_time: 4.0e-5", "final_time: 2.0e-5");
+  } else {
+    deck = test::edit(deck, "spacing: 2.0e-3", "spacing: 3.0e-3");
+  }
+  const std::string name = (cell ? "cell" : "rate") + r;
   std::ofstream(dir.path() / (name + ".yaml")) << deck;
   const auto res =
       test::run_peridot({"run", name + ".yaml", "-q", "-o", name}, dir.path(), {.seconds = 600});
@@ -58,6 +69,26 @@ TEST(SphereFragmentation, WholeThenFragmentsThenDustAsTheRateRises) {
   EXPECT_NEAR(mid.p.mean_diameter, c * s0 / 100, 0.3 * c * s0 / 100);
   // 1000 1/s: c s0 / edot = 1.2 mm, below the grid: dust.
   EXPECT_GT(fast.p.dust_mass / fast.total, 0.99);
+}
+
+TEST(SphereFragmentation, PeriodicCellBreaksEverywhereIntoGradyKippFragments) {
+  test::ScratchDir dir("peridot-cell");
+  const double mass = 3900 * 20 * 20 * 20 * 8e-9;
+  const Outcome slow = run_at(dir, 50, true), fast = run_at(dir, 100, true);
+  for (const Outcome* o : {&slow, &fast}) EXPECT_NEAR(o->total, mass, 1e-12 * mass);
+  // 50 1/s: where the sphere keeps 79% of its mass in one piece, the cell, with no surface to
+  // unload it, breaks throughout (the example at this grid: 11 fragments, 86% dust, none over
+  // 6% of the mass), and the fragments' masses follow the Grady-Kipp exponential rather than
+  // Mott's form.
+  EXPECT_GE(slow.p.counted, 6u);
+  EXPECT_LT(slow.largest, 0.1);
+  const double dust_slow = slow.p.dust_mass / slow.total;
+  EXPECT_GT(dust_slow, 0.5);
+  EXPECT_LT(dust_slow, 0.95);
+  EXPECT_LT(slow.p.grady_kipp.ks, slow.p.mott.ks);
+  // 100 1/s: smaller fragments, more dust.
+  EXPECT_LT(fast.p.mean_diameter, 0.75 * slow.p.mean_diameter);
+  EXPECT_GT(fast.p.dust_mass / fast.total, dust_slow);
 }
 
 }  // namespace
