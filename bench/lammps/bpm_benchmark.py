@@ -6,7 +6,7 @@ examples/bpm/peri/benchmark on a periodic 16^3 simple-cubic block: 4,096 nodes, 
 horizon 1.5001 mm (122 bonds per node), 200 steps from rest, one core. Its logs give, on the
 machine it ran on:
 
-    PMB: bpm/peri 0.793 s, legacy peri/pmb 2.82 s;  LPS: bpm/peri 1.30 s, legacy peri/lps 7.00 s.
+    PMB: bpm/peri 0.793 s, legacy peri/pmb 2.816 s;  LPS: bpm/peri 1.30 s, legacy peri/lps 7.00 s.
 
 That deck is not available here. This script rebuilds the problem from that description in the
 two codes this machine has: Debian's legacy LAMMPS (`boundary p p p`, peri/pmb or peri/lps with
@@ -25,16 +25,17 @@ import shutil
 import statistics
 from pathlib import Path
 
-from compare import DELTA, LC, LPS_G, LPS_K, PMB_C, RHO, S00, VOL, timed
+from compare import DELTA, LC, LPS_G, LPS_K, PMB_C, RHO, VOL, timed
 
 CELLS = 16
-PUBLISHED = {"pmb": (0.793, 2.82), "lps": (1.30, 7.00)}  # (bpm/peri s, legacy s), 200 steps
+PUBLISHED = {"pmb": (0.793, 2.816), "lps": (1.30, 7.00)}  # (bpm/peri s, legacy s), 200 steps
+S00_BPM = 0.5  # the benchmark's s00: no bond breaks (REFERENCE.md)
 
 
 def lammps_input(model, steps):
-    pair = (f"pair_style      peri/pmb\npair_coeff      * * {PMB_C} {DELTA} {S00} 0.25"
+    pair = (f"pair_style      peri/pmb\npair_coeff      * * {PMB_C} {DELTA} {S00_BPM} 0.25"
             if model == "pmb" else
-            f"pair_style      peri/lps\npair_coeff      * * {LPS_K} {LPS_G} {DELTA} {S00} 0.0")
+            f"pair_style      peri/lps\npair_coeff      * * {LPS_K} {LPS_G} {DELTA} {S00_BPM} 0.0")
     return f"""# bpm/peri's benchmark problem for the legacy PERI pair styles: a periodic {CELLS}^3
 # simple-cubic block at rest, {steps} steps
 units           si
@@ -61,10 +62,10 @@ def peridot_deck(model, steps):
     import math
     if model == "pmb":
         k = PMB_C * math.pi * DELTA**4 / 18.0  # c = 18 K / (pi delta^4)
-        mat = f"{{model: pmb, density: {RHO}, bulk_modulus: {k!r}, failure: {{critical_stretch: {S00}}}}}"
+        mat = f"{{model: pmb, density: {RHO}, bulk_modulus: {k!r}, failure: {{critical_stretch: {S00_BPM}, alpha: 0.25}}}}"
     else:
         mat = (f"{{model: lps, density: {RHO}, bulk_modulus: {LPS_K}, shear_modulus: {LPS_G}, "
-               f"influence_function: inverse, failure: {{critical_stretch: {S00}}}}}")
+               f"influence_function: inverse, failure: {{critical_stretch: {S00_BPM}}}}}")
     side = CELLS * LC
     return f"""title: "bpm/peri's benchmark problem, {model}, a periodic {CELLS}^3 block at rest"
 discretization: {{spacing: {LC}, horizon: {DELTA}, partial_volume: linear, periodic: [x, y, z]}}
