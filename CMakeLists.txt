@@ -13,6 +13,9 @@ option(PERIDOT_NATIVE "Optimise for the building machine's CPU (-march=native)" 
 option(PERIDOT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PERIDOT_BUILD_TESTS "Build the test suite" ON)
 option(PERIDOT_BUILD_BENCH "Build the benchmarks (needs Google Benchmark)" ON)
+# The Python module (python/): when pybind11 is found; not in sanitizer builds (the interpreter
+# would need the sanitizers' runtime preloaded).
+option(PERIDOT_PYTHON "Build the peridot Python module (needs pybind11-dev, python3-dev)" ON)
 # The libFuzzer harnesses of tests/fuzz (clang, under the sanitizers): the same build then
 # serves the sanitized test suite and the fuzzers.
 option(PERIDOT_FUZZ "Build the libFuzzer harnesses (clang; needs PERIDOT_SANITIZE)" OFF)
@@ -62,6 +65,9 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(apps/peridot)
+if(PERIDOT_PYTHON AND NOT PERIDOT_SANITIZE)
+  add_subdirectory(python)
+endif()
 
 if(PERIDOT_BUILD_TESTS)
   enable_testing()

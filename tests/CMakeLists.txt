@@ -122,3 +122,12 @@ endif()
 if(PERIDOT_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# The Python module (python/), when the build has it: the package from the build tree, against
+# the command-line program.
+if(PERIDOT_PYTHON_EXECUTABLE)
+  add_test(NAME Python.Module
+           COMMAND ${PERIDOT_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_python.py -v)
+  set_tests_properties(Python.Module PROPERTIES TIMEOUT 600 ENVIRONMENT
+                       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PERIDOT_BINARY=$<TARGET_FILE:peridot>;OMP_NUM_THREADS=2")
+endif()

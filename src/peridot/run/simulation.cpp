@@ -302,7 +302,11 @@ void append_motion_values(std::vector<double>& row, const Problem& p) {
 
 int check_deck(const std::string& deck_path, const RunOptions& opts) {
   if (opts.threads > 0) omp_set_num_threads(opts.threads);
-  const config::Config cfg = config::load_deck(deck_path);
+  return check_config(config::load_deck(deck_path), opts);
+}
+
+int check_config(const config::Config& cfg, const RunOptions& opts) {
+  if (opts.threads > 0) omp_set_num_threads(opts.threads);
   const auto prob = build_problem(cfg);
   Reporter rep(false, stdout);  // the report is the command's output
   describe_model(rep, cfg, *prob, cfg.output.directory);
@@ -364,10 +368,14 @@ std::unique_ptr<CheckpointIn> open_checkpoint(const RunOptions& opts, const conf
 
 int run_deck(const std::string& deck_path, const RunOptions& opts) {
   Stopwatch wall;
+  const config::Config cfg = config::load_deck(deck_path);
+  return run_config(cfg, opts, wall);
+}
+
+int run_config(const config::Config& cfg, const RunOptions& opts, const Stopwatch& wall) {
   if (opts.threads > 0) omp_set_num_threads(opts.threads);
   const int threads = omp_get_max_threads();
   Reporter rep(opts.quiet);
-  const config::Config cfg = config::load_deck(deck_path);
   auto prob = build_problem(cfg);
   if (par::distributed())
     rep.line(fmt::format("peridot {} ({} ranks, {} thread{} each)", kVersion, par::size(), threads,

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "peridot/config/config.hpp"
+#include "peridot/core/timer.hpp"
 #include "peridot/problem/problem.hpp"
 
 namespace peridot {
@@ -26,9 +27,13 @@ struct RunOptions {
 
 // Prints the model's size and what the run would do (peridot check). Returns 0.
 int check_deck(const std::string& deck_path, const RunOptions& opts);
+// The same for a deck already parsed (config::parse_deck: the Python module's decks).
+int check_config(const config::Config& cfg, const RunOptions& opts);
 
 // Runs the deck. Returns the process exit status (0, or 130 when interrupted).
 int run_deck(const std::string& deck_path, const RunOptions& opts);
+// The same for a deck already parsed; wall: the clock the run's timings start from.
+int run_config(const config::Config& cfg, const RunOptions& opts, const Stopwatch& wall = {});
 
 // Set from a signal handler: the run stops after the current step and writes what it has.
 extern std::atomic<bool> g_stop_requested;

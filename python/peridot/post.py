@@ -1,0 +1,20 @@
+"""The measurements of `peridot post`, on a Run or an output folder."""
+from . import _peridot
+
+
+def _folder(run):
+    return str(getattr(run, "output", run))
+
+
+def cracks(run, threshold=0.35, frames="all"):
+    """`peridot post cracks`: per frame its branches (length, angles), tips (position, length,
+    speed) and forks, the seeds and the branching events, as dicts."""
+    return _peridot.cracks(_folder(run), threshold, frames)
+
+
+def fragments(run, step=-1, min_nodes=1, strain_rate=0.0, fracture_energy=0.0, density=0.0):
+    """`peridot post fragments`: the count, masses, diameters, the Grady-Kipp and Mott fits
+    and the Grady size (with strain_rate, fracture_energy and density), and the counted
+    fragments' masses and diameters as arrays, in ascending mass."""
+    return _peridot.fragments(_folder(run), step, min_nodes, strain_rate, fracture_energy,
+                              density)
