@@ -7,6 +7,7 @@ add_library(peridot_core
   peridot/parallel/decomposition.cpp
   peridot/geometry/shape.cpp
   peridot/geometry/lattice.cpp
+  peridot/geometry/mesh.cpp
   peridot/neighbor/families.cpp
   peridot/model/model.cpp
   peridot/model/state.cpp
@@ -36,6 +37,7 @@ add_library(peridot_core
   peridot/problem/problem.cpp
   peridot/problem/distribute.cpp
   peridot/problem/limits.cpp
+  peridot/problem/mesh_sets.cpp
   peridot/solver/explicit.cpp
   peridot/solver/quasi_static.cpp
   peridot/solver/tangent.cpp
@@ -76,6 +78,13 @@ target_link_libraries(peridot_core PUBLIC
   OpenMP::OpenMP_CXX Eigen3::Eigen fmt::fmt yaml-cpp muparser::muparser nlohmann_json::nlohmann_json)
 # Checkpoints: Debian's serial HDF5 (rank 0 writes; every rank reads).
 target_link_libraries(peridot_core PRIVATE PkgConfig::HDF5)
+# Gmsh meshes (geometry/mesh.cpp): Debian's libgmsh-dev, when found. Without it, a deck that
+# names a .msh mesh is refused; Abaqus .inp meshes are read without it.
+if(PERIDOT_GMSH)
+  target_include_directories(peridot_core PRIVATE ${GMSH_INCLUDE_DIR})
+  target_link_libraries(peridot_core PRIVATE ${GMSH_LIBRARY})
+  target_compile_definitions(peridot_core PUBLIC PERIDOT_HAVE_GMSH=1)
+endif()
 if(PERIDOT_MPI)
   target_link_libraries(peridot_core PUBLIC MPI::MPI_CXX)
   target_compile_definitions(peridot_core PUBLIC PERIDOT_HAVE_MPI=1)
@@ -92,7 +101,7 @@ if(PERIDOT_FUZZ)
   set_property(SOURCE
     peridot/config/reader.cpp peridot/config/deck.cpp peridot/config/material_reader.cpp
     peridot/config/yaml_text.cpp peridot/loading/expression.cpp peridot/geometry/shape.cpp
-    peridot/geometry/lattice.cpp peridot/problem/limits.cpp peridot/material/parameters.cpp
+    peridot/geometry/lattice.cpp peridot/geometry/mesh.cpp peridot/problem/limits.cpp peridot/material/parameters.cpp
     peridot/material/registry.cpp peridot/damage/precrack.cpp peridot/post/frames.cpp
     APPEND PROPERTY COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
 endif()

@@ -10,6 +10,7 @@ add_executable(peridot_tests
   fuzz/entry.cpp
   unit/test_neighbor.cpp
   unit/test_geometry.cpp
+  unit/test_mesh.cpp
   unit/test_pmb_kernel.cpp
   unit/test_silling_askari.cpp
   unit/test_statistical_strength.cpp
@@ -52,6 +53,11 @@ target_compile_definitions(peridot_tests PRIVATE
   PERIDOT_BINARY="$<TARGET_FILE:peridot>"
   PERIDOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(peridot_tests peridot)
+# The mesh tests make their meshes with the Gmsh API (without Gmsh they skip).
+if(PERIDOT_GMSH)
+  target_include_directories(peridot_tests PRIVATE ${GMSH_INCLUDE_DIR})
+  target_link_libraries(peridot_tests PRIVATE ${GMSH_LIBRARY})
+endif()
 # The malformed-input corpus: one test per entry, listed when the binary is built. A new or
 # changed entry rebuilds the corpus test (and so lists the tests again) at the next build.
 file(GLOB corpus_entries CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/malformed/*.yaml)

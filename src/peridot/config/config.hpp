@@ -45,6 +45,11 @@ struct Block {
   bool rigid = false;                    // moves as one rigid body
   SourceLoc loc;
   SourceLoc spacing_loc, horizon_loc;  // the keys that set spacing and horizon
+  // A finite-element mesh (geometry/mesh.hpp) whose path node_file holds: one node per element.
+  bool mesh = false;
+  // The mesh's group of elements (physical group, element set) that makes the block; empty: all.
+  std::string mesh_group;
+  SourceLoc mesh_loc, mesh_group_loc;  // the keys nodes.mesh and nodes.group
 };
 
 struct Precrack {
@@ -57,6 +62,9 @@ struct NodeSet {
   std::vector<std::string> blocks;  // empty: every block
   geometry::ShapePtr region;        // null: the whole of the blocks
   SourceLoc loc;
+  // A set of the blocks' meshes (geometry/mesh.hpp) that narrows the set; empty: none.
+  std::string mesh_set;
+  SourceLoc mesh_set_loc;
 };
 
 // What a condition applies to: a node set or a whole block.

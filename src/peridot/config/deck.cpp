@@ -11,6 +11,7 @@
 #include "peridot/config/material_reader.hpp"
 #include "peridot/config/reader.hpp"
 #include "peridot/config/yaml_text.hpp"
+#include "peridot/geometry/mesh.hpp"
 #include "peridot/loading/expression.hpp"
 
 namespace peridot::config {
@@ -678,15 +679,42 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
         blk.shape = parse_shape_node(b.node()["shape"], b.key_path("shape"), file, o["shape"],
                                      c.discretization.dimension);
       } else {
-        MapReader n = b.map("nodes", {"file", "block_id"});
-        const std::string rel = n.string("file");
+        MapReader n = b.map("nodes", {"file", "block_id", "mesh", "group"});
+        // A node file (geometry/lattice.hpp) or a finite-element mesh (geometry/mesh.hpp).
+        if (n.has("file") == n.has("mesh"))
+          throw InputError(n.loc(),
+                           "give one of 'file' (a node file) or 'mesh' (a .msh or .inp "
+                           "mesh)");
+        blk.mesh = n.has("mesh");
+        const std::string key = blk.mesh ? "mesh" : "file";
+        if (blk.mesh && n.has("block_id"))
+          n.fail("block_id",
+                 "'block_id' selects a node file's block; a mesh's elements are "
+                 "chosen by 'group'");
+        if (!blk.mesh && n.has("group"))
+          n.fail("group",
+                 "'group' names a mesh's group of elements; a node file's block is "
+                 "chosen by 'block_id'");
+        const std::string rel = n.string(key);
         const std::filesystem::path p(rel);
         blk.node_file = (p.is_absolute() ? p : base_dir / p).string();
-        blk.node_file_block = n.integer("block_id", -1, -1);
+        blk.node_file_block = blk.mesh ? -1 : n.integer("block_id", -1, -1);
+        const char* what = blk.mesh ? "mesh" : "node file";
         if (!std::filesystem::exists(*blk.node_file))
-          n.fail("file", fmt::format("node file '{}' does not exist", *blk.node_file));
+          n.fail(key, fmt::format("{} '{}' does not exist", what, *blk.node_file));
         if (std::filesystem::is_directory(*blk.node_file))
-          n.fail("file", fmt::format("'{}' is a folder, not a node file", *blk.node_file));
+          n.fail(key, fmt::format("'{}' is a folder, not a {}", *blk.node_file, what));
+        if (blk.mesh) {
+          if (c.discretization.dimension == 2)
+            n.fail("mesh", "a mesh's solid elements make nodes of a 3D model; this deck is 2D");
+          if (const std::string why = geometry::mesh_format_problem(*blk.node_file); !why.empty())
+            n.fail("mesh", why);
+          blk.mesh_loc = n.loc("mesh");
+          blk.mesh_group = n.has("group") ? n.string("group") : "";
+          blk.mesh_group_loc = n.has("group") ? n.loc("group") : blk.mesh_loc;
+          if (n.has("group") && blk.mesh_group.empty())
+            n.fail("group", "the group's name is empty");
+        }
       }
       blk.spacing = b.positive("spacing", c.discretization.spacing);
       const double h = c.discretization.horizon ? *c.discretization.horizon
@@ -749,7 +777,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
       ns.name = it->first.Scalar();
       YAML::Node o(YAML::NodeType::Map);
       top.out()["node_sets"][ns.name] = o;
-      std::vector<std::string> allowed = {"block", "blocks"};
+      std::vector<std::string> allowed = {"block", "blocks", "mesh_set"};
       const auto& keys = shape_keys(c.discretization.dimension);
       allowed.insert(allowed.end(), keys.begin(), keys.end());
       check_shape_dimension(it->second, "node_sets." + ns.name, file, c.discretization.dimension);
@@ -770,6 +798,20 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
           r.fail(r.has("block") ? "block" : "blocks",
                  fmt::format("no block named '{}'{}", b, did_you_mean(b, names)));
       ns.region = optional_shape(r, c.discretization.dimension);
+      if (r.has("mesh_set")) {
+        // A set of the blocks' meshes (geometry/mesh.hpp): looked up when the meshes are read.
+        ns.mesh_set = r.string("mesh_set");
+        ns.mesh_set_loc = r.loc("mesh_set");
+        if (ns.mesh_set.empty()) r.fail("mesh_set", "the set's name is empty");
+        const bool any = std::any_of(c.blocks.begin(), c.blocks.end(), [&](const Block& b) {
+          return b.mesh && (ns.blocks.empty() || std::find(ns.blocks.begin(), ns.blocks.end(),
+                                                           b.name) != ns.blocks.end());
+        });
+        if (!any)
+          r.fail("mesh_set", ns.blocks.empty() ? "no block reads a mesh (nodes: {mesh: ...})"
+                                               : "none of the node set's blocks reads a mesh "
+                                                 "(nodes: {mesh: ...})");
+      }
       c.node_sets.push_back(std::move(ns));
     }
   }

@@ -319,7 +319,7 @@ void check_coincident(const Model& m, const config::Config& cfg,
     const config::Block& bc = cfg.blocks[b];
     spacing = std::min(spacing, bc.spacing);
     const std::int64_t index = ids[e] - first_id[b];
-    if (bc.node_file) {
+    if (bc.node_file && !lines[b].empty()) {  // a Gmsh mesh's nodes have no line
       const int line = lines[b][static_cast<std::size_t>(index)];
       names[e] = fmt::format("the node of line {} of '{}' (block '{}') at ({:.6g}, {:.6g}, {:.6g})",
                              line, *bc.node_file, bc.name, d[4 * e], d[4 * e + 1], d[4 * e + 2]);

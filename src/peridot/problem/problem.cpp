@@ -16,6 +16,7 @@
 #include "peridot/parallel/comm.hpp"
 #include "peridot/problem/distribute.hpp"
 #include "peridot/problem/limits.hpp"
+#include "peridot/problem/mesh_sets.hpp"
 
 namespace peridot {
 
@@ -526,9 +527,12 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
                                       return bc.kind == config::BoundaryCondition::Kind::Pressure;
                                     });
   std::vector<std::vector<Vec3>> lattice_points;
+  // Node sets of mesh sets (geometry/mesh.hpp): per node set, the global ids it selects.
+  MeshSets mesh_sets(cfg);
   for (std::size_t b = 0; b < cfg.blocks.size(); ++b) {
     const auto& bc = cfg.blocks[b];
-    geometry::NodeCloud cloud = bc.node_file
+    geometry::NodeCloud cloud = bc.mesh ? mesh_sets.read(b, total)
+                                : bc.node_file
                                     ? geometry::read_node_file(*bc.node_file, bc.node_file_block)
                                     : geometry::fill_lattice(*bc.shape, bc.spacing, thickness);
     if (cloud.position.empty())
@@ -549,6 +553,7 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
     total += cloud.position.size();
     clouds.push_back(std::move(cloud));
   }
+  mesh_sets.check_found();
   check_nodes(cfg, clouds);
   if (total > std::numeric_limits<std::uint32_t>::max())
     throw InputError(cfg.blocks.front().loc, "more than 2^32 nodes");
@@ -754,6 +759,8 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
     NodeSetData data;
     data.name = ns.name;
     data.nodes = select_nodes(m, blocks, ns.region.get(), tol);
+    if (!ns.mesh_set.empty())
+      mesh_sets.keep(data.nodes, m, static_cast<std::size_t>(&ns - cfg.node_sets.data()));
     data.global_size = par::sum(std::uint64_t{data.nodes.size()});
     if (data.global_size == 0) {
       // A block reduced to one node by a spacing larger than its shape is the likely cause.
