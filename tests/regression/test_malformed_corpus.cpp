@@ -40,6 +40,7 @@ struct Entry {
   std::vector<std::string> says;
   std::vector<std::string> commands;  // "check", "run"
   std::string problem;                // a directive that does not parse
+  bool needs_gmsh = false;            // '# requires: gmsh': a .msh mesh (skipped without Gmsh)
 };
 
 Entry read_entry(const fs::path& deck) {
@@ -65,6 +66,12 @@ Entry read_entry(const fs::path& deck) {
     if (auto v = value("file")) e.file = kCorpus / *v;
     if (auto v = value("says")) e.says.push_back(*v);
     if (auto v = value("command")) command = *v;
+    if (auto v = value("requires")) {
+      if (*v == "gmsh")
+        e.needs_gmsh = true;
+      else
+        e.problem = "'# requires:' takes only 'gmsh', got '" + *v + "'";
+    }
   }
   if (e.expect != "error" && e.expect != "warning")
     e.problem = "'# expect:' must be 'error' or 'warning', got '" + e.expect + "'";
@@ -133,6 +140,9 @@ RunLimits limits() {
 TEST_P(MalformedInput, IsRefusedWithFileLineAndKey) {
   const Entry e = read_entry(kCorpus / (GetParam() + ".yaml"));
   ASSERT_TRUE(e.problem.empty()) << e.deck << ": " << e.problem;
+#ifndef PERIDOT_HAVE_GMSH
+  if (e.needs_gmsh) GTEST_SKIP() << "a .msh mesh: this build has no Gmsh";
+#endif
   const std::string key = e.key == "-" ? "" : "'" + regex_escape(e.key) + "': ";
   const std::string where = regex_escape(e.file.string()) + ":" + std::to_string(e.line) +
                             ":[0-9]+: " + e.expect + ": " + key;

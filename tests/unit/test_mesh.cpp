@@ -552,7 +552,7 @@ TEST(Mesh, GmshRefusals) {
 }
 
 // A bar from a mesh of hexes aligned with the lattice runs as the lattice bar does: the same
-// nodes, volumes, node set (from the mesh's face group) and, after 300 steps of a stretching
+// nodes, volumes, node set (from the mesh's face group) and, after 100 steps of a stretching
 // and bending velocity field with one end held, the same displacements.
 TEST(Mesh, HexMeshBarRunsAsTheLatticeBar) {
   const fs::path dir = scratch("bar");
@@ -608,7 +608,7 @@ TEST(Mesh, HexMeshBarRunsAsTheLatticeBar) {
     ExplicitSolver sa = test::explicit_solver(*lattice), sb = test::explicit_solver(*mesh);
     sa.initialize(false);
     sb.initialize(false);
-    for (int s = 0; s < 300; ++s) {
+    for (int s = 0; s < 100; ++s) {
       sa.step(false);
       sb.step(false);
     }

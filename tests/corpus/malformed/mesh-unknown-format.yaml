@@ -1,0 +1,25 @@
+# A mesh of a format Peridot does not read (by its extension).
+# expect: error
+# where: 11 blocks[0].nodes.mesh
+# says: expected a Gmsh .msh or an Abaqus .inp
+discretization:
+  spacing: 1.0e-3
+  horizon_factor: 3.015
+blocks:
+  - name: plate
+    material: steel
+    nodes: {mesh: mesh-unknown-format.stl}
+materials:
+  steel:
+    model: pmb
+    density: 8000
+    youngs_modulus: 191.0e9
+    failure: {critical_stretch: 0.01}
+solver:
+  type: explicit
+  time_step: 1.0e-8
+  steps: 5
+output:
+  directory: out-corpus
+  fields: {every: 5}
+  history: {every: 1}
