@@ -4,6 +4,7 @@ set -euo pipefail
 packages=(build-essential cmake ninja-build pkg-config clang-format
   libyaml-cpp-dev libmuparser-dev libcli11-dev libfmt-dev nlohmann-json3-dev libexpat1-dev
   libeigen3-dev libhdf5-dev libgtest-dev libgmock-dev libbenchmark-dev libopenmpi-dev openmpi-bin
+  libgmsh-dev gmsh  # Gmsh meshes (.msh blocks; the mesh tests make their meshes with it)
   python3-matplotlib python3-numpy
   clang libclang-rt-dev libomp-dev)  # CI's sanitizer and fuzzing build (clang, libFuzzer, OpenMP)
 missing=()
