@@ -10,6 +10,7 @@ add_library(peridot_core
   peridot/neighbor/families.cpp
   peridot/model/model.cpp
   peridot/model/state.cpp
+  peridot/model/energy.cpp
   peridot/material/pmb.cpp
   peridot/material/pmb_general.cpp
   peridot/material/pmb_inelastic.cpp

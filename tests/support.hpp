@@ -13,6 +13,7 @@
 #include <string>
 
 #include "peridot/config/config.hpp"
+#include "peridot/model/energy.hpp"
 #include "peridot/problem/problem.hpp"
 #include "peridot/solver/explicit.hpp"
 

@@ -10,8 +10,8 @@
 #include <set>
 
 #include "peridot/config/config.hpp"
-#include "peridot/core/reduce.hpp"
 #include "peridot/parallel/comm.hpp"
+#include "peridot/parallel/reduce.hpp"
 #include "peridot/problem/problem.hpp"
 
 namespace peridot {

@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "../support.hpp"
-#include "peridot/core/reduce.hpp"
 #include "peridot/loading/expression.hpp"
 #include "peridot/loading/surface.hpp"
+#include "peridot/parallel/reduce.hpp"
 #include "peridot/run/quasi_static_run.hpp"
 
 using namespace peridot;

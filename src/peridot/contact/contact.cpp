@@ -9,10 +9,10 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "peridot/core/reduce.hpp"
+#include "peridot/core/simd.hpp"
 #include "peridot/core/timer.hpp"
-#include "peridot/material/simd.hpp"
 #include "peridot/parallel/comm.hpp"
+#include "peridot/parallel/reduce.hpp"
 
 namespace peridot::contact {
 

@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "peridot/core/simd.hpp"
 #include "peridot/material/ordinary_state.hpp"
-#include "peridot/material/simd.hpp"
 
 namespace peridot {
 

@@ -22,8 +22,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "peridot/core/simd.hpp"
 #include "peridot/material/material.hpp"
-#include "peridot/material/simd.hpp"
 
 namespace peridot::ordinary {
 

@@ -8,8 +8,8 @@
 #include <numbers>
 #include <vector>
 
+#include "peridot/core/simd.hpp"
 #include "peridot/material/pmb_law.hpp"
-#include "peridot/material/simd.hpp"
 
 namespace peridot {
 

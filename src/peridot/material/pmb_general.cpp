@@ -24,9 +24,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "peridot/core/simd.hpp"
 #include "peridot/material/pmb.hpp"
 #include "peridot/material/pmb_law.hpp"
-#include "peridot/material/simd.hpp"
 
 namespace peridot {
 

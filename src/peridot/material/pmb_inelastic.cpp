@@ -8,9 +8,9 @@
 #include <type_traits>
 #include <vector>
 
+#include "peridot/core/simd.hpp"
 #include "peridot/material/pmb.hpp"
 #include "peridot/material/pmb_law.hpp"
-#include "peridot/material/simd.hpp"
 
 namespace peridot {
 

@@ -9,7 +9,7 @@
 //   s = madd(-s_T, |xi|, |y| - |xi|) / |xi|          (with a thermal strain s_T)
 //   t = ((c s) / |y|) V_j,   f_i += t y              (force; c the weighted micromodulus)
 //   q = (((c/4) s) s) |xi|,  W_i += q V_j            (node i's share of the bond's energy)
-#include "peridot/material/simd.hpp"
+#include "peridot/core/simd.hpp"
 
 namespace peridot::pmb_law {
 

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "peridot/core/reduce.hpp"
 #include "peridot/parallel/comm.hpp"
+#include "peridot/parallel/reduce.hpp"
 
 namespace peridot::rigid {
 

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "peridot/core/timer.hpp"
+#include "peridot/model/energy.hpp"
 #include "peridot/output/history.hpp"
 #include "peridot/output/vtu.hpp"
 #include "peridot/parallel/comm.hpp"
@@ -14,7 +15,6 @@
 #include "peridot/run/frame.hpp"
 #include "peridot/run/node_set_history.hpp"
 #include "peridot/run/simulation.hpp"
-#include "peridot/solver/explicit.hpp"
 #include "peridot/solver/quasi_static.hpp"
 #include "peridot/version.hpp"
 

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "peridot/core/timer.hpp"
+#include "peridot/model/energy.hpp"
 #include "peridot/output/file.hpp"
 #include "peridot/output/history.hpp"
 #include "peridot/output/record.hpp"

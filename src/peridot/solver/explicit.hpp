@@ -11,7 +11,7 @@
 // of freedom and the work of the constraints on prescribed ones (the change of their kinetic
 // energy less the work of the internal force on them), so that
 //   kinetic + strain + dissipated = initial kinetic + initial strain + external_work
-// up to the integrator's error.
+// up to the integrator's error (the energies: model/energy.hpp).
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -77,10 +77,5 @@ class ExplicitSolver {
   std::vector<std::uint8_t> fixed_;  // 1 for prescribed dofs (only with body forces)
   rigid::RigidBodies* rigid_ = nullptr;
 };
-
-// Kinetic energy sum 1/2 rho V |v|^2, and strain energy sum W V (deterministic sums).
-double kinetic_energy(const Model& m);
-double strain_energy(const Model& m);
-double dissipated_energy(const Model& m);
 
 }  // namespace peridot

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <limits>
 
-#include "peridot/core/reduce.hpp"
 #include "peridot/parallel/comm.hpp"
+#include "peridot/parallel/reduce.hpp"
 #include "peridot/solver/tangent.hpp"
 
 namespace peridot {
