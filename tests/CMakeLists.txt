@@ -121,3 +121,10 @@ endif()
 if(PERIDOT_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# The layers: no folder of src/peridot/ includes a folder that cmake/layers.txt does not allow it
+# (a lower layer never includes a higher one). A CMake script: it needs no build and no tool
+# beyond CMake, and runs the same in every build (sanitizers, fuzzing).
+add_test(NAME Layers.IncludesFollowTheTable
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P
+                 ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)

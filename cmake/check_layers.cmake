@@ -1,0 +1,130 @@
+# The layers' check (CTest: Layers.IncludesFollowTheTable): every #include "peridot/..." in
+# src/peridot/ must name a folder that the including file's folder may include, by the table in
+# cmake/layers.txt. Fails naming each file, line and forbidden include; also fails on a folder
+# with no row, a row for a folder that does not exist, and a row that names a folder of a later
+# row (the rows are in layer order, so that the table has no cycle).
+#
+# Usage, from anywhere: cmake -P cmake/check_layers.cmake [-DROOT=<repository root>]
+# (the -D options go before -P). A CMake script, so that the check needs nothing that the build
+# does not.
+cmake_minimum_required(VERSION 3.20)
+
+if(NOT DEFINED ROOT)
+  get_filename_component(ROOT "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
+endif()
+set(table "${ROOT}/cmake/layers.txt")
+set(source_dir "${ROOT}/src/peridot")
+
+# A file's lines as a list (element k is line k + 1). What CMake's lists would take for
+# separators or groupings (; \ [ ]) is replaced first: only the include lines are read, and
+# their paths hold none of these.
+function(read_lines path out)
+  file(READ "${path}" text)
+  string(REPLACE "\\" "/" text "${text}")
+  string(REPLACE ";" "," text "${text}")
+  string(REPLACE "[" "(" text "${text}")
+  string(REPLACE "]" ")" text "${text}")
+  string(REPLACE "\r" "" text "${text}")
+  string(REPLACE "\n" ";" text "${text}")
+  set(${out} "${text}" PARENT_SCOPE)
+endfunction()
+
+set(problems "")
+
+# The table: one row "folder: allowed folders", comments after '#'.
+read_lines("${table}" rows)
+set(folders "")
+set(line_number 0)
+foreach(row IN LISTS rows)
+  math(EXPR line_number "${line_number} + 1")
+  string(REGEX REPLACE "#.*" "" row "${row}")
+  string(STRIP "${row}" row)
+  if(row STREQUAL "")
+    continue()
+  endif()
+  if(NOT row MATCHES "^([a-z0-9_]+):(.*)$")
+    list(APPEND problems "cmake/layers.txt:${line_number}: expected 'folder: folders it may include', got '${row}'")
+    continue()
+  endif()
+  set(folder "${CMAKE_MATCH_1}")
+  string(STRIP "${CMAKE_MATCH_2}" names)
+  separate_arguments(names UNIX_COMMAND "${names}")
+  if(folder IN_LIST folders)
+    list(APPEND problems "cmake/layers.txt:${line_number}: a second row for ${folder}/")
+  endif()
+  foreach(name IN LISTS names)
+    # A folder of an earlier row, or a header directly in peridot/ (a file name).
+    if(NOT name IN_LIST folders AND NOT name MATCHES "\\.")
+      list(APPEND problems "cmake/layers.txt:${line_number}: ${folder}/ names ${name}/, which is not a folder of an earlier row (the rows go ground floor first)")
+    endif()
+  endforeach()
+  list(APPEND folders "${folder}")
+  set(allowed_${folder} "${names}")
+endforeach()
+
+# Every folder of src/peridot/ has a row, and every row a folder.
+file(GLOB entries RELATIVE "${source_dir}" "${source_dir}/*")
+set(on_disk "")
+foreach(entry IN LISTS entries)
+  if(IS_DIRECTORY "${source_dir}/${entry}")
+    list(APPEND on_disk "${entry}")
+    if(NOT entry IN_LIST folders)
+      list(APPEND problems "src/peridot/${entry}/: no row in cmake/layers.txt (add one naming what it may include)")
+    endif()
+  endif()
+endforeach()
+foreach(folder IN LISTS folders)
+  if(NOT folder IN_LIST on_disk)
+    list(APPEND problems "cmake/layers.txt: a row for ${folder}/, which src/peridot/ does not have")
+  endif()
+endforeach()
+
+# The includes.
+file(GLOB_RECURSE sources RELATIVE "${source_dir}" "${source_dir}/*.hpp" "${source_dir}/*.cpp"
+     "${source_dir}/*.h" "${source_dir}/*.in")
+list(SORT sources)
+set(checked 0)
+foreach(source IN LISTS sources)
+  if(source MATCHES "^([^/]+)/")
+    set(folder "${CMAKE_MATCH_1}")
+  else()
+    set(folder "${source}")  # a file directly in peridot/
+  endif()
+  read_lines("${source_dir}/${source}" lines)
+  set(line_number 0)
+  foreach(line IN LISTS lines)
+    math(EXPR line_number "${line_number} + 1")
+    if(NOT line MATCHES "^[ \t]*#[ \t]*include[ \t]*[\"<]peridot/([^\">]+)[\">]")
+      continue()
+    endif()
+    set(included "${CMAKE_MATCH_1}")
+    math(EXPR checked "${checked} + 1")
+    if(included MATCHES "^([^/]+)/")
+      set(target "${CMAKE_MATCH_1}")
+    else()
+      set(target "${included}")
+    endif()
+    if(target STREQUAL folder)
+      continue()
+    endif()
+    if(NOT DEFINED allowed_${folder})
+      list(APPEND problems "src/peridot/${source}:${line_number}: includes \"peridot/${included}\", but ${folder} has no row in cmake/layers.txt")
+    elseif(NOT target IN_LIST allowed_${folder})
+      set(may "${allowed_${folder}}")
+      if(may STREQUAL "")
+        set(may "nothing of Peridot")
+      else()
+        string(REPLACE ";" " " may "${may}")
+      endif()
+      list(APPEND problems "src/peridot/${source}:${line_number}: ${folder}/ may not include \"peridot/${included}\" (cmake/layers.txt: ${folder}/ may include ${may})")
+    endif()
+  endforeach()
+endforeach()
+
+list(LENGTH sources files)
+if(problems)
+  list(LENGTH problems count)
+  string(REPLACE ";" "\n  " problems "${problems}")
+  message(FATAL_ERROR "${count} include(s) or row(s) break the layers (cmake/layers.txt):\n  ${problems}")
+endif()
+message(STATUS "layers: ${checked} includes in ${files} files follow cmake/layers.txt")
