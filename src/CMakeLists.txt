@@ -33,6 +33,8 @@ add_library(peridot_core
   peridot/config/material_reader.cpp
   peridot/config/yaml_text.cpp
   peridot/contact/contact.cpp
+  peridot/contact/node_contact.cpp
+  peridot/contact/surfaces.cpp
   peridot/rigid/rigid.cpp
   peridot/problem/problem.cpp
   peridot/problem/distribute.cpp
@@ -47,6 +49,12 @@ add_library(peridot_core
   peridot/output/hdf5.cpp
   peridot/post/frames.cpp
   peridot/post/cracks.cpp
+  peridot/post/cracks_csv.cpp
+  peridot/post/cracks_events.cpp
+  peridot/post/cracks_grid.cpp
+  peridot/post/cracks_input.cpp
+  peridot/post/cracks_paths.cpp
+  peridot/post/cracks_tips.cpp
   peridot/post/impact.cpp
   peridot/post/compare.cpp
   peridot/post/csv.cpp

@@ -138,6 +138,9 @@ class Contact {
   }
 
  private:
+  // Loops over fewer nodes than this run on one thread: a parallel region costs more than they do.
+  static constexpr std::size_t kSerialBelow = 1024;
+
   void search(const Model& m);
   // The nodes contact sees: this rank's, then (distributed runs) other ranks' contact nodes
   // near them, with the plan that refreshes the latter's positions at each evaluation.
