@@ -18,6 +18,8 @@ add_executable(peridot_tests
   unit/test_compare.cpp
   unit/test_cracks.cpp
   unit/test_fragments.cpp
+  unit/config/test_reader.cpp
+  unit/material/test_elastic.cpp
   unit/material/test_material_docs.cpp
   unit/material/test_material_interface.cpp
   physics/test_pmb.cpp
