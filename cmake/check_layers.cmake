@@ -2,7 +2,8 @@
 # src/peridot/ must name a folder that the including file's folder may include, by the table in
 # cmake/layers.txt. Fails naming each file, line and forbidden include; also fails on a folder
 # with no row, a row for a folder that does not exist, and a row that names a folder of a later
-# row (the rows are in layer order, so that the table has no cycle).
+# row (the rows are in layer order, so that the table has no cycle), and when the table in
+# docs/ARCHITECTURE.md ("Layers") says otherwise.
 #
 # Usage, from anywhere: cmake -P cmake/check_layers.cmake [-DROOT=<repository root>]
 # (the -D options go before -P). A CMake script, so that the check needs nothing that the build
@@ -119,6 +120,41 @@ foreach(source IN LISTS sources)
       list(APPEND problems "src/peridot/${source}:${line_number}: ${folder}/ may not include \"peridot/${included}\" (cmake/layers.txt: ${folder}/ may include ${may})")
     endif()
   endforeach()
+endforeach()
+
+# docs/ARCHITECTURE.md shows the same table: rows "| layer | `folder` | may include |".
+read_lines("${ROOT}/docs/ARCHITECTURE.md" doc)
+set(documented "")
+set(line_number 0)
+foreach(line IN LISTS doc)
+  math(EXPR line_number "${line_number} + 1")
+  if(NOT line MATCHES "^\\| *[0-9]+ *\\| *`([a-z0-9_]+)` *\\|(.*)\\| *$")
+    continue()
+  endif()
+  set(folder "${CMAKE_MATCH_1}")
+  set(names "${CMAKE_MATCH_2}")
+  list(APPEND documented "${folder}")
+  string(REPLACE "nothing of Peridot" "" names "${names}")
+  string(REPLACE "(generated)" "" names "${names}")
+  string(REPLACE "`" "" names "${names}")
+  string(REPLACE "peridot/" "" names "${names}")
+  string(REPLACE "," " " names "${names}")
+  separate_arguments(names UNIX_COMMAND "${names}")
+  list(SORT names)
+  set(want "${allowed_${folder}}")
+  list(SORT want)
+  if(NOT DEFINED allowed_${folder})
+    list(APPEND problems "docs/ARCHITECTURE.md:${line_number}: a row for ${folder}/, which cmake/layers.txt does not have")
+  elseif(NOT names STREQUAL want)
+    string(REPLACE ";" " " names "${names}")
+    string(REPLACE ";" " " want "${want}")
+    list(APPEND problems "docs/ARCHITECTURE.md:${line_number}: ${folder}/ may include '${names}' there, '${want}' in cmake/layers.txt")
+  endif()
+endforeach()
+foreach(folder IN LISTS folders)
+  if(NOT folder IN_LIST documented)
+    list(APPEND problems "docs/ARCHITECTURE.md: no row for ${folder}/ in the table of layers")
+  endif()
 endforeach()
 
 list(LENGTH sources files)
