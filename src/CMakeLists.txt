@@ -12,6 +12,7 @@ add_library(peridot_core
   peridot/neighbor/periodic.cpp
   peridot/model/model.cpp
   peridot/model/state.cpp
+  peridot/model/energy.cpp
   peridot/material/pmb.cpp
   peridot/material/pmb_general.cpp
   peridot/material/pmb_inelastic.cpp
@@ -34,6 +35,8 @@ add_library(peridot_core
   peridot/config/material_reader.cpp
   peridot/config/yaml_text.cpp
   peridot/contact/contact.cpp
+  peridot/contact/node_contact.cpp
+  peridot/contact/surfaces.cpp
   peridot/rigid/rigid.cpp
   peridot/problem/periodic.cpp
   peridot/problem/problem.cpp
@@ -50,6 +53,12 @@ add_library(peridot_core
   peridot/output/hdf5.cpp
   peridot/post/frames.cpp
   peridot/post/cracks.cpp
+  peridot/post/cracks_csv.cpp
+  peridot/post/cracks_events.cpp
+  peridot/post/cracks_grid.cpp
+  peridot/post/cracks_input.cpp
+  peridot/post/cracks_paths.cpp
+  peridot/post/cracks_tips.cpp
   peridot/post/impact.cpp
   peridot/post/compare.cpp
   peridot/post/csv.cpp

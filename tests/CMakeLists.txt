@@ -19,6 +19,8 @@ add_executable(peridot_tests
   unit/test_compare.cpp
   unit/test_cracks.cpp
   unit/test_fragments.cpp
+  unit/config/test_reader.cpp
+  unit/material/test_elastic.cpp
   unit/material/test_material_docs.cpp
   unit/material/test_material_interface.cpp
   physics/test_pmb.cpp
@@ -137,3 +139,10 @@ if(PERIDOT_PYTHON_EXECUTABLE)
   set_tests_properties(Python.Module PROPERTIES TIMEOUT 600 ENVIRONMENT
                        "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PERIDOT_BINARY=$<TARGET_FILE:peridot>;OMP_NUM_THREADS=2")
 endif()
+
+# The layers: no folder of src/peridot/ includes a folder that cmake/layers.txt does not allow it
+# (a lower layer never includes a higher one). A CMake script: it needs no build and no tool
+# beyond CMake, and runs the same in every build (sanitizers, fuzzing).
+add_test(NAME Layers.IncludesFollowTheTable
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P
+                 ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
