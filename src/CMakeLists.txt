@@ -90,11 +90,22 @@ target_link_libraries(peridot_core PUBLIC
 # Checkpoints: Debian's serial HDF5 (rank 0 writes; every rank reads).
 target_link_libraries(peridot_core PRIVATE PkgConfig::HDF5)
 # Gmsh meshes (geometry/mesh.cpp): Debian's libgmsh-dev, when found. Without it, a deck that
-# names a .msh mesh is refused; Abaqus .inp meshes are read without it.
+# names a .msh mesh is refused; Abaqus .inp meshes are read without it. The Gmsh reader is a
+# module of its own (geometry/gmsh_reader.cpp), which mesh.cpp opens when it reads a .msh, so
+# that Gmsh and its libraries (OpenCASCADE, FLTK: about 40 MB a process) load only then. It is
+# looked for where `cmake --install` puts it, then in the build tree.
 if(PERIDOT_GMSH)
-  target_include_directories(peridot_core PRIVATE ${GMSH_INCLUDE_DIR})
-  target_link_libraries(peridot_core PRIVATE ${GMSH_LIBRARY})
+  include(GNUInstallDirs)
+  add_library(peridot_gmsh MODULE peridot/geometry/gmsh_reader.cpp)
+  target_include_directories(peridot_gmsh PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${GMSH_INCLUDE_DIR})
+  target_link_libraries(peridot_gmsh PRIVATE ${GMSH_LIBRARY} OpenMP::OpenMP_CXX)
+  install(TARGETS peridot_gmsh LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/peridot)
+  add_dependencies(peridot_core peridot_gmsh)
+  target_link_libraries(peridot_core PRIVATE ${CMAKE_DL_LIBS})
   target_compile_definitions(peridot_core PUBLIC PERIDOT_HAVE_GMSH=1)
+  set_property(SOURCE peridot/geometry/mesh.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+    "PERIDOT_GMSH_PLUGIN_BUILT=\"$<TARGET_FILE:peridot_gmsh>\""
+    "PERIDOT_GMSH_PLUGIN_INSTALLED=\"${CMAKE_INSTALL_FULL_LIBDIR}/peridot/$<TARGET_FILE_NAME:peridot_gmsh>\"")
 endif()
 if(PERIDOT_MPI)
   target_link_libraries(peridot_core PUBLIC MPI::MPI_CXX)

@@ -1,4 +1,5 @@
 #include "peridot/geometry/mesh.hpp"
+#include "peridot/geometry/mesh_data.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -15,40 +16,12 @@
 #include <unordered_set>
 
 #ifdef PERIDOT_HAVE_GMSH
-#include <gmsh.h>
+#include <dlfcn.h>
 #endif
 
 namespace peridot::geometry {
 
 namespace {
-
-// A solid element: a linear tet or hex, or one of another type (refused if a block takes it).
-struct Solid {
-  std::int64_t id = 0;
-  int nodes_per = 0;  // 4 (tet), 8 (hex), 0 (a type not read: type names it)
-  std::array<std::int64_t, 8> node{};
-  std::string type;  // the format's name of the type
-  int line = 0;      // .inp: the element's line
-};
-
-// A named set: the elements it holds (any dimension, by id) and the mesh nodes it holds.
-struct Set {
-  std::string name;
-  std::vector<std::int64_t> elements;
-  std::vector<std::int64_t> nodes;
-};
-
-// A mesh as read: what finish() turns into block nodes.
-struct Mesh {
-  std::unordered_map<std::int64_t, Vec3> nodes;
-  std::vector<Solid> solids;
-  // The elements that are not solids (faces, edges, points): their nodes, for the node sets.
-  std::unordered_map<std::int64_t, std::vector<std::int64_t>> others;
-  std::map<std::string, std::size_t> other_types;  // their type names and counts
-  std::vector<Set> sets;
-  bool case_insensitive = false;  // Abaqus names
-  const char* set_word = "set";   // "physical group" or "element set"
-};
 
 std::string upper(std::string s) {
   for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
@@ -512,28 +485,38 @@ class InpReader {
 // ---- Gmsh .msh ----
 
 #ifdef PERIDOT_HAVE_GMSH
-// One Gmsh session, quiet, finalised on every path out; OpenMP's thread count restored (Gmsh
-// sets it to its General.NumThreads).
-class GmshSession {
- public:
-  GmshSession() : threads_(omp_get_max_threads()) {
-    gmsh::initialize(0, nullptr, false);
-    gmsh::option::setNumber("General.Terminal", 0);
-    omp_set_num_threads(threads_);
-  }
-  ~GmshSession() {
-    try {
-      gmsh::finalize();
-    } catch (...) {
-    }
-    omp_set_num_threads(threads_);
-  }
-  GmshSession(const GmshSession&) = delete;
-  GmshSession& operator=(const GmshSession&) = delete;
+// The Gmsh reader is a module of its own (geometry/gmsh_reader.cpp), opened on the first .msh a
+// run reads: linked in, Gmsh's libraries (OpenCASCADE, FLTK) would load with every run of
+// peridot and add about 40 MB to each process. PERIDOT_GMSH_PLUGIN in the environment names
+// another copy of the module.
+using ReadMsh = int (*)(const char* path, void* mesh, char* error, std::size_t error_size);
 
- private:
-  int threads_;
-};
+ReadMsh gmsh_reader(const SourceLoc& mesh_loc) {
+  static ReadMsh read = nullptr;
+  if (read) return read;
+  std::vector<std::string> tried;
+  if (const char* env = std::getenv("PERIDOT_GMSH_PLUGIN")) tried.emplace_back(env);
+  tried.emplace_back(PERIDOT_GMSH_PLUGIN_INSTALLED);
+  tried.emplace_back(PERIDOT_GMSH_PLUGIN_BUILT);
+  std::string why;
+  for (const std::string& path : tried) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) continue;
+    void* lib = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!lib) {
+      why += fmt::format("; {}: {}", path, dlerror());
+      continue;
+    }
+    read = reinterpret_cast<ReadMsh>(dlsym(lib, "peridot_gmsh_read_msh"));
+    if (read) return read;
+    why += fmt::format("; {}: no peridot_gmsh_read_msh", path);
+  }
+  std::string list;
+  for (const auto& t : tried) list += (list.empty() ? "" : ", ") + t;
+  throw InputError(mesh_loc, fmt::format("this Peridot reads .msh meshes through its Gmsh module, "
+                                         "which is not found or does not load (looked for {}{})",
+                                         list, why));
+}
 
 Mesh read_msh(const std::string& path, const SourceLoc& mesh_loc) {
   {
@@ -548,73 +531,12 @@ Mesh read_msh(const std::string& path, const SourceLoc& mesh_loc) {
                                              "not '$MeshFormat'",
                                              path));
   }
+  const ReadMsh read = gmsh_reader(mesh_loc);
   Mesh mesh;
+  char error[1024] = {0};
+  if (read(path.c_str(), &mesh, error, sizeof error) != 0)
+    throw InputError(mesh_loc, fmt::format("Gmsh cannot read '{}': {}", path, error));
   mesh.set_word = "physical group";
-  auto failed = [&](const std::string& why) {
-    return InputError(mesh_loc, fmt::format("Gmsh cannot read '{}': {}", path, why));
-  };
-  GmshSession session;
-  try {
-    gmsh::open(path);
-    std::vector<std::size_t> tags;
-    std::vector<double> coord, param;
-    gmsh::model::mesh::getNodes(tags, coord, param, -1, -1, false, false);
-    for (std::size_t k = 0; k < tags.size(); ++k)
-      mesh.nodes[static_cast<std::int64_t>(tags[k])] = {coord[3 * k], coord[3 * k + 1],
-                                                        coord[3 * k + 2]};
-    std::vector<int> types;
-    std::vector<std::vector<std::size_t>> etags, ntags;
-    gmsh::model::mesh::getElements(types, etags, ntags, -1, -1);
-    for (std::size_t t = 0; t < types.size(); ++t) {
-      std::string name;
-      int dim, order, per, primary;
-      std::vector<double> local;
-      gmsh::model::mesh::getElementProperties(types[t], name, dim, order, per, local, primary);
-      const int read = types[t] == 4 ? 4 : types[t] == 5 ? 8 : 0;  // Gmsh's tet 4, hex 8
-      for (std::size_t k = 0; k < etags[t].size(); ++k) {
-        const auto id = static_cast<std::int64_t>(etags[t][k]);
-        if (dim == 3) {
-          Solid e;
-          e.id = id;
-          e.nodes_per = read;
-          e.type = name;
-          for (int n = 0; n < read; ++n)
-            e.node[static_cast<std::size_t>(n)] =
-                static_cast<std::int64_t>(ntags[t][static_cast<std::size_t>(per) * k + n]);
-          mesh.solids.push_back(e);
-        }
-      }
-      if (dim < 3) mesh.other_types[name] += etags[t].size();
-    }
-    gmsh::vectorpair groups;
-    gmsh::model::getPhysicalGroups(groups);
-    for (const auto& [dim, tag] : groups) {
-      Set s;
-      gmsh::model::getPhysicalName(dim, tag, s.name);
-      if (s.name.empty()) s.name = std::to_string(tag);
-      if (dim == 3) {
-        std::vector<int> entities;
-        gmsh::model::getEntitiesForPhysicalGroup(dim, tag, entities);
-        for (int entity : entities) {
-          gmsh::model::mesh::getElements(types, etags, ntags, 3, entity);
-          for (const auto& list : etags)
-            for (std::size_t e : list) s.elements.push_back(static_cast<std::int64_t>(e));
-        }
-      } else {
-        gmsh::model::mesh::getNodesForPhysicalGroup(dim, tag, tags, coord);
-        for (std::size_t n : tags) s.nodes.push_back(static_cast<std::int64_t>(n));
-      }
-      mesh.sets.push_back(std::move(s));
-    }
-  } catch (const std::string& why) {
-    throw failed(why);
-  } catch (const std::exception& e) {
-    throw failed(e.what());
-  } catch (...) {
-    std::string why;
-    gmsh::logger::getLastError(why);
-    throw failed(why.empty() ? "an unknown error" : why);
-  }
   return mesh;
 }
 #endif

@@ -6,7 +6,9 @@
 // Formats:
 //   - Gmsh MSH (.msh; 4.1, and the 2.2 and 4.0 that Gmsh also reads, ASCII or binary), read
 //     through the Gmsh C++ API (Debian's libgmsh-dev) when Peridot is built with it
-//     (PERIDOT_HAVE_GMSH). Physical groups give the names: a volume group (dimension 3) is a set
+//     (PERIDOT_HAVE_GMSH), by the module gmsh_reader.cpp, which is opened with the first .msh
+//     read (Gmsh's libraries would otherwise load with every run; PERIDOT_GMSH_PLUGIN in the
+//     environment names another copy of it). Physical groups give the names: a volume group (dimension 3) is a set
 //     of elements, a group of lower dimension (surfaces, curves, points) a set of mesh nodes
 //     (the nodes of its elements). An unnamed group is named by its number.
 //   - Abaqus input (.inp), read here: Gmsh 4.8 cannot read it (it parses an .inp as a .geo
