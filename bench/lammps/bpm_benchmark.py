@@ -10,7 +10,9 @@ machine it ran on:
 
 That deck is not available here. This script rebuilds the problem from that description in the
 two codes this machine has: Debian's legacy LAMMPS (`boundary p p p`, peri/pmb or peri/lps with
-the coefficients of LAMMPS's examples/peri) and Peridot (`discretization.periodic: [x, y, z]`,
+the coefficients of LAMMPS's examples/peri, and a neighbour skin of 0.1 mm: with the
+examples' 1 mm the legacy styles loop over about 520 neighbours per atom for their short-range
+force, and run 1.7x slower than the published legacy time) and Peridot (`discretization.periodic: [x, y, z]`,
 the same lattice, horizon, edge ramp and material). It runs them alternately, one thread (one
 rank) each, and prints the medians of the loop times, the bond-update rates, peak memory, and
 an ESTIMATE of bpm/peri's rate on this machine: the published bpm/peri time scaled by
@@ -42,7 +44,7 @@ units           si
 boundary        p p p
 atom_style      peri
 atom_modify     map array
-neighbor        0.0010 bin
+neighbor        0.0001 bin
 lattice         sc {LC}
 region          box block 0 {CELLS} 0 {CELLS} 0 {CELLS}
 create_box      1 box
