@@ -8,9 +8,10 @@
 //     through the Gmsh C++ API (Debian's libgmsh-dev) when Peridot is built with it
 //     (PERIDOT_HAVE_GMSH), by the module gmsh_reader.cpp, which is opened with the first .msh
 //     read (Gmsh's libraries would otherwise load with every run; PERIDOT_GMSH_PLUGIN in the
-//     environment names another copy of it). Physical groups give the names: a volume group (dimension 3) is a set
-//     of elements, a group of lower dimension (surfaces, curves, points) a set of mesh nodes
-//     (the nodes of its elements). An unnamed group is named by its number.
+//     environment names another copy of it). Physical groups give the names: a volume group
+//     (dimension 3) is a set of elements, a group of lower dimension (surfaces, curves,
+//     points) a set of mesh nodes (the nodes of its elements). An unnamed group is named by
+//     its number.
 //   - Abaqus input (.inp), read here: Gmsh 4.8 cannot read it (it parses an .inp as a .geo
 //     script). The subset read is a flat input file: *NODE (NSET=), *ELEMENT (TYPE=, ELSET=),
 //     *ELSET and *NSET (GENERATE, set names among the members), comments '**'. Keywords that
