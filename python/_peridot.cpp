@@ -261,31 +261,13 @@ py::dict fragments(const std::string& out_dir, long step, long min_nodes, double
   opt.fracture_energy = fracture_energy;
   opt.density = density;
   const peridot::post::FragmentPost p = peridot::post::analyze_fragments(out_dir, opt);
-  auto fit = [](const peridot::post::DistributionFit& f) {
-    py::dict d;
-    d["beta"] = f.beta;
-    d["mu"] = f.mu;
-    d["n0"] = f.n0;
-    d["ks"] = f.ks;
-    return d;
-  };
   std::vector<double> mass, diameter;
   for (const auto& r : p.distribution) {
     mass.push_back(r.mass);
     diameter.push_back(r.diameter);
   }
-  py::dict d;
-  d["step"] = p.step;
-  d["time"] = p.time;
-  d["fragments"] = p.fragments;
-  d["counted"] = p.counted;
-  d["fragment_mass"] = p.fragment_mass;
-  d["dust_mass"] = p.dust_mass;
-  d["mean_diameter"] = p.mean_diameter;
-  d["median_diameter"] = p.median_diameter;
-  d["grady_kipp"] = fit(p.grady_kipp);
-  d["mott"] = fit(p.mott);
-  d["grady_size"] = p.grady_size;
+  // summary_step_N.json's fields, then the counted fragments' masses and diameters.
+  py::dict d = py::module_::import("json").attr("loads")(peridot::post::fragment_summary(p).dump());
   d["mass"] = matrix(mass, mass.size(), 1);
   d["diameter"] = matrix(diameter, diameter.size(), 1);
   return d;

@@ -13,8 +13,9 @@ def cracks(run, threshold=0.35, frames="all"):
 
 
 def fragments(run, step=-1, min_nodes=1, strain_rate=0.0, fracture_energy=0.0, density=0.0):
-    """`peridot post fragments`: the count, masses, diameters, the Grady-Kipp and Mott fits
-    and the Grady size (with strain_rate, fracture_energy and density), and the counted
-    fragments' masses and diameters as arrays, in ascending mass."""
+    """`peridot post fragments`: the fields of its summary_step_N.json (the count, masses,
+    diameters, the Grady-Kipp and Mott fits, and the Grady size when strain_rate,
+    fracture_energy and density are given), and 'mass' and 'diameter': the counted fragments'
+    as arrays, in ascending mass."""
     return _peridot.fragments(_folder(run), step, min_nodes, strain_rate, fracture_energy,
                               density)

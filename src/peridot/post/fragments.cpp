@@ -190,18 +190,7 @@ FragmentPost analyze_fragments(const fs::path& out_dir, const FragmentPostOption
   return p;
 }
 
-std::vector<fs::path> write_fragment_post(const FragmentPost& p, const fs::path& dir) {
-  fs::create_directories(dir);
-  std::string csv =
-      "mass,equivalent_diameter,nodes,count_at_least,number_fraction,mass_fraction,"
-      "grady_kipp_count,mott_count\n";
-  for (const auto& r : p.distribution)
-    csv += fmt::format("{:.17g},{:.17g},{},{},{:.17g},{:.17g},{:.17g},{:.17g}\n", r.mass,
-                       r.diameter, r.nodes, r.count_at_least, r.number_fraction, r.mass_fraction,
-                       r.grady_kipp, r.mott);
-  const fs::path dist = dir / fmt::format("distribution_step_{:08}.csv", p.step);
-  output::write_atomically(dist, csv);
-
+nlohmann::ordered_json fragment_summary(const FragmentPost& p) {
   auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
   auto fit = [&](const DistributionFit& f) {
     return nlohmann::ordered_json{{"beta", f.beta}, {"mu", f.mu}, {"n0", f.n0}, {"ks", f.ks}};
@@ -228,6 +217,22 @@ std::vector<fs::path> write_fragment_post(const FragmentPost& p, const fs::path&
     j["grady_size"] = p.grady_size;
     j["mean_diameter_over_grady"] = p.mean_diameter / p.grady_size;
   }
+  return j;
+}
+
+std::vector<fs::path> write_fragment_post(const FragmentPost& p, const fs::path& dir) {
+  fs::create_directories(dir);
+  std::string csv =
+      "mass,equivalent_diameter,nodes,count_at_least,number_fraction,mass_fraction,"
+      "grady_kipp_count,mott_count\n";
+  for (const auto& r : p.distribution)
+    csv += fmt::format("{:.17g},{:.17g},{},{},{:.17g},{:.17g},{:.17g},{:.17g}\n", r.mass,
+                       r.diameter, r.nodes, r.count_at_least, r.number_fraction, r.mass_fraction,
+                       r.grady_kipp, r.mott);
+  const fs::path dist = dir / fmt::format("distribution_step_{:08}.csv", p.step);
+  output::write_atomically(dist, csv);
+
+  const nlohmann::ordered_json j = fragment_summary(p);
   const fs::path sum = dir / fmt::format("summary_step_{:08}.json", p.step);
   output::write_atomically(sum, j.dump(2) + "\n");
   return {dist, sum};

@@ -17,6 +17,8 @@
 // - Grady size s = (24 G0 / (rho edot^2))^(1/3) (docs/theory.md): a 1D spacing of fractures,
 //   which 3D equivalent diameters exceed by a factor of about 2 (REFERENCE.md).
 #include <cstddef>
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -79,6 +81,10 @@ FragmentPost fragment_distribution(const std::vector<double>& mass,
 // when present; every file error is an InputError naming the file.
 FragmentPost analyze_fragments(const std::filesystem::path& out_dir,
                                const FragmentPostOptions& opt);
+
+// The summary of a sample as summary_step_N.json holds it (NaN values as null; the Grady size
+// and its ratio only when asked for): what the command writes and the Python module returns.
+nlohmann::ordered_json fragment_summary(const FragmentPost& p);
 
 // Writes dir/distribution_step_N.csv and dir/summary_step_N.json (whole files, tmp + rename).
 // Returns the two paths.
