@@ -66,7 +66,13 @@ endif()
 file(GLOB corpus_entries CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/malformed/*.yaml)
 set_property(SOURCE regression/test_malformed_corpus.cpp APPEND PROPERTY OBJECT_DEPENDS
              ${corpus_entries})
-gtest_discover_tests(peridot_tests DISCOVERY_TIMEOUT 60)
+# Sanitizer builds: LeakSanitizer ignores what Gmsh itself leaks (tests/lsan-gmsh.supp).
+if(PERIDOT_SANITIZE)
+  gtest_discover_tests(peridot_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT
+                       "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan-gmsh.supp")
+else()
+  gtest_discover_tests(peridot_tests DISCOVERY_TIMEOUT 60)
+endif()
 # GCC 12 reports a false -Wmaybe-uninitialized inside libstdc++'s std::regex (std::function
 # members of its NFA states) when optimising with the sanitizers on; the test uses std::regex.
 # (Clang has no such option.)
