@@ -20,6 +20,7 @@
 #include "peridot/post/csv.hpp"
 #include "peridot/post/fragments.hpp"
 #include "peridot/post/frames.hpp"
+#include "peridot/post/impact.hpp"
 #include "peridot/run/simulation.hpp"
 
 namespace py = pybind11;
@@ -273,6 +274,38 @@ py::dict fragments(const std::string& out_dir, long step, long min_nodes, double
   return d;
 }
 
+py::dict impact(const std::string& out_dir, const std::string& projectile,
+                const std::string& target, const std::vector<double>& axis, double threshold,
+                double circle, int frame) {
+  if (axis.size() != 3) throw py::value_error("impact: axis must have 3 components");
+  peridot::post::ImpactOptions opt;
+  opt.projectile = projectile;
+  opt.target = target;
+  opt.axis = {axis[0], axis[1], axis[2]};
+  opt.threshold = threshold;
+  opt.circle = circle;
+  opt.frame = frame;
+  const peridot::post::ImpactMeasure m = peridot::post::measure_impact(out_dir, opt);
+  auto face = [](const peridot::post::FaceMeasure& f) {
+    py::dict d;
+    d["level"] = f.level;
+    d["nodes"] = f.nodes;
+    d["hole_radius"] = f.hole_radius;
+    d["circle"] = f.circle;
+    d["radial_cracks"] = f.radial_cracks;
+    return d;
+  };
+  py::dict d;
+  d["time"] = m.time;
+  d["initial_velocity"] = m.initial_velocity;
+  d["exit_velocity"] = m.exit_velocity;
+  d["spacing"] = m.spacing;
+  d["center"] = point(m.center);
+  d["front"] = face(m.front);
+  d["back"] = face(m.back);
+  return d;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_peridot, m) {
@@ -329,6 +362,10 @@ PYBIND11_MODULE(_peridot, m) {
   m.def("frame", &frame, "One frame file: {array name: array}, reference_position included.");
   m.def("cracks", &cracks, py::arg("out_dir"), py::arg("threshold") = 0.35,
         py::arg("frames") = "all", "`peridot post cracks` of an output folder, as dicts.");
+  m.def("impact", &impact, py::arg("out_dir"), py::arg("projectile") = "rod",
+        py::arg("target") = "tile", py::arg("axis") = std::vector<double>{0, 0, 1},
+        py::arg("threshold") = 0.4, py::arg("circle") = 0.0, py::arg("frame") = -1,
+        "`peridot post impact` of an output folder, as a dict.");
   m.def("fragments", &fragments, py::arg("out_dir"), py::arg("step") = -1, py::arg("min_nodes") = 1,
         py::arg("strain_rate") = 0.0, py::arg("fracture_energy") = 0.0, py::arg("density") = 0.0,
         "`peridot post fragments` of an output folder, as a dict.");

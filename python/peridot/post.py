@@ -19,3 +19,12 @@ def fragments(run, step=-1, min_nodes=1, strain_rate=0.0, fracture_energy=0.0, d
     as arrays, in ascending mass."""
     return _peridot.fragments(_folder(run), step, min_nodes, strain_rate, fracture_energy,
                               density)
+
+
+def impact(run, projectile="rod", target="tile", axis=(0, 0, 1), threshold=0.4, circle=0.0,
+           frame=-1):
+    """`peridot post impact`: the projectile's initial and exit velocity along the axis, and on
+    the target's front and back faces the hole's equivalent radius and the radial cracks, as
+    a dict (circle 0: 1.5 x the hole radius + 4 spacings; frame -1: the last)."""
+    return _peridot.impact(_folder(run), projectile, target, list(axis), threshold, circle,
+                           frame)

@@ -108,6 +108,36 @@ class PythonModule(unittest.TestCase):
         self.assertEqual(len(c["frames"]), len(run.frames()))
         self.assertGreater(max(len(f["tips"]) for f in c["frames"]), 0)
 
+    def test_post_impact_is_the_command_lines(self):
+        deck = {
+            "discretization": {"spacing": 1.0e-3, "horizon_factor": 3.015},
+            "blocks": [
+                {"name": "tile", "material": "m",
+                 "shape": {"box": {"min": [-0.01, -0.01, 0], "max": [0.01, 0.01, 0.004]}}},
+                {"name": "rod", "material": "s", "rigid": True,
+                 "shape": {"cylinder": {"base": [0, 0, 0.0075], "axis": [0, 0, 1],
+                                        "radius": 0.002, "length": 0.006}}}],
+            "materials": {
+                "m": {"model": "pmb", "density": 2200, "youngs_modulus": 1.0e10,
+                      "failure": {"critical_stretch": 1.0e-3}},
+                "s": {"model": "pmb", "density": 8000, "youngs_modulus": 2.0e11}},
+            "initial_conditions": [{"block": "rod", "velocity": [0, 0, -200]}],
+            "contact": {"radius": 0.5e-3, "spring_constant": 1.0e10, "pairs": [["tile", "rod"]]},
+            "solver": {"final_time": 4.0e-5},
+            "output": {"fields": {"every": 20}, "history": {"every": 10}},
+        }
+        run = peridot.run(deck, output=self.dir / "impact", threads=2)
+        m = peridot.post.impact(run)
+        cli = subprocess.run([BINARY, "post", "impact", str(self.dir / "impact")], check=True,
+                             capture_output=True, text=True).stdout
+        self.assertIn(f"exit {m['exit_velocity']:.1f} m/s", cli)
+        self.assertIn(f"hole radius {m['back']['hole_radius']:.4g} m", cli)
+        self.assertEqual(m["exit_velocity"], -run.history["rod_com_velocity_z"][-1])
+        self.assertLess(m["exit_velocity"], 200.0)  # the tile slowed the rod
+        self.assertGreater(m["back"]["hole_radius"], 0.0)
+        with self.assertRaises(peridot.InputError):
+            peridot.post.impact(run, projectile="bullet")
+
 
 if __name__ == "__main__":
     unittest.main()
