@@ -13,6 +13,7 @@
 
 #include "../support.hpp"
 #include "peridot/damage/fragments.hpp"
+#include "peridot/run/quasi_static_run.hpp"
 
 using namespace peridot;
 
@@ -219,4 +220,59 @@ TEST(Periodic, FragmentsAndPrecracksWrapAcrossTheFaces) {
   EXPECT_EQ(fragments("[x]", {0.0, 0.0101}), 2u);
   EXPECT_EQ(fragments("", {0.0101}), 2u);
   EXPECT_EQ(fragments("", {0.0051, 0.0151}), 3u);
+}
+
+TEST(Periodic, NewtonAndRelaxationAgreeOnAPlatePeriodicInItsPlane) {
+  // A plate periodic in x and y, its bottom layer held and its top layer pushed down by 2 um:
+  // a plate infinite in its plane, in uniaxial strain. Every node of a layer moves alike, and
+  // Newton (its tangent's columns for images are their sources') reaches relaxation's
+  // equilibrium.
+  auto solve = [](const std::string& material, const std::string& method) {
+    const std::string deck =
+        cell_deck(8, 7, 6, "[x, y]", material,
+                  "node_sets:\n"
+                  "  bottom: {box: {min: [0, 0, 0], max: [0.008, 0.007, 0.001]}}\n"
+                  "  top: {box: {min: [0, 0, 0.005], max: [0.008, 0.007, 0.006]}}\n"
+                  "boundary_conditions:\n"
+                  "  - {node_set: bottom, displacement: [0, 0, 0]}\n"
+                  "  - {node_set: top, displacement: [0, 0, \"-2.0e-6 * t\"]}\n"
+                  "solver: {type: quasi_static, final_time: 1.0, steps: 2, method: " +
+                      method + ", tolerance: 1.0e-10}\n");
+    auto prob = test::problem_from_yaml(deck);
+    const config::Config cfg = config::parse_deck(deck, "test.yaml", ".");
+    QuasiStaticSolver qs = quasi_static_solver(*prob, quasi_static_options(cfg.solver, 2));
+    qs.initialize(false);
+    for (int s = 0; s < 2; ++s) {
+      const LoadStepReport rep = qs.step(false);
+      EXPECT_TRUE(rep.converged) << method << " step " << s + 1 << ": " << rep.message;
+      // The problem is linear: with the exact tangent Newton needs no fallback and a few
+      // iterations (a tangent that missed the bonds across the faces would need many).
+      if (method == "newton") {
+        EXPECT_EQ(rep.fallbacks, 0);
+        EXPECT_LE(rep.iterations, 3) << "step " << s + 1;
+      }
+    }
+    return std::vector<double>(prob->model.u.begin(),
+                               prob->model.u.begin() + 3 * prob->model.num_nodes);
+  };
+  for (const std::string& material : {kPmb, kLps}) {
+    SCOPED_TRACE(material);
+    const std::vector<double> newton = solve(material, "newton");
+    const std::vector<double> relax = solve(material, "relaxation");
+    auto prob = test::problem_from_yaml(cell_deck(8, 7, 6, "[x, y]", material, kAtRest));
+    const Model& m = prob->model;
+    double scale = 0, diff = 0, spread = 0;
+    for (double v : newton) scale = std::max(scale, std::abs(v));
+    ASSERT_GT(scale, 1e-7);
+    for (std::size_t k = 0; k < newton.size(); ++k)
+      diff = std::max(diff, std::abs(newton[k] - relax[k]));
+    // Every node of a layer moves as the layer's first node: in z alike, in x and y not at all.
+    for (std::size_t i = 0; i < m.num_nodes; ++i) {
+      const std::size_t first = test::nearest_node(m, 0.5e-3, 0.5e-3, m.x[3 * i + 2]);
+      spread = std::max(spread, std::abs(newton[3 * i + 2] - newton[3 * first + 2]));
+      spread = std::max({spread, std::abs(newton[3 * i]), std::abs(newton[3 * i + 1])});
+    }
+    EXPECT_LT(diff, 1e-5 * scale);
+    EXPECT_LT(spread, 1e-9 * scale);
+  }
 }

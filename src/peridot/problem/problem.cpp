@@ -754,10 +754,6 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
       throw InputError(cfg.contact.loc,
                        "node-to-node contact does not reach across a periodic cell's faces yet: "
                        "a periodic model (discretization.periodic) runs without `contact`");
-    if (cfg.solver.type == "quasi_static" && cfg.solver.method == "newton")
-      throw InputError(cfg.solver.method_loc,
-                       "method: newton assembles its tangent over the nodes and not yet over a "
-                       "periodic cell's images: use method: relaxation");
     if (cfg.solver.type == "quasi_static" && disc.periodic_strain_rate != 0)
       throw InputError(disc.periodic_loc,
                        "the periodic cell's strain_rate moves its images with time, which only "

@@ -101,6 +101,11 @@ void assemble_tangent(const Model& m, const BondPairs& pairs,
   auto weight = [&](std::uint64_t k) {
     return m.bond_scale.empty() ? 1.0 : static_cast<double>(m.bond_scale[k]);
   };
+  // The node whose displacement a neighbour takes: itself, or for a periodic cell's image its
+  // source (one process: every ghost is an image, and u_image = u_source).
+  auto column = [&](std::size_t j) -> std::size_t {
+    return j < n ? j : static_cast<std::size_t>(m.global_index[j]);
+  };
 
   // Per state bond i->k: d theta_i / d u_k = q w |xi| V_k n / m_i (and minus their sum for u_i).
   std::vector<double> G;
@@ -121,7 +126,7 @@ void assemble_tangent(const Model& m, const BondPairs& pairs,
     for (std::uint64_t k = off[owner]; k < off[owner + 1]; ++k) {
       const double* g = &G[3 * k];
       if (g[0] == 0.0 && g[1] == 0.0 && g[2] == 0.0) continue;
-      acc.outer(nbr[k], h, g, 1.0);
+      acc.outer(column(nbr[k]), h, g, 1.0);
       for (int c = 0; c < 3; ++c) self[c] -= g[c];
     }
     acc.outer(owner, h, self, 1.0);
@@ -146,7 +151,7 @@ void assemble_tangent(const Model& m, const BondPairs& pairs,
         if (!is_state(i, j)) {
           const double cw = pairs.c_of(bi, bj) * w * Vj;
           const double s = b.e / b.r0;
-          acc.bond(j, b.n, cw / b.r0, cw * s / b.r);
+          acc.bond(column(j), b.n, cw / b.r0, cw * s / b.r);
           acc.bond(i, b.n, -cw / b.r0, -cw * s / b.r);
           continue;
         }
@@ -156,14 +161,14 @@ void assemble_tangent(const Model& m, const BondPairs& pairs,
         const double bb = pairs.state_b[bi] * imi + pairs.state_b[bj] * imj;
         const double t =
             w * (b.r0 * (ai * m.dilatation[i] * imi + aj * m.dilatation[j] * imj) + b.e * bb);
-        acc.bond(j, b.n, Vj * w * bb, Vj * t / b.r);
+        acc.bond(column(j), b.n, Vj * w * bb, Vj * t / b.r);
         acc.bond(i, b.n, -Vj * w * bb, -Vj * t / b.r);
         const double hi = Vj * w * b.r0 * ai * imi;
         for (int c = 0; c < 3; ++c) h[c] += hi * b.n[c];
         // theta_j coupling: V_j w |xi| a_j / m_j n_ij outer d theta_j / du.
         const double pj = Vj * w * b.r0 * aj * imj;
         const double p[3] = {pj * b.n[0], pj * b.n[1], pj * b.n[2]};
-        add_theta_gradient(acc, j, p);
+        add_theta_gradient(acc, column(j), p);  // an image's dilatation is its source's
       }
       if (state_node) add_theta_gradient(acc, i, h);
       acc.emit(i, m.volume[i], free_index, rows[i]);
