@@ -26,15 +26,19 @@ void distribute(Model& m, std::span<const double> horizon, par::Halo& halo,
   const int parts = par::size(), me = par::rank();
   // The serial index of the node whose values a point takes: itself, or an image's source.
   auto source = [&](std::size_t j) { return j < n ? j : std::size_t{image_source[j - n]}; };
-  // Bond counts: each rank counts a slice, then all share them.
-  const std::size_t b0 = n * static_cast<std::size_t>(me) / static_cast<std::size_t>(parts);
-  const std::size_t b1 = n * static_cast<std::size_t>(me + 1) / static_cast<std::size_t>(parts);
-  const std::vector<std::uint32_t> counts =
-      par::allgatherv(neighbor::count_neighbors(m.x, horizon, b0, b1));
-  std::vector<double> weight(n);
-  for (std::size_t i = 0; i < n; ++i) weight[i] = 1.0 + counts[i];  // bonds, and the node
-  const std::vector<int> owner =
-      par::rcb_partition(std::span<const double>(m.x.data(), 3 * n), weight, parts, m.dimension);
+  // Bond counts: each rank counts a slice, then all share them. One process (a periodic cell's
+  // images) owns every node and needs neither.
+  std::vector<int> owner(n, 0);
+  if (parts > 1) {
+    const std::size_t b0 = n * static_cast<std::size_t>(me) / static_cast<std::size_t>(parts);
+    const std::size_t b1 = n * static_cast<std::size_t>(me + 1) / static_cast<std::size_t>(parts);
+    const std::vector<std::uint32_t> counts =
+        par::allgatherv(neighbor::count_neighbors(m.x, horizon, b0, b1));
+    std::vector<double> weight(n);
+    for (std::size_t i = 0; i < n; ++i) weight[i] = 1.0 + counts[i];  // bonds, and the node
+    owner =
+        par::rcb_partition(std::span<const double>(m.x.data(), 3 * n), weight, parts, m.dimension);
+  }
 
   std::vector<std::uint32_t> owned;
   for (std::size_t i = 0; i < n; ++i)

@@ -202,18 +202,6 @@ double cell_radius(double spacing, int dimension) {
                         : spacing / std::sqrt(std::numbers::pi);
 }
 
-// The farthest any node's family reaches: its horizon, and with overlap partial volumes the
-// cells that reach into it.
-double search_reach(const Model& m, const config::Discretization& disc) {
-  double r = 0;
-  for (const auto& b : m.blocks)
-    r = std::max(r,
-                 b.horizon + (disc.partial_volume == config::Discretization::PartialVolume::Overlap
-                                  ? cell_radius(b.spacing, disc.dimension)
-                                  : 0.0));
-  return r;
-}
-
 // Fraction of a neighbour's cell inside the horizon, the cell taken as a sphere (disk in 2D)
 // of the same volume (area) centred at the neighbour, at distance r: the lens volume of two
 // spheres (area of two disks) over the cell's. Symmetric in the two ends. At delta/dx = 3.5 and
@@ -532,6 +520,18 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   m.dimension = disc.dimension;
 
   // 1. Nodes, block by block (after the checks that refuse a lattice beyond the limits).
+  // What periodic cells do not do yet (before any node is made).
+  if (disc.is_periodic()) {
+    if (cfg.contact.enabled)
+      throw InputError(cfg.contact.loc,
+                       "node-to-node contact does not reach across a periodic cell's faces yet: "
+                       "a periodic model (discretization.periodic) runs without `contact`");
+    if (cfg.solver.type == "quasi_static" && disc.periodic_strain_rate != 0)
+      throw InputError(disc.periodic_loc,
+                       "the periodic cell's strain_rate moves its images with time, which only "
+                       "the explicit solver follows: a quasi-static periodic cell keeps its size");
+  }
+
   check_lattices(cfg);
   std::vector<geometry::NodeCloud> clouds;
   std::size_t total = 0;
@@ -629,9 +629,18 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   serial_points = {};
   serial_spacing = {};
 
+  // Each node's search radius: with overlap partial volumes, cells that reach into the horizon
+  // are bonded too.
+  std::vector<double> horizon(total);
+  for (const auto& b : m.blocks)
+    std::fill(horizon.begin() + static_cast<std::ptrdiff_t>(b.begin),
+              horizon.begin() + static_cast<std::ptrdiff_t>(b.end),
+              b.horizon + (disc.partial_volume == config::Discretization::PartialVolume::Overlap
+                               ? cell_radius(b.spacing, disc.dimension) * (1 - 1e-12)
+                               : 0.0));
   // A periodic cell's images (neighbor/periodic.hpp), after the nodes: x shifted, the rest the
   // sources'.
-  const double reach = search_reach(m, disc);
+  const double reach = *std::max_element(horizon.begin(), horizon.end());
   if (disc.is_periodic()) prob->periodic = periodic_box(cfg, m, reach);
   const neighbor::Images images = disc.is_periodic()
                                       ? neighbor::periodic_images(m.x, prob->periodic, reach)
@@ -650,14 +659,6 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   // 3. Families (distributed runs: this rank's nodes, its ghosts and the exchange plan;
   //    periodic cells: the images the families reach are ghosts too, on any number of ranks).
   {
-    // With overlap partial volumes, cells that reach into the horizon are bonded too.
-    std::vector<double> horizon(total);
-    for (const auto& b : m.blocks)
-      std::fill(horizon.begin() + static_cast<std::ptrdiff_t>(b.begin),
-                horizon.begin() + static_cast<std::ptrdiff_t>(b.end),
-                b.horizon + (disc.partial_volume == config::Discretization::PartialVolume::Overlap
-                                 ? cell_radius(b.spacing, disc.dimension) * (1 - 1e-12)
-                                 : 0.0));
     for (std::uint32_t src : images.source) horizon.push_back(horizon[src]);
     if (par::distributed() || images.size() > 0) {
       std::vector<std::uint32_t> points;
@@ -674,6 +675,7 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
     } else {
       m.families = neighbor::find_families(m.x, horizon);
     }
+    horizon = {};
   }
   const std::size_t nloc = m.num_local();
   m.halo = &prob->halo;
@@ -747,18 +749,6 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
                                      "use method: relaxation",
                                      cfg.blocks[b].name, cfg.blocks[b].material,
                                      prob->materials[b]->model_name()));
-
-  // What periodic cells do not do yet.
-  if (disc.is_periodic()) {
-    if (cfg.contact.enabled)
-      throw InputError(cfg.contact.loc,
-                       "node-to-node contact does not reach across a periodic cell's faces yet: "
-                       "a periodic model (discretization.periodic) runs without `contact`");
-    if (cfg.solver.type == "quasi_static" && disc.periodic_strain_rate != 0)
-      throw InputError(disc.periodic_loc,
-                       "the periodic cell's strain_rate moves its images with time, which only "
-                       "the explicit solver follows: a quasi-static periodic cell keeps its size");
-  }
 
   if (par::distributed()) {
     if (cfg.solver.type == "quasi_static" && cfg.solver.method == "newton")
