@@ -74,10 +74,15 @@ void emit(YAML::Emitter& out, const py::handle& o, const std::string& where) {
     out << py::repr(o).cast<std::string>();
   } else if (py::isinstance<py::str>(o)) {
     const std::string s = o.cast<std::string>();
-    // Text that YAML would read as a number or a boolean stays text.
-    const YAML::Node probe = YAML::Load(s.empty() ? "''" : s);
-    const bool plain = probe.IsScalar() && from_yaml(probe).get_type().is(py::str().get_type()) &&
-                       probe.Scalar() == s;
+    // Text that YAML would read as a number, a boolean or a structure stays text.
+    bool plain = false;
+    try {
+      const YAML::Node probe = YAML::Load(s.empty() ? "''" : s);
+      plain = probe.IsScalar() && from_yaml(probe).get_type().is(py::str().get_type()) &&
+              probe.Scalar() == s;
+    } catch (const YAML::Exception&) {
+      plain = false;  // not even valid YAML on its own, as "{x" or "a: [b"
+    }
     if (plain)
       out << s;
     else

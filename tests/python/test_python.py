@@ -95,6 +95,10 @@ class PythonModule(unittest.TestCase):
             peridot.Deck.load(self.dir / "missing.yaml")
         with self.assertRaises(TypeError):
             peridot.check(dict(PLATE, title={1, 2}))
+        # Any text survives the round trip, also text that is YAML syntax or a number.
+        odd = {"a": "{x: [y", "b": "12", "c": "true", "d": "- z", "e": "x: y"}
+        (self.dir / "odd.yaml").write_text(peridot.Deck(odd).to_yaml())
+        self.assertEqual(dict(peridot.Deck.load(self.dir / "odd.yaml")), odd)
 
     def test_post_measures_fragments_and_cracks(self):
         run = peridot.run(peridot.Deck(PLATE), output=self.dir / "frag", threads=2)
