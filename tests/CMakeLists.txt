@@ -66,12 +66,17 @@ endif()
 file(GLOB corpus_entries CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/malformed/*.yaml)
 set_property(SOURCE regression/test_malformed_corpus.cpp APPEND PROPERTY OBJECT_DEPENDS
              ${corpus_entries})
-# Sanitizer builds: LeakSanitizer ignores what Gmsh itself leaks (tests/lsan-gmsh.supp).
+# One OpenMP thread a test unless the test asks for more: ctest runs one test per core, and two
+# threads a test on a busy core wait at every barrier (a relaxation of a few hundred nodes ran
+# 14 times slower so). scripts/test.sh and CI also make waiting threads sleep rather than spin
+# (OMP_WAIT_POLICY=passive), for the tests that do run on two.
 if(PERIDOT_SANITIZE)
+  # LeakSanitizer ignores what Gmsh itself leaks (tests/lsan-gmsh.supp). gtest_discover_tests
+  # splits a list into separate properties, so its environment is one variable here.
   gtest_discover_tests(peridot_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT
                        "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan-gmsh.supp")
 else()
-  gtest_discover_tests(peridot_tests DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(peridot_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 endif()
 # GCC 12 reports a false -Wmaybe-uninitialized inside libstdc++'s std::regex (std::function
 # members of its NFA states) when optimising with the sanitizers on; the test uses std::regex.
@@ -87,7 +92,7 @@ set_source_files_properties(regression/test_deck_errors.cpp regression/test_malf
 if(PERIDOT_MPI)
   add_executable(peridot_mpi_tests mpi/test_mpi.cpp)
   target_link_libraries(peridot_mpi_tests PRIVATE peridot_core GTest::gtest)
-  set(mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
+  set(mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive;ASAN_OPTIONS=detect_leaks=0")
   foreach(np 1 2 3 4)
     add_test(NAME Mpi.InProcess.ranks${np}
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np}
@@ -143,7 +148,7 @@ if(PERIDOT_PYTHON_EXECUTABLE)
   add_test(NAME Python.Module
            COMMAND ${PERIDOT_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_python.py -v)
   set_tests_properties(Python.Module PROPERTIES TIMEOUT 600 ENVIRONMENT
-                       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PERIDOT_BINARY=$<TARGET_FILE:peridot>;OMP_NUM_THREADS=2")
+                       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PERIDOT_BINARY=$<TARGET_FILE:peridot>;OMP_NUM_THREADS=2;OMP_WAIT_POLICY=passive")
 endif()
 
 # The layers: no folder of src/peridot/ includes a folder that cmake/layers.txt does not allow it
