@@ -45,6 +45,7 @@ add_executable(peridot_tests
   physics/test_perforation.cpp
   unit/test_post_impact.cpp
   unit/test_post_fragments.cpp
+  unit/test_post_plot.cpp
   physics/test_quasi_static.cpp
   physics/test_senb.cpp
   regression/test_threads.cpp

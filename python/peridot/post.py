@@ -28,3 +28,18 @@ def impact(run, projectile="rod", target="tile", axis=(0, 0, 1), threshold=0.4, 
     a dict (circle 0: 1.5 x the hole radius + 4 spacings; frame -1: the last)."""
     return _peridot.impact(_folder(run), projectile, target, list(axis), threshold, circle,
                            frame)
+
+
+def plot(runs, columns=None, x="time", output=None, csv=None, title=None, logy=False):
+    """`peridot post plot`: history columns of one run or several (Runs or folders) against
+    time, the step or another column, drawn to a PNG whose path it returns. columns: a list of
+    panels, each a list or a comma-separated string of columns (patterns such as '*_energy',
+    '-NAME' for the negative); None: the energies. Bad input raises peridot.InputError."""
+    from . import plot as _plot
+
+    if not isinstance(runs, (list, tuple)):
+        runs = [runs]
+    try:
+        return _plot.plot([_folder(r) for r in runs], columns, x, output, csv, title, logy)
+    except _plot.PlotError as e:
+        raise _peridot.InputError(str(e)) from None

@@ -112,6 +112,26 @@ class PythonModule(unittest.TestCase):
         self.assertEqual(len(c["frames"]), len(run.frames()))
         self.assertGreater(max(len(f["tips"]) for f in c["frames"]), 0)
 
+    def test_post_plot_is_the_command_lines(self):
+        run = peridot.run(peridot.Deck(PLATE), output=self.dir / "plot", threads=2)
+        png = peridot.post.plot(run, columns=["kinetic_energy,-strain_energy", "broken_bonds"],
+                                output=self.dir / "py.png", csv=self.dir / "py.csv")
+        self.assertEqual(Path(png).read_bytes()[:8], b"\x89PNG\r\n\x1a\n")
+        subprocess.run([BINARY, "post", "plot", str(self.dir / "plot"), "--columns",
+                        "kinetic_energy,-strain_energy", "--columns", "broken_bonds", "-o",
+                        str(self.dir / "cli.png"), "--csv", str(self.dir / "cli.csv")],
+                       check=True, capture_output=True)
+        self.assertEqual((self.dir / "py.csv").read_text(), (self.dir / "cli.csv").read_text())
+        rows = (self.dir / "py.csv").read_text().splitlines()
+        self.assertEqual(rows[0], "run,time,kinetic_energy,-strain_energy,broken_bonds")
+        h = run.history
+        last = rows[-1].split(",")
+        self.assertEqual(float(last[2]), h["kinetic_energy"][-1])
+        self.assertEqual(float(last[3]), -h["strain_energy"][-1])
+        with self.assertRaises(peridot.InputError) as e:
+            peridot.post.plot(run, columns=["kinetic_enrgy"])
+        self.assertIn("did you mean kinetic_energy", str(e.exception))
+
     def test_post_impact_is_the_command_lines(self):
         deck = {
             "discretization": {"spacing": 1.0e-3, "horizon_factor": 3.015},

@@ -1,0 +1,109 @@
+// `peridot post plot OUT [OUT ...]`: history columns against time, the step or another column,
+// drawn to a PNG. The drawing is matplotlib's: this command runs python/peridot/plot.py (the
+// module that `peridot.post.plot` is in Python) with Debian's python3, passing its arguments on.
+// It finds the script at $PERIDOT_PLOT_SCRIPT, else where `cmake --install` puts it beside this
+// program (PREFIX/share/peridot/plot.py), else in the source tree the program was built from;
+// and the interpreter at $PERIDOT_PYTHON, else the python3 found when Peridot was configured.
+#include <fmt/format.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "peridot/core/error.hpp"
+#include "post_commands.hpp"
+
+namespace peridot::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path plot_script() {
+  std::vector<fs::path> tried;
+  if (const char* env = std::getenv("PERIDOT_PLOT_SCRIPT")) tried.emplace_back(env);
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) tried.push_back(self.parent_path().parent_path() / "share" / "peridot" / "plot.py");
+  tried.emplace_back(PERIDOT_PLOT_SCRIPT_SOURCE);
+  std::string where;
+  for (const auto& p : tried) {
+    if (fs::is_regular_file(p, ec)) return p;
+    where += "\n  " + p.string();
+  }
+  throw InputError("peridot post plot: its drawing script plot.py is not at any of:" + where +
+                   "\n(set PERIDOT_PLOT_SCRIPT to python/peridot/plot.py of Peridot's sources)");
+}
+
+std::string python() {
+  if (const char* env = std::getenv("PERIDOT_PYTHON")) return env;
+  return PERIDOT_PLOT_PYTHON;
+}
+
+// Runs argv[0] (looked up on PATH when it has no '/') and returns its exit status.
+int run_program(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(fmt::format("fork: {}", std::strerror(errno)));
+  if (pid == 0) {
+    execvp(argv[0], argv.data());
+    std::fprintf(stderr,
+                 "peridot post plot: cannot run '%s': %s (it needs Python 3 with matplotlib; "
+                 "Debian: python3-matplotlib; PERIDOT_PYTHON names another interpreter)\n",
+                 argv[0], std::strerror(errno));
+    _exit(2);
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) throw std::runtime_error(fmt::format("waitpid: {}", std::strerror(errno)));
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  throw std::runtime_error(fmt::format("peridot post plot: {} ended by signal {}", args[0],
+                                       WIFSIGNALED(status) ? WTERMSIG(status) : 0));
+}
+
+}  // namespace
+
+void add_post_plot(CLI::App& post, std::function<int()>& action) {
+  struct Args {
+    std::vector<std::string> outs, columns;
+    std::string x = "time", output, csv, title;
+    bool logy = false;
+  };
+  auto a = std::make_shared<Args>();
+  auto* c = post.add_subcommand(
+      "plot", "History columns against time, the step or another column, as a PNG");
+  c->add_option("out_dirs", a->outs, "Output folder(s) of `peridot run` (or history CSV files)")
+      ->required();
+  c->add_option("--columns", a->columns,
+                "One panel: columns, comma-separated; patterns (*_energy) and -NAME (the negative) "
+                "allowed. Repeat for more panels (default: the energies)")
+      ->allow_extra_args(false);
+  c->add_option("--x", a->x, "Horizontal axis: time, step or a column (-NAME allowed)");
+  c->add_option("-o,--output", a->output, "The PNG (OUT/plot.png)");
+  c->add_option("--csv", a->csv, "Also write what was drawn as CSV");
+  c->add_option("--title", a->title, "Title (the runs' folder names)");
+  c->add_flag("--logy", a->logy, "Logarithmic vertical axes");
+  c->callback([a, &action] {
+    action = [a] {
+      std::vector<std::string> args{python(), plot_script().string()};
+      args.insert(args.end(), a->outs.begin(), a->outs.end());
+      for (const auto& col : a->columns) args.push_back("--columns=" + col);
+      args.push_back("--x=" + a->x);
+      if (!a->output.empty()) args.push_back("--output=" + a->output);
+      if (!a->csv.empty()) args.push_back("--csv=" + a->csv);
+      if (!a->title.empty()) args.push_back("--title=" + a->title);
+      if (a->logy) args.push_back("--logy");
+      std::fflush(stdout);
+      return run_program(args);
+    };
+  });
+}
+
+}  // namespace peridot::cli
