@@ -152,6 +152,26 @@ if(PERIDOT_PYTHON_EXECUTABLE)
                        "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PERIDOT_BINARY=$<TARGET_FILE:peridot>;OMP_NUM_THREADS=2;OMP_WAIT_POLICY=passive")
 endif()
 
+# ParaView opens the outputs (tests/paraview/check_outputs.sh): when Debian's paraview,
+# python3-paraview and xvfb are installed (CI installs them and sets PERIDOT_PARAVIEW_CHECK=ON,
+# which makes their absence an error rather than a skipped check).
+option(PERIDOT_PARAVIEW_CHECK "Require pvpython and xvfb-run for the ParaView check" OFF)
+find_program(PERIDOT_PVPYTHON pvpython)
+find_program(PERIDOT_XVFB_RUN xvfb-run)
+if(PERIDOT_PVPYTHON AND PERIDOT_XVFB_RUN AND PERIDOT_PYTHON_EXECUTABLE AND PERIDOT_MPI)
+  add_test(NAME ParaView.OpensTheOutputs
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paraview/check_outputs.sh
+                   $<TARGET_FILE:peridot> ${MPIEXEC_EXECUTABLE} ${PERIDOT_PVPYTHON}
+                   ${PERIDOT_XVFB_RUN} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paraview_out)
+  set_tests_properties(ParaView.OpensTheOutputs PROPERTIES TIMEOUT 600 PROCESSORS 2 ENVIRONMENT
+                       "${mpi_env};PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+elseif(PERIDOT_PARAVIEW_CHECK)
+  message(FATAL_ERROR "PERIDOT_PARAVIEW_CHECK: the ParaView check needs pvpython (paraview, "
+                      "python3-paraview), xvfb-run (xvfb), the Python module and MPI")
+else()
+  message(STATUS "ParaView check: off (Debian: paraview python3-paraview xvfb xauth)")
+endif()
+
 # The layers: no folder of src/peridot/ includes a folder that cmake/layers.txt does not allow it
 # (a lower layer never includes a higher one). A CMake script: it needs no build and no tool
 # beyond CMake, and runs the same in every build (sanitizers, fuzzing).

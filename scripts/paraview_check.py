@@ -1,0 +1,190 @@
+"""Opens Peridot's outputs in ParaView itself and checks them; renders a field to a PNG.
+
+usage (ParaView's own Python, with the build tree's peridot module on PYTHONPATH):
+  PYTHONPATH=BUILD/python xvfb-run -a pvpython scripts/paraview_check.py \
+      --run OUT [--run OUT3 ...] [--exodus FILE --like OUT] [--render OUT --field damage -o PNG]
+
+- --run OUT: opens OUT/fields.pvd (a serial run's .vtu series or a distributed run's .pvtu
+  series) with ParaView's reader. Its time steps must be the frames' times that Peridot's own
+  reader gives (peridot.Run(OUT).frames()), and in every frame every point array must be there
+  with Peridot's name and component count, and its values must equal Peridot's exactly, node
+  by node (matched by the `id` array, so a .pvtu's pieces may come in any order). The points
+  are the reference positions. The number of points is run.json's "nodes".
+- --exodus FILE --like OUT: opens an Exodus file with ParaView's Exodus reader and checks its
+  nodal variables against the VTU frames of OUT the same way (names as ParaView shows them).
+- --render OUT: draws --field (default damage) of OUT's last frame on the deformed points,
+  coloured from 0 to the field's maximum, to -o PNG.
+Prints one line per check and exits 1 at the first mismatch (naming the frame, array and node).
+"""
+import argparse
+import json
+import os
+import sys
+
+import numpy as np
+from paraview import servermanager
+from paraview import simple as pv
+from vtk.util.numpy_support import vtk_to_numpy
+
+import peridot
+
+
+def fail(msg):
+    print(f"paraview check: FAILED: {msg}", file=sys.stderr)
+    sys.exit(1)
+
+
+def point_arrays(data):
+    """{name: numpy array (n,) or (n, c)} of a fetched dataset's point data, and its points."""
+    pd = data.GetPointData()
+    arrays = {}
+    for k in range(pd.GetNumberOfArrays()):
+        a = pd.GetArray(k)
+        if a is not None:
+            arrays[a.GetName()] = vtk_to_numpy(a)
+    pts = vtk_to_numpy(data.GetPoints().GetData()) if data.GetPoints() else np.zeros((0, 3))
+    return arrays, pts
+
+
+def fetch(reader, t):
+    reader.UpdatePipeline(t)
+    merged = pv.MergeBlocks(Input=reader)
+    merged.UpdatePipeline(t)
+    return servermanager.Fetch(merged)
+
+
+def compare_frame(where, arrays, pts, frame, rename=lambda n: n, skip=()):
+    """ParaView's arrays of one frame against Peridot's, node by node through the ids."""
+    if "id" not in arrays:
+        fail(f"{where}: ParaView shows no 'id' array (it has {sorted(arrays)})")
+    ids = arrays["id"].astype(np.int64)
+    order = np.argsort(ids, kind="stable")
+    ref_ids = np.asarray(frame["id"]).astype(np.int64)
+    ref_order = np.argsort(ref_ids, kind="stable")
+    if not np.array_equal(ids[order], ref_ids[ref_order]):
+        fail(f"{where}: ParaView's {len(ids)} node ids are not Peridot's {len(ref_ids)}")
+    expected = {rename(n) for n in frame if n not in skip}
+    shown = set(arrays) - {"vtkOriginalIndices", "vtkCompositeIndex", "vtkBlockColors"}
+    if shown != expected:
+        fail(f"{where}: arrays differ: only ParaView {sorted(shown - expected)}, "
+             f"only Peridot {sorted(expected - shown)}")
+    for name, ref in frame.items():
+        if name in skip:
+            continue
+        got = arrays[rename(name)]
+        ref = np.asarray(ref)
+        comps = 1 if ref.ndim == 1 else ref.shape[1]
+        got_comps = 1 if got.ndim == 1 else got.shape[1]
+        if comps != got_comps:
+            fail(f"{where}: '{name}': {got_comps} components in ParaView, {comps} in Peridot")
+        a, b = got[order].astype(np.float64), ref[ref_order].astype(np.float64)
+        bad = np.flatnonzero(~((a == b) | (np.isnan(a) & np.isnan(b))).reshape(len(a), -1).all(1))
+        if bad.size:
+            k = bad[0]
+            fail(f"{where}: '{name}' at node id {ref_ids[ref_order][k]}: ParaView {a[k]}, "
+                 f"Peridot {b[k]}")
+    if pts is not None and "reference_position" in frame:
+        ref = np.asarray(frame["reference_position"])[ref_order]
+        if not np.array_equal(pts[order], ref):
+            fail(f"{where}: the points are not the reference positions")
+    return len(ids)
+
+
+def check_run(out):
+    run = peridot.Run(out)
+    info = json.load(open(os.path.join(out, "run.json")))
+    reader = pv.OpenDataFile(os.path.join(out, "fields.pvd"))
+    reader.UpdatePipelineInformation()
+    times = list(reader.TimestepValues) if reader.TimestepValues else [0.0]
+    frames = run.frames()
+    ref_times = [t for t, _ in frames]
+    if len(times) != len(ref_times) or not np.allclose(times, ref_times, rtol=1e-15, atol=0):
+        fail(f"{out}: ParaView's time steps {times} are not the frames' {ref_times}")
+    for k, t in enumerate(times):
+        data = fetch(reader, t)
+        arrays, pts = point_arrays(data)
+        frame = run.frame(k)
+        frame.pop("time")
+        n = compare_frame(f"{out} frame {k} (t = {t:g})", arrays, pts, frame,
+                          skip=("reference_position",))
+        if n != info["nodes"]:
+            fail(f"{out} frame {k}: {n} points, run.json says {info['nodes']} nodes")
+    names = sorted(arrays)
+    print(f"paraview check: {out}: {len(times)} frames of {n} points, "
+          f"{len(names)} arrays ({', '.join(names)}) equal to Peridot's")
+
+
+def check_exodus(path, like):
+    run = peridot.Run(like)
+    reader = pv.OpenDataFile(path)
+    reader.UpdatePipelineInformation()
+    for prop in ("PointVariables", "NodeSetArrayStatus", "GlobalVariables"):
+        if hasattr(reader, prop):
+            try:
+                setattr(reader, prop, reader.GetProperty(prop).Available)
+            except Exception:
+                pass
+    times = list(reader.TimestepValues) if reader.TimestepValues else [0.0]
+    frames = run.frames()
+    if len(times) != len(frames):
+        fail(f"{path}: {len(times)} time steps, the VTU series has {len(frames)}")
+    for k, t in enumerate(times):
+        arrays, pts = point_arrays(fetch(reader, t))
+        frame = run.frame(k)
+        frame.pop("time")
+        compare_frame(f"{path} step {k}", arrays, None, frame,
+                      skip=("reference_position",) + tuple(n for n in frame if n not in arrays and
+                                                          n.lower() not in arrays))
+    print(f"paraview check: {path}: {len(times)} time steps equal to {like}'s frames")
+
+
+def render(out, field, png):
+    reader = pv.OpenDataFile(os.path.join(out, "fields.pvd"))
+    reader.UpdatePipelineInformation()
+    t = reader.TimestepValues[-1] if reader.TimestepValues else 0.0
+    warp = pv.WarpByVector(Input=reader, Vectors=["POINTS", "displacement"], ScaleFactor=1.0)
+    view = pv.CreateView("RenderView")
+    view.ViewSize = [1200, 800]
+    view.ViewTime = t
+    view.OrientationAxesVisibility = 0
+    if hasattr(view, "UseColorPaletteForBackground"):
+        view.UseColorPaletteForBackground = 0
+    view.Background = [1, 1, 1]
+    view.CameraParallelProjection = 1
+    shown = pv.Show(warp, view)
+    shown.SetRepresentationType("Points")
+    shown.PointSize = 3
+    pv.ColorBy(shown, ("POINTS", field))
+    lut = pv.GetColorTransferFunction(field)
+    lut.ApplyPreset("Inferno (matplotlib)", True)
+    lo, hi = warp.PointData[field].GetRange()
+    lut.RescaleTransferFunction(0.0, hi if hi > 0 else 1.0)
+    shown.SetScalarBarVisibility(view, True)
+    bar = pv.GetScalarBar(lut, view)
+    bar.TitleColor = bar.LabelColor = [0, 0, 0]
+    bar.Title = field
+    bar.ComponentTitle = ""
+    view.ResetCamera()
+    pv.SaveScreenshot(png, view, ImageResolution=[1200, 800])
+    print(f"paraview check: rendered {field} of {out} at t = {t:g} to {png}")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--run", action="append", default=[])
+    ap.add_argument("--exodus")
+    ap.add_argument("--like")
+    ap.add_argument("--render")
+    ap.add_argument("--field", default="damage")
+    ap.add_argument("-o", "--output", default="render.png")
+    args = ap.parse_args()
+    for out in args.run:
+        check_run(out)
+    if args.exodus:
+        check_exodus(args.exodus, args.like)
+    if args.render:
+        render(args.render, args.field, args.output)
+
+
+if __name__ == "__main__":
+    main()

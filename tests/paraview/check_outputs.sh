@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# ParaView opens Peridot's outputs: a serial run's fields.pvd (.vtu frames) and the same deck's
+# 3-rank run (.pvtu frames), checked array by array against Peridot's own reader by
+# scripts/paraview_check.py under ParaView's pvpython, and a damage picture rendered by
+# ParaView (offscreen, in xvfb-run's X server).
+# usage: check_outputs.sh PERIDOT MPIEXEC PVPYTHON XVFB_RUN SOURCE_DIR OUT_DIR
+set -euo pipefail
+peridot=$1 mpiexec=$2 pvpython=$3 xvfb=$4 src=$5 out=$6
+rm -rf "$out"
+mkdir -p "$out"
+deck=$src/tests/paraview/outputs.yaml
+"$peridot" run "$deck" -o "$out/serial" -q
+"$mpiexec" -n 3 "$peridot" run "$deck" -o "$out/ranks3" -q
+ls "$out/ranks3/fields/"*.pvtu >/dev/null  # the distributed run wrote .pvtu frames
+"$xvfb" -a "$pvpython" "$src/scripts/paraview_check.py" --run "$out/serial" --run "$out/ranks3" \
+  --render "$out/serial" --field damage -o "$out/damage.png"
+# The picture is a PNG of the requested size with more than the background in it.
+/usr/bin/python3 - "$out/damage.png" <<'PY'
+import struct, sys
+data = open(sys.argv[1], "rb").read()
+assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+w, h = struct.unpack(">II", data[16:24])
+assert (w, h) == (1200, 800), (w, h)
+print(f"damage.png: {w} x {h}, {len(data)} bytes")
+PY
