@@ -138,22 +138,27 @@ def check_exodus(path, like):
     print(f"paraview check: {path}: {len(times)} time steps equal to {like}'s frames")
 
 
-def render(out, field, png):
+def render(out, field, png, width=1200):
+    """The last frame's field on the deformed points, seen along -z (parallel projection),
+    framed to the body's extent with a colour bar and the time."""
     reader = pv.OpenDataFile(os.path.join(out, "fields.pvd"))
     reader.UpdatePipelineInformation()
     t = reader.TimestepValues[-1] if reader.TimestepValues else 0.0
     warp = pv.WarpByVector(Input=reader, Vectors=["POINTS", "displacement"], ScaleFactor=1.0)
+    warp.UpdatePipeline(t)
+    x0, x1, y0, y1, z0, z1 = warp.GetDataInformation().GetBounds()
+    dx, dy = max(x1 - x0, 1e-30), max(y1 - y0, 1e-30)
+    height = int(min(max(width * dy / dx * 1.25, 300), 2 * width))
     view = pv.CreateView("RenderView")
-    view.ViewSize = [1200, 800]
+    view.ViewSize = [width, height]
     view.ViewTime = t
     view.OrientationAxesVisibility = 0
     if hasattr(view, "UseColorPaletteForBackground"):
         view.UseColorPaletteForBackground = 0
     view.Background = [1, 1, 1]
-    view.CameraParallelProjection = 1
     shown = pv.Show(warp, view)
     shown.SetRepresentationType("Points")
-    shown.PointSize = 3
+    shown.PointSize = max(2, int(width / 400))
     pv.ColorBy(shown, ("POINTS", field))
     lut = pv.GetColorTransferFunction(field)
     lut.ApplyPreset("Inferno (matplotlib)", True)
@@ -164,8 +169,21 @@ def render(out, field, png):
     bar.TitleColor = bar.LabelColor = [0, 0, 0]
     bar.Title = field
     bar.ComponentTitle = ""
-    view.ResetCamera()
-    pv.SaveScreenshot(png, view, ImageResolution=[1200, 800])
+    bar.WindowLocation = "Any Location"
+    bar.Orientation = "Vertical"
+    bar.Position = [0.90, 0.15]
+    bar.ScalarBarLength = 0.7
+    label = pv.Text(Text=f"{field}, t = {t * 1e6:.1f} µs" if t < 1e-2 else f"{field}, t = {t:g}")
+    text = pv.Show(label, view)
+    text.Color = [0, 0, 0]
+    text.WindowLocation = "Upper Center"
+    text.FontSize = 14
+    view.CameraParallelProjection = 1
+    view.CameraFocalPoint = [0.5 * (x0 + x1) + 0.04 * dx, 0.5 * (y0 + y1), 0.5 * (z0 + z1)]
+    view.CameraPosition = [0.5 * (x0 + x1) + 0.04 * dx, 0.5 * (y0 + y1), z1 + 10 * max(dx, dy)]
+    view.CameraViewUp = [0, 1, 0]
+    view.CameraParallelScale = 0.5 * max(dy * 1.25, dx * 1.2 * height / width)
+    pv.SaveScreenshot(png, view, ImageResolution=[width, height])
     print(f"paraview check: rendered {field} of {out} at t = {t:g} to {png}")
 
 
@@ -177,13 +195,14 @@ def main():
     ap.add_argument("--render")
     ap.add_argument("--field", default="damage")
     ap.add_argument("-o", "--output", default="render.png")
+    ap.add_argument("--width", type=int, default=1200, help="the picture's width in pixels")
     args = ap.parse_args()
     for out in args.run:
         check_run(out)
     if args.exodus:
         check_exodus(args.exodus, args.like)
     if args.render:
-        render(args.render, args.field, args.output)
+        render(args.render, args.field, args.output, args.width)
 
 
 if __name__ == "__main__":
