@@ -34,6 +34,10 @@ add_library(peridot_core
   peridot/config/deck.cpp
   peridot/config/material_reader.cpp
   peridot/config/yaml_text.cpp
+  peridot/import/param_xml.cpp
+  peridot/import/param_yaml.cpp
+  peridot/import/peridigm.cpp
+  peridot/import/peridigm_conditions.cpp
   peridot/contact/contact.cpp
   peridot/contact/node_contact.cpp
   peridot/contact/surfaces.cpp

@@ -48,6 +48,7 @@ add_executable(peridot_tests
   physics/test_quasi_static.cpp
   physics/test_senb.cpp
   regression/test_threads.cpp
+  regression/test_import_peridigm.cpp
 )
 # The kernel test's reference must perform exactly the floating-point operations it spells out.
 set_source_files_properties(unit/test_pmb_kernel.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

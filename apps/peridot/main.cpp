@@ -67,6 +67,8 @@ int run_cli(int argc, char** argv) {
   peridot::cli::add_post_impact(*post, post_action);
   peridot::cli::add_post_compare(*post, post_action);
   peridot::cli::add_post_fragments(*post, post_action);
+  std::function<int()> import_action;
+  peridot::cli::add_import(app, import_action);
 
   try {
     app.parse(argc, argv);
@@ -85,6 +87,7 @@ int run_cli(int argc, char** argv) {
     if (*check) return peridot::check_deck(deck, opts);
     // post reads files and needs no ranks: under mpirun, rank 0 alone runs it.
     if (*post) return peridot::par::is_root() ? post_action() : 0;
+    if (import_action) return peridot::par::is_root() ? import_action() : 0;
     // SIGHUP (the terminal or ssh session went away) stops the run like SIGTERM.
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);

@@ -10,5 +10,7 @@ void add_post_cracks(CLI::App& post, std::function<int()>& action);
 void add_post_impact(CLI::App& post, std::function<int()>& action);
 void add_post_compare(CLI::App& post, std::function<int()>& action);
 void add_post_fragments(CLI::App& post, std::function<int()>& action);
+// `peridot import peridigm` (import_peridigm.cpp), registered the same way on the app.
+void add_import(CLI::App& app, std::function<int()>& action);
 
 }  // namespace peridot::cli

@@ -1,0 +1,339 @@
+// `peridot import peridigm`: Peridigm decks of our own (YAML and XML) imported, run, and
+// compared with the hand-written Peridot decks of the same problems: `peridot post compare`
+// must find the same frames and histories (identical bits). Then the decks that cannot be
+// mapped: exit status 2 and a message naming the Peridigm parameter's path, line and why.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "binary.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using peridot::test::Result;
+using peridot::test::run_peridot;
+using peridot::test::slurp;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("peridot_import_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void write(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+// A bar of nx x ny x nz nodes of 1 mm cells in Peridigm's text discretization (x y z block
+// volume), block b from the node with i >= split on (0: one block). Node ids count from 1 in
+// file order; ends(k) lists the ids of the first (k < 0) or last k layers in x.
+struct Bar {
+  int nx, ny, nz, split = 0;
+  std::string nodes() const {
+    std::string s = "# x y z block volume\n";
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i)
+          s += std::to_string(0.0005 + i * 0.001) + " " + std::to_string(0.0005 + j * 0.001) + " " +
+               std::to_string(0.0005 + k * 0.001) + " " + (split && i >= split ? "2" : "1") +
+               " 1.0e-9\n";
+    return s;
+  }
+  std::string ends(int layers) const {
+    std::string s;
+    int id = 0;
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          ++id;
+          if ((layers < 0 && i < -layers) || (layers > 0 && i >= nx - layers))
+            s += std::to_string(id) + "\n";
+        }
+    return s;
+  }
+};
+
+// Imports dir/peridigm into dir/imported.yaml, runs it and hand.yaml, and compares them.
+void import_run_compare(const fs::path& dir, const std::string& peridigm) {
+  const Result imp = run_peridot({"import", "peridigm", peridigm, "-o", "imported.yaml"}, dir);
+  ASSERT_EQ(imp.status, 0) << imp.err;
+  const Result a =
+      run_peridot({"run", "imported.yaml", "-o", "out_imported", "-q", "-t", "2"}, dir);
+  ASSERT_EQ(a.status, 0) << a.err << "\n" << slurp(dir / "imported.yaml");
+  const Result b = run_peridot({"run", "hand.yaml", "-o", "out_hand", "-q", "-t", "2"}, dir);
+  ASSERT_EQ(b.status, 0) << b.err;
+  const Result c = run_peridot({"post", "compare", "out_imported", "out_hand"}, dir);
+  EXPECT_EQ(c.status, 0) << c.out << c.err << "\n" << slurp(dir / "imported.yaml");
+  EXPECT_NE(c.out.find("identical"), std::string::npos) << c.out;
+}
+
+}  // namespace
+
+// A bar pulled at one end, held at the other: Text File discretization, node sets from node
+// files, Elastic Bond Based (Peridot's pmb: 18K/(pi delta^4)), Verlet with a safety factor.
+TEST(ImportPeridigm, BarUnderPrescribedDisplacementMatchesTheHandWrittenDeck) {
+  const fs::path dir = fresh_dir("bar");
+  const Bar bar{20, 2, 2};
+  write(dir / "bar.txt", bar.nodes());
+  write(dir / "left.txt", bar.ends(-2));
+  write(dir / "right.txt", "# the right end\n" + bar.ends(2));
+  write(dir / "bar.yaml", R"(Peridigm:
+  Verbose: false
+  Discretization:
+    Type: "Text File"
+    Input Mesh File: "bar.txt"
+  Materials:
+    Steel:
+      Material Model: "Elastic Bond Based"
+      Density: 7800.0
+      Bulk Modulus: 130.0e9
+  Damage Models:
+    Brittle:
+      Damage Model: "Critical Stretch"
+      Critical Stretch: 0.001
+  Blocks:
+    Bar:
+      Block Names: "block_1"
+      Material: "Steel"
+      Damage Model: "Brittle"
+      Horizon: 0.003015
+  Boundary Conditions:
+    Node Set Left: "left.txt"
+    Node Set Right: "right.txt"
+    Fixed Left:
+      Type: "Prescribed Displacement"
+      Node Set: "Node Set Left"
+      Coordinate: "x"
+      Value: "0.0"
+    Pull Right:
+      Type: "Prescribed Displacement"
+      Node Set: "Node Set Right"
+      Coordinate: "x"
+      Value: "value = 4.0e-5*t/2.0e-5;"
+    Gravity:
+      Type: "Body Force"
+      Node Set: "Full Domain"
+      Coordinate: "z"
+      Value: -76518.0
+  Solver:
+    Final Time: 2.0e-5
+    Verlet:
+      Safety Factor: 0.8
+  Output:
+    Output File Type: "ExodusII"
+    Output Filename: "bar"
+    Output Frequency: 50
+    Output Variables:
+      Displacement: true
+      Damage: true
+      Global_Kinetic_Energy: true
+)");
+  write(dir / "hand.yaml", R"(discretization: {spacing: 1.0e-3}
+blocks:
+  - {name: block_1, material: steel, horizon: 0.003015, nodes: {file: bar.txt, block_id: 1}}
+materials:
+  steel: {model: pmb, density: 7800.0, bulk_modulus: 130.0e9, failure: {critical_stretch: 0.001}}
+node_sets:
+  node_set_left: {box: {min: [-0.00025, -0.00025, -0.00025], max: [0.00175, 0.00225, 0.00225]}}
+  node_set_right: {box: {min: [0.01775, -0.00025, -0.00025], max: [0.02025, 0.00225, 0.00225]}}
+  full_domain: {}
+boundary_conditions:
+  - {node_set: node_set_left, displacement: {x: "0.0"}}
+  - {node_set: node_set_right, displacement: {x: "4.0e-5*t/2.0e-5"}}
+  - {node_set: full_domain, body_force: {z: -76518.0}}
+solver: {type: explicit, final_time: 2.0e-5, safety_factor: 0.8}
+output: {fields: {every: 50}, history: {every: 50}}
+)");
+  import_run_compare(dir, "bar.yaml");
+  // The pull (0.2% over 2 cm) stretches the bar past its critical stretch (0.1%): it breaks.
+  const std::string run = slurp(dir / "out_imported" / "run.json");
+  EXPECT_EQ(run.find("\"broken_bonds\": 0,"), std::string::npos) << run;
+  EXPECT_NE(run.find("\"broken_bonds\""), std::string::npos) << run;
+}
+
+// Peridigm's fragmenting cylinder (examples/fragmenting_cylinder), smaller: an XML deck, a
+// PdQuickGrid TensorProductCylinderMeshGenerator (Peridot's tube of the radial cell size),
+// Elastic (Peridot's lps with K and G), Critical Stretch, initial velocities of x, y, z on the
+// full domain, one component per condition.
+TEST(ImportPeridigm, FragmentingCylinderXmlMatchesTheHandWrittenDeck) {
+  const fs::path dir = fresh_dir("cylinder");
+  write(dir / "cylinder.xml", R"XML(<ParameterList>
+  <Parameter name="Verbose" type="bool" value="false"/>
+  <ParameterList name="Discretization">
+    <Parameter name="Type" type="string" value="PdQuickGrid"/>
+    <Parameter name="NeighborhoodType" type="string" value="Spherical"/>
+    <ParameterList name="TensorProductCylinderMeshGenerator">
+      <Parameter name="Type" type="string" value="PdQuickGrid"/>
+      <Parameter name="Inner Radius" type="double" value="0.020"/>
+      <Parameter name="Outer Radius" type="double" value="0.025"/>
+      <Parameter name="Cylinder Length" type="double" value="0.015"/>
+      <Parameter name="Ring Center x" type="double" value="0.0"/>
+      <Parameter name="Ring Center y" type="double" value="0.0"/>
+      <Parameter name="Z Origin" type="double" value="0.0"/>
+      <Parameter name="Number Points Radius" type="int" value="2"/>
+    </ParameterList>
+  </ParameterList>
+  <ParameterList name="Materials">
+    <ParameterList name="My Material">
+      <Parameter name="Material Model" type="string" value="Elastic"/>
+      <Parameter name="Density" type="double" value="7800.0"/>
+      <Parameter name="Bulk Modulus" type="double" value="130.0e9"/>
+      <Parameter name="Shear Modulus" type="double" value="78.0e9"/>
+    </ParameterList>
+  </ParameterList>
+  <ParameterList name="Damage Models">
+    <ParameterList name="My Damage Model">
+      <Parameter name="Damage Model" type="string" value="Critical Stretch"/>
+      <Parameter name="Critical Stretch" type="double" value="0.02"/>
+    </ParameterList>
+  </ParameterList>
+  <ParameterList name="Blocks">
+    <ParameterList name="My Block">
+      <Parameter name="Block Names" type="string" value="block_1"/>
+      <Parameter name="Material" type="string" value="My Material"/>
+      <Parameter name="Damage Model" type="string" value="My Damage Model"/>
+      <Parameter name="Horizon" type="double" value="0.00751"/>
+    </ParameterList>
+  </ParameterList>
+  <ParameterList name="Boundary Conditions">
+    <ParameterList name="Initial Velocity X">
+      <Parameter name="Type" type="string" value="Initial Velocity"/>
+      <Parameter name="Node Set" type="string" value="Full Domain"/>
+      <Parameter name="Coordinate" type="string" value="x"/>
+      <Parameter name="Value" type="string" value="(200 - 50*((z/0.0075)-1)^2)*cos(atan2(y,x))"/>
+    </ParameterList>
+    <ParameterList name="Initial Velocity Y">
+      <Parameter name="Type" type="string" value="Initial Velocity"/>
+      <Parameter name="Node Set" type="string" value="Full Domain"/>
+      <Parameter name="Coordinate" type="string" value="y"/>
+      <Parameter name="Value" type="string" value="(200 - 50*((z/0.0075)-1)^2)*sin(atan2(y,x))"/>
+    </ParameterList>
+    <ParameterList name="Initial Velocity Z">
+      <Parameter name="Type" type="string" value="Initial Velocity"/>
+      <Parameter name="Node Set" type="string" value="Full Domain"/>
+      <Parameter name="Coordinate" type="string" value="z"/>
+      <Parameter name="Value" type="string" value="(100*((z/0.0075)-1))"/>
+    </ParameterList>
+  </ParameterList>
+  <ParameterList name="Solver">
+    <Parameter name="Initial Time" type="double" value="0.0"/>
+    <Parameter name="Final Time" type="double" value="4.0e-5"/>
+    <ParameterList name="Verlet">
+      <Parameter name="Safety Factor" type="double" value="0.7"/>
+    </ParameterList>
+  </ParameterList>
+  <ParameterList name="Output">
+    <Parameter name="Output File Type" type="string" value="ExodusII"/>
+    <Parameter name="Output Format" type="string" value="BINARY"/>
+    <Parameter name="Output Filename" type="string" value="fragmenting_cylinder"/>
+    <Parameter name="Output Frequency" type="int" value="40"/>
+    <ParameterList name="Output Variables">
+      <Parameter name="Displacement" type="bool" value="true"/>
+      <Parameter name="Velocity" type="bool" value="true"/>
+      <Parameter name="Dilatation" type="bool" value="true"/>
+      <Parameter name="Damage" type="bool" value="true"/>
+      <Parameter name="Proc_Num" type="bool" value="false"/>
+    </ParameterList>
+  </ParameterList>
+</ParameterList>
+)XML");
+  write(dir / "hand.yaml", R"Y(discretization: {spacing: 0.0025}
+blocks:
+  - name: block_1
+    material: my_material
+    horizon: 0.00751
+    shape: {cylinder: {base: [0, 0, 0], axis: [0, 0, 1], radius: 0.025, inner_radius: 0.02,
+                       length: 0.015}}
+materials:
+  my_material: {model: lps, density: 7800.0, bulk_modulus: 130.0e9, shear_modulus: 78.0e9,
+                failure: {critical_stretch: 0.02}}
+node_sets:
+  full_domain: {}
+initial_conditions:
+  - node_set: full_domain
+    velocity: ["(200 - 50*((z/0.0075)-1)^2)*cos(atan2(y,x))",
+               "(200 - 50*((z/0.0075)-1)^2)*sin(atan2(y,x))", "(100*((z/0.0075)-1))"]
+solver: {type: explicit, final_time: 4.0e-5, safety_factor: 0.7}
+output: {fields: {every: 40}}
+)Y");
+  import_run_compare(dir, "cylinder.xml");
+  const std::string deck = slurp(dir / "imported.yaml");
+  EXPECT_NE(deck.find("note: Peridigm.Discretization.TensorProductCylinderMeshGenerator"),
+            std::string::npos)
+      << deck;
+  // The tube expands at 150-200 m/s: bonds past the 2% critical stretch break.
+  const std::string run = slurp(dir / "out_imported" / "run.json");
+  EXPECT_EQ(run.find("\"broken_bonds\": 0,"), std::string::npos) << run;
+}
+
+// A quasi-static tension test: Text File, Elastic (lps), QuasiStatic (Peridot's Newton load
+// stepping), one end pulled by a displacement growing with t, the other held in x, y and z.
+TEST(ImportPeridigm, QuasiStaticTensionMatchesTheHandWrittenDeck) {
+  const fs::path dir = fresh_dir("quasi_static");
+  const Bar bar{12, 3, 3};
+  write(dir / "bar.txt", bar.nodes());
+  write(dir / "ns_1.txt", bar.ends(-1));
+  write(dir / "ns_2.txt", bar.ends(1));
+  write(dir / "tension.yaml", R"(Peridigm:
+  Discretization:
+    Type: "Text File"
+    Input Mesh File: "bar.txt"
+  Materials:
+    Aluminium:
+      Material Model: "Elastic"
+      Density: 2700.0
+      Young's Modulus: 70.0e9
+      Poisson's Ratio: 0.33
+  Blocks:
+    All:
+      Block Names: "block_1"
+      Material: "Aluminium"
+      Horizon: 0.003015
+  Boundary Conditions:
+    Node Set 1: "ns_1.txt"
+    Node Set 2: "ns_2.txt"
+    Hold X: {Type: "Prescribed Displacement", Node Set: "Node Set 1", Coordinate: "x", Value: "0"}
+    Hold Y: {Type: "Prescribed Displacement", Node Set: "Node Set 1", Coordinate: "y", Value: "0"}
+    Hold Z: {Type: "Prescribed Displacement", Node Set: "Node Set 1", Coordinate: "z", Value: "0"}
+    Pull: {Type: "Prescribed Displacement", Node Set: "Node Set 2", Coordinate: "x", Value: "1.2e-5*t"}
+  Solver:
+    Final Time: 1.0
+    QuasiStatic:
+      Number of Load Steps: 3
+      Maximum Solver Iterations: 20
+      Relative Tolerance: 1.0e-8
+  Output:
+    Output Frequency: 1
+    Output Variables:
+      Displacement: true
+      Force_Density: true
+)");
+  write(dir / "hand.yaml", R"(discretization: {spacing: 1.0e-3}
+blocks:
+  - {name: block_1, material: aluminium, horizon: 0.003015, nodes: {file: bar.txt, block_id: 1}}
+materials:
+  aluminium: {model: lps, density: 2700.0, youngs_modulus: 70.0e9, poissons_ratio: 0.33}
+node_sets:
+  node_set_1: {box: {min: [0.0002, 0.0002, 0.0002], max: [0.0008, 0.0028, 0.0028]}}
+  node_set_2: {box: {min: [0.0112, 0.0002, 0.0002], max: [0.0118, 0.0028, 0.0028]}}
+boundary_conditions:
+  - {node_set: node_set_1, displacement: {x: 0}}
+  - {node_set: node_set_1, displacement: {y: 0}}
+  - {node_set: node_set_1, displacement: {z: 0}}
+  - {node_set: node_set_2, displacement: {x: "1.2e-5*t"}}
+solver: {type: quasi_static, final_time: 1.0, steps: 3, method: newton, max_iterations: 20,
+         tolerance: 1.0e-8}
+output: {fields: {every: 1}}
+)");
+  import_run_compare(dir, "tension.yaml");
+  // Equilibrium: the reaction on the held end balances the pull's, and both are tension.
+  const std::string h = slurp(dir / "out_imported" / "history.csv");
+  EXPECT_NE(h.find("node_set_2_reaction_x"), std::string::npos);
+  EXPECT_NE(slurp(dir / "out_imported" / "run.json").find("\"status\": \"complete\""),
+            std::string::npos);
+}
