@@ -337,3 +337,140 @@ output: {fields: {every: 1}}
   EXPECT_NE(slurp(dir / "out_imported" / "run.json").find("\"status\": \"complete\""),
             std::string::npos);
 }
+
+namespace {
+
+// The bar deck of the first test with one edit, imported: exit status 2 and one message.
+const std::string kBar = R"(Peridigm:
+  Discretization:
+    Type: "Text File"
+    Input Mesh File: "bar.txt"
+  Materials:
+    Steel:
+      Material Model: "Elastic Bond Based"
+      Density: 7800.0
+      Bulk Modulus: 130.0e9
+  Blocks:
+    Bar:
+      Block Names: "block_1"
+      Material: "Steel"
+      Horizon: 0.003015
+  Boundary Conditions:
+    Node Set Left: "left.txt"
+    Fixed Left:
+      Type: "Prescribed Displacement"
+      Node Set: "Node Set Left"
+      Coordinate: "x"
+      Value: "0.0"
+  Solver:
+    Final Time: 2.0e-5
+    Verlet:
+      Safety Factor: 0.8
+)";
+
+Result import_edited(const std::string& name, const std::string& what, const std::string& with,
+                     const std::string& left = "") {
+  const fs::path dir = fresh_dir(name);
+  const Bar bar{20, 2, 2};
+  write(dir / "bar.txt", bar.nodes());
+  write(dir / "left.txt", left.empty() ? bar.ends(-2) : left);
+  std::string deck = kBar;
+  const auto at = deck.find(what);
+  EXPECT_NE(at, std::string::npos) << what;
+  if (at != std::string::npos) deck.replace(at, what.size(), with);
+  write(dir / "bar.yaml", deck);
+  const Result r = run_peridot({"import", "peridigm", "bar.yaml", "-o", "imported.yaml"}, dir);
+  EXPECT_FALSE(fs::exists(dir / "imported.yaml")) << "a refused deck writes nothing";
+  return r;
+}
+
+}  // namespace
+
+TEST(ImportPeridigm, TheUnchangedErrorDeckImports) {
+  const fs::path dir = fresh_dir("errors_good");
+  const Bar bar{20, 2, 2};
+  write(dir / "bar.txt", bar.nodes());
+  write(dir / "left.txt", bar.ends(-2));
+  write(dir / "bar.yaml", kBar);
+  const Result r = run_peridot({"import", "peridigm", "bar.yaml", "-o", "imported.yaml"}, dir);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(run_peridot({"check", "imported.yaml"}, dir).status, 0);
+}
+
+TEST(ImportPeridigm, AnUnknownMaterialModelIsAnErrorNamingIt) {
+  const Result r =
+      import_edited("errors_material", "\"Elastic Bond Based\"", "\"Elastic Bond Bsaed\"");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("bar.yaml:7: error: 'Peridigm.Materials.Steel.Material Model': the "
+                       "material model 'Elastic Bond Bsaed' has no Peridot equivalent"),
+            std::string::npos)
+      << r.err;
+}
+
+TEST(ImportPeridigm, AnUnknownOrImplicitSolverIsAnError) {
+  Result r = import_edited("errors_solver", "    Verlet:\n      Safety Factor: 0.8\n",
+                           "    Runge Kutta:\n      Order: 4\n");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("bar.yaml:24: error: 'Peridigm.Solver.Runge Kutta': the solver 'Runge "
+                       "Kutta' has no Peridot equivalent"),
+            std::string::npos)
+      << r.err;
+  r = import_edited("errors_implicit", "    Verlet:\n", "    Implicit:\n");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("'Peridigm.Solver.Implicit': Peridot has no implicit dynamics"),
+            std::string::npos)
+      << r.err;
+}
+
+TEST(ImportPeridigm, AParameterWithNoMappingIsAnErrorNamingItsPath) {
+  Result r = import_edited("errors_damping", "      Safety Factor: 0.8\n",
+                           "      Safety Factor: 0.8\n      Numerical Damping: 0.1\n");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("bar.yaml:26: error: 'Peridigm.Solver.Verlet.Numerical Damping': Peridot "
+                       "has no equivalent of this parameter"),
+            std::string::npos)
+      << r.err;
+  // An absolute tolerance: Peridot's is relative.
+  r = import_edited("errors_tolerance", "    Verlet:\n      Safety Factor: 0.8\n",
+                    "    QuasiStatic:\n      Number of Load Steps: 2\n      Absolute Tolerance: "
+                    "1.0\n");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("'Peridigm.Solver.QuasiStatic.Absolute Tolerance': Peridot's tolerance is "
+                       "relative"),
+            std::string::npos)
+      << r.err;
+  // A node set that is not a region: the two ends of the bar in one set.
+  const Bar bar{20, 2, 2};
+  r = import_edited("errors_node_set", "Final Time", "Final Time", bar.ends(-1) + bar.ends(1));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("'Peridigm.Boundary Conditions.Node Set Left': the node set's 8 nodes are "
+                       "not all the nodes of the box around them (80 are)"),
+            std::string::npos)
+      << r.err;
+  // An expression Peridot's parser cannot take (RTC's random numbers).
+  r = import_edited("errors_expression", "Value: \"0.0\"", "Value: \"rnd(5)\"");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("bar.yaml:21: error: 'Peridigm.Boundary Conditions.Fixed Left.Value': the "
+                       "expression 'rnd(5)' has no Peridot equivalent"),
+            std::string::npos)
+      << r.err;
+}
+
+TEST(ImportPeridigm, MalformedXmlIsAnErrorWithItsLine) {
+  const fs::path dir = fresh_dir("errors_xml");
+  write(dir / "deck.xml",
+        "<ParameterList>\n  <ParameterList name=\"Solver\">\n"
+        "    <Parameter name=\"Final Time\" type=\"double\" value=\"1\">\n"
+        "  </ParameterList>\n</ParameterList>\n");
+  Result r = run_peridot({"import", "peridigm", "deck.xml", "-o", "out.yaml"}, dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("deck.xml:4:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("malformed XML: mismatched tag"), std::string::npos) << r.err;
+  // Well-formed XML that is no ParameterList: the element and its line.
+  write(dir / "deck.xml", "<ParameterList>\n  <Material name=\"x\"/>\n</ParameterList>\n");
+  r = run_peridot({"import", "peridigm", "deck.xml", "-o", "out.yaml"}, dir);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("deck.xml:2: error: malformed Peridigm XML: unknown element <Material>"),
+            std::string::npos)
+      << r.err;
+}

@@ -284,6 +284,11 @@ void map_solver(Ctx& ctx, const Param& solver, Built& b) {
                "an absolute residual has no equivalent: give 'Relative Tolerance'");
     ctx.all_read(*qs);
   } else {
+    for (const Param& c : solver.children)
+      if (c.is_list && !c.used)
+        ctx.fail(c, fmt::format("the solver '{}' has no Peridot equivalent (Verlet and "
+                                "QuasiStatic map)",
+                                c.name));
     ctx.fail(solver, "no solver: give Verlet or QuasiStatic");
   }
   ctx.all_read(solver);
