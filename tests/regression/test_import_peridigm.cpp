@@ -2,6 +2,7 @@
 // compared with the hand-written Peridot decks of the same problems: `peridot post compare`
 // must find the same frames and histories (identical bits). Then the decks that cannot be
 // mapped: exit status 2 and a message naming the Peridigm parameter's path, line and why.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -473,4 +474,162 @@ TEST(ImportPeridigm, MalformedXmlIsAnErrorWithItsLine) {
   EXPECT_NE(r.err.find("deck.xml:2: error: malformed Peridigm XML: unknown element <Material>"),
             std::string::npos)
       << r.err;
+}
+
+// Two blocks of one text discretization: a plate cut by a Rectangular_Plane bond filter (a
+// Peridot pre-crack) and a cube thrown at it; Peridigm's short-range contact between them
+// (Models and Interactions), initial velocity on the cube's node set.
+TEST(ImportPeridigm, ContactAndBondFilterMatchTheHandWrittenDeck) {
+  const fs::path dir = fresh_dir("contact");
+  std::string nodes = "# x y z block volume\n", cube;
+  int id = 0;
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 10; ++j)
+      for (int i = 0; i < 10; ++i, ++id)
+        nodes += fmt::format("{} {} {} 1 1.0e-9\n", 0.0005 + i * 1e-3, 0.0005 + j * 1e-3,
+                             0.0005 + k * 1e-3);
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i) {
+        nodes += fmt::format("{} {} {} 2 1.0e-9\n", 0.0035 + i * 1e-3, 0.0035 + j * 1e-3,
+                             0.0047 + k * 1e-3);
+        cube += std::to_string(++id) + "\n";
+      }
+  write(dir / "nodes.txt", nodes);
+  write(dir / "cube.txt", cube);
+  write(dir / "impact.yaml", R"(Peridigm:
+  Discretization:
+    Type: "Text File"
+    Input Mesh File: "nodes.txt"
+    Bond Filters:
+      Notch:
+        Type: "Rectangular_Plane"
+        Normal_X: -1.0
+        Normal_Y: 0.0
+        Normal_Z: 0.0
+        Lower_Left_Corner_X: 0.005
+        Lower_Left_Corner_Y: -0.001
+        Lower_Left_Corner_Z: -0.001
+        Bottom_Unit_Vector_X: 0.0
+        Bottom_Unit_Vector_Y: 1.0
+        Bottom_Unit_Vector_Z: 0.0
+        Bottom_Length: 0.005
+        Side_Length: 0.004
+  Materials:
+    Glass: {Material Model: "Elastic Bond Based", Density: 2440.0, Bulk Modulus: 48.0e9}
+    Steel: {Material Model: "Elastic", Density: 7800.0, Bulk Modulus: 160.0e9, Shear Modulus: 78.0e9}
+  Damage Models:
+    Brittle: {Damage Model: "Critical Stretch", Critical Stretch: 0.0005}
+  Blocks:
+    Plate: {Block Names: "block_1", Material: "Glass", Damage Model: "Brittle", Horizon: 0.003015}
+    Cube: {Block Names: "block_2", Material: "Steel", Horizon: 0.003015}
+  Boundary Conditions:
+    Node Set Cube: "cube.txt"
+    Throw: {Type: "Initial Velocity", Node Set: "Node Set Cube", Coordinate: "z", Value: "-100.0"}
+  Contact:
+    Search Radius: 0.0015
+    Search Frequency: 5
+    Models:
+      Short Range:
+        Contact Model: "Short Range Force"
+        Contact Radius: 0.0009
+        Spring Constant: 1.0e12
+        Friction Coefficient: 0.2
+    Interactions:
+      Cube On Plate: {First Block: "block_2", Second Block: "block_1", Contact Model: "Short Range"}
+  Solver:
+    Final Time: 3.0e-5
+    Verlet: {Fixed dt: 1.0e-7}
+  Output:
+    Output Frequency: 100
+    Output Variables: {Displacement: true, Damage: true}
+)");
+  write(dir / "hand.yaml", R"(discretization: {spacing: 1.0e-3}
+blocks:
+  - {name: block_1, material: glass, horizon: 0.003015, nodes: {file: nodes.txt, block_id: 1}}
+  - {name: block_2, material: steel, horizon: 0.003015, nodes: {file: nodes.txt, block_id: 2}}
+materials:
+  glass: {model: pmb, density: 2440.0, bulk_modulus: 48.0e9, failure: {critical_stretch: 0.0005}}
+  steel: {model: lps, density: 7800.0, bulk_modulus: 160.0e9, shear_modulus: 78.0e9}
+precracks:
+  - rectangle: {corner: [0.005, -0.001, -0.001], edge1: [0, 0.005, 0], edge2: [0, 0, 0.004]}
+node_sets:
+  node_set_cube: {box: {min: [0.00325, 0.00325, 0.00445], max: [0.00575, 0.00575, 0.00695]}}
+initial_conditions:
+  - {node_set: node_set_cube, velocity: [0, 0, "-100.0"]}
+contact:
+  form: peridigm
+  search_radius: 0.0015
+  search_every: 5
+  radius: 0.0009
+  spring_constant: 1.0e12
+  pairs: [{blocks: [block_2, block_1], friction: 0.2}]
+solver: {type: explicit, final_time: 3.0e-5, time_step: 1.0e-7}
+output: {fields: {every: 100}}
+)");
+  import_run_compare(dir, "impact.yaml");
+  // The cube hits the plate (contact energy) and the notch is cut at t = 0.
+  const std::string run = slurp(dir / "out_imported" / "run.json");
+  EXPECT_EQ(run.find("\"precracked_bonds\": 0,"), std::string::npos) << run;
+  EXPECT_EQ(run.find("\"contact_candidate_pairs\": 0\n"), std::string::npos) << run;
+}
+
+// A PdQuickGrid TensorProduct3DMeshGenerator (Peridot's box lattice: the same points), the
+// Viscoelastic model (lambda_i, tau b), an initial velocity of one component on the full domain
+// and a body force.
+TEST(ImportPeridigm, QuickGridBoxViscoelasticMatchesTheHandWrittenDeck) {
+  const fs::path dir = fresh_dir("box");
+  write(dir / "box.yaml", R"Y(Peridigm:
+  Discretization:
+    Type: "PdQuickGrid"
+    TensorProduct3DMeshGenerator:
+      Type: "PdQuickGrid"
+      X Origin: -0.005
+      Y Origin: 0.0
+      Z Origin: 0.0
+      X Length: 0.012
+      Y Length: 0.004
+      Z Length: 0.003
+      Number Points X: 12
+      Number Points Y: 4
+      Number Points Z: 3
+  Materials:
+    Polymer:
+      Material Model: "Viscoelastic"
+      Density: 1200.0
+      Bulk Modulus: 5.0e9
+      Shear Modulus: 1.0e9
+      lambda_i: 0.5
+      tau b: 2.0e-6
+  Blocks:
+    Block: {Block Names: "block_1", Material: "Polymer", Horizon: 0.0031}
+  Boundary Conditions:
+    Swing: {Type: "Initial Velocity", Node Set: "Full Domain", Coordinate: "y", Value: "20*sin(pi*x/0.012)"}
+    Weight: {Type: "Body Force", Node Set: "Full Domain", Coordinate: "z", Value: "-1.0e7*t/1.0e-5"}
+  Solver:
+    Final Time: 1.0e-5
+    Verlet: {Safety Factor: 0.9}
+  Output:
+    Output Frequency: 20
+    Output Variables: {Displacement: true, Cauchy_Stress: true, Dilatation: true}
+)Y");
+  write(dir / "hand.yaml", R"Y(discretization: {spacing: 0.001}
+blocks:
+  - name: block_1
+    material: polymer
+    horizon: 0.0031
+    shape: {box: {min: [-0.005, 0, 0], max: [0.007, 0.004, 0.003]}}
+materials:
+  polymer: {model: viscoelastic, density: 1200.0, bulk_modulus: 5.0e9, shear_modulus: 1.0e9,
+            relaxation_fraction: 0.5, relaxation_time: 2.0e-6}
+node_sets:
+  full_domain: {}
+initial_conditions:
+  - {node_set: full_domain, velocity: [0, "20*sin(pi*x/0.012)", 0]}
+boundary_conditions:
+  - {node_set: full_domain, body_force: {z: "-1.0e7*t/1.0e-5"}}
+solver: {type: explicit, final_time: 1.0e-5, safety_factor: 0.9}
+output: {fields: {every: 20}}
+)Y");
+  import_run_compare(dir, "box.yaml");
 }
