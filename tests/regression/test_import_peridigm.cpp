@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -632,4 +633,78 @@ solver: {type: explicit, final_time: 1.0e-5, safety_factor: 0.9}
 output: {fields: {every: 20}}
 )Y");
   import_run_compare(dir, "box.yaml");
+}
+
+// The other two solid models: Elastic Plastic Hardening (Peridot's elastic_plastic) and
+// Elastic Correspondence with Peridigm's hourglass control, in two blocks of a text
+// discretization that Omit Bonds Between Blocks keeps apart (Peridot's bonded: false), and an
+// initial velocity given in all three components on the full domain.
+TEST(ImportPeridigm, PlasticAndCorrespondenceBlocksMatchTheHandWrittenDeck) {
+  const fs::path dir = fresh_dir("plastic");
+  const Bar bar{16, 3, 3, 8};
+  write(dir / "bar.txt", bar.nodes());
+  write(dir / "bar.yaml", R"Y(Peridigm:
+  Discretization:
+    Type: "Text File"
+    Input Mesh File: "bar.txt"
+    Omit Bonds Between Blocks: "All"
+  Materials:
+    Copper:
+      Material Model: "Elastic Plastic Hardening"
+      Density: 8960.0
+      Bulk Modulus: 130.0e9
+      Shear Modulus: 45.0e9
+      Yield Stress: 1.0e8
+      Hardening Modulus: 1.0e9
+    Steel:
+      Material Model: "Elastic Correspondence"
+      Density: 7800.0
+      Young's Modulus: 200.0e9
+      Poisson's Ratio: 0.3
+      Hourglass Coefficient: 0.02
+  Blocks:
+    Left: {Block Names: "block_1", Material: "Copper", Horizon: 0.003015}
+    Right: {Block Names: "block_2", Material: "Steel", Horizon: 0.003015}
+  Boundary Conditions:
+    VX: {Type: "Initial Velocity", Node Set: "Full Domain", Coordinate: "x", Value: "-40*cos(pi*x/0.016)"}
+    VY: {Type: "Initial Velocity", Node Set: "Full Domain", Coordinate: "y", Value: "5"}
+    VZ: {Type: "Initial Velocity", Node Set: "Full Domain", Coordinate: "z", Value: "0"}
+  Solver:
+    Final Time: 1.0e-5
+    Verlet: {Safety Factor: 0.8}
+  Output:
+    Output Frequency: 25
+    Output Variables: {Displacement: true, Equivalent_Plastic_Strain: true, Cauchy_Stress: true}
+)Y");
+  write(dir / "hand.yaml", R"Y(discretization: {spacing: 1.0e-3}
+blocks:
+  - {name: block_1, material: copper, horizon: 0.003015, nodes: {file: bar.txt, block_id: 1}}
+  - {name: block_2, material: steel, horizon: 0.003015, nodes: {file: bar.txt, block_id: 2}}
+materials:
+  copper: {model: elastic_plastic, density: 8960.0, bulk_modulus: 130.0e9, shear_modulus: 45.0e9,
+           yield_stress: 1.0e8, hardening_modulus: 1.0e9}
+  steel: {model: correspondence, density: 7800.0, youngs_modulus: 200.0e9, poissons_ratio: 0.3,
+          zero_energy_control: {form: peridigm, coefficient: 0.02}}
+interfaces:
+  - {blocks: [block_1, block_2], bonded: false}
+node_sets:
+  full_domain: {}
+initial_conditions:
+  - {node_set: full_domain, velocity: ["-40*cos(pi*x/0.016)", "5", "0"]}
+solver: {type: explicit, final_time: 1.0e-5, safety_factor: 0.8}
+output: {fields: {every: 25}}
+)Y");
+  import_run_compare(dir, "bar.yaml");
+  // The copper block yields under the initial velocity field: plastic work is dissipated.
+  std::istringstream h(slurp(dir / "out_imported" / "history.csv"));
+  std::string header, row, last;
+  std::getline(h, header);
+  while (std::getline(h, row))
+    if (!row.empty()) last = row;
+  std::istringstream cols(header), vals(last);
+  std::string c, v;
+  double dissipated = -1;
+  while (std::getline(cols, c, ',') && std::getline(vals, v, ','))
+    if (c == "dissipated_energy") dissipated = std::stod(v);
+  EXPECT_GT(dissipated, 0) << last;
 }
