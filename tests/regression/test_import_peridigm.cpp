@@ -708,3 +708,32 @@ output: {fields: {every: 25}}
     if (c == "dissipated_energy") dissipated = std::stod(v);
   EXPECT_GT(dissipated, 0) << last;
 }
+
+// An Exodus discretization: each block reads the mesh's element block (the key of issue 20's
+// Exodus reader, `nodes: {exodus: FILE, block_id: N}`), the mesh's node sets are used by name
+// (mesh_set), the mesh path is written relative to the Peridot deck's folder. The deck is only
+// imported here: running it needs the Exodus reader.
+TEST(ImportPeridigm, ExodusBlocksAndNodeSetsNameTheMesh) {
+  const fs::path dir = fresh_dir("exodus");
+  fs::create_directories(dir / "out");
+  write(dir / "disk.yaml", R"(Peridigm:
+  Discretization: {Type: "Exodus", Input Mesh File: "disk_impact.g"}
+  Materials:
+    Disk Material: {Material Model: "Elastic", Density: 2200.0, Bulk Modulus: 14.90e9, Shear Modulus: 8.94e9}
+  Blocks:
+    Disk Block: {Block Names: "block_1 block_2", Material: "Disk Material", Horizon: 0.0031}
+  Boundary Conditions:
+    Sphere Initial Velocity: {Type: "Initial Velocity", Node Set: "nodelist_1", Coordinate: "z", Value: "-100.0"}
+  Solver:
+    Final Time: 0.0008
+    Verlet: {Safety Factor: 0.7}
+)");
+  const Result r = run_peridot({"import", "peridigm", "disk.yaml", "-o", "out/imported.yaml"}, dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string deck = slurp(dir / "out" / "imported.yaml");
+  EXPECT_NE(deck.find("exodus: ../disk_impact.g"), std::string::npos) << deck;
+  EXPECT_NE(deck.find("block_id: 2"), std::string::npos) << deck;
+  EXPECT_NE(deck.find("mesh_set: nodelist_1"), std::string::npos) << deck;
+  EXPECT_NE(deck.find("velocity: [0, 0, -100.0]"), std::string::npos) << deck;
+  EXPECT_NE(r.err.find("note: Exodus blocks"), std::string::npos) << r.err;
+}
