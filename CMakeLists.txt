@@ -58,6 +58,20 @@ if(PERIDOT_GMSH AND NOT gmsh_found)
   message(FATAL_ERROR "PERIDOT_GMSH is ON but gmsh.h or libgmsh was not found (Debian: libgmsh-dev)")
 endif()
 message(STATUS "Peridot Gmsh: ${PERIDOT_GMSH}")
+# Exodus II (Debian: libexodusii-dev, the SEACAS Exodus C library over netCDF): Exodus output
+# (output/exodus.hpp) and meshes (geometry/exodus_mesh.hpp); on by default when found.
+find_path(EXODUS_INCLUDE_DIR exodusII.h)
+find_library(EXODUS_LIBRARY exoIIv2c)
+if(EXODUS_INCLUDE_DIR AND EXODUS_LIBRARY)
+  set(exodus_found ON)
+else()
+  set(exodus_found OFF)
+endif()
+option(PERIDOT_EXODUS "Write and read Exodus II files with libexodusii" ${exodus_found})
+if(PERIDOT_EXODUS AND NOT exodus_found)
+  message(FATAL_ERROR "PERIDOT_EXODUS is ON but exodusII.h or libexoIIv2c was not found (Debian: libexodusii-dev)")
+endif()
+message(STATUS "Peridot Exodus: ${PERIDOT_EXODUS}")
 
 add_compile_options(-Wall -Wextra -Wpedantic -Werror)
 # Nothing reads errno after a math call; without this, sqrt is a call that blocks vectorisation.

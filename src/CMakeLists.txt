@@ -8,6 +8,7 @@ add_library(peridot_core
   peridot/geometry/shape.cpp
   peridot/geometry/lattice.cpp
   peridot/geometry/mesh.cpp
+  peridot/geometry/exodus_mesh.cpp
   peridot/neighbor/families.cpp
   peridot/neighbor/periodic.cpp
   peridot/model/model.cpp
@@ -32,6 +33,7 @@ add_library(peridot_core
   peridot/loading/surface.cpp
   peridot/config/reader.cpp
   peridot/config/deck.cpp
+  peridot/config/exodus_keys.cpp
   peridot/config/material_reader.cpp
   peridot/config/yaml_text.cpp
   peridot/contact/contact.cpp
@@ -106,6 +108,17 @@ if(PERIDOT_GMSH)
   set_property(SOURCE peridot/geometry/mesh.cpp APPEND PROPERTY COMPILE_DEFINITIONS
     "PERIDOT_GMSH_PLUGIN_BUILT=\"$<TARGET_FILE:peridot_gmsh>\""
     "PERIDOT_GMSH_PLUGIN_INSTALLED=\"${CMAKE_INSTALL_FULL_LIBDIR}/peridot/$<TARGET_FILE_NAME:peridot_gmsh>\"")
+endif()
+# Exodus II output and meshes (output/exodus.cpp, geometry/exodus_mesh.cpp): Debian's
+# libexodusii-dev, when found. Without it, the decks that ask for Exodus are refused.
+if(PERIDOT_EXODUS)
+  target_sources(peridot_core PRIVATE peridot/output/exodus.cpp)
+  target_include_directories(peridot_core PRIVATE ${EXODUS_INCLUDE_DIR})
+  target_link_libraries(peridot_core PRIVATE ${EXODUS_LIBRARY})
+  # Only the files that use the library know of it (a definition on the whole target would
+  # rebuild every file when it changes).
+  set_property(SOURCE peridot/geometry/exodus_mesh.cpp peridot/run/simulation.cpp
+    peridot/run/quasi_static_run.cpp APPEND PROPERTY COMPILE_DEFINITIONS PERIDOT_HAVE_EXODUS=1)
 endif()
 if(PERIDOT_MPI)
   target_link_libraries(peridot_core PUBLIC MPI::MPI_CXX)

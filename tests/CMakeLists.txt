@@ -45,6 +45,7 @@ add_executable(peridot_tests
   physics/test_perforation.cpp
   unit/test_post_impact.cpp
   unit/test_post_fragments.cpp
+  unit/test_exodus.cpp
   physics/test_quasi_static.cpp
   physics/test_senb.cpp
   regression/test_threads.cpp
@@ -60,6 +61,16 @@ add_dependencies(peridot_tests peridot)
 if(PERIDOT_GMSH)
   target_include_directories(peridot_tests PRIVATE ${GMSH_INCLUDE_DIR})
   target_link_libraries(peridot_tests PRIVATE ${GMSH_LIBRARY})
+endif()
+# The Exodus tests write their meshes with the Exodus API, and run a deck on three ranks.
+if(PERIDOT_EXODUS)
+  target_include_directories(peridot_tests PRIVATE ${EXODUS_INCLUDE_DIR})
+  target_link_libraries(peridot_tests PRIVATE ${EXODUS_LIBRARY})
+  set_property(SOURCE unit/test_exodus.cpp regression/test_malformed_corpus.cpp APPEND PROPERTY
+    COMPILE_DEFINITIONS PERIDOT_HAVE_EXODUS=1)
+endif()
+if(PERIDOT_MPI)
+  target_compile_definitions(peridot_tests PRIVATE PERIDOT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
 # The malformed-input corpus: one test per entry, listed when the binary is built. A new or
 # changed entry rebuilds the corpus test (and so lists the tests again) at the next build.

@@ -41,6 +41,7 @@ struct Entry {
   std::vector<std::string> commands;  // "check", "run"
   std::string problem;                // a directive that does not parse
   bool needs_gmsh = false;            // '# requires: gmsh': a .msh mesh (skipped without Gmsh)
+  bool needs_exodus = false;          // '# requires: exodus': skipped without Exodus II
 };
 
 Entry read_entry(const fs::path& deck) {
@@ -69,8 +70,10 @@ Entry read_entry(const fs::path& deck) {
     if (auto v = value("requires")) {
       if (*v == "gmsh")
         e.needs_gmsh = true;
+      else if (*v == "exodus")
+        e.needs_exodus = true;
       else
-        e.problem = "'# requires:' takes only 'gmsh', got '" + *v + "'";
+        e.problem = "'# requires:' takes only 'gmsh' or 'exodus', got '" + *v + "'";
     }
   }
   if (e.expect != "error" && e.expect != "warning")
@@ -142,6 +145,9 @@ TEST_P(MalformedInput, IsRefusedWithFileLineAndKey) {
   ASSERT_TRUE(e.problem.empty()) << e.deck << ": " << e.problem;
 #ifndef PERIDOT_HAVE_GMSH
   if (e.needs_gmsh) GTEST_SKIP() << "a .msh mesh: this build has no Gmsh";
+#endif
+#ifndef PERIDOT_HAVE_EXODUS
+  if (e.needs_exodus) GTEST_SKIP() << "an Exodus file: this build has no Exodus II";
 #endif
   const std::string key = e.key == "-" ? "" : "'" + regex_escape(e.key) + "': ";
   const std::string where = regex_escape(e.file.string()) + ":" + std::to_string(e.line) +

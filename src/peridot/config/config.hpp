@@ -56,6 +56,10 @@ struct Block {
   // The mesh's group of elements (physical group, element set) that makes the block; empty: all.
   std::string mesh_group;
   SourceLoc mesh_loc, mesh_group_loc;  // the keys nodes.mesh and nodes.group
+  // An Exodus II mesh (geometry/exodus_mesh.hpp; `nodes: {exodus: FILE, block_id: N}`): mesh is
+  // also set, mesh_loc is nodes.exodus and mesh_group_loc nodes.block_id; -1: every block.
+  bool exodus = false;
+  long exodus_block_id = -1;
 };
 
 struct Precrack {
@@ -151,6 +155,8 @@ struct Output {
   long fragments_every = 0;
   double fragments_max_damage = 0.5;
   SourceLoc fragments_loc;
+  // output.format (config/exodus_keys.hpp): VTU frames and/or Exodus II (output/exodus.hpp).
+  bool vtu = true, exodus = false;
   bool checkpoints() const { return checkpoint_every > 0 || checkpoint_wall_minutes > 0; }
 };
 

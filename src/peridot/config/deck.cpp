@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "peridot/config/config.hpp"
+#include "peridot/config/exodus_keys.hpp"
 #include "peridot/config/material_reader.hpp"
 #include "peridot/config/reader.hpp"
 #include "peridot/config/yaml_text.hpp"
@@ -721,6 +722,8 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
         o["shape"] = so;
         blk.shape = parse_shape_node(b.node()["shape"], b.key_path("shape"), file, o["shape"],
                                      c.discretization.dimension);
+      } else if (names_exodus_nodes(b)) {
+        read_exodus_nodes(b, blk, base_dir, c.discretization.dimension);
       } else {
         MapReader n = b.map("nodes", {"file", "block_id", "mesh", "group"});
         // A node file (geometry/lattice.hpp) or a finite-element mesh (geometry/mesh.hpp).
@@ -1115,11 +1118,12 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
     }
     o.fields_loc = top.loc("output");
     if (top.has("output")) {
-      MapReader r =
-          top.map("output", {"directory", "fields", "history", "checkpoint", "fragments"});
+      MapReader r = top.map(
+          "output", {"directory", "format", "fields", "history", "checkpoint", "fragments"});
       o.fields_loc = r.loc("fields");
       o.directory = r.string("directory", "out");
       if (o.directory.empty()) r.fail("directory", "expected a folder name, got an empty string");
+      read_output_format(r, o);
       if (r.has("fields")) {
         MapReader f = r.map("fields", {"every"});
         o.fields_every = f.integer("every", qs ? 10 : 100, 1);
@@ -1153,6 +1157,7 @@ Config parse_deck(const std::string& yaml_text, const std::string& file_name,
     }
     YAML::Node rec(YAML::NodeType::Map);
     rec["directory"] = o.directory;
+    if (o.exodus || !o.vtu) rec["format"] = output_format_record(o);
     rec["fields"]["every"] = o.fields_every;
     rec["history"]["every"] = o.history_every;
     if (o.fragments_every > 0) {

@@ -63,6 +63,8 @@ double element_size(const Vec3 (&p)[N]) {
   return norm(hi - lo);
 }
 
+}  // namespace
+
 MeshNodes finish(const Mesh& mesh, const std::string& path, const std::string& group,
                  const std::vector<std::string>& sets, const SourceLoc& mesh_loc,
                  const SourceLoc& group_loc) {
@@ -200,6 +202,8 @@ MeshNodes finish(const Mesh& mesh, const std::string& path, const std::string& g
   }
   return out;
 }
+
+namespace {
 
 // ---- Abaqus .inp ----
 

@@ -1,7 +1,8 @@
 #pragma once
 // A mesh as geometry/mesh.cpp reads it, before it becomes a block's nodes: the data that the
-// Abaqus reader (mesh.cpp) and the Gmsh module (gmsh_reader.cpp, a library of its own that
-// mesh.cpp opens when it reads a .msh) fill alike. Not for use beyond those two files.
+// Abaqus reader (mesh.cpp), the Gmsh module (gmsh_reader.cpp, a library of its own that
+// mesh.cpp opens when it reads a .msh) and the Exodus reader (exodus_mesh.cpp) fill alike. Not
+// for use beyond those files.
 #include <array>
 #include <cstdint>
 #include <map>
@@ -9,6 +10,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "peridot/core/error.hpp"
 #include "peridot/core/vec3.hpp"
 
 namespace peridot::geometry {
@@ -40,5 +42,12 @@ struct Mesh {
   bool case_insensitive = false;  // Abaqus names
   const char* set_word = "set";   // "physical group" or "element set"
 };
+
+struct MeshNodes;
+// The block's nodes of a mesh read (mesh.cpp): its solids (those of group, or all), their
+// centroids and volumes, and the nodes each of sets selects (geometry/mesh.hpp says how).
+MeshNodes finish(const Mesh& mesh, const std::string& path, const std::string& group,
+                 const std::vector<std::string>& sets, const SourceLoc& mesh_loc,
+                 const SourceLoc& group_loc);
 
 }  // namespace peridot::geometry

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "peridot/config/reader.hpp"
+#include "peridot/geometry/exodus_mesh.hpp"
 
 namespace peridot {
 
@@ -23,8 +24,11 @@ geometry::NodeCloud MeshSets::read(std::size_t b, std::size_t first) {
       sets.push_back(s);
     }
   }
-  geometry::MeshNodes mesh =
-      geometry::read_mesh(*bc.node_file, bc.mesh_group, names, bc.mesh_loc, bc.mesh_group_loc);
+  geometry::MeshNodes mesh = bc.exodus
+                                 ? geometry::read_exodus_mesh(*bc.node_file, bc.exodus_block_id,
+                                                              names, bc.mesh_loc, bc.mesh_group_loc)
+                                 : geometry::read_mesh(*bc.node_file, bc.mesh_group, names,
+                                                       bc.mesh_loc, bc.mesh_group_loc);
   for (std::size_t k = 0; k < sets.size(); ++k) {
     found_[sets[k]] = found_[sets[k]] || mesh.set_found[k];
     for (std::uint32_t i : mesh.set_nodes[k])

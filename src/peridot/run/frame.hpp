@@ -4,17 +4,26 @@
 // A distributed run (par::distributed()) writes each rank's owned nodes to the piece
 // fields/step_NNNNNNNN_pRRRR.vtu, and rank 0 the index fields/step_NNNNNNNN.pvtu of the pieces,
 // which fields.pvd lists. The constructor and write are then collective (every rank, in order).
+// With output.format's exodus (output/exodus.hpp), each frame is also a time step of
+// OUT_DIR/fields.e (a distributed run: each rank's fields.e.NP.RANK) with the same arrays, and
+// the history columns' values at the frame's step as its global variables; without vtu, the
+// .vtu frames and fields.pvd are not written.
 #include <fmt/format.h>
 
 #include <cstdint>
 #include <exception>
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "peridot/model/model.hpp"
 #include "peridot/output/vtu.hpp"
+#ifdef PERIDOT_HAVE_EXODUS
+#include "peridot/output/exodus.hpp"
+#endif
 #include "peridot/parallel/comm.hpp"
 
 namespace peridot {
@@ -38,12 +47,24 @@ class FrameWriter {
   // The frames fields.pvd lists (rank 0's; empty on the others).
   const std::vector<std::pair<double, std::string>>& frames() const { return pvd_.frames(); }
   // A continued run: fields.pvd lists these again (rank 0).
+  // The Exodus file keeps the time steps before the first frame written now.
   void resume(std::vector<std::pair<double, std::string>> frames) {
     if (par::is_root()) pvd_.resume(std::move(frames));
+    exodus_resume_ = true;
   }
-  // Writes the frame of step s at time (or load parameter) t.
-  void write(long s, double t) {
+  // output.format: whether to write .vtu frames, and Exodus time steps whose global variables
+  // are named globals (the history columns).
+  void set_formats(bool vtu, bool exodus, std::vector<std::string> globals) {
+    vtu_ = vtu;
+    exodus_ = exodus;
+    globals_ = std::move(globals);
+  }
+  // Writes the frame of step s at time (or load parameter) t; history gives the history
+  // columns' values at s (called, on every rank, only for the Exodus output).
+  void write(long s, double t, const std::function<std::vector<double>()>& history = {}) {
     compute_damage(m_, damage_);
+    if (exodus_) write_exodus(t, history ? history() : std::vector<double>{});
+    if (!vtu_) return;
     if (!par::distributed()) {
       const std::string name = fmt::format("fields/step_{:08}.vtu", s);
       output::write_vtu(dir_ / name, m_.num_nodes, m_.x.data(), arrays());
@@ -81,6 +102,40 @@ class FrameWriter {
     par::agree(error);
   }
 
+  // The frame as an Exodus time step, the file created (or, continuing, trimmed) with the first.
+  void write_exodus(double t, const std::vector<double>& globals) {
+#ifdef PERIDOT_HAVE_EXODUS
+    const auto a = arrays();
+    collective([&] {
+      if (!exodus_file_) {
+        const auto path = output::exodus_rank_path(dir_ / "fields.e", par::rank(), par::size());
+        if (exodus_resume_ && std::filesystem::exists(path)) {
+          const auto old = output::read_exodus_results(path);
+          std::size_t keep = 0;
+          while (keep < old.times.size() && old.times[keep] < t) ++keep;
+          exodus_file_ = std::make_unique<output::ExodusWriter>(
+              output::ExodusWriter::resume(path, keep, a, globals_));
+        } else {
+          output::ExodusLayout layout;
+          layout.num_nodes = m_.num_nodes;
+          layout.points = m_.x.data();
+          layout.volume = m_.volume.data();
+          layout.block = block32_.data();
+          layout.id = m_.id.data();
+          for (const auto& b : m_.blocks) layout.block_names.push_back(b.name);
+          layout.title = "Peridot";
+          exodus_file_ = std::make_unique<output::ExodusWriter>(path, layout, a, globals_);
+        }
+      }
+      exodus_file_->step(t, a, globals);
+    });
+#else
+    (void)t;
+    (void)globals;
+    throw std::logic_error("this Peridot was built without Exodus II");
+#endif
+  }
+
   // Pointers into the model and this writer's buffers.
   std::vector<output::PointArray> arrays() const {
     std::vector<output::PointArray> a = {{"displacement", 3, m_.u.data()}};
@@ -116,6 +171,11 @@ class FrameWriter {
   std::vector<std::int32_t> block32_;
   bool with_state_, with_temperature_;
   const std::vector<std::int64_t>* fragment_ = nullptr;
+  bool vtu_ = true, exodus_ = false, exodus_resume_ = false;
+  std::vector<std::string> globals_;
+#ifdef PERIDOT_HAVE_EXODUS
+  std::unique_ptr<output::ExodusWriter> exodus_file_;
+#endif
 };
 
 }  // namespace peridot

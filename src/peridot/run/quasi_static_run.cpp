@@ -72,6 +72,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
   if (ck) cont = begin_continuation(*ck, dir, prob.steps, cols, "load step", "");
   output::HistoryWriter history(dir / "history.csv", cols, ck != nullptr);
   FrameWriter frames(m, dir, false);
+  frames.set_formats(cfg.output.vtu, cfg.output.exodus, cols);
   // Fragments (output.fragments): the frames' field, the tables, the history columns.
   const std::unique_ptr<FragmentOutput> frag = FragmentOutput::for_run(m, dir, cfg.output, frames);
   if (ck) frames.resume(cont.frames);
@@ -79,14 +80,8 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
 
   long last_frame = -1;   // the step of the last frame written
   long history_rows = 0;  // rows written
-  auto write_frame = [&](long s) {
-    if (frag) frag->compute(s);
-    frames.write(s, solver.time());
-    last_frame = s;
-  };
-
-  auto write_history = [&](long s, const LoadStepReport& rep) {
-    ++history_rows;
+  // The history columns' values after load step s (collective).
+  auto history_values = [&](long s, const LoadStepReport& rep) {
     std::vector<double> row = {static_cast<double>(s),
                                solver.time(),
                                strain_energy(m),
@@ -100,7 +95,16 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     const std::vector<double>& R = solver.reaction();
     for (const auto& ns : prob.node_sets) append_node_set_values(row, m, ns, &dof_of, &R);
     if (frag) frag->append_values(s, row);
-    history.row(row);
+    return row;
+  };
+  auto write_frame = [&](long s, const LoadStepReport& rep) {
+    if (frag) frag->compute(s);
+    frames.write(s, solver.time(), [&] { return history_values(s, rep); });
+    last_frame = s;
+  };
+  auto write_history = [&](long s, const LoadStepReport& rep) {
+    ++history_rows;
+    history.row(history_values(s, rep));
   };
   auto describe = [&](long s, const LoadStepReport& rep) {
     return fmt::format(
@@ -148,7 +152,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     const auto node = first_non_finite(m, false);
     if (!node) return;
     const long last_finite = last_frame;
-    write_frame(s);
+    write_frame(s, r);
     write_history(s, r);
     const std::string message = divergence_message(*node, prob, cfg, s, solver.time(), "");
     nlohmann::ordered_json j;
@@ -237,7 +241,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
   } else {
     report(0, rep);
     check_finite(0, rep);
-    write_frame(0);
+    write_frame(0, rep);
     write_history(0, rep);
     if (frag) frag->write_table(0);
   }
@@ -260,7 +264,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     report(s, rep);
     check_finite(s, rep);
     stopped = !rep.converged && sc.stop_on_failure;
-    if (fields_due || stopped) write_frame(s);
+    if (fields_due || stopped) write_frame(s, rep);
     if (history_due || !rep.converged) write_history(s, rep);
     if (frag && frag->due(s, steps)) frag->write_table(s);
     const bool milestone = s >= next_milestone || s == steps;
@@ -276,7 +280,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     if (stop) {
       interrupted = s != steps;
       if (interrupted) {
-        if (!fields_due) write_frame(s);
+        if (!fields_due) write_frame(s, rep);
         if (!history_due) write_history(s, rep);
       }
       break;

@@ -501,6 +501,7 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
   if (ck) cont = begin_continuation(*ck, dir, prob->steps, cols, "step", " s");
   output::HistoryWriter history(dir / "history.csv", cols, ck != nullptr);
   FrameWriter frames(m, dir, true);
+  frames.set_formats(cfg.output.vtu, cfg.output.exodus, cols);
   // Fragments (output.fragments): the frames' field, the tables, the history columns.
   const std::unique_ptr<FragmentOutput> frag = FragmentOutput::for_run(m, dir, cfg.output, frames);
   if (ck) frames.resume(cont.frames);
@@ -520,14 +521,8 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
 
   long last_frame = -1;   // the step of the last frame written
   long history_rows = 0;  // rows written (those of a stopped run's last step too)
-  auto write_frame = [&](long s) {
-    if (frag) frag->compute(s);
-    frames.write(s, solver.time());
-    last_frame = s;
-  };
-
-  auto write_history = [&](long s) {
-    ++history_rows;
+  // The history columns' values at step s (collective).
+  auto history_values = [&](long s) {
     // One scan of the bonds gives the per-block counts and their total (blocks cover the nodes).
     const auto per_block = count_broken_per_block(m);
     std::size_t broken = 0;
@@ -546,7 +541,16 @@ int run_steps(const config::Config& cfg, Problem& problem, const fs::path& dir, 
     for (const auto& ns : prob->node_sets) append_node_set_values(row, m, ns);
     append_motion_values(row, *prob);
     if (frag) frag->append_values(s, row);
-    history.row(row);
+    return row;
+  };
+  auto write_frame = [&](long s) {
+    if (frag) frag->compute(s);
+    frames.write(s, solver.time(), [&] { return history_values(s); });
+    last_frame = s;
+  };
+  auto write_history = [&](long s) {
+    ++history_rows;
+    history.row(history_values(s));
   };
 
   // A state that is not finite ends the run at that step (run/divergence.hpp): the frame and

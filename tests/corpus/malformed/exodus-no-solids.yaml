@@ -1,0 +1,27 @@
+# An Exodus mesh of shells only: no element of a supported type.
+# expect: error
+# where: 13 blocks[0].nodes.exodus
+# says: has no solid element (4-node tetrahedra, 8-node hexahedra)
+# says: SHELL4 (element block 1)
+# requires: exodus
+discretization:
+  spacing: 1.0e-3
+  horizon_factor: 3.015
+blocks:
+  - name: plate
+    material: steel
+    nodes: {exodus: exodus-shells.g}
+materials:
+  steel:
+    model: pmb
+    density: 8000
+    youngs_modulus: 191.0e9
+    failure: {critical_stretch: 0.01}
+solver:
+  type: explicit
+  time_step: 1.0e-8
+  steps: 5
+output:
+  directory: out-corpus
+  fields: {every: 5}
+  history: {every: 1}
