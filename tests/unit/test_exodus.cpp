@@ -316,6 +316,13 @@ TEST(Exodus, Refusals) {
   EXPECT_NE(e.find("hex20.g' is of type 'HEX20 (20 nodes, element block 1)'"), std::string::npos)
       << e;
   EXPECT_NE(e.find("only linear solids are read"), std::string::npos) << e;
+  // Spheres without the volume attribute.
+  write_exodus_mesh(dir / "spheres.g", quad, {{1, "SPHERE", 1, {1, 2, 3, 4}, ""}}, {}, {});
+  e = error_of((dir / "spheres.g").string());
+  EXPECT_NE(e.find("the SPHERE elements of element block 1 have 0 attribute(s); their volume is "
+                   "read from the second (radius, volume)"),
+            std::string::npos)
+      << e;
   // The whole run refuses with exit status 2 and the file's name.
   const fs::path deck = dir / "deck.yaml";
   std::ofstream(deck) << "discretization: {spacing: 1.0, horizon_factor: 3.015}\n"
@@ -494,6 +501,29 @@ TEST(Exodus, OutputHoldsTheFramesNumbersOnOneProcess) {
   const auto& d = r.nodal_values(3, "damage");
   EXPECT_GT(*std::max_element(d.begin(), d.end()), 0.1);
   EXPECT_EQ(r.node_map.size(), r.num_nodes);
+  // The file is a sphere mesh too: read back as nodes (block_id 1, the plate), it gives the
+  // plate's nodes, positions and volumes bit for bit; the block names are its sets.
+  const MeshNodes m =
+      read_exodus_mesh((dir / "out" / "fields.e").string(), 1, {"striker"}, kFileKey, kBlockKey);
+  const post::Frame f0 = post::read_frame(post::read_pvd(dir / "out")[0].file);
+  const auto block = f0.integers("block");
+  const auto volume = f0.doubles("volume");
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < f0.num_points; ++i) {
+    if (block[i] != 0) continue;
+    ASSERT_LT(k, m.cloud.volume.size());
+    for (int d = 0; d < 3; ++d) EXPECT_EQ(m.cloud.position[k][d], f0.points[3 * i + d]);
+    EXPECT_EQ(m.cloud.volume[k], volume[i]);
+    ++k;
+  }
+  EXPECT_EQ(k, m.cloud.volume.size());
+  EXPECT_TRUE(m.set_found[0]);
+  EXPECT_TRUE(m.set_nodes[0].empty());  // the striker is block 2, not taken
+  const MeshNodes all =
+      read_exodus_mesh((dir / "out" / "fields.e").string(), -1, {"striker"}, kFileKey, kBlockKey);
+  EXPECT_EQ(all.cloud.volume.size(), f0.num_points);
+  EXPECT_EQ(all.set_nodes[0].size(),
+            static_cast<std::size_t>(std::count(block.begin(), block.end(), 1)));
 }
 
 #ifdef PERIDOT_MPIEXEC

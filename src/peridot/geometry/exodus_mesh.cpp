@@ -107,8 +107,20 @@ class Reader {
       if (!conn.empty())
         ok("an element block's connectivity",
            ex_get_conn(id_, EX_ELEM_BLOCK, ids[b], conn.data(), nullptr, nullptr));
-      const int read = solid_nodes(type, per);
+      const bool sphere = upper(type) == "SPHERE" && per == 1;
+      const int read = sphere ? 1 : solid_nodes(type, per);
       const bool taken = block_id < 0 || block_id == ids[b];
+      // A sphere's volume is its second attribute, as Peridigm reads it (the first is its
+      // radius); a sphere mesh from Peridot's own Exodus output reads back so.
+      std::vector<double> attr(static_cast<std::size_t>(count) * static_cast<std::size_t>(attrs));
+      if (sphere && taken && count > 0) {
+        if (attrs < 2)
+          throw InputError(loc_, fmt::format("'{}': the SPHERE elements of element block {} have "
+                                             "{} attribute(s); their volume is read from the "
+                                             "second (radius, volume), as Peridigm reads it",
+                                             path_, ids[b], attrs));
+        ok("a sphere block's attributes", ex_get_attr(id_, EX_ELEM_BLOCK, ids[b], attr.data()));
+      }
       Set set{block_names[b], {}, {}};
       for (std::size_t e = 0; e < static_cast<std::size_t>(count); ++e) {
         const std::int64_t eid = element_map[first + e];
@@ -119,6 +131,7 @@ class Reader {
           s.id = eid;
           s.nodes_per = read;
           s.type = fmt::format("{} ({} nodes, element block {})", type, per, ids[b]);
+          if (sphere) s.volume = attr[e * static_cast<std::size_t>(attrs) + 1];
           for (int k = 0; k < read; ++k) s.node[static_cast<std::size_t>(k)] = en[k];
           mesh.solids.push_back(s);
         } else {

@@ -4,8 +4,10 @@
 // the element's centroid carrying the element's volume (geometry/mesh.hpp's rule and code: the
 // 2x2x2 Gauss integrals of a trilinear hex, a tet's exact ones), from the element blocks whose
 // elements are linear solids: HEX8 (types HEX, HEX8, HEXAHEDRON) and TET4 (TET, TET4, TETRA,
-// TETRA4), nodes in Exodus's order (which is Gmsh's and Abaqus's). block_id takes that element
-// block alone; without it, every block (a block of faces, edges or points makes no nodes).
+// TETRA4), nodes in Exodus's order (which is Gmsh's and Abaqus's), and SPHERE elements (a
+// Peridigm sphere mesh, or Peridot's own Exodus output): a node at the sphere's node with the
+// volume of its second attribute, as Peridigm reads them. block_id takes that element block
+// alone; without it, every block (a block of faces, edges or points makes no nodes).
 // Peridigm reads a 20-node hex or 10-node tet as its corner nodes; Peridot refuses them, and
 // every other solid (wedges, pyramids), by name, as it does in a .msh or .inp: a quadratic
 // element's volume is not its corners' volume.

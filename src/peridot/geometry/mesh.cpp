@@ -143,7 +143,10 @@ MeshNodes finish(const Mesh& mesh, const std::string& path, const std::string& g
     }
     ElementGeometry g;
     double size;
-    if (e.nodes_per == 4) {
+    if (e.nodes_per == 1) {  // an Exodus sphere element: its node, its own volume
+      g = {e.volume, p[0]};
+      size = 0;
+    } else if (e.nodes_per == 4) {
       const Vec3 t[4] = {p[0], p[1], p[2], p[3]};
       g = tet_geometry(t);
       size = element_size(t);
@@ -157,9 +160,10 @@ MeshNodes finish(const Mesh& mesh, const std::string& path, const std::string& g
           fmt::format("element {}{} ({}) is degenerate: its volume is {:.6g} (its size {:.4g}); "
                       "{}",
                       e.id, in_file(e.line), e.type, g.volume, size,
-                      g.volume < 0 ? "a negative volume is an element whose nodes are in the "
-                                     "wrong order (inverted)"
-                                   : "its nodes are coplanar or coincide"));
+                      e.nodes_per == 1 ? "a sphere element's volume attribute must be positive"
+                      : g.volume < 0   ? "a negative volume is an element whose nodes are in "
+                                         "the wrong order (inverted)"
+                                       : "its nodes are coplanar or coincide"));
     node_of.emplace(e.id, static_cast<std::uint32_t>(out.cloud.position.size()));
     out.cloud.position.push_back(g.centroid);
     out.cloud.volume.push_back(g.volume);

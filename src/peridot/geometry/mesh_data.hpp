@@ -18,10 +18,11 @@ namespace peridot::geometry {
 // A solid element: a linear tet or hex, or one of another type (refused if a block takes it).
 struct Solid {
   std::int64_t id = 0;
-  int nodes_per = 0;  // 4 (tet), 8 (hex), 0 (a type not read: type names it)
+  int nodes_per = 0;  // 4 (tet), 8 (hex), 1 (an Exodus sphere), 0 (not read: type names it)
   std::array<std::int64_t, 8> node{};
-  std::string type;  // the format's name of the type
-  int line = 0;      // .inp: the element's line
+  std::string type;   // the format's name of the type
+  int line = 0;       // .inp: the element's line
+  double volume = 0;  // a sphere: its volume (its Exodus attribute)
 };
 
 // A named set: the elements it holds (any dimension, by id) and the mesh nodes it holds.
