@@ -412,7 +412,7 @@ precracks:
   - {rectangle: {corner: [0, 0.004, -1], edge1: [0.004, 0, 0], edge2: [0, 0, 3]}}
 initial_conditions:
   - {block: plate, velocity: [0, "6e3*(y-0.004)", 0]}
-node_sets: {bottom: {block: plate, box: {min: [-1, -1, -1], max: [1, 0.0011, 1]}}}
+node_sets: {bottom_edge_of_the_glass_plate_nodes: {block: plate, box: {min: [-1, -1, -1], max: [1, 0.0011, 1]}}}
 solver: {steps: 30, time_step: 2.0e-8}
 output: {format: [vtu, exodus], fields: {every: 10}, history: {every: 5}}
 )yaml";
@@ -435,7 +435,10 @@ void expect_exodus_equals_frames(const fs::path& out, int ranks) {
   }
   for (const auto& f : files) {
     ASSERT_EQ(f.times.size(), frames.size());
-    EXPECT_EQ(f.global_names, history.header);
+    EXPECT_EQ(f.global_names, history.header);  // names past Exodus's 32 characters kept
+    ASSERT_NE(std::find(f.global_names.begin(), f.global_names.end(),
+                        "bottom_edge_of_the_glass_plate_nodes_force_x"),
+              f.global_names.end());
     ASSERT_EQ(f.blocks.size(), 2u);
     EXPECT_EQ(f.blocks[0].name, "plate");
     for (const auto& b : f.blocks) {
@@ -535,6 +538,20 @@ TEST(Exodus, OutputHoldsTheFramesNumbersOnThreeRanks) {
       std::string(PERIDOT_MPIEXEC) + " -n 3 ";
   ASSERT_EQ(run_deck(dir, kRunDeck, mpi), 0);
   expect_exodus_equals_frames(dir / "out", 3);
+  // Three nodes on five ranks: the ranks without nodes write files without nodes.
+  std::ifstream in(fs::path(PERIDOT_SOURCE_DIR) / "tests/mpi/tiny.yaml");
+  std::string tiny((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  tiny = test::edit(tiny, "output: {", "output: {format: [vtu, exodus], ");
+  const std::string mpi5 = test::edit(mpi, " -n 3 ", " -n 5 ");
+  ASSERT_EQ(run_deck(dir, tiny, mpi5), 0);
+  std::size_t nodes = 0;
+  for (int r = 0; r < 5; ++r) {
+    const auto f =
+        output::read_exodus_results(output::exodus_rank_path(dir / "out/fields.e", r, 5));
+    EXPECT_EQ(f.times.size(), 3u);
+    nodes += f.num_nodes;
+  }
+  EXPECT_EQ(nodes, 3u);
 }
 #endif
 

@@ -211,7 +211,8 @@ ExodusWriter::ExodusWriter(const std::filesystem::path& path, const ExodusLayout
     check(path, "global variable names",
           ex_put_variable_names(file_, EX_GLOBAL, to_int(num_globals_, path), g.ptr.data()));
   }
-  if (num_nodal_ > 0) {
+  // A rank without nodes has no nodal variables (the library defines none without nodes).
+  if (num_nodal_ > 0 && n > 0) {
     check(path, "nodal variables",
           ex_put_variable_param(file_, EX_NODAL, to_int(num_nodal_, path)));
     Names nn(nodal);
@@ -270,7 +271,8 @@ ExodusWriter ExodusWriter::resume(const std::filesystem::path& path, std::size_t
                                   const std::vector<PointArray>& arrays,
                                   const std::vector<std::string>& globals) {
   const ExodusResults old = read_exodus_results(path);
-  if (old.nodal_names != nodal_names_of(arrays) || old.global_names != globals)
+  if ((old.num_nodes > 0 && old.nodal_names != nodal_names_of(arrays)) ||
+      old.global_names != globals)
     throw std::runtime_error(fmt::format(
         "cannot continue the Exodus file '{}': its variables are not this run's", path.string()));
   if (keep > old.times.size())
@@ -309,8 +311,9 @@ ExodusWriter ExodusWriter::resume(const std::filesystem::path& path, std::size_t
   for (std::size_t s = 0; s < keep; ++s) {
     // Each variable as a one-component array of the file's values.
     std::vector<PointArray> a;
-    for (std::size_t v = 0; v < old.nodal_names.size(); ++v)
-      a.push_back({old.nodal_names[v], 1, old.nodal[s][v].data()});
+    const std::vector<std::string> names = nodal_names_of(arrays);
+    for (std::size_t v = 0; v < names.size(); ++v)
+      a.push_back({names[v], 1, old.num_nodes > 0 ? old.nodal[s][v].data() : nullptr});
     w.step(old.times[s], a, old.globals[s]);
   }
   w.close();
@@ -322,7 +325,7 @@ ExodusWriter ExodusWriter::resume(const std::filesystem::path& path, std::size_t
   ExodusWriter out;
   out.path_ = path;
   out.num_nodes_ = old.num_nodes;
-  out.num_nodal_ = old.nodal_names.size();
+  out.num_nodal_ = nodal_names_of(arrays).size();
   out.num_globals_ = globals.size();
   out.steps_ = keep;
   int cpu = sizeof(double), io = sizeof(double);
