@@ -576,7 +576,7 @@ TEST(Exodus, QuasiStaticRunWithExodusFramesAlone) {
     EXPECT_EQ(r.times[s], history.rows[2 * s][1]);
   }
   // The right end (x >= 0.0175) moves by 1.2e-4 t in x: 3 x 9 x 4 nodes.
-  const auto& ux = r.nodal_values(2, "displacement_x");
+  const auto& ux = r.nodal_values(2, "displacementX");
   std::size_t held = 0;
   for (std::size_t i = 0; i < r.num_nodes; ++i)
     if (r.x[i] >= 0.0175) {
@@ -584,7 +584,7 @@ TEST(Exodus, QuasiStaticRunWithExodusFramesAlone) {
       EXPECT_NEAR(ux[i], 1.2e-4, 1e-18);
     }
   EXPECT_GT(held, 0u);
-  EXPECT_EQ(std::find(r.nodal_names.begin(), r.nodal_names.end(), "velocity_x"),
+  EXPECT_EQ(std::find(r.nodal_names.begin(), r.nodal_names.end(), "velocityX"),
             r.nodal_names.end());
 }
 

@@ -130,7 +130,10 @@ std::filesystem::path exodus_rank_path(const std::filesystem::path& base, int ra
 
 std::vector<std::string> exodus_variable_names(const std::string& name, int components) {
   if (components == 1) return {name};
-  if (components == 3) return {name + "_x", name + "_y", name + "_z"};
+  if (components == 3) return {name + "X", name + "Y", name + "Z"};
+  // A symmetric tensor in the frames' order xx, yy, zz, xy, yz, xz (xz = zx).
+  if (components == 6)
+    return {name + "XX", name + "YY", name + "ZZ", name + "XY", name + "YZ", name + "ZX"};
   std::vector<std::string> out;
   for (int c = 1; c <= components; ++c) out.push_back(fmt::format("{}_{}", name, c));
   return out;

@@ -10,9 +10,12 @@
 //     sphere mesh that `nodes: {exodus: FILE}` and Peridigm read back node for node;
 //   - the node and element number maps: the nodes' global ids + 1 (1-based, as Exodus counts);
 //   - one time step per field frame, at the frame's time (a quasi-static run: its load
-//     parameter), holding a nodal variable per component of every array the frame has: a
-//     scalar under its name, a 3-vector as NAME_x, NAME_y, NAME_z, another width as NAME_1 ...
-//     NAME_k; integer arrays (block, id, fragment) as doubles, which hold them exactly;
+//     parameter), holding a nodal variable per component of every array the frame has, named
+//     as Peridigm names them: a scalar under its name, a 3-vector as NAMEX, NAMEY, NAMEZ
+//     (which ParaView's Exodus reader joins into a vector NAME, as the .vtu frames have it), a
+//     symmetric tensor (6, in the frames' order xx, yy, zz, xy, yz, xz) as NAMEXX, NAMEYY,
+//     NAMEZZ, NAMEXY, NAMEYZ, NAMEZX, another width as NAME_1 ... NAME_k; integer arrays
+//     (block, id, fragment) as doubles, which hold them exactly;
 //   - a global variable per history column (history.csv's names), holding the column's value
 //     at the frame's step.
 // A distributed run writes one file per rank, of its owned nodes, named as Peridigm (Nemesis
@@ -35,7 +38,7 @@ namespace peridot::output {
 // The file of rank `rank` of `ranks` for base (base itself on one process).
 std::filesystem::path exodus_rank_path(const std::filesystem::path& base, int rank, int ranks);
 
-// The nodal variable names of an array: name, or name_x/_y/_z, or name_1..name_k.
+// The nodal variable names of an array (above).
 std::vector<std::string> exodus_variable_names(const std::string& name, int components);
 
 // What the file holds besides its time steps.
