@@ -532,9 +532,10 @@ TEST(Exodus, OutputHoldsTheFramesNumbersOnOneProcess) {
 #ifdef PERIDOT_MPIEXEC
 TEST(Exodus, OutputHoldsTheFramesNumbersOnThreeRanks) {
   const fs::path dir = scratch("out3");
+  // As tests/CMakeLists.txt runs the distributed tests (LeakSanitizer off: Open MPI's own).
   const std::string mpi =
       "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
-      "OMPI_MCA_rmaps_base_oversubscribe=1 " +
+      "OMPI_MCA_rmaps_base_oversubscribe=1 ASAN_OPTIONS=detect_leaks=0 " +
       std::string(PERIDOT_MPIEXEC) + " -n 3 ";
   ASSERT_EQ(run_deck(dir, kRunDeck, mpi), 0);
   expect_exodus_equals_frames(dir / "out", 3);
@@ -626,6 +627,12 @@ TEST(Exodus, AWriteThatFailsEndsTheRunNamingTheFile) {
   EXPECT_NE(text.find("writing the Exodus file '" + (dir / "out" / "fields.e").string()),
             std::string::npos)
       << text;
+  std::ifstream rj(dir / "out" / "run.json");
+  const std::string record((std::istreambuf_iterator<char>(rj)), std::istreambuf_iterator<char>());
+  EXPECT_NE(record.find("\"status\": \"failed\""), std::string::npos) << record;
+  // The time steps before the failed one stay readable.
+  const auto r = output::read_exodus_results(dir / "out" / "fields.e");
+  EXPECT_GT(r.times.size(), 3u);
 }
 
 #else
