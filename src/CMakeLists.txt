@@ -110,7 +110,10 @@ if(PERIDOT_GMSH)
     "PERIDOT_GMSH_PLUGIN_INSTALLED=\"${CMAKE_INSTALL_FULL_LIBDIR}/peridot/$<TARGET_FILE_NAME:peridot_gmsh>\"")
 endif()
 # Exodus II output and meshes (output/exodus.cpp, geometry/exodus_mesh.cpp): Debian's
-# libexodusii-dev, when found. Without it, the decks that ask for Exodus are refused.
+# libexodusii-dev, when found. Without it, the decks that ask for Exodus are refused. Linked in
+# (not a dlopen module as Gmsh is): it adds 9 libraries to the 52 peridot loads (netCDF, the
+# MPI build of HDF5, curl, xml2, ICU), about 2 MB of memory and 3% of the dynamic loader's
+# time (LD_DEBUG=statistics: 10.2 against 9.9 million cycles).
 if(PERIDOT_EXODUS)
   target_sources(peridot_core PRIVATE peridot/output/exodus.cpp)
   target_include_directories(peridot_core PRIVATE ${EXODUS_INCLUDE_DIR})
