@@ -63,9 +63,9 @@ struct ExoSet {
 };
 void write_exodus_mesh(const fs::path& path, const std::vector<std::array<double, 3>>& nodes,
                        const std::vector<ExoBlock>& blocks, const std::vector<ExoSet>& node_sets,
-                       const std::vector<ExoSet>& side_sets) {
+                       const std::vector<ExoSet>& side_sets, int mode = 0) {
   int cpu = sizeof(double), io = sizeof(double);
-  const int f = ex_create(path.c_str(), EX_CLOBBER, &cpu, &io);
+  const int f = ex_create(path.c_str(), EX_CLOBBER | mode, &cpu, &io);
   ASSERT_GE(f, 0);
   int elems = 0;
   for (const auto& b : blocks) elems += static_cast<int>(b.conn.size()) / b.per;
@@ -221,6 +221,12 @@ TEST(Exodus, HexBoxBlocksNodeSetsAndSideSets) {
   EXPECT_NEAR(total(r.cloud.volume) + total(l.cloud.volume), 3.0 * 2.0 * 1.5, 1e-9);
   EXPECT_NEAR(total(r.cloud.volume), 1.0 * 2.0 * 1.5, 0.01);
   EXPECT_TRUE(r.set_nodes[0].empty());  // x = 0 is in block 10
+  // The same mesh in netCDF-4 (HDF5) form, as Cubit may write it: the same nodes.
+  write_exodus_mesh(dir / "box4.g", box.nodes, box.blocks, {left}, {top}, EX_NETCDF4);
+  const MeshNodes m4 =
+      read_exodus_mesh((dir / "box4.g").string(), -1, {"nodelist_1", "top"}, kFileKey, kBlockKey);
+  EXPECT_EQ(m4.cloud.volume, m.cloud.volume);
+  EXPECT_EQ(m4.set_nodes[1], m.set_nodes[1]);
   const std::string none = error_of((dir / "box.g").string(), 30);
   EXPECT_NE(none.find("deck.yaml:3:20: error: 'blocks.b.nodes.block_id': "), std::string::npos)
       << none;
