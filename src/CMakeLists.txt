@@ -118,10 +118,9 @@ if(PERIDOT_EXODUS)
   target_sources(peridot_core PRIVATE peridot/output/exodus.cpp)
   target_include_directories(peridot_core PRIVATE ${EXODUS_INCLUDE_DIR})
   target_link_libraries(peridot_core PRIVATE ${EXODUS_LIBRARY})
-  # Only the files that use the library know of it (a definition on the whole target would
-  # rebuild every file when it changes).
-  set_property(SOURCE peridot/geometry/exodus_mesh.cpp peridot/run/simulation.cpp
-    peridot/run/quasi_static_run.cpp APPEND PROPERTY COMPILE_DEFINITIONS PERIDOT_HAVE_EXODUS=1)
+  # Public: run/frame.hpp's FrameWriter holds the writer only in a build with Exodus, so every
+  # file that may include it must see the same definition.
+  target_compile_definitions(peridot_core PUBLIC PERIDOT_HAVE_EXODUS=1)
 endif()
 if(PERIDOT_MPI)
   target_link_libraries(peridot_core PUBLIC MPI::MPI_CXX)

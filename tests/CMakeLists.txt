@@ -66,8 +66,6 @@ endif()
 if(PERIDOT_EXODUS)
   target_include_directories(peridot_tests PRIVATE ${EXODUS_INCLUDE_DIR})
   target_link_libraries(peridot_tests PRIVATE ${EXODUS_LIBRARY})
-  set_property(SOURCE unit/test_exodus.cpp regression/test_malformed_corpus.cpp APPEND PROPERTY
-    COMPILE_DEFINITIONS PERIDOT_HAVE_EXODUS=1)
 endif()
 if(PERIDOT_MPI)
   target_compile_definitions(peridot_tests PRIVATE PERIDOT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
