@@ -8,6 +8,7 @@ add_library(peridot_core
   peridot/geometry/shape.cpp
   peridot/geometry/lattice.cpp
   peridot/geometry/mesh.cpp
+  peridot/geometry/exodus_mesh.cpp
   peridot/neighbor/families.cpp
   peridot/neighbor/periodic.cpp
   peridot/model/model.cpp
@@ -32,6 +33,7 @@ add_library(peridot_core
   peridot/loading/surface.cpp
   peridot/config/reader.cpp
   peridot/config/deck.cpp
+  peridot/config/exodus_keys.cpp
   peridot/config/material_reader.cpp
   peridot/config/yaml_text.cpp
   peridot/import/param_xml.cpp
@@ -110,6 +112,19 @@ if(PERIDOT_GMSH)
   set_property(SOURCE peridot/geometry/mesh.cpp APPEND PROPERTY COMPILE_DEFINITIONS
     "PERIDOT_GMSH_PLUGIN_BUILT=\"$<TARGET_FILE:peridot_gmsh>\""
     "PERIDOT_GMSH_PLUGIN_INSTALLED=\"${CMAKE_INSTALL_FULL_LIBDIR}/peridot/$<TARGET_FILE_NAME:peridot_gmsh>\"")
+endif()
+# Exodus II output and meshes (output/exodus.cpp, geometry/exodus_mesh.cpp): Debian's
+# libexodusii-dev, when found. Without it, the decks that ask for Exodus are refused. Linked in
+# (not a dlopen module as Gmsh is): it adds 9 libraries to the 52 peridot loads (netCDF, the
+# MPI build of HDF5, curl, xml2, ICU), about 2 MB of memory and 3% of the dynamic loader's
+# time (LD_DEBUG=statistics: 10.2 against 9.9 million cycles).
+if(PERIDOT_EXODUS)
+  target_sources(peridot_core PRIVATE peridot/output/exodus.cpp)
+  target_include_directories(peridot_core PRIVATE ${EXODUS_INCLUDE_DIR})
+  target_link_libraries(peridot_core PRIVATE ${EXODUS_LIBRARY})
+  # Public: run/frame.hpp's FrameWriter holds the writer only in a build with Exodus, so every
+  # file that may include it must see the same definition.
+  target_compile_definitions(peridot_core PUBLIC PERIDOT_HAVE_EXODUS=1)
 endif()
 if(PERIDOT_MPI)
   target_link_libraries(peridot_core PUBLIC MPI::MPI_CXX)
