@@ -2,7 +2,7 @@
 
 usage (ParaView's own Python, with the build tree's peridot module on PYTHONPATH):
   PYTHONPATH=BUILD/python xvfb-run -a pvpython scripts/paraview_check.py \
-      --run OUT [--run OUT3 ...] [--exodus FILE --like OUT] [--render OUT --field damage -o PNG]
+      --run OUT [--run OUT3 ...] [--exodus FILE --like OUT ...] [--render OUT --field F -o PNG]
 
 - --run OUT: opens OUT/fields.pvd (a serial run's .vtu series or a distributed run's .pvtu
   series) with ParaView's reader. Its time steps must be the frames' times that Peridot's own
@@ -10,8 +10,11 @@ usage (ParaView's own Python, with the build tree's peridot module on PYTHONPATH
   with Peridot's name and component count, and its values must equal Peridot's exactly, node
   by node (matched by the `id` array, so a .pvtu's pieces may come in any order). The points
   are the reference positions. The number of points is run.json's "nodes".
-- --exodus FILE --like OUT: opens an Exodus file with ParaView's Exodus reader and checks its
-  nodal variables against the VTU frames of OUT the same way (names as ParaView shows them).
+- --exodus FILE --like OUT: opens an Exodus file (a distributed run's first file,
+  fields.e.NP.0: ParaView reads the set) with ParaView's Exodus reader and checks its nodal
+  variables against the VTU frames of OUT the same way, under the same names (ParaView joins
+  Peridigm's displacementX, Y, Z into displacement), and its global variables against
+  history.csv's row at each frame.
 - --render OUT: draws --field (default damage) of OUT's last frame on the deformed points,
   coloured from 0 to the field's maximum, to -o PNG.
 Prints one line per check and exits 1 at the first mismatch (naming the frame, array and node).
@@ -27,6 +30,12 @@ from paraview import simple as pv
 from vtk.util.numpy_support import vtk_to_numpy
 
 import peridot
+
+
+# Arrays that ParaView's readers and filters add of their own (the Exodus reader's node ids).
+PARAVIEW_OWN = {"vtkOriginalIndices", "vtkCompositeIndex", "vtkBlockColors", "ids",
+                "GlobalNodeId", "PedigreeNodeId", "ObjectId", "GlobalElementId",
+                "PedigreeElementId"}
 
 
 def fail(msg):
@@ -64,7 +73,7 @@ def compare_frame(where, arrays, pts, frame, rename=lambda n: n, skip=()):
     if not np.array_equal(ids[order], ref_ids[ref_order]):
         fail(f"{where}: ParaView's {len(ids)} node ids are not Peridot's {len(ref_ids)}")
     expected = {rename(n) for n in frame if n not in skip}
-    shown = set(arrays) - {"vtkOriginalIndices", "vtkCompositeIndex", "vtkBlockColors"}
+    shown = set(arrays) - PARAVIEW_OWN
     if shown != expected:
         fail(f"{where}: arrays differ: only ParaView {sorted(shown - expected)}, "
              f"only Peridot {sorted(expected - shown)}")
@@ -115,27 +124,49 @@ def check_run(out):
 
 
 def check_exodus(path, like):
+    """An Exodus file (or the first of a distributed run's files, name.e.NP.0: ParaView reads
+    the set) against the VTU frames of the same run: the nodal variables node by node, and the
+    global variables against history.csv's row of each frame's step."""
     run = peridot.Run(like)
+    history = run.history
     reader = pv.OpenDataFile(path)
     reader.UpdatePipelineInformation()
-    for prop in ("PointVariables", "NodeSetArrayStatus", "GlobalVariables"):
-        if hasattr(reader, prop):
-            try:
-                setattr(reader, prop, reader.GetProperty(prop).Available)
-            except Exception:
-                pass
+    for prop in ("PointVariables", "GlobalVariables", "NodeSetArrayStatus", "SideSetArrayStatus"):
+        if reader.GetProperty(prop) is not None:
+            setattr(reader, prop, reader.GetProperty(prop).Available)
+    if reader.GetProperty("GenerateGlobalNodeIdArray") is not None:
+        reader.GenerateGlobalNodeIdArray = 0
     times = list(reader.TimestepValues) if reader.TimestepValues else [0.0]
     frames = run.frames()
-    if len(times) != len(frames):
-        fail(f"{path}: {len(times)} time steps, the VTU series has {len(frames)}")
+    if len(times) != len(frames) or not np.allclose(times, [t for t, _ in frames], rtol=1e-15,
+                                                    atol=0):
+        fail(f"{path}: time steps {times}, the VTU frames' {[t for t, _ in frames]}")
     for k, t in enumerate(times):
-        arrays, pts = point_arrays(fetch(reader, t))
+        data = fetch(reader, t)
+        arrays, _ = point_arrays(data)
         frame = run.frame(k)
         frame.pop("time")
-        compare_frame(f"{path} step {k}", arrays, None, frame,
-                      skip=("reference_position",) + tuple(n for n in frame if n not in arrays and
-                                                          n.lower() not in arrays))
-    print(f"paraview check: {path}: {len(times)} time steps equal to {like}'s frames")
+        compare_frame(f"{path} step {k}", arrays, None, frame, skip=("reference_position",))
+        fd = data.GetFieldData()
+        globals_ = {fd.GetArray(g).GetName(): vtk_to_numpy(fd.GetArray(g))
+                    for g in range(fd.GetNumberOfArrays()) if fd.GetArray(g) is not None}
+        row = np.flatnonzero(np.asarray(history["time"]) == t)
+        if not row.size:
+            fail(f"{path} step {k}: history.csv has no row at t = {t}")
+        for col, values in history.items():
+            # ParaView joins NAME_x, NAME_y, NAME_z into one 3-component NAME.
+            base, comp = col, None
+            if col not in globals_ and col[-2:] in ("_x", "_y", "_z") and col[:-2] in globals_:
+                base, comp = col[:-2], "xyz".index(col[-1])
+            if base not in globals_:
+                fail(f"{path} step {k}: no global variable '{col}' (it has {sorted(globals_)})")
+            got = np.asarray(globals_[base])
+            got = got.reshape(got.shape[0], -1) if got.ndim else got.reshape(1, 1)
+            value = got[-1, comp if comp is not None else 0]
+            if value != values[row[-1]]:
+                fail(f"{path} step {k}: global '{col}' {value}, history.csv {values[row[-1]]}")
+    print(f"paraview check: {path}: {len(times)} time steps, nodal and global variables equal "
+          f"to {like}'s frames and history")
 
 
 def render(out, field, png, width=1200):
@@ -190,8 +221,8 @@ def render(out, field, png, width=1200):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--run", action="append", default=[])
-    ap.add_argument("--exodus")
-    ap.add_argument("--like")
+    ap.add_argument("--exodus", action="append", default=[])
+    ap.add_argument("--like", action="append", default=[])
     ap.add_argument("--render")
     ap.add_argument("--field", default="damage")
     ap.add_argument("-o", "--output", default="render.png")
@@ -199,8 +230,10 @@ def main():
     args = ap.parse_args()
     for out in args.run:
         check_run(out)
-    if args.exodus:
-        check_exodus(args.exodus, args.like)
+    if len(args.exodus) != len(args.like):
+        ap.error("each --exodus needs its --like (the run whose VTU frames it is compared with)")
+    for path, like in zip(args.exodus, args.like):
+        check_exodus(path, like)
     if args.render:
         render(args.render, args.field, args.output, args.width)
 
