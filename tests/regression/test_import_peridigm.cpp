@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -12,6 +13,9 @@
 #include <vector>
 
 #include "binary.hpp"
+#ifdef PERIDOT_HAVE_EXODUS
+#include <exodusII.h>
+#endif
 
 namespace {
 
@@ -737,3 +741,90 @@ TEST(ImportPeridigm, ExodusBlocksAndNodeSetsNameTheMesh) {
   EXPECT_NE(deck.find("velocity: [0, 0, -100.0]"), std::string::npos) << deck;
   EXPECT_NE(r.err.find("note: Exodus blocks"), std::string::npos) << r.err;
 }
+
+#ifdef PERIDOT_HAVE_EXODUS
+// An Exodus discretization run: a 12 x 4 x 3 mm bar of 1 mm hexes written with the Exodus
+// library, its x = 0 face a node set; Peridigm's deck (Elastic Bond Based, critical stretch, the
+// node set's elements held, an initial velocity on the rest) imported and run gives the
+// hand-written Peridot deck's outputs, bit for bit, where both read the mesh.
+TEST(ImportPeridigm, ExodusDeckRunsAsTheHandWrittenDeck) {
+  const fs::path dir = fresh_dir("exodus_run");
+  const int nx = 12, ny = 4, nz = 3;
+  const double h = 1e-3;
+  auto node = [&](int i, int j, int k) { return 1 + i + (nx + 1) * (j + (ny + 1) * k); };
+  std::vector<double> x, y, z;
+  for (int k = 0; k <= nz; ++k)
+    for (int j = 0; j <= ny; ++j)
+      for (int i = 0; i <= nx; ++i) {
+        x.push_back(i * h);
+        y.push_back(j * h);
+        z.push_back(k * h);
+      }
+  std::vector<int> conn, face;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        for (const auto& [a, b, c] : {std::array{0, 0, 0},
+                                      {1, 0, 0},
+                                      {1, 1, 0},
+                                      {0, 1, 0},
+                                      {0, 0, 1},
+                                      {1, 0, 1},
+                                      {1, 1, 1},
+                                      {0, 1, 1}})
+          conn.push_back(node(i + a, j + b, k + c));
+  for (int k = 0; k <= nz; ++k)
+    for (int j = 0; j <= ny; ++j) face.push_back(node(0, j, k));
+  int cpu = sizeof(double), io = sizeof(double);
+  const int f = ex_create((dir / "bar.g").c_str(), EX_CLOBBER, &cpu, &io);
+  ASSERT_GE(f, 0);
+  ASSERT_EQ(ex_put_init(f, "bar", 3, static_cast<int>(x.size()), nx * ny * nz, 1, 1, 0), 0);
+  ASSERT_EQ(ex_put_coord(f, x.data(), y.data(), z.data()), 0);
+  ASSERT_EQ(ex_put_block(f, EX_ELEM_BLOCK, 1, "HEX8", nx * ny * nz, 8, 0, 0, 0), 0);
+  ASSERT_EQ(ex_put_conn(f, EX_ELEM_BLOCK, 1, conn.data(), nullptr, nullptr), 0);
+  ASSERT_EQ(ex_put_set_param(f, EX_NODE_SET, 1, static_cast<int>(face.size()), 0), 0);
+  ASSERT_EQ(ex_put_set(f, EX_NODE_SET, 1, face.data(), nullptr), 0);
+  ASSERT_EQ(ex_close(f), 0);
+  write(dir / "bar.yaml", R"(Peridigm:
+  Discretization: {Type: "Exodus", Input Mesh File: "bar.g"}
+  Materials:
+    Steel: {Material Model: "Elastic Bond Based", Density: 7800.0, Bulk Modulus: 160.0e9}
+  Damage Models:
+    Brittle: {Damage Model: "Critical Stretch", Critical Stretch: 0.002}
+  Blocks:
+    Bar: {Block Names: "block_1", Material: "Steel", Damage Model: "Brittle", Horizon: 0.003015}
+  Boundary Conditions:
+    Held X: {Type: "Prescribed Displacement", Node Set: "nodelist_1", Coordinate: "x", Value: "0.0"}
+    Pulled: {Type: "Initial Velocity", Node Set: "Full Domain", Coordinate: "x", Value: "20.0*x/0.012"}
+  Solver:
+    Final Time: 1.0e-6
+    Verlet: {Safety Factor: 0.8}
+  Output:
+    Output File Type: "ExodusII"
+    Output Frequency: 20
+    Output Variables: {Displacement: true, Velocity: true, Damage: true}
+)");
+  // The importer sets the spacing (which orders mesh nodes, so the sums' order) to a third of
+  // the horizon: the hand-written deck says the same to compare bit for bit.
+  write(dir / "hand.yaml", R"(discretization: {spacing: 0.001005}
+blocks:
+  - name: block_1
+    material: steel
+    horizon: 0.003015
+    nodes: {exodus: bar.g, block_id: 1}
+materials:
+  steel: {model: pmb, density: 7800, bulk_modulus: 160.0e9, failure: {critical_stretch: 0.002}}
+node_sets:
+  nodelist_1: {mesh_set: nodelist_1}
+  full_domain: {}
+initial_conditions:
+  - {node_set: full_domain, velocity: ["20.0*x/0.012", 0, 0]}
+boundary_conditions:
+  - {node_set: nodelist_1, displacement: {x: 0}}
+solver: {final_time: 1.0e-6, safety_factor: 0.8}
+output: {format: [vtu, exodus], fields: {every: 20}}
+)");
+  import_run_compare(dir, "bar.yaml");
+  EXPECT_TRUE(fs::exists(dir / "out_imported" / "fields.e"));
+}
+#endif
