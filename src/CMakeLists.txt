@@ -60,6 +60,7 @@ add_library(peridot_core
   peridot/post/cracks_paths.cpp
   peridot/post/cracks_tips.cpp
   peridot/post/impact.cpp
+  peridot/post/jintegral.cpp
   peridot/post/compare.cpp
   peridot/post/csv.cpp
   peridot/post/fragments.cpp

@@ -46,6 +46,7 @@ add_executable(peridot_tests
   unit/test_post_impact.cpp
   unit/test_post_fragments.cpp
   unit/test_post_plot.cpp
+  unit/test_post_jintegral.cpp
   physics/test_quasi_static.cpp
   physics/test_senb.cpp
   regression/test_threads.cpp

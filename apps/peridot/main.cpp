@@ -68,6 +68,7 @@ int run_cli(int argc, char** argv) {
   peridot::cli::add_post_compare(*post, post_action);
   peridot::cli::add_post_fragments(*post, post_action);
   peridot::cli::add_post_plot(*post, post_action);
+  peridot::cli::add_post_jintegral(*post, post_action);
 
   try {
     app.parse(argc, argv);

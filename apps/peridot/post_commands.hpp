@@ -11,5 +11,6 @@ void add_post_impact(CLI::App& post, std::function<int()>& action);
 void add_post_compare(CLI::App& post, std::function<int()>& action);
 void add_post_fragments(CLI::App& post, std::function<int()>& action);
 void add_post_plot(CLI::App& post, std::function<int()>& action);
+void add_post_jintegral(CLI::App& post, std::function<int()>& action);
 
 }  // namespace peridot::cli
