@@ -49,6 +49,7 @@ add_executable(peridot_tests
   unit/test_post_jintegral.cpp
   physics/test_quasi_static.cpp
   physics/test_senb.cpp
+  physics/test_jintegral.cpp
   regression/test_threads.cpp
 )
 # The kernel test's reference must perform exactly the floating-point operations it spells out.

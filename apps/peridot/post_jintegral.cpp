@@ -55,6 +55,9 @@ void add_post_jintegral(CLI::App& post, std::function<int()>& action) {
                 "Neighbourhood of the displacement gradient in m (the horizon)");
   c->add_option("--open-stretch", a->opt.open_stretch,
                 "Pairs stretched beyond this straddle an open crack (the critical stretch)");
+  c->add_flag(
+      "--linear-q", [a](std::int64_t) { a->opt.smooth_q = false; },
+      "Weight q linear in r across the annulus (default: smooth, 1 - 3t^2 + 2t^3)");
   c->add_option("--frame", a->opt.frame, "Frame index, negative from the end (-1: the last)");
   c->add_option("--youngs", a->youngs, "Young's modulus in Pa (the material's)");
   c->add_option("--poisson", a->poisson, "Poisson's ratio (the material's)");

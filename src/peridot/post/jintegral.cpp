@@ -156,8 +156,11 @@ JResult jintegral(const JFields& f, const JMaterial& mat, const JOptions& opt) {
     const double s11 = lambda * (e11 + e22) + 2 * mu * e11,
                  s22 = lambda * (e11 + e22) + 2 * mu * e22, s12 = 2 * mu * e12;
     const double W = 0.5 * (s11 * e11 + s22 * e22 + 2 * s12 * e12);
-    // q = (r_out − r)/(r_out − r_in): q,j = −x_j / (r (r_out − r_in)), in crack axes.
-    const double x1 = dot(d, e1), x2 = dot(d, e2), s = -1 / (r * (r_out - r_in));
+    // q,j = q'(r) x_j / r in crack axes; linear q' = −1/(r_out − r_in), smooth
+    // q' = −6 t (1 − t)/(r_out − r_in) with t = (r − r_in)/(r_out − r_in).
+    const double t = (r - r_in) / (r_out - r_in);
+    const double dq = (opt.smooth_q ? -6 * t * (1 - t) : -1.0) / (r_out - r_in);
+    const double x1 = dot(d, e1), x2 = dot(d, e2), s = dq / r;
     const double q1 = s * x1, q2 = s * x2;
     const double u11 = gl[0][0], u21 = gl[1][0];  // u_k,1
     const double integrand = (s11 * u11 + s12 * u21 - W) * q1 + (s12 * u11 + s22 * u21) * q2;

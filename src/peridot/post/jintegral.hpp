@@ -59,6 +59,7 @@ struct JOptions {
   double open_stretch = 0;        // 0: the material's critical stretch (none: +inf)
   double min_inner_horizons = 2;  // r_in must be at least this many horizons
   int frame = -1;                 // frame index; -1: the last
+  bool smooth_q = true;  // q = 1 - 3t^2 + 2t^3, t = (r - r_in)/(r_out - r_in); false: linear
   std::optional<double> youngs;   // overrides of the deck's material
   std::optional<double> poisson;  //
   std::optional<bool> plane_strain;

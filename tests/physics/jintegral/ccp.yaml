@@ -1,9 +1,10 @@
 # Centre-cracked plate for the J-integral (tests/physics/test_jintegral.cpp, docs/validation.md):
 # W = 81 mm wide, H = 160 mm high, a central crack 2a = 41 mm along y = 0 (a/W = 0.253), 2D LPS
 # (K = 3.9 GPa, G = 0.93 GPa: PMMA) in plane stress, thickness 1 mm, dx = 0.5 mm,
-# delta = 3.015 dx. Displacement-controlled frictionless grips: the top and bottom layers one
-# horizon deep move +-40 um in y (1 load step, Newton; no failure), free in x but for the grip
-# nodes within a spacing of x = 0, which the symmetry holds at u_x = 0 (no rigid-body mode).
+# delta = 3.015 dx, linear partial volumes. Displacement-controlled frictionless grips: the top
+# and bottom layers one horizon deep move +-40 um in y (1 load step, Newton; no failure), free
+# in x but for the grip nodes within a spacing of x = 0, which the symmetry holds at u_x = 0
+# (no rigid-body mode).
 # The stress is the top grip's reaction over W B (history.csv, top_reaction_y).
 title: centre-cracked plate, LPS, plane stress
 discretization:
@@ -12,6 +13,7 @@ discretization:
   plane: stress
   spacing: 5.0e-4
   horizon_factor: 3.015
+  partial_volume: linear   # the plate's moduli within 0.5% of the material's (none: +4%)
 blocks:
   - name: plate
     material: pmma
