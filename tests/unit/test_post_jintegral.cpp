@@ -1,6 +1,6 @@
 // `peridot post jintegral` on exact fields: Williams' near-tip displacements of modes I and II
 // (plane stress and plane strain, the crack along any direction) sampled on a lattice give
-// J = (K_I² + K_II²)/E′ on every annulus; and a synthetic run folder (frame, log.txt with the
+// J = (K_I² + K_II²)/E′ within 1% on every annulus; and a synthetic run folder (frame, log.txt with the
 // resolved deck) gives the same J through the deck's material, and its bad inputs are errors.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -72,8 +72,8 @@ TEST(PostJIntegral, WilliamsFieldGivesKSquaredOverEPrime) {
       const auto r = post::jintegral(f, mat, annulus(rin, rout, {0, 0, 0}, 0));
       std::printf("Williams mode I, plane %s, %.0f < r < %.0f mm: J / (K^2/E') = %.4f\n",
                   strain ? "strain" : "stress", rin * 1e3, rout * 1e3, r.j / expected);
-      EXPECT_NEAR(r.j, expected, 0.02 * expected) << (strain ? "strain" : "stress") << " " << rin;
-      EXPECT_NEAR(r.k, KI, 0.01 * KI);
+      EXPECT_NEAR(r.j, expected, 0.01 * expected) << (strain ? "strain" : "stress") << " " << rin;
+      EXPECT_NEAR(r.k, KI, 0.005 * KI);
       EXPECT_GT(r.cut_pairs, 0u);
       EXPECT_EQ(r.singular, 0u);
     }
@@ -94,7 +94,7 @@ TEST(PostJIntegral, MixedModeAlongAnyDirection) {
   const auto r = post::jintegral(f, mat, annulus(8e-3, 16e-3, tip, alpha));
   std::printf("Williams mixed mode at 40 degrees: J / ((KI^2 + KII^2)/E') = %.4f\n",
               r.j / expected);
-  EXPECT_NEAR(r.j, expected, 0.02 * expected);
+  EXPECT_NEAR(r.j, expected, 0.01 * expected);
   // The crack's direction matters: along −e1 the "crack" is the ligament.
   const auto wrong = post::jintegral(f, mat, annulus(8e-3, 16e-3, tip, alpha + kPi));
   EXPECT_GT(std::abs(wrong.j - expected), 0.5 * expected);
@@ -158,7 +158,7 @@ TEST(PostJIntegral, RunFolderUsesTheDecksMaterialAndRejectsBadInput) {
   EXPECT_DOUBLE_EQ(r.inner, 0.008);
   const auto direct = post::jintegral(f, {E, nu, true, 1e-3}, annulus(0.008, 0.016, {0, 0, 0}, 0));
   EXPECT_NEAR(r.j, direct.j, 1e-9 * direct.j);
-  EXPECT_NEAR(r.j, 1e12 * (1 - nu * nu) / E, 0.02 * r.j);
+  EXPECT_NEAR(r.j, 1e12 * (1 - nu * nu) / E, 0.01 * r.j);
 
   auto fails = [&](const fs::path& d, post::JOptions opt, const std::string& says) {
     try {
