@@ -1,7 +1,7 @@
 // `peridot post jintegral` on exact fields: Williams' near-tip displacements of modes I and II
 // (plane stress and plane strain, the crack along any direction) sampled on a lattice give
-// J = (K_I² + K_II²)/E′ within 1% on every annulus; and a synthetic run folder (frame, log.txt with the
-// resolved deck) gives the same J through the deck's material, and its bad inputs are errors.
+// J = (K_I² + K_II²)/E′ within 1% on every annulus; and a synthetic run folder (frame, log.txt with
+// the resolved deck) gives the same J through the deck's material, and its bad inputs are errors.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
