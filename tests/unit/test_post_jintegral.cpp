@@ -3,12 +3,15 @@
 // J = (K_I² + K_II²)/E′ within 1% on every annulus; and a synthetic run folder (frame, log.txt with
 // the resolved deck) gives the same J through the deck's material, and its bad inputs are errors.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 
 #include "peridot/core/error.hpp"
@@ -183,6 +186,36 @@ TEST(PostJIntegral, RunFolderUsesTheDecksMaterialAndRejectsBadInput) {
   output::PvdWriter empty(dir3 / "fields.pvd");
   empty.resume({});
   fails(dir3, o, "lists no frame");
+  fs::remove_all(dir);
+}
+
+TEST(PostJIntegral, CommandLineWritesJsonAndExitsTwoOnBadInput) {
+  const double K = 5e9, G = 3e9, E = 9 * K * G / (3 * K + G),
+               nu = (3 * K - 2 * G) / (2 * (3 * K + G));
+  const fs::path dir = write_run(k_field(1e6, 0, E, nu, true, 0, {0, 0, 0}), 2);
+  auto cli = [&](const std::string& args, std::string* out) {
+    const fs::path log = dir / "cli.txt";
+    const std::string cmd = std::string(PERIDOT_BINARY) + " post jintegral " + dir.string() + " " +
+                            args + " > " + log.string() + " 2>&1";
+    const int status = std::system(cmd.c_str());
+    std::ifstream in(log);
+    *out = std::string(std::istreambuf_iterator<char>(in), {});
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  std::string out;
+  ASSERT_EQ(cli("--tip 0,0 --radius 0.014,0.02", &out), 0) << out;
+  EXPECT_NE(out.find("plane strain"), std::string::npos) << out;
+  std::ifstream json(dir / "jintegral.json");
+  const std::string text((std::istreambuf_iterator<char>(json)), {});
+  EXPECT_NE(text.find("\"domains\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\"outer\": 0.02"), std::string::npos) << text;
+  EXPECT_EQ(cli("--tip 0,0 --radius 0.01", &out), 2);
+  EXPECT_NE(out.find("less than 2 horizons"), std::string::npos) << out;
+  EXPECT_EQ(cli("--tip 0.5,0 --radius 0.02", &out), 2);
+  EXPECT_NE(out.find("outside the body"), std::string::npos) << out;
+  EXPECT_EQ(cli("--tip 0 --radius 0.02", &out), 2);
+  EXPECT_NE(out.find("expected X,Y"), std::string::npos) << out;
+  EXPECT_EQ(cli("--tip 0,0 --radius 0.02 --plane sideways", &out), 2);
   fs::remove_all(dir);
 }
 
