@@ -52,9 +52,16 @@ double orient(Vec3 a, Vec3 b, Vec3 c) {
   return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
 }
 
-// Whether the open segments pq and ab cross (in the plane; touching is not crossing).
+// Whether the pair pq is cut by the crack trace ab, by the rule of the pre-crack cut
+// (damage/precrack.cpp): p and q on different sides of the line ab, or one of them on it, and
+// the crossing point within the trace, ends included.
 bool crosses(Vec3 p, Vec3 q, Vec3 a, Vec3 b) {
-  return orient(p, q, a) * orient(p, q, b) < 0 && orient(a, b, p) * orient(a, b, q) < 0;
+  const double dp = orient(a, b, p), dq = orient(a, b, q);
+  if ((dp > 0 && dq > 0) || (dp < 0 && dq < 0) || dp == dq) return false;
+  const double t = dp / (dp - dq);
+  const Vec3 hit = p + t * (q - p), ab = b - a;
+  const double along = dot(hit - a, ab) / dot(ab, ab);
+  return along >= 0 && along <= 1;
 }
 
 }  // namespace
