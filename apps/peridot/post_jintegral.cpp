@@ -1,5 +1,6 @@
-// `peridot post jintegral OUT_DIR --tip X,Y --radius R[,R2...]`: J around a crack tip of a 2D
-// run's frame, by the domain integral on the correspondence gradient (post/jintegral.hpp).
+// `peridot post jintegral OUT_DIR --tip X,Y --radius R[,R2...]`: J around a crack tip of a run's
+// frame (2D, or a 3D plate's through-thickness average), by the domain integral on the
+// correspondence gradient (post/jintegral.hpp).
 #include <fmt/format.h>
 
 #include <memory>
@@ -43,7 +44,7 @@ void add_post_jintegral(CLI::App& post, std::function<int()>& action) {
   };
   auto a = std::make_shared<Args>();
   auto* c = post.add_subcommand(
-      "jintegral", "J-integral around a crack tip of a 2D run (domain integral on an annulus)");
+      "jintegral", "J-integral around a crack tip (2D; 3D: the through-thickness average)");
   c->add_option("out_dir", a->out_dir, "Output folder of `peridot run`")->required();
   c->add_option("--tip", a->tip, "Crack tip X,Y in m (reference position)")->required();
   c->add_option("--radius", a->radius,

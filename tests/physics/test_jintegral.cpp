@@ -49,7 +49,7 @@ post::JFields fields_of(const Problem& p) {
   f.positions.assign(m.x.begin(), m.x.begin() + 3 * m.num_nodes);
   f.displacement.assign(m.u.begin(), m.u.begin() + 3 * m.num_nodes);
   f.volume.assign(m.volume.begin(), m.volume.begin() + m.num_nodes);
-  f.cracks.push_back({Vec3{-kA, 0, 0}, Vec3{kA, 0, 0}});
+  f.cracks.push_back(post::JFields::segment(Vec3{-kA, 0, 0}, Vec3{kA, 0, 0}));
   return f;
 }
 

@@ -26,29 +26,34 @@ constexpr double kPi = std::numbers::pi;
 
 // Williams' leading term about a tip at `tip`, the crack behind it along −e1 (e1 at angle
 // alpha), on a square lattice of spacing dx and half-width L (nodes at half spacings, none on
-// the crack line when alpha = 0).
+// the crack line when alpha = 0). layers > 0: a 3D plate of that many layers (z from 0), the
+// plane-strain field the same in each (u_z = 0).
 post::JFields k_field(double KI, double KII, double E, double nu, bool plane_strain, double alpha,
-                      Vec3 tip, double dx = 1e-3, double L = 0.04, double h = 1e-3) {
+                      Vec3 tip, double dx = 1e-3, double L = 0.04, double h = 1e-3,
+                      int layers = 0) {
   const double mu = E / (2 * (1 + nu));
   const double kappa = plane_strain ? 3 - 4 * nu : (3 - nu) / (1 + nu);
   const double c = std::cos(alpha), s = std::sin(alpha);
   post::JFields f;
+  f.dimension = layers > 0 ? 3 : 2;
   const int n = static_cast<int>(std::lround(L / dx));
-  for (int i = -n; i < n; ++i)
-    for (int j = -n; j < n; ++j) {
-      const double X = (i + 0.5) * dx, Y = (j + 0.5) * dx;  // crack axes
-      const double r = std::hypot(X, Y), th = std::atan2(Y, X);
-      const double a = std::sqrt(r / (2 * kPi)) / (2 * mu), ch = std::cos(th / 2),
-                   sh = std::sin(th / 2);
-      const double ux =
-          a * (KI * ch * (kappa - 1 + 2 * sh * sh) + KII * sh * (kappa + 1 + 2 * ch * ch));
-      const double uy =
-          a * (KI * sh * (kappa + 1 - 2 * ch * ch) - KII * ch * (kappa - 1 - 2 * sh * sh));
-      f.positions.insert(f.positions.end(), {tip.x + c * X - s * Y, tip.y + s * X + c * Y, 0});
-      f.displacement.insert(f.displacement.end(), {c * ux - s * uy, s * ux + c * uy, 0});
-      f.volume.push_back(dx * dx * h);
-    }
-  f.cracks.push_back({tip, Vec3{tip.x - 2 * L * c, tip.y - 2 * L * s, 0}});
+  for (int k = 0; k < std::max(layers, 1); ++k)
+    for (int i = -n; i < n; ++i)
+      for (int j = -n; j < n; ++j) {
+        const double X = (i + 0.5) * dx, Y = (j + 0.5) * dx;  // crack axes
+        const double r = std::hypot(X, Y), th = std::atan2(Y, X);
+        const double a = std::sqrt(r / (2 * kPi)) / (2 * mu), ch = std::cos(th / 2),
+                     sh = std::sin(th / 2);
+        const double ux =
+            a * (KI * ch * (kappa - 1 + 2 * sh * sh) + KII * sh * (kappa + 1 + 2 * ch * ch));
+        const double uy =
+            a * (KI * sh * (kappa + 1 - 2 * ch * ch) - KII * ch * (kappa - 1 - 2 * sh * sh));
+        const double z = layers > 0 ? (k + 0.5) * dx : 0;
+        f.positions.insert(f.positions.end(), {tip.x + c * X - s * Y, tip.y + s * X + c * Y, z});
+        f.displacement.insert(f.displacement.end(), {c * ux - s * uy, s * ux + c * uy, 0});
+        f.volume.push_back(layers > 0 ? dx * dx * dx : dx * dx * h);
+      }
+  f.cracks.push_back(post::JFields::segment(tip, Vec3{tip.x - 2 * L * c, tip.y - 2 * L * s, 0}));
   return f;
 }
 
@@ -101,6 +106,18 @@ TEST(PostJIntegral, MixedModeAlongAnyDirection) {
   // The crack's direction matters: along −e1 the "crack" is the ligament.
   const auto wrong = post::jintegral(f, mat, annulus(8e-3, 16e-3, tip, alpha + kPi));
   EXPECT_GT(std::abs(wrong.j - expected), 0.5 * expected);
+}
+
+TEST(PostJIntegral, ThreeDimensionalPlateAveragesThroughTheThickness) {
+  // The plane-strain field in a plate of 4 layers: the 3D gradient and Hooke's law give the
+  // same J, per unit thickness of the 4 mm plate.
+  const double E = 3e9, nu = 0.3, KI = 1e6, expected = KI * KI * (1 - nu * nu) / E;
+  const post::JFields f = k_field(KI, 0, E, nu, true, 0, {0, 0, 0}, 1e-3, 0.04, 1e-3, 4);
+  const post::JMaterial mat{E, nu, true, 4e-3};
+  const auto r = post::jintegral(f, mat, annulus(10e-3, 20e-3, {0, 0, 0}, 0));
+  std::printf("Williams mode I in a 4-layer 3D plate: J / (K^2/E') = %.4f\n", r.j / expected);
+  EXPECT_NEAR(r.j, expected, 0.01 * expected);
+  EXPECT_EQ(r.singular, 0u);
 }
 
 TEST(PostJIntegral, ModuliFromAnyTwo) {
@@ -181,8 +198,12 @@ TEST(PostJIntegral, RunFolderUsesTheDecksMaterialAndRejectsBadInput) {
   frame.frame = 3;
   fails(dir, frame, "the run has 1 frames");
   fails(dir / "nothing", o, "nothing");
-  const fs::path dir3 = write_run(f, 3);
-  fails(dir3, o, "supports 2D runs only");
+  // A 3D run: the plate of 4 layers (thickness from the nodes' extent), plane strain by default.
+  const fs::path dir3 =
+      write_run(k_field(1e6, 0, E, nu, true, 0, {0, 0, 0}, 1e-3, 0.04, 1e-3, 4), 3);
+  const auto r3 = post::jintegral_of_run(dir3, o);
+  EXPECT_NEAR(r3.material.thickness, 4e-3, 1e-12);
+  EXPECT_NEAR(r3.j, 1e12 * (1 - nu * nu) / E, 0.01 * r3.j);
   output::PvdWriter empty(dir3 / "fields.pvd");
   empty.resume({});
   fails(dir3, o, "lists no frame");

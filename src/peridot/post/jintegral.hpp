@@ -1,5 +1,7 @@
 #pragma once
-// The J-integral around a crack tip of a 2D run's frame (`peridot post jintegral`).
+// The J-integral around a crack tip of a run's frame (`peridot post jintegral`): 2D (plane
+// stress, plane strain), or a 3D plate with a straight through crack front along z, J averaged
+// through the thickness.
 //
 // The classical J on continuum fields, as an equivalent domain integral (Shih, Moran & Nakamura
 // 1986) over an annulus r_in < r < r_out about the tip, in crack axes (x1 along the crack's
@@ -24,6 +26,11 @@
 //   and Poisson's ratio; the bond-based model 'pmb' fixes ν (1/3 in plane stress, 1/4 in plane
 //   strain). Peridot's 2D LPS and PMB take these as the 3D solid's moduli in the plane.
 //
+// In 3D the gradient is the full 3x3 one, σ is Hooke's in 3D, q depends on the in-plane distance
+// from the front only (q,3 = 0), and the sum over the annulus' nodes (V_i / B, B the plate's
+// thickness) is the through-thickness average of J (Shih et al.'s domain form with a q constant
+// through the thickness).
+//
 // J is reliable for annuli whose inner radius is at least 2δ (the PD fields within a horizon
 // or two of the tip are not the continuum's); the deck's horizon sets the limit, and
 // r_in < 2δ is an error. K = √(J E′), E′ = E (plane stress), E / (1 − ν²) (plane strain).
@@ -38,16 +45,19 @@
 namespace peridot::post {
 
 // The fields J needs, of one frame: reference positions (3n, interleaved), displacements (3n),
-// node volumes (n). Cracks: pre-crack traces in the plane, as segments (z ignored).
+// node volumes (n); the dimension (2: nodes at z = 0). Cracks: pre-crack parallelograms
+// (corner, edge1, edge2) as in the deck; a 2D trace [a, b] is segment(a, b).
 struct JFields {
   std::vector<double> positions, displacement, volume;
-  std::vector<std::array<Vec3, 2>> cracks;
+  int dimension = 2;
+  std::vector<std::array<Vec3, 3>> cracks;
+  static std::array<Vec3, 3> segment(Vec3 a, Vec3 b);
 };
 
 struct JMaterial {
   double youngs = 0, poisson = 0;  // Pa, –
-  bool plane_strain = false;
-  double thickness = 1;  // m: A_i = V_i / thickness
+  bool plane_strain = false;       // 2D: the plane state; 3D: E' = E / (1 − ν²) for K when true
+  double thickness = 1;            // m: A_i = V_i / thickness (3D: the plate's, J its average)
 };
 
 struct JOptions {
@@ -85,7 +95,8 @@ JResult jintegral(const JFields& fields, const JMaterial& material, const JOptio
 
 // J of a frame of a run's output folder (fields.pvd, log.txt's resolved deck): the material
 // at the tip, the horizon, the plane and the pre-cracks from the deck. InputError (exit 2) for
-// a folder with no frame, a 3D run, a tip outside the body, r_in < 2δ, r_in ≥ r_out.
+// a folder with no frame, a tip outside the body (in the plane), r_in < 2δ, r_in ≥ r_out. 3D:
+// the thickness B is the nodes' extent along z plus a spacing; E′ plane strain unless told.
 JResult jintegral_of_run(const std::filesystem::path& out_dir, const JOptions& opt);
 
 // E and ν from a material's moduli (any two of K, G, E, ν; for 'pmb' E or K, ν fixed by the
