@@ -47,8 +47,10 @@ add_executable(peridot_tests
   unit/test_post_fragments.cpp
   unit/test_post_plot.cpp
   unit/test_exodus.cpp
+  unit/test_post_jintegral.cpp
   physics/test_quasi_static.cpp
   physics/test_senb.cpp
+  physics/test_jintegral.cpp
   regression/test_threads.cpp
   regression/test_import_peridigm.cpp
 )
