@@ -32,6 +32,13 @@ add_library(peridot_core
   peridot/loading/surface.cpp
   peridot/config/reader.cpp
   peridot/config/deck.cpp
+  peridot/config/deck_blocks.cpp
+  peridot/config/deck_contact.cpp
+  peridot/config/deck_discretization.cpp
+  peridot/config/deck_loads.cpp
+  peridot/config/deck_output.cpp
+  peridot/config/deck_shapes.cpp
+  peridot/config/deck_solver.cpp
   peridot/config/material_reader.cpp
   peridot/config/yaml_text.cpp
   peridot/contact/contact.cpp
@@ -121,7 +128,10 @@ set_source_files_properties(peridot/solver/quasi_static.cpp peridot/solver/tange
 # the sanitized test suite that shares this build). The harnesses are tests/fuzz.
 if(PERIDOT_FUZZ)
   set_property(SOURCE
-    peridot/config/reader.cpp peridot/config/deck.cpp peridot/config/material_reader.cpp
+    peridot/config/reader.cpp peridot/config/deck.cpp peridot/config/deck_blocks.cpp
+    peridot/config/deck_contact.cpp peridot/config/deck_discretization.cpp
+    peridot/config/deck_loads.cpp peridot/config/deck_output.cpp peridot/config/deck_shapes.cpp
+    peridot/config/deck_solver.cpp peridot/config/material_reader.cpp
     peridot/config/yaml_text.cpp peridot/loading/expression.cpp peridot/geometry/shape.cpp
     peridot/geometry/lattice.cpp peridot/geometry/mesh.cpp peridot/problem/limits.cpp peridot/material/parameters.cpp
     peridot/material/registry.cpp peridot/damage/precrack.cpp peridot/post/frames.cpp

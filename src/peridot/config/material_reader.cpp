@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "peridot/config/deck_sections.hpp"
 #include "peridot/config/reader.hpp"
 
 namespace peridot::config {
@@ -215,6 +216,24 @@ MaterialParams read_material(const YAML::Node& node, const std::string& name,
   p.values.loc = p.loc;
   resolve_shared_params(p);
   return p;
+}
+
+// The deck's materials section: one read_material per named entry.
+void deck::read_materials(const MapReader& top, Config& c) {
+  const std::string* file = top.file();
+  if (!top.has("materials")) top.fail("materials", "required key is missing (expected a map)");
+  const YAML::Node& mats = top.node()["materials"];
+  if (!mats.IsMap() || mats.size() == 0)
+    throw InputError(top.loc("materials"), "expected a map of named materials");
+  YAML::Node mout(YAML::NodeType::Map);
+  top.record("materials", mout);
+  for (auto it = mats.begin(); it != mats.end(); ++it) {
+    const std::string name = it->first.Scalar();
+    YAML::Node o(YAML::NodeType::Map);
+    top.out()["materials"][name] = o;
+    MaterialParams p = read_material(it->second, name, file, top.out()["materials"][name]);
+    c.materials.push_back(std::move(p));
+  }
 }
 
 }  // namespace peridot::config
