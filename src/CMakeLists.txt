@@ -8,6 +8,7 @@ add_library(peridot_core
   peridot/geometry/shape.cpp
   peridot/geometry/lattice.cpp
   peridot/geometry/mesh.cpp
+  peridot/geometry/inp_reader.cpp
   peridot/neighbor/families.cpp
   peridot/neighbor/periodic.cpp
   peridot/model/model.cpp
@@ -47,6 +48,10 @@ add_library(peridot_core
   peridot/rigid/rigid.cpp
   peridot/problem/periodic.cpp
   peridot/problem/problem.cpp
+  peridot/problem/bonds.cpp
+  peridot/problem/conditions.cpp
+  peridot/problem/evaluate.cpp
+  peridot/problem/time_step.cpp
   peridot/problem/distribute.cpp
   peridot/problem/limits.cpp
   peridot/problem/mesh_sets.cpp
@@ -71,8 +76,10 @@ add_library(peridot_core
   peridot/post/csv.cpp
   peridot/post/fragments.cpp
   peridot/run/checkpoint.cpp
+  peridot/run/continuation.cpp
   peridot/run/divergence.cpp
   peridot/run/simulation.cpp
+  peridot/run/explicit_run.cpp
   peridot/run/quasi_static_run.cpp
 )
 # The PMB kernel spells out its floating-point operations (fma where it wants one) so that its
@@ -133,7 +140,8 @@ if(PERIDOT_FUZZ)
     peridot/config/deck_loads.cpp peridot/config/deck_output.cpp peridot/config/deck_shapes.cpp
     peridot/config/deck_solver.cpp peridot/config/material_reader.cpp
     peridot/config/yaml_text.cpp peridot/loading/expression.cpp peridot/geometry/shape.cpp
-    peridot/geometry/lattice.cpp peridot/geometry/mesh.cpp peridot/problem/limits.cpp peridot/material/parameters.cpp
+    peridot/geometry/lattice.cpp peridot/geometry/mesh.cpp peridot/geometry/inp_reader.cpp
+    peridot/problem/limits.cpp peridot/problem/time_step.cpp peridot/material/parameters.cpp
     peridot/material/registry.cpp peridot/damage/precrack.cpp peridot/post/frames.cpp
     APPEND PROPERTY COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
 endif()

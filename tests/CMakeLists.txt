@@ -152,3 +152,17 @@ endif()
 add_test(NAME Layers.IncludesFollowTheTable
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P
                  ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+
+# No file in src/ over 600 lines (cmake/check_file_sizes.cmake). The check is also run on a
+# fixture whose one file has 601 lines, where it must fail naming that file (so that it can).
+add_test(NAME FileSizes.NoSourceFileOver600Lines
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P
+                 ${PROJECT_SOURCE_DIR}/cmake/check_file_sizes.cmake)
+set(file_sizes_fixture ${CMAKE_CURRENT_BINARY_DIR}/file_sizes_fixture)
+string(REPEAT "// a line\n" 601 file_sizes_text)
+file(WRITE ${file_sizes_fixture}/src/too_long.cpp "${file_sizes_text}")
+add_test(NAME FileSizes.FailsOnAFileOf601Lines
+         COMMAND ${CMAKE_COMMAND} -DROOT=${file_sizes_fixture} -P
+                 ${PROJECT_SOURCE_DIR}/cmake/check_file_sizes.cmake)
+set_tests_properties(FileSizes.FailsOnAFileOf601Lines PROPERTIES PASS_REGULAR_EXPRESSION
+                     "over 600 lines.*src/too_long.cpp: 601 lines")

@@ -1,7 +1,7 @@
 #pragma once
 // A mesh as geometry/mesh.cpp reads it, before it becomes a block's nodes: the data that the
-// Abaqus reader (mesh.cpp) and the Gmsh module (gmsh_reader.cpp, a library of its own that
-// mesh.cpp opens when it reads a .msh) fill alike. Not for use beyond those two files.
+// Abaqus reader (inp_reader.cpp) and the Gmsh module (gmsh_reader.cpp, a library of its own that
+// mesh.cpp opens when it reads a .msh) fill alike. Not for use beyond those files.
 #include <array>
 #include <cstdint>
 #include <map>

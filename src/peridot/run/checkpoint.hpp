@@ -131,8 +131,12 @@ class CheckpointIn {
 void save_problem(CheckpointOut& ck, const Problem& p);
 // After the solver's initialize(): overwrites that state with the checkpoint's.
 void restore_problem(const CheckpointIn& ck, Problem& p);
+// The output position, kept with the state (run/continuation.cpp).
 void save_position(CheckpointOut& ck, const OutputPosition& pos);
 OutputPosition read_position(const CheckpointIn& ck);
+
+// The lines of a text, without their line ends (the checkpoint's texts, history.csv).
+std::vector<std::string> split_lines(const std::string& s);
 
 // DIR/checkpoints/step_N.h5.
 std::filesystem::path checkpoint_path(const std::filesystem::path& dir, long step);

@@ -10,15 +10,10 @@
 #include "peridot/config/config.hpp"
 #include "peridot/problem/problem.hpp"
 #include "peridot/run/checkpoint.hpp"
+#include "peridot/run/run_messages.hpp"
 #include "peridot/solver/quasi_static.hpp"
 
 namespace peridot {
-
-struct RunMessages {
-  std::function<void(const std::string&)> line;                      // stderr and the log
-  std::function<void(const std::string&, bool milestone)> progress;  // progress line
-  std::function<void(const std::string&)> log;                       // the log only
-};
 
 // The solver's options from the deck's solver section (type quasi_static).
 QuasiStaticOptions quasi_static_options(const config::Solver& s, long steps);
