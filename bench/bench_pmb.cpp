@@ -112,8 +112,9 @@ void bm_pmb_forces(benchmark::State& state, int cells, int threads, bool energy)
   peridot::Model& m = c.prob->model;
   const peridot::Material& mat = *c.prob->materials.front();
   const double cm = mat.micromodulus(), s0 = mat.critical_stretch();
+  peridot::PmbRows rows;  // the kernels' scratch, kept between calls as PmbMaterial keeps it
   for (auto _ : state) {
-    peridot::pmb_forces(m, 0, m.num_nodes, cm, s0, nullptr, energy);
+    peridot::pmb_forces(m, 0, m.num_nodes, cm, s0, nullptr, energy, &rows);
     benchmark::DoNotOptimize(m.f.data());
     benchmark::ClobberMemory();
   }
@@ -140,10 +141,11 @@ void bm_pmb_general(benchmark::State& state, int cells, int threads, bool vector
       m.bond_scale[k] = static_cast<float>(std::min(1.0, (delta + 0.5 * dx - r) / dx));
     }
   std::vector<double> prev(m.num_nodes, s0), next(m.num_nodes);
+  peridot::PmbRows rows;
   for (auto _ : state) {
     const peridot::SillingAskari sa{s0, 0.25, 0, prev.data(), next.data(), true, prev.size()};
     if (vector)
-      peridot::pmb_forces_general(m, 0, m.num_nodes, cm, s0, 0.0, nullptr, false, {}, &sa);
+      peridot::pmb_forces_general(m, 0, m.num_nodes, cm, s0, 0.0, nullptr, false, {}, &sa, &rows);
     else
       peridot::pmb_forces_general_scalar(m, 0, m.num_nodes, cm, s0, 0.0, nullptr, false, {}, &sa);
     prev.swap(next);

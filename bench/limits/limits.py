@@ -69,7 +69,7 @@ bpn = bonds / nodes
 # Bytes each kernel must move per directed bond (minimum traffic: streamed per-bond arrays
 # once, per-node arrays once per pass; the neighbours' rows are gathered from cache, since along
 # the Morton order consecutive families overlap). The AVX-512 PMB kernels first pack x, u, V
-# (and s0) into Model::pmb_rows, 64 bytes per node written, then read those rows.
+# (and s0) into PmbMaterial's rows (PmbRows), 64 bytes per node written, then read those rows.
 pmb_node = (8 + 24 + 24 + 8       # offset, x, u, V read (to pack, and node i's own)
             + 64 + 64 + 64        # pmb_rows written + write-allocate, read by the bond loop
             + 16 + 48)            # dissipated r+w, f write + write-allocate

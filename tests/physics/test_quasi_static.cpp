@@ -219,8 +219,8 @@ void expect_tangent_matches_forces(const std::string& yaml) {
   m.intact[5] = 0;  // a broken bond (both ends)
   m.intact[test::reverse_bond(m, test::nearest_node(m, m.x[0], m.x[1], m.x[2]),
                               m.families.neighbor[5])] = 0;
-  prob->hold_bonds(true);
-  prob->compute_forces(false, nullptr);
+  const ForceCall held{false, true};  // as the quasi-static solves evaluate
+  prob->compute_forces(held, nullptr);
   std::vector<std::int64_t> free_index(n3);
   std::int64_t nf = 0;
   for (std::size_t d = 0; d < n3; ++d) free_index[d] = nf++;
@@ -233,10 +233,10 @@ void expect_tangent_matches_forces(const std::string& yaml) {
   const double h = 1e-9;
   const std::vector<double> u0 = m.u;
   for (std::size_t d = 0; d < n3; ++d) m.u[d] = u0[d] + h * v[static_cast<Eigen::Index>(d)];
-  prob->compute_forces(false, nullptr);
+  prob->compute_forces(held, nullptr);
   const std::vector<double> fp = m.f;
   for (std::size_t d = 0; d < n3; ++d) m.u[d] = u0[d] - h * v[static_cast<Eigen::Index>(d)];
-  prob->compute_forces(false, nullptr);
+  prob->compute_forces(held, nullptr);
   double err = 0, scale = 0;
   for (std::size_t d = 0; d < n3; ++d) {
     const double fd = -(fp[d] - m.f[d]) * m.volume[d / 3] / (2 * h);

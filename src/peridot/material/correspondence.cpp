@@ -388,11 +388,12 @@ double CorrespondenceMaterial::node_energy(const Eval& e, std::size_t i, bool wi
 }
 
 void CorrespondenceMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
-                                            bool energy, int pass) const {
+                                            const ForceCall& call, int pass) const {
+  const bool energy = call.energy;
   Eval e;
-  e.g = ordinary::block_of(m, blk, pairs, s0_, 0.0, kappa_, 0.0);
+  e.g = ordinary::block_of(m, blk, pairs, call.hold_bonds ? kNoFailure : s0_, 0.0, kappa_, 0.0);
   const ordinary::Block& g = e.g;
-  e.hold = m.hold_bonds;
+  e.hold = call.hold_bonds;
   e.failure = failure_->next.data();
   e.shape = shape_->now.data();
   e.force = force_->now.data();

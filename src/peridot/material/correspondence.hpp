@@ -59,7 +59,7 @@ class CorrespondenceMaterial final : public Material {
   void bind(MaterialState& state, std::size_t block) override;
   void setup(const Model& m, const BondPairs& pairs, std::size_t block) override;
   double stable_time_step(double elastic_bound) const override;
-  void compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs, bool energy,
+  void compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs, const ForceCall& call,
                       int pass) const override;
 
   bool plastic() const { return plastic_; }

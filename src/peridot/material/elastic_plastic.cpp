@@ -89,9 +89,11 @@ inline double deviatoric(const ordinary::Block& g, const ordinary::Bond& b, doub
 }  // namespace
 
 void ElasticPlasticMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
-                                            bool energy, int pass) const {
-  const ordinary::Block g = ordinary::block_of(m, blk, pairs, s0_, alpha_, kappa_,
-                                               m.dimension == 3 ? 3.0 * K_ : 2.0 * kappa_);
+                                            const ForceCall& call, int pass) const {
+  const bool energy = call.energy;
+  const ordinary::Block g =
+      ordinary::block_of(m, blk, pairs, call.hold_bonds ? kNoFailure : s0_, alpha_, kappa_,
+                         m.dimension == 3 ? 3.0 * K_ : 2.0 * kappa_);
   const std::size_t b0 = edp_->bond_begin;
   const double* edp = edp_->read();
   const double* mir = mirror_->read();

@@ -43,7 +43,7 @@ class ElasticPlasticMaterial final : public Material {
   int passes() const override { return 3; }
   std::vector<StateField> state_fields() const override;
   void bind(MaterialState& state, std::size_t block) override;
-  void compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs, bool energy,
+  void compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs, const ForceCall& call,
                       int pass) const override;
 
   double yield_stress() const { return Y_; }

@@ -65,7 +65,7 @@ struct Args {
   const double* inv_m;
   double* theta;
   double *F, *W, *D;
-  double* rows;  // Model::state_rows (vector path only)
+  double* rows;  // LpsMaterial::rows_ (vector path only)
   const BondPairs* pairs;
   std::size_t own;
   double a, b, kappa, theta_factor, s0, alpha;
@@ -410,8 +410,23 @@ void run_pass(const Args& g, std::size_t begin, std::size_t end, int pass, bool 
 
 }  // namespace
 
+void LpsMaterial::setup(const Model& m, const BondPairs& pairs, std::size_t block) {
+  // The rows exist from setup on every rank (exchange_scratch is a collective), for a block
+  // whose bonds stay within it (BondPairs::isolated: the same on every rank).
+#ifdef PERIDOT_SIMD_AVX512
+  if (!pairs.mixed(block)) rows_.assign(4 * m.num_local(), 0.0);
+#else
+  (void)m, (void)pairs, (void)block;
+#endif
+}
+
+void LpsMaterial::exchange_scratch(const par::Halo& halo, int after_pass) const {
+  if (after_pass == 0 && !rows_.empty()) halo.exchange(rows_, 4);
+}
+
 void LpsMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
-                                 bool energy, int pass) const {
+                                 const ForceCall& call, int pass) const {
+  const bool energy = call.energy;
   // The block's index (blk is an entry of m.blocks; it may hold no node on this rank).
   const std::size_t own = static_cast<std::size_t>(&blk - m.blocks.data());
   Args g{m.x.data(),
@@ -437,17 +452,16 @@ void LpsMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
          b_,
          kappa_,
          theta_factor_,
-         m.hold_bonds ? kNoFailure : s0_,
+         call.hold_bonds ? kNoFailure : s0_,
          alpha_};
   const bool mixed = pairs.mixed(own), scaled = g.S != nullptr, thermal = g.dT != nullptr;
 #ifdef PERIDOT_SIMD_AVX512
   // The vector path (one block, no thermal load) gathers with signed 32-bit indices and hands
-  // pass 1 each node's theta/m, 1/m and V as a row of Model::state_rows, written by pass 0.
+  // pass 1 each node's theta/m, 1/m and V as a row of rows_, written by pass 0.
   if (!mixed && !thermal &&
       m.num_local() <= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
-    if (pass == 0 && m.state_rows.size() != 4 * m.num_local())
-      m.state_rows.assign(4 * m.num_local(), 0.0);
-    if (m.state_rows.size() == 4 * m.num_local()) g.rows = m.state_rows.data();
+    if (pass == 0 && rows_.size() != 4 * m.num_local()) rows_.assign(4 * m.num_local(), 0.0);
+    if (rows_.size() == 4 * m.num_local()) g.rows = rows_.data();
   }
 #endif
   const int key = (mixed ? 4 : 0) + (scaled ? 2 : 0) + (thermal ? 1 : 0);

@@ -35,14 +35,21 @@ class LpsMaterial final : public Material {
   double state_a() const override { return a_; }
   double state_b() const override { return b_; }
   bool analytic_weighted_volume() const override { return analytic_m_; }
-  void compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs, bool energy,
+  void compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs, const ForceCall& call,
                       int pass) const override;
+  void setup(const Model& m, const BondPairs& pairs, std::size_t block) override;
+  void exchange_scratch(const par::Halo& halo, int after_pass) const override;
+  std::size_t scratch_bytes() const override { return rows_.size() * sizeof(double); }
 
  private:
   double density_, K_, G_, kappa_, c_, s0_, alpha_, a_, b_, theta_factor_;
   Influence influence_;
   bool analytic_m_;
   int dimension_;
+  // The vector path's scratch (AVX-512 builds, a block without bonds to other blocks), 4 n for
+  // n local nodes: per node (theta/m, 1/m, V, 0), written by the dilatation pass for the force
+  // pass to read as rows (the ghosts' by exchange_scratch). Empty when the path is not taken.
+  mutable std::vector<double> rows_;
 };
 
 }  // namespace peridot

@@ -91,6 +91,16 @@ struct BondPairs {
   double s0_of(std::size_t a, std::size_t b) const { return s0[a * num_blocks + b]; }
 };
 
+// How a force evaluation runs: given to every force call (Problem::compute_forces, each
+// Material's compute_forces), so that no kernel reads a run mode from the Model.
+struct ForceCall {
+  bool energy = false;  // also write strain_energy_density (and the contact energy)
+  // Quasi-static equilibrium iterations: bonds hold whatever their stretch (no failure law, no
+  // energy criterion, no per-node critical stretch update); bonds break only in an evaluation
+  // without it, between solves.
+  bool hold_bonds = false;
+};
+
 class Material {
  public:
   virtual ~Material() = default;
@@ -120,11 +130,12 @@ class Material {
   // block, and the Problem computes it at setup. Their bonds to other blocks act as PMB bonds of
   // the pair's micromodulus (BondPairs).
   virtual bool own_weighted_volume() const { return false; }
-  // Force density of every node in blk (overwrites m.f for those nodes). When energy is set,
-  // also writes m.strain_energy_density. Bonds that fail are marked broken in m.intact and
-  // their stored energy is added to m.dissipated.
-  virtual void compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs, bool energy,
-                              int pass) const = 0;
+  // Force density of every node in blk (overwrites m.f for those nodes). With call.energy, also
+  // writes m.strain_energy_density. Bonds that fail are marked broken in m.intact and their
+  // stored energy is added to m.dissipated; with call.hold_bonds no bond fails (pairs then holds
+  // +infinity for every critical stretch: Problem::compute_forces).
+  virtual void compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
+                              const ForceCall& call, int pass) const = 0;
 
   // Capabilities and internal state (the generic parts of Peridot ask these; a model that
   // declares nothing is a stateless elastic model with the Silling-Askari time step).
@@ -140,6 +151,13 @@ class Material {
   // input error is thrown on every rank as std::invalid_argument, which the Problem reports at
   // the block's deck location.
   virtual void setup(const Model& /*m*/, const BondPairs& /*pairs*/, std::size_t /*block*/) {}
+  // Distributed runs, between pass after_pass and the next: exchanges the per-node scratch of
+  // this model's kernels that its next pass reads at the ghosts (LPS: its state rows). A
+  // collective: the Problem calls it for every block on every rank.
+  virtual void exchange_scratch(const par::Halo& /*halo*/, int /*after_pass*/) const {}
+  // Bytes of the kernels' scratch this model holds (what `peridot check` reports with the
+  // model's arrays).
+  virtual std::size_t scratch_bytes() const { return 0; }
   // solver/tangent.cpp assembles this model's tangent stiffness (quasi-static Newton).
   virtual bool has_tangent() const { return false; }
   // The stable time step of this model's nodes, given the elastic Silling-Askari bound of its

@@ -94,6 +94,7 @@ struct Block {
   double s0_to(std::size_t j) const { return same(j) ? s0 : pairs->s0_of(own, bk[j]); }
 };
 
+// s0: the block's critical stretch in this evaluation (+infinity while bonds are held).
 inline Block block_of(Model& m, const BlockInfo& blk, const BondPairs& pairs, double s0,
                       double alpha, double kappa, double pressure_coef) {
   Block g{};
@@ -115,7 +116,7 @@ inline Block block_of(Model& m, const BlockInfo& blk, const BondPairs& pairs, do
   g.own = static_cast<std::size_t>(&blk - m.blocks.data());
   g.begin = blk.begin;
   g.end = blk.end;
-  g.s0 = m.hold_bonds ? kNoFailure : s0;
+  g.s0 = s0;
   g.alpha = alpha;
   g.theta_factor = m.dimension == 3 ? 3.0 : 2.0;
   g.kappa = kappa;

@@ -170,13 +170,14 @@ double PmbMaterial::stable_time_step(double elastic_bound) const {
 }
 
 void PmbMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
-                                 bool energy, int pass) const {
+                                 const ForceCall& call, int pass) const {
+  const bool energy = call.energy;
   if (pass != 0) return;
   // A block with no bond to another block computes as a one-block model (BondPairs::isolated).
   const auto own = static_cast<std::size_t>(&blk - m.blocks.data());
   const BondPairs* mixed = pairs.mixed(own) ? &pairs : nullptr;
   // Quasi-static equilibrium iterations hold every bond (no failure law).
-  const double s0 = m.hold_bonds ? kNoFailure : s0_;
+  const double s0 = call.hold_bonds ? kNoFailure : s0_;
   if (plastic_ || stretch_prev_) {
     InelasticBonds in;
     in.s_yield = s_yield_;
@@ -188,8 +189,8 @@ void PmbMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
     pmb_forces_inelastic(m, blk.begin, blk.end, c_, s0, alpha_, mixed, energy, in);
     return;
   }
-  const double wc = m.hold_bonds ? 0.0 : wc_;
-  if (per_node_s0() && !m.hold_bonds) {
+  const double wc = call.hold_bonds ? 0.0 : wc_;
+  if (per_node_s0() && !call.hold_bonds) {
     // Silling-Askari: s0 per node from the previous evaluation (s00 before the first). A
     // distributed run keeps it for every local node, so that the ghosts' come by the exchange.
     const bool ghosts = m.halo && !m.halo->empty();
@@ -206,13 +207,13 @@ void PmbMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
                            size,
                            strength_.empty() ? nullptr : strength_.data()};
     pmb_forces_general(m, blk.begin, blk.end, c_, s0, alpha_, mixed, energy,
-                       {wc, influence_, horizon_}, &sa);
+                       {wc, influence_, horizon_}, &sa, &rows_);
     sa_prev_.swap(sa_next_);
   } else if (!m.bond_scale.empty() || !m.temperature_change.empty() || wc_ > 0)
     pmb_forces_general(m, blk.begin, blk.end, c_, s0, alpha_, mixed, energy,
-                       {wc, influence_, horizon_});
+                       {wc, influence_, horizon_}, nullptr, &rows_);
   else
-    pmb_forces(m, blk.begin, blk.end, c_, s0, mixed, energy);
+    pmb_forces(m, blk.begin, blk.end, c_, s0, mixed, energy, &rows_);
 }
 
 void PmbMaterial::size_per_node(const Model& m, const BlockInfo& blk) const {
@@ -391,7 +392,7 @@ using simd::load_columns4;
 // dependent fmas, latency bound) overlap those of the others.
 constexpr int kGroup = 4;
 
-// XV, US: m.pmb_rows (pack_pmb_rows), the neighbours' (x, y, z, V) and (u, v, w, -) rows.
+// XV, US: the PmbRows (pack_pmb_rows), the neighbours' (x, y, z, V) and (u, v, w, -) rows.
 template <bool Energy, bool Mixed>
 void pmb_avx512(const KernelArgs& a, const double* __restrict XV, const double* __restrict US,
                 std::size_t begin, std::size_t end) {
@@ -526,11 +527,13 @@ void pmb_avx512(const KernelArgs& a, const double* __restrict XV, const double* 
 
 template <bool Energy, bool Mixed>
 void pmb_kernel(Model& m, std::size_t begin, std::size_t end, double c, double s0,
-                const BondPairs* pairs) {
+                const BondPairs* pairs, [[maybe_unused]] PmbRows* scratch) {
   const KernelArgs a = kernel_args(m, c, s0, pairs);
 #ifdef PERIDOT_SIMD_AVX512
-  pack_pmb_rows(m, nullptr);
-  const double* rows = m.pmb_rows.data();
+  PmbRows own;
+  PmbRows& xvus = scratch ? *scratch : own;
+  pack_pmb_rows(m, nullptr, xvus);
+  const double* rows = xvus.data();
   pmb_avx512<Energy, Mixed>(a, rows, rows + 4 * m.num_local(), begin, end);
 #else
   pmb_scalar<Energy, Mixed>(a, begin, end);
@@ -540,17 +543,17 @@ void pmb_kernel(Model& m, std::size_t begin, std::size_t end, double c, double s
 }  // namespace
 
 void pmb_forces(Model& m, std::size_t begin, std::size_t end, double c, double s0,
-                const BondPairs* pairs, bool energy) {
+                const BondPairs* pairs, bool energy, PmbRows* rows) {
   if (pairs) {
     if (energy)
-      pmb_kernel<true, true>(m, begin, end, c, s0, pairs);
+      pmb_kernel<true, true>(m, begin, end, c, s0, pairs, rows);
     else
-      pmb_kernel<false, true>(m, begin, end, c, s0, pairs);
+      pmb_kernel<false, true>(m, begin, end, c, s0, pairs, rows);
   } else {
     if (energy)
-      pmb_kernel<true, false>(m, begin, end, c, s0, pairs);
+      pmb_kernel<true, false>(m, begin, end, c, s0, pairs, rows);
     else
-      pmb_kernel<false, false>(m, begin, end, c, s0, pairs);
+      pmb_kernel<false, false>(m, begin, end, c, s0, pairs, rows);
   }
 }
 

@@ -17,6 +17,13 @@
 
 namespace peridot {
 
+// Scratch of the AVX-512 PMB kernels, 8 n for n local nodes: per node (x, y, z, V), then per
+// node (u, v, w, s0) (s0: the node's Silling-Askari critical stretch, else 0), written by each
+// call so that a neighbour's seven values come in two 4-wide loads instead of row loads and
+// gathers. The material that calls the kernels keeps it (PmbMaterial); a call given none
+// packs into one of its own.
+using PmbRows = std::vector<double>;
+
 class PmbMaterial final : public Material {
  public:
   PmbMaterial(const MaterialParams& p, const MaterialContext& ctx);
@@ -33,8 +40,9 @@ class PmbMaterial final : public Material {
   double critical_stretch() const override { return s0_; }
   Influence influence_function() const override { return influence_; }
   double thermal_expansion() const override { return alpha_; }
-  void compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs, bool energy,
+  void compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs, const ForceCall& call,
                       int pass) const override;
+  std::size_t scratch_bytes() const override { return rows_.size() * sizeof(double); }
   // Silling-Askari: s0 of each node of the block for the next evaluation (empty before the
   // first, or with alpha = 0).
   const std::vector<double>& silling_askari_s0() const { return sa_prev_; }
@@ -63,6 +71,7 @@ class PmbMaterial final : public Material {
   double s_yield_ = kNoFailure, damping_time_ = 0;
   StateArray *plastic_ = nullptr, *plastic_work_ = nullptr, *stretch_prev_ = nullptr,
              *viscous_work_ = nullptr;
+  mutable PmbRows rows_;  // the AVX-512 kernels' scratch (PmbRows), rewritten by every call
 };
 
 // Statistical strength: node n's factor on s0, Weibull with modulus k (k > 0) and scale
@@ -98,7 +107,7 @@ void pmb_forces_inelastic(Model& m, std::size_t begin, std::size_t end, double c
 // [begin, end). With pairs given (more than one block), each bond takes its pair's c and s0;
 // otherwise c and s0.
 void pmb_forces(Model& m, std::size_t begin, std::size_t end, double c, double s0,
-                const BondPairs* pairs, bool energy);
+                const BondPairs* pairs, bool energy, PmbRows* rows = nullptr);
 
 // The same with per-bond weights (m.bond_scale) and thermal strain (m.temperature_change, alpha
 // the expansion coefficient; pairs->alpha across blocks). AVX-512 where the build has it,
@@ -129,12 +138,13 @@ struct SillingAskari {
   // null: s00 for every node.
   const double* s00_node = nullptr;
 };
-// Fills m.pmb_rows (see Model) for the AVX-512 kernels: (x, y, z, V) and (u, v, w, s0) per
-// local node, s0 from sa where it covers the node, else 0.
-void pack_pmb_rows(Model& m, const SillingAskari* sa);
+// Fills rows (PmbRows) for the AVX-512 kernels: (x, y, z, V) and (u, v, w, s0) per local node,
+// s0 from sa where it covers the node, else 0.
+void pack_pmb_rows(const Model& m, const SillingAskari* sa, PmbRows& rows);
 void pmb_forces_general(Model& m, std::size_t begin, std::size_t end, double c, double s0,
                         double alpha, const BondPairs* pairs, bool energy,
-                        const EnergyCriterion& crit = {}, const SillingAskari* sa = nullptr);
+                        const EnergyCriterion& crit = {}, const SillingAskari* sa = nullptr,
+                        PmbRows* rows = nullptr);
 // The scalar path of pmb_forces_general, every case (for tests: the vector path must give its
 // bits).
 void pmb_forces_general_scalar(Model& m, std::size_t begin, std::size_t end, double c, double s0,

@@ -160,7 +160,7 @@ struct GeneralArgs {
   double step_dt, c, s0;
   const BondPairs* pairs;
   const SillingAskari* sa;
-  const double* __restrict XV;  // m.pmb_rows: (x, y, z, V) rows
+  const double* __restrict XV;  // PmbRows: (x, y, z, V) rows
   const double* __restrict US;  // (u, v, w, s0) rows
 };
 
@@ -348,10 +348,10 @@ void general_avx512(const GeneralArgs& a, std::size_t begin, std::size_t end) {
 }  // namespace
 #endif
 
-void pack_pmb_rows(Model& m, const SillingAskari* sa) {
+void pack_pmb_rows(const Model& m, const SillingAskari* sa, PmbRows& rows) {
   const std::size_t n = m.num_local();
-  m.pmb_rows.resize(8 * n);
-  double* __restrict xv = m.pmb_rows.data();
+  rows.resize(8 * n);
+  double* __restrict xv = rows.data();
   double* __restrict us = xv + 4 * n;
   const double* __restrict x = m.x.data();
   const double* __restrict u = m.u.data();
@@ -370,7 +370,8 @@ void pack_pmb_rows(Model& m, const SillingAskari* sa) {
 
 void pmb_forces_general(Model& m, std::size_t begin, std::size_t end, double c, double s0,
                         double alpha, const BondPairs* pairs, bool energy,
-                        const EnergyCriterion& crit, const SillingAskari* sa) {
+                        const EnergyCriterion& crit, const SillingAskari* sa,
+                        [[maybe_unused]] PmbRows* rows) {
   // The kernels read s0_prev[i - base] for every i in [begin, end): a SillingAskari whose extent
   // [base, base + size) does not cover them (size left at 0 would pack s0 = 0 for every
   // neighbour and break every bond) is refused.
@@ -380,7 +381,9 @@ void pmb_forces_general(Model& m, std::size_t begin, std::size_t end, double c, 
 #ifdef PERIDOT_SIMD_AVX512
   // Thermal strain and the energy criterion stay scalar.
   if (m.temperature_change.empty() && !(crit.wc > 0)) {
-    pack_pmb_rows(m, sa);
+    PmbRows own;
+    PmbRows& xvus = rows ? *rows : own;
+    pack_pmb_rows(m, sa, xvus);
     const GeneralArgs a{m.x.data(),
                         m.u.data(),
                         m.v.data(),
@@ -397,8 +400,8 @@ void pmb_forces_general(Model& m, std::size_t begin, std::size_t end, double c, 
                         s0,
                         pairs,
                         sa,
-                        m.pmb_rows.data(),
-                        m.pmb_rows.data() + 4 * m.num_local()};
+                        xvus.data(),
+                        xvus.data() + 4 * m.num_local()};
     if (pairs) {
       if (energy)
         general_avx512<true, true>(a, begin, end);

@@ -71,9 +71,11 @@ void ViscoelasticMaterial::bind(MaterialState& state, std::size_t block) {
 }
 
 void ViscoelasticMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
-                                          bool energy, int pass) const {
-  const ordinary::Block g = ordinary::block_of(m, blk, pairs, s0_, alpha_, kappa_,
-                                               m.dimension == 3 ? 3.0 * K_ : 2.0 * kappa_);
+                                          const ForceCall& call, int pass) const {
+  const bool energy = call.energy;
+  const ordinary::Block g =
+      ordinary::block_of(m, blk, pairs, call.hold_bonds ? kNoFailure : s0_, alpha_, kappa_,
+                         m.dimension == 3 ? 3.0 * K_ : 2.0 * kappa_);
   const std::size_t b0 = eb_->bond_begin;
   const double* eb = eb_->read();
   const double* mir = mirror_->read();

@@ -40,7 +40,7 @@ class ViscoelasticMaterial final : public Material {
   int passes() const override { return 2; }
   std::vector<StateField> state_fields() const override;
   void bind(MaterialState& state, std::size_t block) override;
-  void compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs, bool energy,
+  void compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs, const ForceCall& call,
                       int pass) const override;
 
  private:

@@ -14,7 +14,7 @@ std::size_t Model::memory_bytes() const {
          bytes(id) + bytes(strain_energy_density) + bytes(dissipated) + bytes(families.offset) +
          bytes(families.neighbor) + bytes(intact) + bytes(bond_scale) + bytes(temperature_change) +
          bytes(weighted_volume) + bytes(inverse_weighted_volume) + bytes(dilatation) +
-         bytes(state_rows) + bytes(pmb_rows) + bytes(global_index) + state.memory_bytes();
+         bytes(global_index) + state.memory_bytes();
 }
 
 void compute_damage(const Model& m, std::vector<double>& damage) {

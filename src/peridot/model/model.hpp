@@ -56,13 +56,6 @@ struct Model {
   // State-based models: weighted volume m (fixed at setup) and dilatation theta (per step).
   // Empty when no block is state-based.
   std::vector<double> weighted_volume, inverse_weighted_volume, dilatation;
-  // LPS scratch, 4 n: per node (theta/m, 1/m, V, 0), written by the dilatation pass for the force
-  // pass to read as rows (AVX-512 path only).
-  std::vector<double> state_rows;
-  // PMB scratch, 8 n: per node (x, y, z, V), then per node (u, v, w, s0) (s0: the node's
-  // Silling-Askari critical stretch, else 0), written by each call of the AVX-512 PMB kernels so
-  // that a neighbour's seven values come in two 4-wide loads instead of row loads and gathers.
-  std::vector<double> pmb_rows;
   // Bonds.
   neighbor::Families families;
   // One per directed bond: kBondBroken (0), kBondIntact (1), or kBondNoFail (3: intact and
@@ -85,9 +78,6 @@ struct Model {
   // evaluation's (model/state.hpp): the time step, or the load step's increment of t in a
   // quasi-static run; 0 at t = 0.
   double history_dt = 0;
-  // Quasi-static equilibrium iterations: bonds hold whatever their stretch (no failure test);
-  // bonds break only between solves. Set through Problem::hold_bonds.
-  bool hold_bonds = false;
 
   std::size_t num_bonds() const { return families.num_bonds(); }
   // Bytes held by the arrays above (what `peridot check` reports).

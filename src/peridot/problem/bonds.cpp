@@ -149,16 +149,12 @@ void apply_surface_correction(Model& m, const std::vector<std::unique_ptr<Materi
 void compute_weighted_volumes(Model& m, const std::vector<std::unique_ptr<Material>>& mats,
                               const BondPairs& pairs, const par::Halo& halo,
                               const std::function<MaterialContext(std::size_t)>& context) {
-  bool any = false, lps = false;
-  for (const auto& mat : mats) {
-    any |= mat->state_based() || mat->own_weighted_volume();
-    lps |= mat->state_based();
-  }
+  bool any = false;
+  for (const auto& mat : mats) any |= mat->state_based() || mat->own_weighted_volume();
   if (!any) return;
   const std::size_t nloc = m.num_local();
   m.weighted_volume.assign(nloc, 0.0);
   m.dilatation.assign(nloc, 0.0);
-  if (lps) m.state_rows.assign(4 * nloc, 0.0);
   const auto& off = m.families.offset;
   const auto& nbr = m.families.neighbor;
   for (std::size_t b = 0; b < m.blocks.size(); ++b) {

@@ -9,7 +9,14 @@
 
 namespace peridot {
 
-void Problem::compute_forces(bool energy, const std::vector<double>* body_force) {
+void Problem::compute_forces(const ForceCall& call, const std::vector<double>* body_force) {
+  // Held bonds: the pairs' critical stretches (bonds between blocks) read as +infinity too.
+  BondPairs held;
+  if (call.hold_bonds) {
+    held = pairs;
+    std::fill(held.s0.begin(), held.s0.end(), kNoFailure);
+  }
+  const BondPairs& bond_pairs = call.hold_bonds ? held : pairs;
   int passes = 1;
   for (const auto& mat : materials) passes = std::max(passes, mat->passes());
   // The materials' per-node state that neighbours read, by when it is complete (model/state.hpp).
@@ -33,12 +40,12 @@ void Problem::compute_forces(bool energy, const std::vector<double>* body_force)
   for (int pass = 0; pass < passes; ++pass) {
     if (pass > 0 && !halo.empty()) {
       if (!model.dilatation.empty()) halo.exchange(model.dilatation, 1);
-      if (!model.state_rows.empty()) halo.exchange(model.state_rows, 4);
+      for (const auto& mat : materials) mat->exchange_scratch(halo, pass - 1);
       exchange_state(pass - 1);
     }
     for (std::size_t b = 0; b < model.blocks.size(); ++b)
       if (pass < materials[b]->passes() && !is_rigid(b))
-        materials[b]->compute_forces(model, model.blocks[b], pairs, energy, pass);
+        materials[b]->compute_forces(model, model.blocks[b], bond_pairs, call, pass);
   }
   for (std::size_t b = 0; b < model.blocks.size(); ++b)
     if (is_rigid(b)) {
@@ -48,24 +55,13 @@ void Problem::compute_forces(bool energy, const std::vector<double>* body_force)
       std::fill(model.strain_energy_density.begin() + static_cast<std::ptrdiff_t>(blk.begin),
                 model.strain_energy_density.begin() + static_cast<std::ptrdiff_t>(blk.end), 0.0);
     }
-  if (contact) contact->add_forces(model, energy);
+  if (contact) contact->add_forces(model, call.energy);
   if (body_force && !body_force->empty()) {
     const double* bf = body_force->data();
     double* f = model.f.data();
     const std::size_t n3 = 3 * model.num_nodes;
 #pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < n3; ++k) f[k] += bf[k];
-  }
-}
-
-void Problem::hold_bonds(bool hold) {
-  if (hold == model.hold_bonds) return;
-  model.hold_bonds = hold;
-  if (hold) {
-    held_s0_ = pairs.s0;
-    std::fill(pairs.s0.begin(), pairs.s0.end(), kNoFailure);
-  } else {
-    pairs.s0 = held_s0_;
   }
 }
 

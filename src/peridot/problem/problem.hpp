@@ -45,8 +45,13 @@ struct Problem {
 
   // Internal force density of every node (materials), plus body forces at time t when given
   // a body-force array b (added into m.f), plus contact and surface forces. Rigid blocks take no
-  // material force. energy: also fill strain_energy_density (and the contact energy).
-  void compute_forces(bool energy, const std::vector<double>* body_force);
+  // material force. call.energy: also fill strain_energy_density (and the contact energy);
+  // call.hold_bonds (quasi-static solves): no bond fails, the materials' and the pairs' critical
+  // stretches read as +infinity; bonds break in an evaluation without it.
+  void compute_forces(const ForceCall& call, const std::vector<double>* body_force);
+  void compute_forces(bool energy, const std::vector<double>* body_force) {
+    compute_forces(ForceCall{energy, false}, body_force);
+  }
   std::vector<std::uint8_t> rigid_block;  // per block
   bool is_rigid(std::size_t b) const;
   std::vector<std::size_t> rigid_block_indices() const {
@@ -55,12 +60,6 @@ struct Problem {
       if (rigid_block[b]) out.push_back(b);
     return out;
   }
-  // Quasi-static solves: while hold is set no bond fails (the materials' and the pairs'
-  // critical stretches read as +infinity); bonds break when forces are computed without it.
-  void hold_bonds(bool hold);
-
- private:
-  std::vector<double> held_s0_;  // the pairs' critical stretches while bonds are held
 };
 
 // Throws InputError for inputs that only show once the geometry exists (an empty block, a node

@@ -40,8 +40,10 @@ QuasiStaticOptions quasi_static_options(const config::Solver& sc, long steps) {
 QuasiStaticSolver quasi_static_solver(Problem& prob, const QuasiStaticOptions& opts) {
   return QuasiStaticSolver(
       prob.model, prob.loads, prob.pairs,
-      [&prob](bool energy, const std::vector<double>* b) { prob.compute_forces(energy, b); },
-      [&prob](bool hold) { prob.hold_bonds(hold); }, opts);
+      [&prob](const ForceCall& call, const std::vector<double>* b) {
+        prob.compute_forces(call, b);
+      },
+      opts);
 }
 
 int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesystem::path& dir,

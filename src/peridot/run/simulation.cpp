@@ -178,7 +178,9 @@ void describe_model(Reporter& rep, const config::Config& cfg, const Problem& p,
   // Sizes over every rank (collectives: every rank describes).
   std::vector<std::uint64_t> sizes;
   for (const auto& b : m.blocks) sizes.push_back(b.size());
-  sizes.push_back(m.memory_bytes());
+  std::size_t scratch = 0;  // the kernels' (materials hold it)
+  for (const auto& mat : p.materials) scratch += mat->scratch_bytes();
+  sizes.push_back(m.memory_bytes() + scratch);
   sizes = par::sum(std::move(sizes));
   for (std::size_t k = 0; k < m.blocks.size(); ++k) {
     const BlockInfo& b = m.blocks[k];

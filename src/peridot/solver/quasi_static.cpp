@@ -15,13 +15,8 @@
 namespace peridot {
 
 QuasiStaticSolver::QuasiStaticSolver(Model& m, const Loads& loads, const BondPairs& pairs,
-                                     ForceFn forces, HoldFn hold, QuasiStaticOptions opts)
-    : m_(m),
-      loads_(loads),
-      pairs_(pairs),
-      forces_(std::move(forces)),
-      hold_(std::move(hold)),
-      opts_(opts) {
+                                     ForceFn forces, QuasiStaticOptions opts)
+    : m_(m), loads_(loads), pairs_(pairs), forces_(std::move(forces)), opts_(opts) {
   if (opts_.max_iterations <= 0)
     opts_.max_iterations = opts_.method == QuasiStaticOptions::Method::Newton ? 30 : 100000;
   fixed_.assign(3 * m_.num_nodes, 0);
@@ -37,7 +32,7 @@ QuasiStaticSolver::QuasiStaticSolver(Model& m, const Loads& loads, const BondPai
 
 void QuasiStaticSolver::forces() {
   m_.step_dt = 0;
-  forces_(false, &body_);
+  forces_(ForceCall{false, hold_}, &body_);
 }
 
 double QuasiStaticSolver::residual_norm() const {
@@ -185,7 +180,7 @@ QuasiStaticSolver::Solve QuasiStaticSolver::relax_once(long max_iterations) {
     std::copy(m_.f.begin(), m_.f.begin() + static_cast<std::ptrdiff_t>(3 * n), fprev.begin());
     if (release_below > 0 && (out.residual < release_below) != released) {
       released = !released;
-      hold_(!released);
+      hold_ = !released;
     }
     forces();
     res = residual_norm();
@@ -194,14 +189,14 @@ QuasiStaticSolver::Solve QuasiStaticSolver::relax_once(long max_iterations) {
     out.residual = relative_residual(res, ref);
     if (within_tolerance(res, ref, opts_.tolerance)) {
       out.converged = true;
-      if (released) hold_(true);
+      if (released) hold_ = true;
       return out;
     }
     // Bonds broken in this iteration raise the residual: that is not divergence.
     if (released) res0 = std::max(res0, res);
     if (!std::isfinite(res) || res > 1e3 * std::max(res0, opts_.tolerance * ref)) {
       out.diverged = true;
-      if (released) hold_(true);
+      if (released) hold_ = true;
       out.message =
           fmt::format("relaxation diverged (residual grew from {:.3g} N to {:.3g} N)", res0, res);
       return out;
@@ -237,7 +232,7 @@ QuasiStaticSolver::Solve QuasiStaticSolver::relax_once(long max_iterations) {
         u[d] += vh[d];
       }
   }
-  if (released) hold_(true);
+  if (released) hold_ = true;
   forces();
   out.message = fmt::format(
       "relaxation did not converge in {} iterations (relative residual "
@@ -396,16 +391,16 @@ QuasiStaticSolver::Solve QuasiStaticSolver::solve(LoadStepReport& rep) {
 
 LoadStepReport QuasiStaticSolver::equilibrate(bool energy) {
   LoadStepReport rep;
-  hold_(true);
+  hold_ = true;
   std::fill(m_.v.begin(), m_.v.end(), 0.0);
   Solve s = solve(rep);
   rep.iterations += s.iterations;
   bool converged = s.converged;
   while (s.converged) {
     const std::size_t before = count_broken(m_);
-    hold_(false);
+    hold_ = false;
     forces();  // breaks the bonds past their critical stretch at this equilibrium
-    hold_(true);
+    hold_ = true;
     if (count_broken(m_) == before) break;
     ++rep.break_passes;
     s = solve(rep);
@@ -420,7 +415,7 @@ LoadStepReport QuasiStaticSolver::equilibrate(bool energy) {
   rep.converged = converged;
   rep.residual = s.residual;
   // The materials' history takes the state at this equilibrium (an evaluation there).
-  if (energy || !m_.state.empty()) forces_(energy, &body_);
+  if (energy || !m_.state.empty()) forces_(ForceCall{energy, hold_}, &body_);
   m_.state.commit();
   compute_reaction(reaction_);
   return rep;

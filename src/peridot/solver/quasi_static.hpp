@@ -73,13 +73,13 @@ struct LoadStepReport {
 
 class QuasiStaticSolver {
  public:
-  // forces(energy, body_force): fills m.f (internal + body force density).
-  using ForceFn = std::function<void(bool energy, const std::vector<double>* body_force)>;
-  // hold(true): bonds hold whatever their stretch; hold(false): forces break failing bonds.
-  using HoldFn = std::function<void(bool hold)>;
+  // forces(call, body_force): fills m.f (internal + body force density). The solver holds the
+  // bonds (call.hold_bonds) in its equilibrium iterations, and lets the failing ones break in
+  // one evaluation between solves.
+  using ForceFn = std::function<void(const ForceCall& call, const std::vector<double>* body_force)>;
 
   QuasiStaticSolver(Model& m, const Loads& loads, const BondPairs& pairs, ForceFn forces,
-                    HoldFn hold, QuasiStaticOptions opts);
+                    QuasiStaticOptions opts);
 
   // Load parameter t = 0: prescribed values at 0 and the equilibrium there.
   LoadStepReport initialize(bool energy);
@@ -135,7 +135,7 @@ class QuasiStaticSolver {
   const Loads& loads_;
   const BondPairs& pairs_;
   ForceFn forces_;
-  HoldFn hold_;
+  bool hold_ = false;  // whether its force evaluations hold the bonds
   QuasiStaticOptions opts_;
   double time_ = 0;
   long step_ = 0;
