@@ -75,6 +75,7 @@ add_library(peridot_core
   peridot/post/compare.cpp
   peridot/post/csv.cpp
   peridot/post/fragments.cpp
+  peridot/post/run_record.cpp
   peridot/run/checkpoint.cpp
   peridot/run/continuation.cpp
   peridot/run/divergence.cpp

@@ -20,6 +20,7 @@ add_executable(peridot_tests
   unit/test_cracks.cpp
   unit/test_fragments.cpp
   unit/config/test_reader.cpp
+  unit/post/test_run_record.cpp
   unit/material/test_elastic.cpp
   unit/material/test_material_docs.cpp
   unit/material/test_material_interface.cpp

@@ -54,13 +54,14 @@ void add_post_cracks(CLI::App& post, std::function<int()>& action) {
   c->add_option("--direction", a->direction,
                 "Angles are measured to this direction: x,y,z (1,0,0)");
   c->add_option("--seed", a->seeds,
-                "Crack start x,y,z (repeatable); default: the deck's pre-crack tips (log.txt)")
+                "Crack start x,y,z (repeatable); default: the pre-cracks' tips (run.json)")
       ->allow_extra_args(false);
   c->add_option("--frames", a->frames, "Frames: all, last, or indices/ranges: 0,4,10-20 (all)");
   c->add_option("-o,--output", a->csv_dir, "Folder for the CSV files (OUT_DIR/cracks)");
   c->add_option("--plane", a->plane, "Analysis plane of a 3D model: xy, yz or xz (the thin one)");
-  c->add_option("--spacing", a->opt.spacing, "Grid cell (default: the deck's spacing)");
-  c->add_option("--horizon", a->opt.horizon, "Horizon (default: the deck's, else 3 spacings)");
+  c->add_option("--spacing", a->opt.spacing,
+                "Grid cell (default: the blocks' smallest spacing, run.json)");
+  c->add_option("--horizon", a->opt.horizon, "Horizon (default: the blocks' largest, run.json)");
   c->add_option("--prune", a->opt.prune,
                 "Shortest side branch kept (default: 2 band half-widths + 2 cells)");
   c->add_option("--attach", a->opt.attach, "Largest seed-to-crack distance (2 horizons + 2 cells)");

@@ -302,12 +302,14 @@ TEST(Cracks, ReadsARunsOutputFolder) {
     output::write_vtu(dir / name, l.n(), l.x.data(), {{"damage", 1, (k ? d1 : d0).data()}});
     pvd.add(k * 1e-6, name);
   }
-  // log.txt with the resolved deck: the spacing, the horizon and the notch.
-  output::write_atomically(dir / "log.txt",
-                           "peridot run ...\n\n# resolved deck (every default filled in)\n"
-                           "discretization: {dimension: 2, spacing: 0.001}\n"
-                           "blocks:\n  - {name: p, spacing: 0.001, horizon: 0.003}\n"
-                           "precracks:\n  - segment: {start: [0, 0.02], end: [0.03, 0.02]}\n");
+  // run.json's record of the model: the spacing, the horizon and the notch (a 2D segment from
+  // (0, 0.02) to (0.03, 0.02), as the rectangle through it).
+  output::write_atomically(dir / "run.json",
+                           R"({"status": "complete", "dimension": 2,
+          "blocks": [{"name": "p", "material": "m", "model": "pmb", "spacing": 0.001,
+                      "horizon": 0.003, "nodes": [0, 6000]}],
+          "precracks": [{"corner": [0, 0.02, -1], "edge1": [0.03, 0, 0], "edge2": [0, 0, 2]}],
+          "node_sets": []})");
   const CrackHistory hist = post::analyze_output(dir, CrackOptions{}, "all");
   ASSERT_EQ(hist.seeds.size(), 1u);
   EXPECT_EQ(hist.seed_origin[0], "deck");

@@ -52,7 +52,11 @@ fs::path write_run() {
       {{"damage", 1, damage.data()}, {"volume", 1, volume.data()}, {"block", 1, block.data()}});
   output::PvdWriter pvd(dir / "fields.pvd");
   pvd.add(1e-5, "fields/step_00000000.vtu");
-  std::ofstream(dir / "log.txt") << "deck: x\n  block tile: 20000 nodes, material a\n";
+  // run.json's record of the model: block 0 is the tile.
+  std::ofstream(dir / "run.json")
+      << R"({"status": "complete", "dimension": 3, "blocks": [{"name": "tile", "material": "a",
+      "model": "pmb", "spacing": 0.001, "horizon": 0.003, "nodes": [0, 20000]}],
+      "precracks": [], "node_sets": []})";
   std::ofstream(dir / "history.csv")
       << "step,time,rod_com_position_x,rod_com_position_y,rod_com_position_z,rod_com_velocity_x,"
          "rod_com_velocity_y,rod_com_velocity_z\n"

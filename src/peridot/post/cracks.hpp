@@ -109,14 +109,6 @@ CrackHistory analyze_cracks(const std::vector<double>& positions,
                             const std::vector<double>& times, const CrackOptions& options,
                             const std::vector<double>* initial = nullptr);
 
-// What the deck in an output folder's log.txt says (absent when there is no log.txt).
-struct DeckHints {
-  double spacing = 0, horizon = 0;
-  // Pre-crack traces: each a parallelogram (corner, edge1, edge2) as in the deck.
-  std::vector<std::array<Vec3, 3>> precracks;
-};
-std::optional<DeckHints> read_deck_hints(const std::filesystem::path& log_txt);
-
 // Seeds from pre-crack parallelograms: the ends of their traces in the analysis plane that lie
 // inside the body with material beyond them.
 std::vector<Vec3> precrack_tips(const std::vector<double>& positions,
@@ -127,7 +119,9 @@ std::vector<Vec3> precrack_tips(const std::vector<double>& positions,
 // from the end). Errors name the option.
 std::vector<int> select_frames(const std::string& spec, int count);
 
-// Reads OUT_DIR (fields.pvd, the frames, log.txt when present), analyses the frames selected.
+// Reads OUT_DIR (fields.pvd, the frames, and run.json: the blocks' smallest spacing and largest
+// horizon where options give none, the pre-cracks' tips as seeds where options give no seed;
+// an InputError names a key an older run.json lacks), analyses the frames selected.
 CrackHistory analyze_output(const std::filesystem::path& out_dir, CrackOptions options,
                             const std::string& frames = "all");
 

@@ -1,8 +1,7 @@
 // What the crack analysis reads (post/cracks.hpp): an output folder's frames and their selection,
-// the deck's spacing, horizon and pre-cracks from its log.txt, and the seeds at the pre-cracks'
-// tips.
+// the model's spacing, horizon and pre-cracks from its run.json (post/run_record.hpp), and the
+// seeds at the pre-cracks' tips.
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <fstream>
@@ -13,6 +12,7 @@
 #include "peridot/post/cracks.hpp"
 #include "peridot/post/cracks_grid.hpp"
 #include "peridot/post/frames.hpp"
+#include "peridot/post/run_record.hpp"
 
 namespace peridot::post {
 
@@ -22,47 +22,6 @@ using crack::auto_normal;
 using crack::estimate_spacing;
 using crack::Grid;
 using crack::make_grid;
-
-std::optional<DeckHints> read_deck_hints(const fs::path& log_txt) {
-  std::ifstream in(log_txt);
-  if (!in) return std::nullopt;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
-  const std::string marker = "# resolved deck";
-  const auto at = text.find(marker);
-  if (at == std::string::npos) return std::nullopt;
-  DeckHints hints;
-  try {
-    const YAML::Node deck = YAML::Load(text.substr(at));
-    auto vec = [](const YAML::Node& n) {
-      return Vec3{n[0].as<double>(), n[1].as<double>(), n.size() > 2 ? n[2].as<double>() : 0.0};
-    };
-    if (deck["discretization"] && deck["discretization"]["spacing"])
-      hints.spacing = deck["discretization"]["spacing"].as<double>();
-    if (deck["blocks"])
-      for (const auto& b : deck["blocks"]) {
-        if (b["spacing"])
-          hints.spacing = hints.spacing > 0 ? std::min(hints.spacing, b["spacing"].as<double>())
-                                            : b["spacing"].as<double>();
-        if (b["horizon"]) hints.horizon = std::max(hints.horizon, b["horizon"].as<double>());
-      }
-    if (deck["precracks"])
-      for (const auto& p : deck["precracks"]) {
-        if (p["rectangle"]) {
-          const auto& r = p["rectangle"];
-          hints.precracks.push_back({vec(r["corner"]), vec(r["edge1"]), vec(r["edge2"])});
-        } else if (p["segment"]) {
-          const Vec3 a = vec(p["segment"]["start"]), b = vec(p["segment"]["end"]);
-          hints.precracks.push_back({Vec3{a.x, a.y, -1}, b - a, Vec3{0, 0, 2}});
-        }
-      }
-  } catch (const YAML::Exception& e) {
-    throw InputError(fmt::format("{}: the resolved deck after '{}' is not valid YAML: {}",
-                                 log_txt.string(), marker, e.what()));
-  }
-  return hints;
-}
 
 std::vector<Vec3> precrack_tips(const std::vector<double>& positions,
                                 const std::vector<std::array<Vec3, 3>>& precracks, int plane_normal,
@@ -171,17 +130,15 @@ CrackHistory analyze_output(const fs::path& out_dir, CrackOptions opt, const std
                                    positions.size() / 3));
     initial = f.doubles("damage");
   }
-  const auto hints = read_deck_hints(out_dir / "log.txt");
-  if (hints) {
-    if (!(opt.spacing > 0)) opt.spacing = hints->spacing;
-    if (!(opt.horizon > 0)) opt.horizon = hints->horizon;
-  }
+  const RunRecord run = read_run_record(out_dir);
+  if (!(opt.spacing > 0)) opt.spacing = run.min_spacing();
+  if (!(opt.horizon > 0)) opt.horizon = run.max_horizon();
   std::vector<std::string> extra_origin;
-  if (opt.seeds.empty() && hints && !hints->precracks.empty()) {
+  if (opt.seeds.empty() && !run.precracks.empty()) {
     const int w = opt.plane_normal >= 0 ? opt.plane_normal : auto_normal(positions);
     double h =
         opt.spacing > 0 ? opt.spacing : estimate_spacing(positions, w == 0 ? 1 : 0, w == 2 ? 1 : 2);
-    opt.seeds = precrack_tips(positions, hints->precracks, w, h);
+    opt.seeds = precrack_tips(positions, run.precracks, w, h);
     extra_origin.assign(opt.seeds.size(), "deck");
   }
   CrackHistory h =

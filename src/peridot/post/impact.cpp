@@ -13,30 +13,13 @@
 #include "peridot/core/error.hpp"
 #include "peridot/output/file.hpp"
 #include "peridot/post/frames.hpp"
+#include "peridot/post/run_record.hpp"
 
 namespace peridot::post {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-// Block index by name, from the run's log ("  block NAME: N nodes, ...", in block order).
-std::map<std::string, int> block_indices(const fs::path& dir) {
-  std::ifstream in(dir / "log.txt");
-  if (!in)
-    throw InputError(fmt::format("'{}' does not exist: expected the log of `peridot run`",
-                                 (dir / "log.txt").string()));
-  std::map<std::string, int> out;
-  std::string line;
-  int next = 0;
-  while (std::getline(in, line)) {
-    if (line.rfind("  block ", 0) != 0) continue;
-    const auto colon = line.find(':');
-    if (colon == std::string::npos) continue;
-    out.emplace(line.substr(8, colon - 8), next++);
-  }
-  return out;
-}
 
 // First and last rows of history.csv, by column name.
 struct HistoryEnds {
@@ -181,10 +164,7 @@ ImpactMeasure measure_impact(const fs::path& out_dir, const ImpactOptions& opt) 
   m.initial_velocity = std::abs(dot(v0, a));
   m.exit_velocity = std::abs(dot(v1, a));
   // The frame.
-  const auto blocks = block_indices(out_dir);
-  const auto it = blocks.find(opt.target);
-  if (it == blocks.end())
-    throw InputError(fmt::format("the run has no block named '{}' (log.txt)", opt.target));
+  const int target_block = read_run_record(out_dir).block_index(opt.target);
   const auto frames = read_pvd(out_dir);
   if (frames.empty()) throw InputError("fields.pvd lists no frame");
   const int fi = opt.frame < 0 ? static_cast<int>(frames.size()) - 1 : opt.frame;
@@ -200,7 +180,7 @@ ImpactMeasure measure_impact(const fs::path& out_dir, const ImpactOptions& opt) 
   double smin = INFINITY, smax = -INFINITY;
   std::vector<double> vols;
   for (std::size_t i = 0; i < fr.num_points; ++i)
-    if (block[i] == it->second) {
+    if (block[i] == target_block) {
       target.push_back(i);
       const double s = dot({fr.points[3 * i], fr.points[3 * i + 1], fr.points[3 * i + 2]}, a);
       smin = std::min(smin, s);

@@ -173,6 +173,7 @@ int run_explicit(const config::Config& cfg, Problem& problem, const fs::path& di
     j["error"] = message;
     j["threads"] = threads;
     j["ranks"] = par::size();
+    add_model_record(j, cfg, *prob);
     if (par::is_root()) output::write_atomically(dir / "run.json", j.dump(2) + "\n");
     throw RunFailure(message, true);
   };
@@ -337,6 +338,7 @@ int run_explicit(const config::Config& cfg, Problem& problem, const fs::path& di
     j["contact_force_seconds"] = st.force_seconds;
     j["contact_candidate_pairs"] = st.candidate_pairs;
   }
+  add_model_record(j, cfg, *prob);
   if (par::is_root()) output::write_atomically(dir / "run.json", j.dump(2) + "\n");
   return interrupted ? 130 : 0;
 }

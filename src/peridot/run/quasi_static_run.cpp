@@ -168,6 +168,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     j["error"] = message;
     j["threads"] = omp_get_max_threads();
     j["ranks"] = par::size();
+    add_model_record(j, cfg, prob);
     if (par::is_root()) output::write_atomically(dir / "run.json", j.dump(2) + "\n");
     throw RunFailure(message, true);
   };
@@ -327,6 +328,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
   j["ranks"] = par::size();
   if (restarted_at > 0) j["restarted_at_step"] = restarted_at;
   if (!last_checkpoint.empty()) j["checkpoint"] = last_checkpoint;
+  add_model_record(j, cfg, prob);
   if (par::is_root()) output::write_atomically(dir / "run.json", j.dump(2) + "\n");
   return interrupted ? 130 : stopped ? 3 : 0;
 }

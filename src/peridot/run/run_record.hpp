@@ -2,6 +2,11 @@
 // Parts of run.json that the explicit and the quasi-static runs write alike.
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "peridot/config/config.hpp"
 #include "peridot/parallel/comm.hpp"
 #include "peridot/problem/problem.hpp"
 
@@ -26,6 +31,50 @@ inline nlohmann::ordered_json periodic_record(const Problem& p) {
       ++images;
   j["images"] = par::sum(images);
   return j;
+}
+
+// What post-processing needs of the model, so that `peridot post` reads run.json and the
+// frames, never the deck: per block its name, material, model, spacing, horizon and node ids
+// [first, end) (blocks are generated in deck order, so each holds a range of ids); the
+// pre-cracks, resolved (parallelograms corner, edge1, edge2: a 2D segment is the rectangle
+// through it, normal to the plane, spanning z in [-1, 1]); the node sets with their blocks
+// (empty: every block) and node counts. A collective (the counts are over every rank).
+inline void add_model_record(nlohmann::ordered_json& j, const config::Config& cfg,
+                             const Problem& p) {
+  const Model& m = p.model;
+  std::vector<std::uint64_t> sizes;
+  for (const auto& b : m.blocks) sizes.push_back(b.size());
+  sizes = par::sum(std::move(sizes));
+  auto vec = [](const Vec3& v) { return nlohmann::ordered_json::array({v.x, v.y, v.z}); };
+  nlohmann::ordered_json blocks = nlohmann::ordered_json::array();
+  std::uint64_t first = 0;
+  for (std::size_t k = 0; k < m.blocks.size(); ++k) {
+    const BlockInfo& b = m.blocks[k];
+    nlohmann::ordered_json e;
+    e["name"] = b.name;
+    e["material"] = cfg.blocks[b.material].material;
+    e["model"] = p.materials[b.material]->model_name();
+    e["spacing"] = b.spacing;
+    e["horizon"] = b.horizon;
+    e["nodes"] = nlohmann::ordered_json::array({first, first + sizes[k]});
+    first += sizes[k];
+    blocks.push_back(std::move(e));
+  }
+  j["blocks"] = std::move(blocks);
+  nlohmann::ordered_json precracks = nlohmann::ordered_json::array();
+  for (const auto& c : cfg.precracks)
+    precracks.push_back(
+        {{"corner", vec(c.corner)}, {"edge1", vec(c.edge1)}, {"edge2", vec(c.edge2)}});
+  j["precracks"] = std::move(precracks);
+  nlohmann::ordered_json sets = nlohmann::ordered_json::array();
+  for (std::size_t k = 0; k < p.node_sets.size(); ++k) {
+    nlohmann::ordered_json e;
+    e["name"] = p.node_sets[k].name;
+    e["blocks"] = k < cfg.node_sets.size() ? cfg.node_sets[k].blocks : std::vector<std::string>{};
+    e["nodes"] = p.node_sets[k].global_size;
+    sets.push_back(std::move(e));
+  }
+  j["node_sets"] = std::move(sets);
 }
 
 }  // namespace peridot
