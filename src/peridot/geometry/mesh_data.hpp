@@ -1,6 +1,6 @@
 #pragma once
 // A mesh as geometry/mesh.cpp reads it, before it becomes a block's nodes: the data that the
-// Abaqus reader (mesh.cpp), the Gmsh module (gmsh_reader.cpp, a library of its own that
+// Abaqus reader (inp_reader.cpp), the Gmsh module (gmsh_reader.cpp, a library of its own that
 // mesh.cpp opens when it reads a .msh) and the Exodus reader (exodus_mesh.cpp) fill alike. Not
 // for use beyond those files.
 #include <array>

@@ -40,8 +40,10 @@ QuasiStaticOptions quasi_static_options(const config::Solver& sc, long steps) {
 QuasiStaticSolver quasi_static_solver(Problem& prob, const QuasiStaticOptions& opts) {
   return QuasiStaticSolver(
       prob.model, prob.loads, prob.pairs,
-      [&prob](bool energy, const std::vector<double>* b) { prob.compute_forces(energy, b); },
-      [&prob](bool hold) { prob.hold_bonds(hold); }, opts);
+      [&prob](const ForceCall& call, const std::vector<double>* b) {
+        prob.compute_forces(call, b);
+      },
+      opts);
 }
 
 int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesystem::path& dir,
@@ -170,6 +172,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     j["error"] = message;
     j["threads"] = omp_get_max_threads();
     j["ranks"] = par::size();
+    add_model_record(j, cfg, prob);
     if (par::is_root()) output::write_atomically(dir / "run.json", j.dump(2) + "\n");
     throw RunFailure(message, true);
   };
@@ -329,6 +332,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
   j["ranks"] = par::size();
   if (restarted_at > 0) j["restarted_at_step"] = restarted_at;
   if (!last_checkpoint.empty()) j["checkpoint"] = last_checkpoint;
+  add_model_record(j, cfg, prob);
   if (par::is_root()) output::write_atomically(dir / "run.json", j.dump(2) + "\n");
   return interrupted ? 130 : stopped ? 3 : 0;
 }
