@@ -17,8 +17,8 @@ void read_output(const MapReader& top, Config& c) {
   }
   o.fields_loc = top.loc("output");
   if (top.has("output")) {
-    MapReader r = top.map("output",
-                          {"directory", "format", "fields", "history", "checkpoint", "fragments"});
+    MapReader r =
+        top.map("output", {"directory", "format", "fields", "history", "checkpoint", "fragments"});
     o.fields_loc = r.loc("fields");
     o.directory = r.string("directory", "out");
     if (o.directory.empty()) r.fail("directory", "expected a folder name, got an empty string");
