@@ -1,7 +1,8 @@
 // `peridot post jintegral` on exact fields: Williams' near-tip displacements of modes I and II
 // (plane stress and plane strain, the crack along any direction) sampled on a lattice give
-// J = (K_I² + K_II²)/E′ within 1% on every annulus; and a synthetic run folder (frame, log.txt with
-// the resolved deck) gives the same J through the deck's material, and its bad inputs are errors.
+// J = (K_I² + K_II²)/E′ within 1% on every annulus; and a synthetic run folder (frame, run.json
+// with the model's record) gives the same J through the deck's material, and its bad inputs are
+// errors.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -139,7 +140,7 @@ TEST(PostJIntegral, ModuliFromAnyTwo) {
   EXPECT_THROW(post::youngs_and_poisson("lps", K, {}, {}, {}, true), InputError);
 }
 
-// A run folder holding one frame of the mode-I field, with the deck in log.txt.
+// A run folder holding one frame of the mode-I field, with its model in run.json.
 fs::path write_run(const post::JFields& f, int dimension) {
   const fs::path dir = fs::temp_directory_path() / ("peridot-post-j-" + std::to_string(getpid()));
   fs::remove_all(dir);
@@ -150,14 +151,15 @@ fs::path write_run(const post::JFields& f, int dimension) {
                      {"volume", 1, f.volume.data()},
                      {"block", 1, block.data()}});
   output::PvdWriter(dir / "fields.pvd").add(2.5, "fields/step_00000010.vtu");
-  std::ofstream(dir / "log.txt") << "deck: x.yaml\n\n# resolved deck (every default filled in)\n"
-                                 << "discretization: {dimension: " << dimension
-                                 << ", thickness: 1.0e-3, plane: strain, spacing: 1.0e-3}\n"
-                                 << "blocks:\n  - {name: plate, material: m, horizon: 3.015e-3}\n"
-                                 << "materials:\n  m: {model: lps, density: 1000, bulk_modulus: "
-                                    "5.0e9, shear_modulus: 3.0e9, failure: {critical_stretch: "
-                                    "0.5}}\n"
-                                 << "precracks:\n  - segment: {start: [-0.08, 0], end: [0, 0]}\n";
+  // run.json's record of the model (run/run_record.hpp), as a run writes it.
+  std::ofstream(dir / "run.json")
+      << "{\"status\": \"complete\", \"dimension\": " << dimension
+      << ", \"blocks\": [{\"name\": \"plate\", \"material\": \"m\", \"model\": \"lps\", "
+      << "\"spacing\": 1.0e-3, \"horizon\": 3.015e-3, \"nodes\": [0, " << f.volume.size()
+      << "]}], \"precracks\": [{\"corner\": [-0.08, 0, -1], \"edge1\": [0.08, 0, 0], "
+      << "\"edge2\": [0, 0, 2]}], \"node_sets\": [], \"materials\": {\"m\": {\"model\": "
+      << "\"lps\", \"bulk_modulus\": 5.0e9, \"shear_modulus\": 3.0e9, "
+      << "\"critical_stretch\": 0.5}}, \"plane\": \"strain\", \"thickness\": 1.0e-3}\n";
   return dir;
 }
 
@@ -198,6 +200,15 @@ TEST(PostJIntegral, RunFolderUsesTheDecksMaterialAndRejectsBadInput) {
   frame.frame = 3;
   fails(dir, frame, "the run has 1 frames");
   fails(dir / "nothing", o, "nothing");
+  {  // A run.json without the materials (written before they were recorded).
+    std::ifstream in(dir / "run.json");
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    in.close();
+    text.replace(text.find(", \"materials\""),
+                 text.find("}}, \"plane\"") + 2 - text.find(", \"materials\""), "");
+    std::ofstream(dir / "run.json") << text;
+    fails(dir, o, "has no key 'materials'");
+  }
   // A 3D run: the plate of 4 layers (thickness from the nodes' extent), plane strain by default.
   const fs::path dir3 =
       write_run(k_field(1e6, 0, E, nu, true, 0, {0, 0, 0}, 1e-3, 0.04, 1e-3, 4), 3);

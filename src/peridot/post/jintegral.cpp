@@ -16,6 +16,7 @@
 
 #include "peridot/core/error.hpp"
 #include "peridot/post/frames.hpp"
+#include "peridot/post/run_record.hpp"
 
 namespace peridot::post {
 
@@ -226,7 +227,7 @@ JResult jintegral(const JFields& f, const JMaterial& mat, const JOptions& opt) {
 
 namespace {
 
-// What J needs from the run's deck: log.txt's resolved deck (every default filled in).
+// What J needs of the run's model (run.json's record).
 struct DeckFacts {
   int dimension = 3;
   bool plane_strain = false;
@@ -244,61 +245,23 @@ struct DeckFacts {
   std::vector<std::array<Vec3, 3>> cracks;  // parallelograms (segments: JFields::segment)
 };
 
-DeckFacts read_deck(const fs::path& log_txt) {
-  std::ifstream in(log_txt);
-  if (!in)
+// What the J-integral needs of the model, from run.json's record (post/run_record.hpp).
+DeckFacts read_deck(const fs::path& out_dir) {
+  const RunRecord r = read_run_record(out_dir);
+  if (!r.has_materials)
     throw InputError(
-        fmt::format("'{}' does not exist: expected the log of `peridot run`", log_txt.string()));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str(), marker = "# resolved deck";
-  const auto at = text.find(marker);
-  if (at == std::string::npos)
-    throw InputError(
-        fmt::format("{}: no '{}' section: the J-integral needs the deck's "
-                    "material, horizon and pre-cracks",
-                    log_txt.string(), marker));
+        fmt::format("'{}' has no key 'materials' (the J-integral needs the "
+                    "materials' elastic constants): run its deck again",
+                    r.file.string()));
   DeckFacts d;
-  try {
-    const YAML::Node deck = YAML::Load(text.substr(at));
-    const YAML::Node disc = deck["discretization"];
-    if (disc && disc["dimension"]) d.dimension = disc["dimension"].as<int>();
-    if (disc && disc["plane"]) d.plane_strain = disc["plane"].as<std::string>() == "strain";
-    if (disc && disc["thickness"]) d.thickness = disc["thickness"].as<double>();
-    for (const auto& b : deck["blocks"]) {
-      DeckFacts::Block blk;
-      if (b["material"]) blk.material = b["material"].as<std::string>();
-      if (b["horizon"]) blk.horizon = b["horizon"].as<double>();
-      d.blocks.push_back(blk);
-    }
-    auto opt = [](const YAML::Node& n, const char* key) {
-      return n && n[key] ? std::optional<double>(n[key].as<double>()) : std::nullopt;
-    };
-    for (const auto& m : deck["materials"]) {
-      DeckFacts::Material mat;
-      const YAML::Node v = m.second;
-      if (v["model"]) mat.model = v["model"].as<std::string>();
-      mat.K = opt(v, "bulk_modulus"), mat.G = opt(v, "shear_modulus");
-      mat.E = opt(v, "youngs_modulus"), mat.nu = opt(v, "poissons_ratio");
-      mat.critical_stretch = opt(v["failure"], "critical_stretch");
-      mat.fracture_energy = opt(v["failure"], "fracture_energy");
-      d.materials[m.first.as<std::string>()] = mat;
-    }
-    auto vec = [](const YAML::Node& p) {
-      return Vec3{p[0].as<double>(), p[1].as<double>(), p.size() > 2 ? p[2].as<double>() : 0.0};
-    };
-    for (const auto& p : deck["precracks"]) {
-      if (p["segment"]) {
-        d.cracks.push_back(JFields::segment(vec(p["segment"]["start"]), vec(p["segment"]["end"])));
-      } else if (p["rectangle"]) {
-        const auto& r = p["rectangle"];
-        d.cracks.push_back({vec(r["corner"]), vec(r["edge1"]), vec(r["edge2"])});
-      }
-    }
-  } catch (const YAML::Exception& e) {
-    throw InputError(fmt::format("{}: the resolved deck after '{}' is not readable: {}",
-                                 log_txt.string(), marker, e.what()));
-  }
+  d.dimension = r.dimension;
+  d.plane_strain = r.plane_strain;
+  if (r.dimension == 2) d.thickness = r.thickness;
+  for (const auto& b : r.blocks) d.blocks.push_back({b.material, b.horizon});
+  for (const auto& m : r.materials)
+    d.materials[m.name] = {m.model,          m.bulk_modulus,     m.shear_modulus,  m.youngs_modulus,
+                           m.poissons_ratio, m.critical_stretch, m.fracture_energy};
+  d.cracks = r.precracks;
   return d;
 }
 
@@ -313,7 +276,7 @@ JResult jintegral_of_run(const fs::path& out_dir, const JOptions& opt) {
   if (k < 0 || k >= count)
     throw InputError(
         fmt::format("--frame {}: the run has {} frames (0 to {})", opt.frame, count, count - 1));
-  const DeckFacts deck = read_deck(out_dir / "log.txt");
+  const DeckFacts deck = read_deck(out_dir);
   if (deck.dimension != 2 && deck.dimension != 3)
     throw InputError(fmt::format("{}: dimension {} in the deck: expected 2 or 3", out_dir.string(),
                                  deck.dimension));

@@ -93,10 +93,10 @@ struct JResult {
 // +inf); InputError for a tip with no node within the gradient radius or an empty annulus.
 JResult jintegral(const JFields& fields, const JMaterial& material, const JOptions& opt);
 
-// J of a frame of a run's output folder (fields.pvd, log.txt's resolved deck): the material
-// at the tip, the horizon, the plane and the pre-cracks from the deck. InputError (exit 2) for
-// a folder with no frame, a tip outside the body (in the plane), r_in < 2δ, r_in ≥ r_out. 3D:
-// the thickness B is the nodes' extent along z plus a spacing; E′ plane strain unless told.
+// J of a frame of a run's output folder (fields.pvd, run.json's record of the model): the
+// material at the tip, the horizon, the plane and the pre-cracks from the record. InputError (exit
+// 2) for a folder with no frame, a tip outside the body (in the plane), r_in < 2δ, r_in ≥ r_out.
+// 3D: the thickness B is the nodes' extent along z plus a spacing; E′ plane strain unless told.
 JResult jintegral_of_run(const std::filesystem::path& out_dir, const JOptions& opt);
 
 // E and ν from a material's moduli (any two of K, G, E, ν; for 'pmb' E or K, ν fixed by the

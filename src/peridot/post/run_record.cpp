@@ -83,6 +83,15 @@ int RunRecord::block_index(const std::string& name) const {
       fmt::format("the run has no block named '{}' ({} lists: {})", name, file.string(), names));
 }
 
+const RunMaterial& RunRecord::material(const std::string& name) const {
+  for (const auto& m : materials)
+    if (m.name == name) return m;
+  std::string names;
+  for (const auto& m : materials) names += (names.empty() ? "" : ", ") + m.name;
+  throw InputError(
+      fmt::format("the run has no material named '{}' ({} lists: {})", name, file.string(), names));
+}
+
 RunRecord read_run_record(const fs::path& out_dir) {
   RunRecord r;
   r.file = out_dir / "run.json";
@@ -131,6 +140,32 @@ RunRecord read_run_record(const fs::path& out_dir) {
       ns.blocks.push_back(b.is_string() ? b.get<std::string>() : std::string());
     ns.nodes = static_cast<std::uint64_t>(number(e, "nodes", at + ".nodes", f));
     r.node_sets.push_back(std::move(ns));
+  }
+  // The materials and a 2D model's plane: post jintegral's (RunRecord::has_materials).
+  r.has_materials = j.contains("materials");
+  const Json& mats = r.has_materials
+                         ? member(j, "materials", "materials", f, &Json::is_object, "a map")
+                         : Json::object();
+  for (const auto& [name, m] : mats.items()) {
+    const std::string at = "materials." + name;
+    if (!m.is_object())
+      throw InputError(
+          fmt::format("'{}': key '{}' is not a map: the file is damaged", f.string(), at));
+    RunMaterial rm;
+    rm.name = name;
+    rm.model = text(m, "model", at + ".model", f);
+    for (auto [key, v] : {std::pair{"bulk_modulus", &rm.bulk_modulus},
+                          {"shear_modulus", &rm.shear_modulus},
+                          {"youngs_modulus", &rm.youngs_modulus},
+                          {"poissons_ratio", &rm.poissons_ratio},
+                          {"critical_stretch", &rm.critical_stretch},
+                          {"fracture_energy", &rm.fracture_energy}})
+      if (m.contains(key)) *v = number(m, key, at + "." + key, f);
+    r.materials.push_back(std::move(rm));
+  }
+  if (r.dimension == 2 && r.has_materials) {
+    r.plane_strain = text(j, "plane", "plane", f) == "strain";
+    r.thickness = number(j, "thickness", "thickness", f);
   }
   return r;
 }

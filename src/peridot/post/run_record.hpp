@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,13 @@ struct RunBlock {
   std::string name, material, model;
   double spacing = 0, horizon = 0;
   std::uint64_t first = 0, end = 0;  // its nodes: [first, end) in the frames' point order
+};
+
+// A material's elastic constants and failure as the deck gave them (unset: not given).
+struct RunMaterial {
+  std::string name, model;
+  std::optional<double> bulk_modulus, shear_modulus, youngs_modulus, poissons_ratio;
+  std::optional<double> critical_stretch, fracture_energy;
 };
 
 struct RunNodeSet {
@@ -32,6 +40,15 @@ struct RunRecord {
   // it, normal to the plane, spanning z in [-1, 1].
   std::vector<std::array<Vec3, 3>> precracks;
   std::vector<RunNodeSet> node_sets;
+  // The materials (by name) and a 2D model's plane and thickness, where run.json has them
+  // (has_materials; post jintegral needs them, the other post commands do not).
+  bool has_materials = false;
+  std::vector<RunMaterial> materials;
+  bool plane_strain = false;  // 2D
+  double thickness = 0;       // 2D
+
+  // The material of that name; InputError naming run.json and the materials it has.
+  const RunMaterial& material(const std::string& name) const;
 
   double min_spacing() const;  // over the blocks
   double max_horizon() const;  // over the blocks

@@ -75,6 +75,28 @@ inline void add_model_record(nlohmann::ordered_json& j, const config::Config& cf
     sets.push_back(std::move(e));
   }
   j["node_sets"] = std::move(sets);
+  // The materials' elastic constants and failure as the deck gave them (post jintegral's Hooke
+  // stresses and open-pair stretch), and a 2D model's plane and thickness.
+  nlohmann::ordered_json mats = nlohmann::ordered_json::object();
+  for (const auto& mp : cfg.materials) {
+    nlohmann::ordered_json e;
+    e["model"] = mp.model;
+    for (const auto& [key, v] : {std::pair{"bulk_modulus", mp.bulk_modulus},
+                                 {"shear_modulus", mp.shear_modulus},
+                                 {"youngs_modulus", mp.youngs_modulus},
+                                 {"poissons_ratio", mp.poissons_ratio}})
+      if (v) e[key] = *v;
+    if (mp.failure.kind == FailureParams::Kind::CriticalStretch)
+      e["critical_stretch"] = mp.failure.value;
+    if (mp.failure.kind == FailureParams::Kind::FractureEnergy)
+      e["fracture_energy"] = mp.failure.value;
+    mats[mp.name] = std::move(e);
+  }
+  j["materials"] = std::move(mats);
+  if (cfg.discretization.dimension == 2) {
+    j["plane"] = cfg.discretization.plane_strain ? "strain" : "stress";
+    j["thickness"] = cfg.discretization.thickness;
+  }
 }
 
 }  // namespace peridot

@@ -88,6 +88,20 @@ TEST(RunRecord, ARunWritesTheModelAndPostReadsItBack) {
   EXPECT_EQ(r.node_sets[0].name, "left");
   EXPECT_EQ(r.node_sets[0].blocks, std::vector<std::string>{"plate"});
   EXPECT_EQ(r.node_sets[0].nodes, 40u);  // 2 columns of 20
+  // The materials as the deck gave them, and the plane (post jintegral's).
+  ASSERT_TRUE(r.has_materials);
+  ASSERT_EQ(r.materials.size(), 2u);
+  const post::RunMaterial& glass = r.material("glass");
+  EXPECT_EQ(glass.model, "pmb");
+  EXPECT_EQ(glass.youngs_modulus, 72.0e9);
+  EXPECT_FALSE(glass.poissons_ratio.has_value());
+  EXPECT_EQ(glass.critical_stretch, 0.01);
+  const post::RunMaterial& steel = r.material("steel");
+  EXPECT_EQ(steel.model, "lps");
+  EXPECT_EQ(steel.poissons_ratio, 0.3);
+  EXPECT_EQ(steel.critical_stretch, 0.02);
+  EXPECT_FALSE(r.plane_strain);
+  EXPECT_EQ(r.thickness, 0.002);
   // The crack analysis takes its spacing, horizon and seed (the notch's tip) from the record.
   const post::CrackHistory h = post::analyze_output(dir / "out", post::CrackOptions{}, "all");
   EXPECT_EQ(h.horizon, 5.0e-3);
