@@ -8,17 +8,17 @@ add_executable(peridot_tests
   regression/test_restart.cpp
   regression/test_fuzz_found.cpp
   fuzz/entry.cpp
-  unit/test_neighbor.cpp
-  unit/test_geometry.cpp
-  unit/test_mesh.cpp
-  unit/test_pmb_kernel.cpp
-  unit/test_silling_askari.cpp
-  unit/test_statistical_strength.cpp
-  unit/test_geometry_2d.cpp
-  unit/test_frames.cpp
-  unit/test_compare.cpp
-  unit/test_cracks.cpp
-  unit/test_fragments.cpp
+  unit/neighbor/test_families.cpp
+  unit/geometry/test_shape.cpp
+  unit/geometry/test_mesh.cpp
+  unit/material/test_pmb.cpp
+  unit/material/test_pmb_silling_askari.cpp
+  unit/material/test_pmb_statistical_strength.cpp
+  unit/geometry/test_shape_2d.cpp
+  unit/post/test_frames.cpp
+  unit/post/test_compare.cpp
+  unit/post/test_cracks.cpp
+  unit/damage/test_fragments.cpp
   unit/config/test_reader.cpp
   unit/post/test_run_record.cpp
   unit/material/test_elastic.cpp
@@ -44,11 +44,11 @@ add_executable(peridot_tests
   physics/test_sphere_fragmentation.cpp
   physics/test_blast_panel.cpp
   physics/test_perforation.cpp
-  unit/test_post_impact.cpp
-  unit/test_post_fragments.cpp
-  unit/test_post_plot.cpp
-  unit/test_exodus.cpp
-  unit/test_post_jintegral.cpp
+  unit/post/test_impact.cpp
+  unit/post/test_fragments.cpp
+  unit/apps/test_post_plot.cpp
+  unit/output/test_exodus.cpp
+  unit/post/test_jintegral.cpp
   physics/test_quasi_static.cpp
   physics/test_senb.cpp
   physics/test_jintegral.cpp
@@ -56,7 +56,7 @@ add_executable(peridot_tests
   regression/test_import_peridigm.cpp
 )
 # The kernel test's reference must perform exactly the floating-point operations it spells out.
-set_source_files_properties(unit/test_pmb_kernel.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(unit/material/test_pmb.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(peridot_tests PRIVATE peridot_core GTest::gtest_main)
 target_compile_definitions(peridot_tests PRIVATE
   PERIDOT_BINARY="$<TARGET_FILE:peridot>"

@@ -277,7 +277,7 @@ namespace {
 //   (previous_stretch_ratio below)
 // Both ends of a bond compute the same s from the same operands, so i->j breaks iff j->i does.
 // The force, energy and bond-state operations are those GCC 12 emitted for the earlier
-// single-loop kernel at -O3 -march=native (same bits; tests/unit/test_pmb_kernel.cpp checks both
+// single-loop kernel at -O3 -march=native (same bits; tests/unit/material/test_pmb.cpp checks both
 // paths against this recipe).
 using simd::madd;
 

@@ -2,7 +2,7 @@
 // The PMB bond law, written once: the stretch, the force scalar and the stored energy of one
 // directed bond i -> j, for R = double and for R = simd::Vec8 (8 AVX-512 lanes). The PMB kernels
 // (plain and AVX-512 in pmb.cpp, the general kernel in pmb_general.cpp, EMU's bonds in
-// pmb_inelastic.cpp) and the reference of tests/unit/test_pmb_kernel.cpp evaluate the law through
+// pmb_inelastic.cpp) and the reference of tests/unit/material/test_pmb.cpp evaluate the law through
 // these functions, so that every path performs the same operations in the same order; the files
 // are compiled with -ffp-contract=off, so nothing is fused behind their back.
 //   s = (|y| - |xi|) / |xi|                         (stretch)

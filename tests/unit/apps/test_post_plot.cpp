@@ -11,7 +11,7 @@
 #include <map>
 #include <sstream>
 
-#include "../regression/binary.hpp"
+#include "../../regression/binary.hpp"
 
 namespace peridot {
 namespace {

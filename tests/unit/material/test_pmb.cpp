@@ -12,7 +12,7 @@
 #include <random>
 #include <string>
 
-#include "../support.hpp"
+#include "../../support.hpp"
 #include "peridot/material/pmb.hpp"
 
 using namespace peridot;

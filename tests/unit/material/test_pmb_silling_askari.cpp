@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "../support.hpp"
+#include "../../support.hpp"
 #include "peridot/material/pmb.hpp"
 
 using namespace peridot;

@@ -8,7 +8,7 @@
 #include <numbers>
 #include <string>
 
-#include "../support.hpp"
+#include "../../support.hpp"
 #include "peridot/core/error.hpp"
 #include "peridot/geometry/lattice.hpp"
 

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <numbers>
 
-#include "../regression/binary.hpp"
+#include "../../regression/binary.hpp"
 #include "peridot/core/error.hpp"
 #include "peridot/post/fragments.hpp"
 
@@ -111,7 +111,7 @@ TEST(PostFragments, GradySizeOfTheSeedAlumina) {
   EXPECT_DOUBLE_EQ(p.density, 3900);
 }
 
-// A run's folder, written by the real binary: the plate of tests/unit/test_fragments.cpp,
+// A run's folder, written by the real binary: the plate of tests/unit/damage/test_fragments.cpp,
 // which pre-cracks cut into pieces of 330, 135 and 135 nodes, in 2 steps with a table at each.
 class PostFragmentsRun : public ::testing::Test {
  protected:

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "../support.hpp"
+#include "../../support.hpp"
 #include "peridot/core/error.hpp"
 #include "peridot/geometry/exodus_mesh.hpp"
 #include "peridot/post/csv.hpp"

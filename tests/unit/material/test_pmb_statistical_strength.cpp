@@ -9,7 +9,7 @@
 #include <cmath>
 #include <string>
 
-#include "../support.hpp"
+#include "../../support.hpp"
 #include "peridot/material/pmb.hpp"
 
 using namespace peridot;

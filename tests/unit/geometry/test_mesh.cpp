@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "../support.hpp"
+#include "../../support.hpp"
 #include "peridot/core/error.hpp"
 #include "peridot/geometry/mesh.hpp"
 

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <set>
 
-#include "../support.hpp"
+#include "../../support.hpp"
 #include "peridot/damage/fragments.hpp"
 
 namespace peridot {
