@@ -148,6 +148,17 @@ ExodusWriter::ExodusWriter(const std::filesystem::path& path, const ExodusLayout
   int cpu = sizeof(double), io = sizeof(double);
   file_ = ex_create(path.c_str(), EX_CLOBBER, &cpu, &io);
   if (file_ < 0) fail(path, "create", file_);
+  try {
+    define(layout, arrays, globals);
+  } catch (...) {
+    ex_close(std::exchange(file_, -1));  // a failure half way: the file is closed, not leaked
+    throw;
+  }
+}
+
+void ExodusWriter::define(const ExodusLayout& layout, const std::vector<PointArray>& arrays,
+                          const std::vector<std::string>& globals) {
+  const std::filesystem::path& path = path_;
   const std::vector<std::string> nodal = nodal_names_of(arrays);
   num_nodal_ = nodal.size();
   num_globals_ = globals.size();
@@ -272,8 +283,19 @@ void ExodusWriter::step(double time, const std::vector<PointArray>& arrays,
 
 ExodusWriter ExodusWriter::resume(const std::filesystem::path& path, std::size_t keep,
                                   const std::vector<PointArray>& arrays,
-                                  const std::vector<std::string>& globals) {
+                                  const std::vector<std::string>& globals, std::size_t num_nodes,
+                                  const std::int64_t* ids) {
   const ExodusResults old = read_exodus_results(path);
+  // The file must hold this rank's nodes, in this order: another partition (another number of
+  // ranks, or a folder's leftover files) would put the new steps' values on the wrong nodes.
+  bool same_nodes = old.num_nodes == num_nodes && old.node_map.size() == num_nodes;
+  for (std::size_t i = 0; same_nodes && i < num_nodes; ++i)
+    same_nodes = old.node_map[i] == ids[i] + 1;
+  if (!same_nodes)
+    throw std::runtime_error(fmt::format(
+        "cannot continue the Exodus file '{}': its {} nodes are not this run's {} (a run "
+        "continued on another number of ranks, or a file of another run: move it away)",
+        path.string(), old.num_nodes, num_nodes));
   if ((old.num_nodes > 0 && old.nodal_names != nodal_names_of(arrays)) ||
       old.global_names != globals)
     throw std::runtime_error(fmt::format(
@@ -310,17 +332,22 @@ ExodusWriter ExodusWriter::resume(const std::filesystem::path& path, std::size_t
   layout.block = block.data();
   layout.id = id.data();
   const std::filesystem::path tmp = path.string() + ".tmp";
-  ExodusWriter w(tmp, layout, arrays, globals);
-  for (std::size_t s = 0; s < keep; ++s) {
-    // Each variable as a one-component array of the file's values.
-    std::vector<PointArray> a;
-    const std::vector<std::string> names = nodal_names_of(arrays);
-    for (std::size_t v = 0; v < names.size(); ++v)
-      a.push_back({names[v], 1, old.num_nodes > 0 ? old.nodal[s][v].data() : nullptr});
-    w.step(old.times[s], a, old.globals[s]);
-  }
-  w.close();
   std::error_code ec;
+  try {
+    ExodusWriter w(tmp, layout, arrays, globals);
+    for (std::size_t s = 0; s < keep; ++s) {
+      // Each variable as a one-component array of the file's values.
+      std::vector<PointArray> a;
+      const std::vector<std::string> names = nodal_names_of(arrays);
+      for (std::size_t v = 0; v < names.size(); ++v)
+        a.push_back({names[v], 1, old.num_nodes > 0 ? old.nodal[s][v].data() : nullptr});
+      w.step(old.times[s], a, old.globals[s]);
+    }
+    w.close();
+  } catch (...) {
+    std::filesystem::remove(tmp, ec);  // no half-written copy left beside the file
+    throw;
+  }
   std::filesystem::rename(tmp, path, ec);
   if (ec)
     throw std::runtime_error(

@@ -60,10 +60,12 @@ class ExodusWriter {
                const std::vector<PointArray>& arrays, const std::vector<std::string>& globals);
   // Opens a file this class wrote, to add time steps after its first `keep` (a continued run,
   // run/checkpoint.hpp): the steps after them are dropped (the file is rewritten without them).
-  // The variables must be those of arrays and globals.
+  // The variables must be those of arrays and globals, and its nodes these num_nodes of global
+  // ids ids (0-based), in this order; else std::runtime_error naming the file.
   static ExodusWriter resume(const std::filesystem::path& path, std::size_t keep,
                              const std::vector<PointArray>& arrays,
-                             const std::vector<std::string>& globals);
+                             const std::vector<std::string>& globals, std::size_t num_nodes,
+                             const std::int64_t* ids);
   ~ExodusWriter();
   ExodusWriter(ExodusWriter&& o) noexcept;
   ExodusWriter(const ExodusWriter&) = delete;
@@ -80,6 +82,9 @@ class ExodusWriter {
 
  private:
   ExodusWriter() = default;
+  // The constructor's work after ex_create (the caller closes the file when it throws).
+  void define(const ExodusLayout& layout, const std::vector<PointArray>& arrays,
+              const std::vector<std::string>& globals);
   std::filesystem::path path_;
   int file_ = -1;
   std::size_t num_nodes_ = 0, num_nodal_ = 0, num_globals_ = 0, steps_ = 0;

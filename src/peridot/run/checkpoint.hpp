@@ -54,6 +54,7 @@ struct OutputPosition {
   long last_frame = -1;                                // the step of the last frame the run wrote
   long history_rows = 0;                               // rows of history.csv after the header
   std::vector<std::pair<double, std::string>> frames;  // fields.pvd's entries
+  long exodus_steps = 0;  // time steps of the Exodus file (this rank's) the run had written
 };
 
 class CheckpointOut {

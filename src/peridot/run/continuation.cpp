@@ -39,6 +39,8 @@ void save_position(CheckpointOut& ck, const OutputPosition& pos) {
   }
   ck.values("output/frame_times", times);
   ck.text("output/frame_files", files);
+  // Every rank has written as many Exodus time steps as there were frames (rank 0's is kept).
+  ck.integer("output/exodus_steps", pos.exodus_steps);
 }
 
 OutputPosition read_position(const CheckpointIn& ck) {
@@ -50,6 +52,9 @@ OutputPosition read_position(const CheckpointIn& ck) {
   if (times.size() != files.size())
     throw InputError(fmt::format("checkpoint '{}': its frame list is damaged", ck.path().string()));
   for (std::size_t k = 0; k < times.size(); ++k) pos.frames.emplace_back(times[k], files[k]);
+  // A checkpoint of a Peridot before the Exodus output has no count (and no Exodus file).
+  if (ck.has("output/exodus_steps"))
+    pos.exodus_steps = static_cast<long>(ck.integer("output/exodus_steps"));
   return pos;
 }
 

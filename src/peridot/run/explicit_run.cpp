@@ -101,7 +101,7 @@ int run_explicit(const config::Config& cfg, Problem& problem, const fs::path& di
   frames.set_formats(cfg.output.vtu, cfg.output.exodus, cols);
   // Fragments (output.fragments): the frames' field, the tables, the history columns.
   const std::unique_ptr<FragmentOutput> frag = FragmentOutput::for_run(m, dir, cfg.output, frames);
-  if (ck) frames.resume(cont.frames);
+  if (ck) frames.resume(cont.frames, cont.position.exodus_steps);
 
   ExplicitSolver solver(
       m, prob->loads,
@@ -195,7 +195,7 @@ int run_explicit(const config::Config& cfg, Problem& problem, const fs::path& di
     out.integer("solver/step", sv.step);
     out.number("solver/external_work", sv.external_work);
     out.dofs("solver/dof_work", sv.dof_work);
-    save_position(out, {last_frame, history_rows, frames.frames()});
+    save_position(out, {last_frame, history_rows, frames.frames(), frames.exodus_steps()});
     last_checkpoint = out.save(dir, cfg.output.checkpoint_keep).string();
     since_checkpoint.reset();
     msg.log(fmt::format("checkpoint at step {}: {} ({:.2f} s)", s, last_checkpoint, sw.seconds()));
@@ -291,6 +291,7 @@ int run_explicit(const config::Config& cfg, Problem& problem, const fs::path& di
       break;
     }
   }
+  frames.finish();  // the Exodus file closed, checked
   const double loop_seconds = par::max(loop.seconds());
   const double rate = loop_seconds > 0 ? static_cast<double>(prob->global_bonds) *
                                              static_cast<double>(done - restarted_at) / loop_seconds

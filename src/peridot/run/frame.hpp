@@ -10,6 +10,7 @@
 // .vtu frames and fields.pvd are not written.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <exception>
 #include <filesystem>
@@ -46,11 +47,28 @@ class FrameWriter {
   void set_fragment_field(const std::vector<std::int64_t>* labels) { fragment_ = labels; }
   // The frames fields.pvd lists (rank 0's; empty on the others).
   const std::vector<std::pair<double, std::string>>& frames() const { return pvd_.frames(); }
-  // A continued run: fields.pvd lists these again (rank 0).
-  // The Exodus file keeps the time steps before the first frame written now.
-  void resume(std::vector<std::pair<double, std::string>> frames) {
+  // A continued run: fields.pvd lists these again (rank 0), and the Exodus file keeps its first
+  // exodus_steps time steps (those the checkpoint's run had written: not the frame a stopped
+  // run adds after its checkpoint).
+  void resume(std::vector<std::pair<double, std::string>> frames, long exodus_steps) {
     if (par::is_root()) pvd_.resume(std::move(frames));
     exodus_resume_ = true;
+    exodus_keep_ = static_cast<std::size_t>(std::max(0L, exodus_steps));
+    exodus_steps_ = exodus_keep_;
+  }
+  // The end of a run: the Exodus file closed, checked (a failing close fails the run on every
+  // rank, as a failing write does). Collective.
+  void finish() {
+#ifdef PERIDOT_HAVE_EXODUS
+    if (exodus_)
+      collective([&] {
+        if (exodus_file_) exodus_file_->close();
+      });
+#endif
+  }
+  // The Exodus time steps written (this rank's file), kept ones included.
+  long exodus_steps() const {
+    return static_cast<long>(exodus_steps_);
   }
   // output.format: whether to write .vtu frames, and Exodus time steps whose global variables
   // are named globals (the history columns).
@@ -109,12 +127,16 @@ class FrameWriter {
     collective([&] {
       if (!exodus_file_) {
         const auto path = output::exodus_rank_path(dir_ / "fields.e", par::rank(), par::size());
-        if (exodus_resume_ && std::filesystem::exists(path)) {
-          const auto old = output::read_exodus_results(path);
-          std::size_t keep = 0;
-          while (keep < old.times.size() && old.times[keep] < t) ++keep;
-          exodus_file_ = std::make_unique<output::ExodusWriter>(
-              output::ExodusWriter::resume(path, keep, a, globals_));
+        if (exodus_resume_ && exodus_keep_ > 0) {
+          // The checkpoint's run wrote exodus_keep_ steps into this rank's file: it must be
+          // there, with this rank's nodes (ExodusWriter::resume checks them).
+          if (!std::filesystem::exists(path))
+            throw std::runtime_error(fmt::format(
+                "cannot continue the Exodus output: '{}' is missing (the checkpoint's run wrote "
+                "{} time steps; a run continued on another number of ranks has other files)",
+                path.string(), exodus_keep_));
+          exodus_file_ = std::make_unique<output::ExodusWriter>(output::ExodusWriter::resume(
+              path, exodus_keep_, a, globals_, m_.num_nodes, m_.id.data()));
         } else {
           output::ExodusLayout layout;
           layout.num_nodes = m_.num_nodes;
@@ -129,6 +151,7 @@ class FrameWriter {
       }
       exodus_file_->step(t, a, globals);
     });
+    ++exodus_steps_;
 #else
     (void)t;
     (void)globals;
@@ -172,6 +195,7 @@ class FrameWriter {
   bool with_state_, with_temperature_;
   const std::vector<std::int64_t>* fragment_ = nullptr;
   bool vtu_ = true, exodus_ = false, exodus_resume_ = false;
+  std::size_t exodus_keep_ = 0, exodus_steps_ = 0;
   std::vector<std::string> globals_;
 #ifdef PERIDOT_HAVE_EXODUS
   std::unique_ptr<output::ExodusWriter> exodus_file_;

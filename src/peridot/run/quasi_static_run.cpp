@@ -77,7 +77,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
   frames.set_formats(cfg.output.vtu, cfg.output.exodus, cols);
   // Fragments (output.fragments): the frames' field, the tables, the history columns.
   const std::unique_ptr<FragmentOutput> frag = FragmentOutput::for_run(m, dir, cfg.output, frames);
-  if (ck) frames.resume(cont.frames);
+  if (ck) frames.resume(cont.frames, cont.position.exodus_steps);
   const std::size_t broken_at_start = prob.global_precracked_bonds;
 
   long last_frame = -1;   // the step of the last frame written
@@ -203,7 +203,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     out.integer("run/fallbacks", fallbacks);
     std::vector<double> failed_steps(failed.begin(), failed.end());
     out.values("run/unconverged_steps", failed_steps);
-    save_position(out, {last_frame, history_rows, frames.frames()});
+    save_position(out, {last_frame, history_rows, frames.frames(), frames.exodus_steps()});
     last_checkpoint = out.save(dir, cfg.output.checkpoint_keep).string();
     since_checkpoint.reset();
     msg.log(
@@ -289,6 +289,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
       break;
     }
   }
+  frames.finish();  // the Exodus file closed, checked
   const double loop_seconds = par::max(loop.seconds());
   const std::size_t broken_now = count_broken(m) - broken_at_start;
   const double peak = par::max(static_cast<double>(peak_memory_bytes()));

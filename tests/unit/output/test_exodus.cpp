@@ -13,8 +13,10 @@
 #include <fstream>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "../../regression/binary.hpp"
 #include "../../support.hpp"
 #include "peridot/core/error.hpp"
 #include "peridot/geometry/exodus_mesh.hpp"
@@ -618,6 +620,70 @@ TEST(Exodus, ARestartedRunWritesTheUninterruptedRunsFile) {
     EXPECT_EQ(again.blocks[b].attributes, whole.blocks[b].attributes);
     EXPECT_EQ(again.blocks[b].connectivity, whole.blocks[b].connectivity);
   }
+}
+
+// A run stopped (SIGTERM) between frames writes its checkpoint, then a frame of its step;
+// --resume continues from the checkpoint: the Exodus file then holds the uninterrupted run's
+// time steps, without the stopped run's extra one, and the same values.
+TEST(Exodus, AResumedRunDropsTheStoppedRunsExtraStep) {
+  const fs::path dir = scratch("resume");
+  const std::string deck = test::edit(test::edit(kRunDeck, "steps: 30", "steps: 4000"),
+                                      "fields: {every: 10}", "fields: {every: 500}");
+  fs::create_directories(dir / "ref");
+  std::ofstream(dir / "deck.yaml") << deck;
+  ASSERT_EQ(test::run_peridot({"run", "deck.yaml", "-o", "ref", "-q", "-t", "1"}, dir).status, 0);
+  auto p = test::start_peridot({"run", "deck.yaml", "-o", "stopped", "-q", "-t", "1"}, dir, {600});
+  for (int k = 0; k < 60000; ++k) {  // stopped once it has written some rows
+    std::ifstream h(dir / "stopped" / "history.csv");
+    std::string l;
+    int rows = 0;
+    while (std::getline(h, l)) ++rows;
+    if (rows > 40) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  kill(p.pid, SIGTERM);
+  const test::Result r1 = test::finish(p);
+  ASSERT_EQ(r1.status, 130) << "the run ended before the signal: " << r1.err;
+  const auto stopped = output::read_exodus_results(dir / "stopped" / "fields.e");
+  const test::Result r2 =
+      test::run_peridot({"run", "deck.yaml", "--resume", "stopped", "-q", "-t", "1"}, dir, {600});
+  ASSERT_EQ(r2.status, 0) << r2.err;
+  const auto whole = output::read_exodus_results(dir / "ref" / "fields.e");
+  const auto again = output::read_exodus_results(dir / "stopped" / "fields.e");
+  ASSERT_EQ(whole.times.size(), 9u);  // steps 0, 500, ..., 4000
+  EXPECT_EQ(again.times, whole.times);
+  EXPECT_EQ(again.nodal, whole.nodal);
+  EXPECT_EQ(again.globals, whole.globals);
+  // The stopped run's file had the extra step of its stop (unless it stopped on a frame step).
+  EXPECT_GE(stopped.times.size(), 1u);
+}
+
+// A folder's Exodus file of another model is not continued: the resumed run names it.
+TEST(Exodus, ResumeRefusesAFileOfOtherNodes) {
+  const fs::path dir = scratch("resume_other");
+  const std::string deck =
+      test::edit(kRunDeck, "history: {every: 5}}", "history: {every: 5}, checkpoint: {every: 15}}");
+  ASSERT_EQ(run_deck(dir, deck, ""), 0);
+  // The file replaced by another run's (fewer nodes: the striker left out).
+  const fs::path other = dir / "other";
+  fs::create_directories(other);
+  std::string small =
+      test::edit(deck,
+                 "  - {name: striker, material: soft, shape: {box: {min: [0.004, 0.008, 0], max: "
+                 "[0.006, 0.010, 0.003]}}}\n",
+                 "");
+  std::ofstream(other / "deck.yaml") << small;
+  ASSERT_EQ(test::run_peridot({"run", "deck.yaml", "-o", "out", "-q", "-t", "1"}, other).status, 0);
+  fs::copy_file(other / "out" / "fields.e", dir / "out" / "fields.e",
+                fs::copy_options::overwrite_existing);
+  const int status =
+      run_deck(dir, deck, "", " --restart " + (dir / "out/checkpoints/step_00000015.h5").string());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_NE(WEXITSTATUS(status), 0);
+  std::ifstream log(dir / "log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("cannot continue the Exodus file"), std::string::npos) << text;
+  EXPECT_NE(text.find("are not this run's"), std::string::npos) << text;
 }
 
 TEST(Exodus, AWriteThatFailsEndsTheRunNamingTheFile) {
