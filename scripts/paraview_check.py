@@ -151,8 +151,8 @@ def check_exodus(path, like):
         globals_ = {fd.GetArray(g).GetName(): vtk_to_numpy(fd.GetArray(g))
                     for g in range(fd.GetNumberOfArrays()) if fd.GetArray(g) is not None}
         row = np.flatnonzero(np.asarray(history["time"]) == t)
-        if not row.size:
-            fail(f"{path} step {k}: history.csv has no row at t = {t}")
+        if not row.size:  # a frame between history rows (fields.every not a multiple)
+            continue
         for col, values in history.items():
             # ParaView joins NAME_x, NAME_y, NAME_z into one 3-component NAME.
             base, comp = col, None
@@ -162,7 +162,9 @@ def check_exodus(path, like):
                 fail(f"{path} step {k}: no global variable '{col}' (it has {sorted(globals_)})")
             got = np.asarray(globals_[base])
             got = got.reshape(got.shape[0], -1) if got.ndim else got.reshape(1, 1)
-            value = got[-1, comp if comp is not None else 0]
+            # One tuple: the current step's; one a time step: this step's.
+            value = got[k if got.shape[0] == len(times) and len(times) > 1 else -1,
+                        comp if comp is not None else 0]
             if value != values[row[-1]]:
                 fail(f"{path} step {k}: global '{col}' {value}, history.csv {values[row[-1]]}")
     print(f"paraview check: {path}: {len(times)} time steps, nodal and global variables equal "

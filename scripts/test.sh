@@ -7,7 +7,7 @@ build=${1:-$root/build}
 shift || true
 "$root/scripts/install-deps.sh"
 "$root/scripts/build.sh" "$build" "$@"
-# One test per core: threads that wait at a barrier sleep rather than spin (tests/CMakeLists.txt
-# gives each test one thread unless it asks for more).
-export OMP_WAIT_POLICY=passive
+# One test per core: each on one thread unless it asks for more (also in sanitizer builds, whose
+# tests get no environment from tests/CMakeLists.txt), and threads that wait sleep, not spin.
+export OMP_WAIT_POLICY=passive OMP_NUM_THREADS=1
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)" --timeout 600

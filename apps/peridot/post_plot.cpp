@@ -26,8 +26,15 @@ namespace fs = std::filesystem;
 
 fs::path plot_script() {
   std::vector<fs::path> tried;
-  if (const char* env = std::getenv("PERIDOT_PLOT_SCRIPT")) tried.emplace_back(env);
   std::error_code ec;
+  if (const char* env = std::getenv("PERIDOT_PLOT_SCRIPT")) {
+    if (!fs::is_regular_file(env, ec))
+      throw InputError(
+          fmt::format("PERIDOT_PLOT_SCRIPT='{}': no such file (expected the path "
+                      "of python/peridot/plot.py)",
+                      env));
+    return env;
+  }
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) tried.push_back(self.parent_path().parent_path() / "share" / "peridot" / "plot.py");
   tried.emplace_back(PERIDOT_PLOT_SCRIPT_SOURCE);
@@ -93,13 +100,14 @@ void add_post_plot(CLI::App& post, std::function<int()>& action) {
   c->callback([a, &action] {
     action = [a] {
       std::vector<std::string> args{python(), plot_script().string()};
-      args.insert(args.end(), a->outs.begin(), a->outs.end());
       for (const auto& col : a->columns) args.push_back("--columns=" + col);
       args.push_back("--x=" + a->x);
       if (!a->output.empty()) args.push_back("--output=" + a->output);
       if (!a->csv.empty()) args.push_back("--csv=" + a->csv);
       if (!a->title.empty()) args.push_back("--title=" + a->title);
       if (a->logy) args.push_back("--logy");
+      args.push_back("--");  // the folders, even one whose name starts with '-'
+      args.insert(args.end(), a->outs.begin(), a->outs.end());
       std::fflush(stdout);
       return run_program(args);
     };

@@ -125,6 +125,7 @@ def plot(outs, columns=None, x="time", output=None, csv_path=None, title=None, l
                              sharex=True, squeeze=False)
     styles = ["-", "--", ":", "-."]
     drawn = []  # (run label, x values, [(label, values)]) for --csv
+    panel_values = [[] for _ in panels]  # every value drawn on each panel (--logy)
     for r, (out, path, names, data) in enumerate(histories):
         run_label = os.path.basename(os.path.normpath(out)) if os.path.isdir(out) else out
         x_hits = resolve(x, names, path)
@@ -139,15 +140,15 @@ def plot(outs, columns=None, x="time", output=None, csv_path=None, title=None, l
                 for label, col, sign in resolve(spec, names, path):
                     ys = [sign * v for v in data[col]]
                     series.append((label, ys))
+                    panel_values[p].extend(ys)
                     name = label if len(histories) == 1 else f"{label} ({run_label})"
                     ax.plot(xs, ys, styles[r % len(styles)], label=name, lw=1.3)
         drawn.append((run_label, x_label, xs, series))
     for p, panel in enumerate(panels):
         ax = axes[p][0]
         ax.grid(True, lw=0.4, alpha=0.5)
-        if logy:
-            ax.set_yscale("symlog" if any(v <= 0 for _, _, _, s in drawn for _, ys in s
-                                          for v in ys) else "log")
+        if logy:  # symmetric-log where this panel has a value <= 0
+            ax.set_yscale("symlog" if any(v <= 0 for v in panel_values[p]) else "log")
         if len(ax.get_lines()) > 1:
             ax.legend(fontsize=8)
         else:

@@ -453,6 +453,14 @@ TEST(ImportPeridigm, AParameterWithNoMappingIsAnErrorNamingItsPath) {
                        "not all the nodes of the box around them (80 are)"),
             std::string::npos)
       << r.err;
+  // A parameter Peridigm's Elastic Bond Based ignores: mapped, it would change Peridot's model.
+  r = import_edited("errors_bond_based_influence", "      Bulk Modulus: 130.0e9\n",
+                    "      Bulk Modulus: 130.0e9\n      Influence Function: \"Gaussian\"\n");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("'Peridigm.Materials.Steel.Influence Function': Peridigm's Elastic Bond "
+                       "Based ignores this parameter"),
+            std::string::npos)
+      << r.err;
   // An expression Peridot's parser cannot take (RTC's random numbers).
   r = import_edited("errors_expression", "Value: \"0.0\"", "Value: \"rnd(5)\"");
   EXPECT_EQ(r.status, 2);

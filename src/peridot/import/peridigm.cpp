@@ -351,6 +351,16 @@ YAML::Node map_material(const Ctx& ctx, const Param& m) {
         ctx.fail(*p, "Peridigm's Elastic Bond Based takes the bulk modulus alone");
       out[key] = num(ctx.number(*p));
     }
+  // Peridigm's Elastic Bond Based reads the bulk modulus, density and horizon alone (its
+  // micromodulus 18K/(pi delta^4) with constant influence, no thermal strain): an influence
+  // function or thermal expansion given to it does nothing there, so it is refused here rather
+  // than mapped to a Peridot material that would use it.
+  if (name == "Elastic Bond Based")
+    for (const char* ignored : {"Influence Function", "Thermal Expansion Coefficient"})
+      if (const Param* p = m.find(ignored))
+        ctx.fail(*p,
+                 "Peridigm's Elastic Bond Based ignores this parameter (it reads only the "
+                 "bulk modulus and density); remove it, or it would change the Peridot model");
   if (const Param* f = m.find("Influence Function")) {
     const std::string v = ctx.text(*f);
     if (v == "Gaussian")
