@@ -361,20 +361,19 @@ void map_contact(Ctx& ctx, const Param& contact, Built& b) {
 
 void map_output(Ctx& ctx, const Param& out, Built& b) {
   ctx.list(out);
-  if (const Param* t = out.find("Output File Type")) {
+  // Peridigm writes ExodusII (its only type, and its default): so does the imported deck (as
+  // fields.e, or fields.e.NP.RANK a rank), with the VTU frames ParaView and `peridot post` read.
+  if (const Param* t = out.find("Output File Type"))
     if (ctx.text(*t) != "ExodusII") ctx.fail(*t, "expected ExodusII");
-    // Exodus as Peridigm writes it (fields.e, or fields.e.NP.RANK a rank), and the VTU frames
-    // that ParaView and `peridot post` read.
-    YAML::Node format;
-    format.push_back("vtu");
-    format.push_back("exodus");
-    format.SetStyle(YAML::EmitterStyle::Flow);
-    b.output["format"] = format;
-    ctx.notes.push_back(out.path +
-                        ": Peridot writes the Exodus file as fields.e (fields.e.NP.RANK under "
-                        "mpirun) in the output folder, next to VTU frames (fields/*.vtu) and "
-                        "history.csv");
-  }
+  YAML::Node format;
+  format.push_back("vtu");
+  format.push_back("exodus");
+  format.SetStyle(YAML::EmitterStyle::Flow);
+  b.output["format"] = format;
+  ctx.notes.push_back(out.path +
+                      ": Peridot writes the Exodus file as fields.e (fields.e.NP.RANK under "
+                      "mpirun) in the output folder, next to VTU frames (fields/*.vtu) and "
+                      "history.csv");
   if (const Param* f = out.find("Output Format")) ctx.text(*f);      // binary or ASCII Exodus
   if (const Param* p = out.find("Parallel Write")) ctx.boolean(*p);  // one file per rank or not
   if (const Param* n = out.find("Output Filename")) b.output["directory"] = ctx.text(*n);

@@ -331,8 +331,10 @@ JResult jintegral_of_run(const fs::path& out_dir, const JOptions& opt) {
   if (opt.youngs && opt.poisson) {
     mat.youngs = *opt.youngs, mat.poisson = *opt.poisson;
   } else {
+    // The material's constants are the model's, in the run's plane (PMB's fixed nu is 1/3 in
+    // plane stress, 1/4 in plane strain); --plane chooses only E' below.
     const auto [E, nu] =
-        youngs_and_poisson(m.model, m.K, m.G, m.E, m.nu, three_d || mat.plane_strain);
+        youngs_and_poisson(m.model, m.K, m.G, m.E, m.nu, three_d || deck.plane_strain);
     mat.youngs = opt.youngs.value_or(E), mat.poisson = opt.poisson.value_or(nu);
   }
 
