@@ -1,6 +1,6 @@
 include(GNUInstallDirs)
-add_executable(peridot main.cpp post_cracks.cpp post_impact.cpp post_compare.cpp post_fragments.cpp
-               post_plot.cpp import_peridigm.cpp post_jintegral.cpp)
+add_executable(peridot main.cpp post_commands.cpp post_cracks.cpp post_impact.cpp post_compare.cpp
+               post_fragments.cpp post_plot.cpp import_peridigm.cpp post_jintegral.cpp)
 target_link_libraries(peridot PRIVATE peridot_core CLI11::CLI11)
 install(TARGETS peridot RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

@@ -3,8 +3,15 @@
 // the one given, sets `action` to the function that runs it (exit status 0, or an exception).
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
+#include <vector>
 
 namespace peridot::cli {
+
+// The comma-separated numbers of an option's value ("0.1,2,3"), in order. InputError "OPTION
+// 'TEXT': 'ITEM' is not a number", with " (EXPECTED)" after it when expected is given.
+std::vector<double> parse_numbers(const std::string& option, const std::string& text,
+                                  const std::string& expected = "");
 
 void add_post_cracks(CLI::App& post, std::function<int()>& action);
 void add_post_impact(CLI::App& post, std::function<int()>& action);

@@ -2,7 +2,6 @@
 #include <fmt/format.h>
 
 #include <memory>
-#include <sstream>
 
 #include "peridot/core/error.hpp"
 #include "peridot/output/record.hpp"
@@ -14,22 +13,7 @@ namespace peridot::cli {
 namespace {
 
 Vec3 parse_vec3(const std::string& s, const char* option) {
-  std::stringstream ss(s);
-  std::string item;
-  std::vector<double> v;
-  while (std::getline(ss, item, ',')) {
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size())
-      throw InputError(
-          fmt::format("{} '{}': '{}' is not a number (expected x,y,z or x,y)", option, s, item));
-    v.push_back(x);
-  }
+  const std::vector<double> v = parse_numbers(option, s, "expected x,y,z or x,y");
   if (v.size() != 2 && v.size() != 3)
     throw InputError(fmt::format("{} '{}': expected x,y,z or x,y", option, s));
   return {v[0], v[1], v.size() == 3 ? v[2] : 0.0};

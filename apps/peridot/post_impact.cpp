@@ -4,7 +4,6 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "peridot/core/error.hpp"
 #include "peridot/output/record.hpp"
@@ -34,19 +33,7 @@ void add_post_impact(CLI::App& post, std::function<int()>& action) {
               "Also write the faces' damage: OUT_DIR/impact_front.csv, impact_back.csv");
   c->callback([a, &action] {
     action = [a] {
-      std::stringstream ss(a->axis);
-      std::string item;
-      std::vector<double> v;
-      while (std::getline(ss, item, ',')) {
-        std::size_t used = 0;
-        try {
-          v.push_back(std::stod(item, &used));
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used == 0 || used != item.size())
-          throw InputError(fmt::format("--axis '{}': '{}' is not a number", a->axis, item));
-      }
+      const std::vector<double> v = parse_numbers("--axis", a->axis);
       if (v.size() != 3) throw InputError(fmt::format("--axis '{}': expected x,y,z", a->axis));
       post::ImpactOptions opt = a->opt;
       opt.axis = {v[0], v[1], v[2]};

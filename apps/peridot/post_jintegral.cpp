@@ -5,7 +5,6 @@
 
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "peridot/core/error.hpp"
 #include "peridot/output/file.hpp"
@@ -14,27 +13,6 @@
 #include "post_commands.hpp"
 
 namespace peridot::cli {
-
-namespace {
-
-std::vector<double> numbers(const std::string& option, const std::string& text) {
-  std::stringstream ss(text);
-  std::string item;
-  std::vector<double> v;
-  while (std::getline(ss, item, ',')) {
-    std::size_t used = 0;
-    try {
-      v.push_back(std::stod(item, &used));
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size())
-      throw InputError(fmt::format("{} '{}': '{}' is not a number", option, text, item));
-  }
-  return v;
-}
-
-}  // namespace
 
 void add_post_jintegral(CLI::App& post, std::function<int()>& action) {
   struct Args {
@@ -66,7 +44,8 @@ void add_post_jintegral(CLI::App& post, std::function<int()>& action) {
       ->check(CLI::IsMember({"stress", "strain"}));
   c->callback([a, &action] {
     action = [a] {
-      const auto tip = numbers("--tip", a->tip), dir = numbers("--direction", a->direction);
+      const auto tip = parse_numbers("--tip", a->tip),
+                 dir = parse_numbers("--direction", a->direction);
       if (tip.size() != 2) throw InputError(fmt::format("--tip '{}': expected X,Y", a->tip));
       if (dir.size() != 2)
         throw InputError(fmt::format("--direction '{}': expected X,Y", a->direction));
@@ -83,7 +62,7 @@ void add_post_jintegral(CLI::App& post, std::function<int()>& action) {
       j["direction"] = dir;
       j["domains"] = nlohmann::ordered_json::array();
       bool first = true;
-      for (double r : numbers("--radius", a->radius)) {
+      for (double r : parse_numbers("--radius", a->radius)) {
         opt.radius = r;
         const auto res = post::jintegral_of_run(a->out_dir, opt);
         if (first) {
