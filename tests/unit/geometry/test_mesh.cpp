@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "../../support.hpp"
+#include "mesh_bar.hpp"
 #include "peridot/core/error.hpp"
 #include "peridot/geometry/mesh.hpp"
 
@@ -566,69 +567,9 @@ TEST(Mesh, HexMeshBarRunsAsTheLatticeBar) {
     gmsh::model::mesh::generate(3);
     Gmsh::write(dir / "bar.msh", dir / "bar.inp");
   }
-  const std::string rest =
-      "materials: {m: {model: pmb, density: 8000, youngs_modulus: 200.0e9}}\n"
-      "initial_conditions: [{block: b, velocity: [\"2*sin(pi*x/0.03)\", \"x/0.03\", 0]}]\n"
-      "boundary_conditions: [{node_set: end, displacement: {x: 0, y: 0, z: 0}}]\n"
-      "solver: {final_time: 1.0}\n";
-  const std::string disc = "discretization: {spacing: 1.0e-3, horizon_factor: 3.015}\n";
-  auto lattice = test::problem_from_yaml(
-      disc +
-      "blocks: [{name: b, material: m, shape: {box: {min: [0, 0, 0], max: [0.03, 0.006, "
-      "0.004]}}}]\n"
-      "node_sets: {end: {box: {min: [-1, -1, -1], max: [0.001, 1, 1]}}}\n" +
-      rest);
-  for (const char* file : {"bar.msh", "bar.inp"}) {
-    auto mesh = test::problem_from_yaml(
-        disc +
-        fmt::format("blocks: [{{name: b, material: m, nodes: {{mesh: {}, group: bar}}}}]\n",
-                    (dir / file).string()) +
-        "node_sets: {end: {mesh_set: end}}\n" + rest);
-    const Model &a = lattice->model, &b = mesh->model;
-    ASSERT_EQ(a.num_nodes, b.num_nodes) << file;
-    ASSERT_EQ(lattice->node_sets[0].nodes.size(), 6u * 4);
-    ASSERT_EQ(mesh->node_sets[0].nodes.size(), 6u * 4);
-    // The mesh's node at each lattice node (the orders may differ: a Morton cell holds
-    // two nodes where a centroid rounds below its lattice point's cell).
-    auto cell = [](const Model& m, std::size_t i) {
-      std::array<long, 3> c;
-      for (int d = 0; d < 3; ++d) c[d] = std::lround(m.x[3 * i + d] / 1e-4);
-      return c;
-    };
-    std::map<std::array<long, 3>, std::size_t> lattice_at;
-    for (std::size_t i = 0; i < a.num_nodes; ++i) lattice_at[cell(a, i)] = i;
-    std::vector<std::size_t> match(b.num_nodes);
-    for (std::size_t j = 0; j < b.num_nodes; ++j) {
-      const auto it = lattice_at.find(cell(b, j));
-      ASSERT_NE(it, lattice_at.end()) << file << ": no lattice node at mesh node " << j;
-      match[j] = it->second;
-      for (int d = 0; d < 3; ++d) ASSERT_NEAR(a.x[3 * match[j] + d], b.x[3 * j + d], 1e-15) << file;
-      ASSERT_NEAR(a.volume[match[j]], b.volume[j], 1e-13 * b.volume[j]) << file;
-    }
-    ExplicitSolver sa = test::explicit_solver(*lattice), sb = test::explicit_solver(*mesh);
-    sa.initialize(false);
-    sb.initialize(false);
-    for (int s = 0; s < 100; ++s) {
-      sa.step(false);
-      sb.step(false);
-    }
-    double umax = 0, diff = 0;
-    for (std::size_t j = 0; j < b.num_nodes; ++j)
-      for (int d = 0; d < 3; ++d) {
-        umax = std::max(umax, std::abs(a.u[3 * match[j] + d]));
-        diff = std::max(diff, std::abs(a.u[3 * match[j] + d] - b.u[3 * j + d]));
-      }
-    std::printf("%s: largest displacement %.6g m, largest difference from the lattice %.3g m\n",
-                file, umax, diff);
-    EXPECT_GT(umax, 1e-7);
-    EXPECT_LE(diff, 1e-9 * umax) << file;
-    lattice = test::problem_from_yaml(
-        disc +
-        "blocks: [{name: b, material: m, shape: {box: {min: [0, 0, 0], max: [0.03, 0.006, "
-        "0.004]}}}]\n"
-        "node_sets: {end: {box: {min: [-1, -1, -1], max: [0.001, 1, 1]}}}\n" +
-        rest);
-  }
+  for (const char* file : {"bar.msh", "bar.inp"})
+    test::expect_mesh_bar_runs_as_the_lattice_bar(
+        fmt::format("{{mesh: {}, group: bar}}", (dir / file).string()), file);
 }
 #else
 TEST(Mesh, GmshMeshes) {

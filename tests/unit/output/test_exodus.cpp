@@ -18,6 +18,7 @@
 
 #include "../../regression/binary.hpp"
 #include "../../support.hpp"
+#include "../geometry/mesh_bar.hpp"
 #include "peridot/core/error.hpp"
 #include "peridot/geometry/exodus_mesh.hpp"
 #include "peridot/post/csv.hpp"
@@ -355,56 +356,8 @@ TEST(Exodus, HexMeshBarRunsAsTheLatticeBar) {
   for (int k = 0; k <= 4; ++k)
     for (int j = 0; j <= 6; ++j) end.entries.push_back(bar.node(0, j, k));
   write_exodus_mesh(dir / "bar.g", bar.nodes, {bar.blocks[0]}, {end}, {});
-  const std::string rest =
-      "materials: {m: {model: pmb, density: 8000, youngs_modulus: 200.0e9}}\n"
-      "initial_conditions: [{block: b, velocity: [\"2*sin(pi*x/0.03)\", \"x/0.03\", 0]}]\n"
-      "boundary_conditions: [{node_set: end, displacement: {x: 0, y: 0, z: 0}}]\n"
-      "solver: {final_time: 1.0}\n";
-  const std::string disc = "discretization: {spacing: 1.0e-3, horizon_factor: 3.015}\n";
-  auto lattice = test::problem_from_yaml(
-      disc +
-      "blocks: [{name: b, material: m, shape: {box: {min: [0, 0, 0], max: [0.03, 0.006, "
-      "0.004]}}}]\n"
-      "node_sets: {end: {box: {min: [-1, -1, -1], max: [0.001, 1, 1]}}}\n" +
-      rest);
-  auto mesh = test::problem_from_yaml(
-      disc +
-      fmt::format("blocks: [{{name: b, material: m, nodes: {{exodus: {}, block_id: 10}}}}]\n",
-                  (dir / "bar.g").string()) +
-      "node_sets: {end: {mesh_set: end}}\n" + rest);
-  const Model &a = lattice->model, &b = mesh->model;
-  ASSERT_EQ(a.num_nodes, b.num_nodes);
-  ASSERT_EQ(mesh->node_sets[0].nodes.size(), 6u * 4);
-  auto cell = [](const Model& m, std::size_t i) {
-    std::array<long, 3> c;
-    for (int d = 0; d < 3; ++d) c[d] = std::lround(m.x[3 * i + d] / 1e-4);
-    return c;
-  };
-  std::map<std::array<long, 3>, std::size_t> lattice_at;
-  for (std::size_t i = 0; i < a.num_nodes; ++i) lattice_at[cell(a, i)] = i;
-  std::vector<std::size_t> match(b.num_nodes);
-  for (std::size_t j = 0; j < b.num_nodes; ++j) {
-    const auto it = lattice_at.find(cell(b, j));
-    ASSERT_NE(it, lattice_at.end()) << "no lattice node at mesh node " << j;
-    match[j] = it->second;
-    for (int d = 0; d < 3; ++d) ASSERT_NEAR(a.x[3 * match[j] + d], b.x[3 * j + d], 1e-15);
-    ASSERT_NEAR(a.volume[match[j]], b.volume[j], 1e-13 * b.volume[j]);
-  }
-  ExplicitSolver sa = test::explicit_solver(*lattice), sb = test::explicit_solver(*mesh);
-  sa.initialize(false);
-  sb.initialize(false);
-  for (int s = 0; s < 100; ++s) {
-    sa.step(false);
-    sb.step(false);
-  }
-  double umax = 0, diff = 0;
-  for (std::size_t j = 0; j < b.num_nodes; ++j)
-    for (int d = 0; d < 3; ++d) {
-      umax = std::max(umax, std::abs(a.u[3 * match[j] + d]));
-      diff = std::max(diff, std::abs(a.u[3 * match[j] + d] - b.u[3 * j + d]));
-    }
-  EXPECT_GT(umax, 1e-7);
-  EXPECT_LE(diff, 1e-9 * umax);
+  test::expect_mesh_bar_runs_as_the_lattice_bar(
+      fmt::format("{{exodus: {}, block_id: 10}}", (dir / "bar.g").string()), "bar.g");
 }
 
 // ---- output ----
