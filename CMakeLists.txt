@@ -45,33 +45,30 @@ if(PERIDOT_MPI AND NOT MPI_CXX_FOUND)
   message(FATAL_ERROR "PERIDOT_MPI is ON but no MPI was found (Debian: libopenmpi-dev)")
 endif()
 message(STATUS "Peridot MPI: ${PERIDOT_MPI}")
-# Gmsh (Debian: libgmsh-dev): reads .msh meshes (geometry/mesh.hpp); on by default when found.
-find_path(GMSH_INCLUDE_DIR gmsh.h)
-find_library(GMSH_LIBRARY gmsh)
-if(GMSH_INCLUDE_DIR AND GMSH_LIBRARY)
-  set(gmsh_found ON)
-else()
-  set(gmsh_found OFF)
-endif()
-option(PERIDOT_GMSH "Read Gmsh .msh meshes with the Gmsh library" ${gmsh_found})
-if(PERIDOT_GMSH AND NOT gmsh_found)
-  message(FATAL_ERROR "PERIDOT_GMSH is ON but gmsh.h or libgmsh was not found (Debian: libgmsh-dev)")
-endif()
-message(STATUS "Peridot Gmsh: ${PERIDOT_GMSH}")
+# An optional library found by its header and library: NAME_INCLUDE_DIR and NAME_LIBRARY
+# (cache), and the option PERIDOT_NAME, on by default when both are found; ON without them is a
+# configure error naming the Debian package.
+function(peridot_optional_library name header library doc package)
+  find_path(${name}_INCLUDE_DIR ${header})
+  find_library(${name}_LIBRARY ${library})
+  if(${name}_INCLUDE_DIR AND ${name}_LIBRARY)
+    set(found ON)
+  else()
+    set(found OFF)
+  endif()
+  option(PERIDOT_${name} "${doc}" ${found})
+  if(PERIDOT_${name} AND NOT found)
+    message(FATAL_ERROR "PERIDOT_${name} is ON but ${header} or lib${library} was not found (Debian: ${package})")
+  endif()
+  message(STATUS "Peridot ${name}: ${PERIDOT_${name}}")
+endfunction()
+# Gmsh (Debian: libgmsh-dev): reads .msh meshes (geometry/mesh.hpp).
+peridot_optional_library(GMSH gmsh.h gmsh "Read Gmsh .msh meshes with the Gmsh library"
+                         libgmsh-dev)
 # Exodus II (Debian: libexodusii-dev, the SEACAS Exodus C library over netCDF): Exodus output
-# (output/exodus.hpp) and meshes (geometry/exodus_mesh.hpp); on by default when found.
-find_path(EXODUS_INCLUDE_DIR exodusII.h)
-find_library(EXODUS_LIBRARY exoIIv2c)
-if(EXODUS_INCLUDE_DIR AND EXODUS_LIBRARY)
-  set(exodus_found ON)
-else()
-  set(exodus_found OFF)
-endif()
-option(PERIDOT_EXODUS "Write and read Exodus II files with libexodusii" ${exodus_found})
-if(PERIDOT_EXODUS AND NOT exodus_found)
-  message(FATAL_ERROR "PERIDOT_EXODUS is ON but exodusII.h or libexoIIv2c was not found (Debian: libexodusii-dev)")
-endif()
-message(STATUS "Peridot Exodus: ${PERIDOT_EXODUS}")
+# (output/exodus.hpp) and meshes (geometry/exodus_mesh.hpp).
+peridot_optional_library(EXODUS exodusII.h exoIIv2c
+                         "Write and read Exodus II files with libexodusii" libexodusii-dev)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Werror)
 # Nothing reads errno after a math call; without this, sqrt is a call that blocks vectorisation.
