@@ -227,42 +227,16 @@ JResult jintegral(const JFields& f, const JMaterial& mat, const JOptions& opt) {
 
 namespace {
 
-// What J needs of the run's model (run.json's record).
-struct DeckFacts {
-  int dimension = 3;
-  bool plane_strain = false;
-  double thickness = 1;
-  struct Block {
-    std::string material;
-    double horizon = 0;
-  };
-  std::vector<Block> blocks;
-  struct Material {
-    std::string model;
-    std::optional<double> K, G, E, nu, critical_stretch, fracture_energy;
-  };
-  std::map<std::string, Material> materials;
-  std::vector<std::array<Vec3, 3>> cracks;  // parallelograms (segments: JFields::segment)
-};
-
-// What the J-integral needs of the model, from run.json's record (post/run_record.hpp).
-DeckFacts read_deck(const fs::path& out_dir) {
-  const RunRecord r = read_run_record(out_dir);
+// What the J-integral needs of the model: run.json's record (post/run_record.hpp), with its
+// materials.
+RunRecord read_model(const fs::path& out_dir) {
+  RunRecord r = read_run_record(out_dir);
   if (!r.has_materials)
     throw InputError(
         fmt::format("'{}' has no key 'materials' (the J-integral needs the "
                     "materials' elastic constants): run its deck again",
                     r.file.string()));
-  DeckFacts d;
-  d.dimension = r.dimension;
-  d.plane_strain = r.plane_strain;
-  if (r.dimension == 2) d.thickness = r.thickness;
-  for (const auto& b : r.blocks) d.blocks.push_back({b.material, b.horizon});
-  for (const auto& m : r.materials)
-    d.materials[m.name] = {m.model,          m.bulk_modulus,     m.shear_modulus,  m.youngs_modulus,
-                           m.poissons_ratio, m.critical_stretch, m.fracture_energy};
-  d.cracks = r.precracks;
-  return d;
+  return r;
 }
 
 }  // namespace
@@ -276,7 +250,7 @@ JResult jintegral_of_run(const fs::path& out_dir, const JOptions& opt) {
   if (k < 0 || k >= count)
     throw InputError(
         fmt::format("--frame {}: the run has {} frames (0 to {})", opt.frame, count, count - 1));
-  const DeckFacts deck = read_deck(out_dir);
+  const RunRecord deck = read_model(out_dir);
   if (deck.dimension != 2 && deck.dimension != 3)
     throw InputError(fmt::format("{}: dimension {} in the deck: expected 2 or 3", out_dir.string(),
                                  deck.dimension));
@@ -287,7 +261,7 @@ JResult jintegral_of_run(const fs::path& out_dir, const JOptions& opt) {
   f.positions = fr.points;
   f.displacement = fr.doubles("displacement");
   f.volume = fr.doubles("volume");
-  f.cracks = deck.cracks;
+  f.cracks = deck.precracks;
   f.dimension = deck.dimension;
   const auto block = fr.integers("block");
 
@@ -311,12 +285,13 @@ JResult jintegral_of_run(const fs::path& out_dir, const JOptions& opt) {
   if (b >= deck.blocks.size())
     throw InputError(fmt::format("{}: node {} is of block {}, the deck has {} blocks",
                                  fr.file.string(), nearest, b, deck.blocks.size()));
-  const DeckFacts::Block& blk = deck.blocks[b];
-  const auto mit = deck.materials.find(blk.material);
+  const RunBlock& blk = deck.blocks[b];
+  const auto mit = std::find_if(deck.materials.begin(), deck.materials.end(),
+                                [&](const RunMaterial& rm) { return rm.name == blk.material; });
   if (mit == deck.materials.end())
     throw InputError(fmt::format("{}: the deck has no material '{}' (block {})", out_dir.string(),
                                  blk.material, b));
-  const DeckFacts::Material& m = mit->second;
+  const RunMaterial& m = *mit;
 
   JMaterial mat;
   mat.thickness = deck.thickness;
@@ -334,7 +309,8 @@ JResult jintegral_of_run(const fs::path& out_dir, const JOptions& opt) {
     // The material's constants are the model's, in the run's plane (PMB's fixed nu is 1/3 in
     // plane stress, 1/4 in plane strain); --plane chooses only E' below.
     const auto [E, nu] =
-        youngs_and_poisson(m.model, m.K, m.G, m.E, m.nu, three_d || deck.plane_strain);
+        youngs_and_poisson(m.model, m.bulk_modulus, m.shear_modulus, m.youngs_modulus,
+                           m.poissons_ratio, three_d || deck.plane_strain);
     mat.youngs = opt.youngs.value_or(E), mat.poisson = opt.poisson.value_or(nu);
   }
 
