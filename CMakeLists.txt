@@ -82,8 +82,10 @@ if(PERIDOT_SANITIZE)
   # Clang reports an `omp simd` loop it cannot vectorise as a failed transformation, which the
   # sanitizers' checks on loads and stores cause in a few kernels (lps.cpp, explicit.cpp, ...);
   # the builds without the sanitizers are unaffected.
+  # Line tables are what a sanitizer's report needs (file:line of each frame); full debug
+  # information made CI's sanitizer build of the test files some 25% slower.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    add_compile_options(-Wno-pass-failed)
+    add_compile_options(-Wno-pass-failed -gline-tables-only)
   endif()
 endif()
 

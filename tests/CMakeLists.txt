@@ -84,8 +84,15 @@ foreach(tests peridot_tests peridot_mesh_tests)
     target_compile_definitions(${tests} PRIVATE PERIDOT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   endif()
   # The tests' own code is set-up and checks: the library they call is built at the build's
-  # optimisation, and -O1 here compiles the test files in about 60% of -O3's time.
-  target_compile_options(${tests} PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O1>)
+  # optimisation, and -O1 here compiles the test files in about 60% of -O3's time. Under the
+  # sanitizers they compile at -O0, in about a third of -O1's time there (clang instruments
+  # every inlined gtest, fmt and json template at -O1), and that build has no -march=native:
+  # no FMA contraction makes an inline function's -O0 copy differ from the library's.
+  if(PERIDOT_SANITIZE)
+    target_compile_options(${tests} PRIVATE -O0)
+  else()
+    target_compile_options(${tests} PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O1>)
+  endif()
 endforeach()
 # The malformed-input corpus: one test per entry, listed when the binary is built. A new or
 # changed entry rebuilds the corpus test (and so lists the tests again) at the next build.
