@@ -83,7 +83,8 @@ if(PERIDOT_SANITIZE)
   # sanitizers' checks on loads and stores cause in a few kernels (lps.cpp, explicit.cpp, ...);
   # the builds without the sanitizers are unaffected.
   # Line tables are what a sanitizer's report needs (file:line of each frame); full debug
-  # information made CI's sanitizer build of the test files some 25% slower.
+  # information made the test files' sanitizer build some 25% slower (test_trust.cpp: 30 s
+  # against 24 s of CPU).
   if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     add_compile_options(-Wno-pass-failed -gline-tables-only)
   endif()
