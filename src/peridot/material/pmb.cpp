@@ -283,6 +283,7 @@ namespace {
 using simd::madd;
 
 using pmb_detail::KernelArgs;
+using pmb_detail::LaneBuffer;
 using pmb_detail::previous_stretch_ratio;
 
 KernelArgs kernel_args(Model& m, double c, double s0, const BondPairs* pairs) {
@@ -369,19 +370,16 @@ constexpr int kGroup = 4;
 template <bool Energy, bool Mixed>
 void pmb_avx512(const KernelArgs& a, const double* __restrict XV, const double* __restrict US,
                 std::size_t begin, std::size_t end) {
-  std::uint64_t longest = 0;
-  for (std::size_t i = begin; i < end; ++i) longest = std::max(longest, a.off[i + 1] - a.off[i]);
-  const std::size_t stride = (longest + 7) / 8 * 8;  // doubles per array, a multiple of 8
-  constexpr int kArrays = Energy ? 6 : 4;            // t, ex, ey, ez [, q masked, V_j]
+  const std::size_t stride = LaneBuffer<8>::stride(a.off, begin, end);  // doubles per array
+  constexpr int kArrays = Energy ? 6 : 4;  // t, ex, ey, ez [, q masked, V_j]
   const std::size_t groups = (end - begin + kGroup - 1) / kGroup;
   const __m512d c_all = _mm512_set1_pd(a.c), s0_all = _mm512_set1_pd(a.s0);
   const double* __restrict X = a.X;
   const double* __restrict U = a.U;
 #pragma omp parallel
   {
-    std::vector<double> storage(stride * kArrays * kGroup + 8);
-    double* const buf = reinterpret_cast<double*>(
-        (reinterpret_cast<std::uintptr_t>(storage.data()) + 63) & ~std::uintptr_t{63});
+    LaneBuffer<8> storage(stride * kArrays * kGroup);
+    double* const buf = storage.data();
 #pragma omp for schedule(static)
     for (std::size_t g = 0; g < groups; ++g) {
       const std::size_t i0 = begin + g * kGroup;

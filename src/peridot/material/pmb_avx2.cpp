@@ -38,10 +38,8 @@ inline __m256d mask_of(int m) {
 
 template <bool Energy, bool Mixed, bool SA>
 void general(const GeneralArgs& a, std::size_t begin, std::size_t end) {
-  std::uint64_t longest = 0;
-  for (std::size_t i = begin; i < end; ++i) longest = std::max(longest, a.off[i + 1] - a.off[i]);
-  const std::size_t stride = (longest + 3) / 4 * 4;  // doubles per array, a multiple of 4
-  constexpr int kArrays = Energy ? 5 : 4;            // t, ex, ey, ez [, q of bonds kept]
+  const std::size_t stride = LaneBuffer<4>::stride(a.off, begin, end);  // doubles per array
+  constexpr int kArrays = Energy ? 5 : 4;  // t, ex, ey, ez [, q of bonds kept]
   const std::size_t groups = (end - begin + kGroup - 1) / kGroup;
   const __m256d c_all = _mm256_set1_pd(a.c), s0_all = _mm256_set1_pd(a.s0);
   const __m256d inf = _mm256_set1_pd(std::numeric_limits<double>::infinity());
@@ -51,9 +49,8 @@ void general(const GeneralArgs& a, std::size_t begin, std::size_t end) {
   const float* __restrict S = a.S;
 #pragma omp parallel
   {
-    std::vector<double> storage(stride * kArrays * kGroup + 4);
-    double* const buf = reinterpret_cast<double*>(
-        (reinterpret_cast<std::uintptr_t>(storage.data()) + 31) & ~std::uintptr_t{31});
+    LaneBuffer<4> storage(stride * kArrays * kGroup);
+    double* const buf = storage.data();
 #pragma omp for schedule(static)
     for (std::size_t g = 0; g < groups; ++g) {
       const std::size_t i0 = begin + g * kGroup;
@@ -197,19 +194,16 @@ void general(const GeneralArgs& a, std::size_t begin, std::size_t end) {
 template <bool Energy, bool Mixed>
 void plain(const KernelArgs& a, const double* __restrict XV, const double* __restrict US,
            std::size_t begin, std::size_t end) {
-  std::uint64_t longest = 0;
-  for (std::size_t i = begin; i < end; ++i) longest = std::max(longest, a.off[i + 1] - a.off[i]);
-  const std::size_t stride = (longest + 3) / 4 * 4;  // doubles per array, a multiple of 4
-  constexpr int kArrays = Energy ? 6 : 4;            // t, ex, ey, ez [, q masked, V_j]
+  const std::size_t stride = LaneBuffer<4>::stride(a.off, begin, end);  // doubles per array
+  constexpr int kArrays = Energy ? 6 : 4;  // t, ex, ey, ez [, q masked, V_j]
   const std::size_t groups = (end - begin + kGroup - 1) / kGroup;
   const __m256d c_all = _mm256_set1_pd(a.c), s0_all = _mm256_set1_pd(a.s0);
   const double* __restrict X = a.X;
   const double* __restrict U = a.U;
 #pragma omp parallel
   {
-    std::vector<double> storage(stride * kArrays * kGroup + 4);
-    double* const buf = reinterpret_cast<double*>(
-        (reinterpret_cast<std::uintptr_t>(storage.data()) + 31) & ~std::uintptr_t{31});
+    LaneBuffer<4> storage(stride * kArrays * kGroup);
+    double* const buf = storage.data();
 #pragma omp for schedule(static)
     for (std::size_t g = 0; g < groups; ++g) {
       const std::size_t i0 = begin + g * kGroup;

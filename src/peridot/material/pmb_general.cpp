@@ -35,6 +35,7 @@ namespace peridot {
 
 using pmb_detail::breaking_loss;
 using pmb_detail::GeneralArgs;
+using pmb_detail::LaneBuffer;
 using simd::madd;
 
 void pmb_forces_general_scalar(Model& m, std::size_t begin, std::size_t end, double c_own,
@@ -146,10 +147,8 @@ constexpr int kGroup = 4;
 
 template <bool Energy, bool Mixed, bool SA>
 void general_avx512(const GeneralArgs& a, std::size_t begin, std::size_t end) {
-  std::uint64_t longest = 0;
-  for (std::size_t i = begin; i < end; ++i) longest = std::max(longest, a.off[i + 1] - a.off[i]);
-  const std::size_t stride = (longest + 7) / 8 * 8;  // doubles per array, a multiple of 8
-  constexpr int kArrays = Energy ? 5 : 4;            // t, ex, ey, ez [, q of bonds kept]
+  const std::size_t stride = LaneBuffer<8>::stride(a.off, begin, end);  // doubles per array
+  constexpr int kArrays = Energy ? 5 : 4;  // t, ex, ey, ez [, q of bonds kept]
   const std::size_t groups = (end - begin + kGroup - 1) / kGroup;
   const __m512d c_all = _mm512_set1_pd(a.c), s0_all = _mm512_set1_pd(a.s0);
   const __m512d inf = _mm512_set1_pd(std::numeric_limits<double>::infinity());
@@ -159,9 +158,8 @@ void general_avx512(const GeneralArgs& a, std::size_t begin, std::size_t end) {
   const float* __restrict S = a.S;
 #pragma omp parallel
   {
-    std::vector<double> storage(stride * kArrays * kGroup + 8);
-    double* const buf = reinterpret_cast<double*>(
-        (reinterpret_cast<std::uintptr_t>(storage.data()) + 63) & ~std::uintptr_t{63});
+    LaneBuffer<8> storage(stride * kArrays * kGroup);
+    double* const buf = storage.data();
 #pragma omp for schedule(static)
     for (std::size_t g = 0; g < groups; ++g) {
       const std::size_t i0 = begin + g * kGroup;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "peridot/core/simd.hpp"
 #include "peridot/material/pmb.hpp"
@@ -75,6 +76,28 @@ struct GeneralArgs {
   const SillingAskari* sa;
   const double* __restrict XV;  // PmbRows: (x, y, z, V) rows
   const double* __restrict US;  // (u, v, w, s0) rows
+};
+
+// The vector kernels' per-thread bond buffer (pmb_avx512, general_avx512 and their AVX2 twins):
+// per node of a group, `arrays` arrays of `stride` doubles, stride being the longest family of
+// [begin, end) rounded up to the lane count, the whole aligned to the vector width.
+template <int Lanes>
+class LaneBuffer {
+ public:
+  static std::size_t stride(const std::uint64_t* off, std::size_t begin, std::size_t end) {
+    std::uint64_t longest = 0;
+    for (std::size_t i = begin; i < end; ++i) longest = std::max(longest, off[i + 1] - off[i]);
+    return (longest + Lanes - 1) / Lanes * Lanes;
+  }
+  explicit LaneBuffer(std::size_t doubles) : storage_(doubles + Lanes) {}
+  double* data() {
+    constexpr std::uintptr_t kBytes = Lanes * sizeof(double);
+    return reinterpret_cast<double*>(
+        (reinterpret_cast<std::uintptr_t>(storage_.data()) + kBytes - 1) & ~(kBytes - 1));
+  }
+
+ private:
+  std::vector<double> storage_;
 };
 
 // Pass 2 of the vector kernels (pmb_avx512, general_avx512 and their AVX2 twins): the force
