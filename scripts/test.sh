@@ -10,4 +10,5 @@ shift || true
 # One test per core: each on one thread unless it asks for more (also in sanitizer builds, whose
 # tests get no environment from tests/CMakeLists.txt), and threads that wait sleep, not spin.
 export OMP_WAIT_POLICY=passive OMP_NUM_THREADS=1
+"$root/scripts/ctest-costs.sh" "$build"
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)" --timeout 600
