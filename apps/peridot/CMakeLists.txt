@@ -4,8 +4,9 @@ add_executable(peridot main.cpp post_commands.cpp post_cracks.cpp post_impact.cp
 target_link_libraries(peridot PRIVATE peridot_core CLI11::CLI11)
 install(TARGETS peridot RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# `peridot post plot` draws with matplotlib: it runs python/peridot/plot.py with Debian's python3
-# (or the first python3 on PATH). cmake --install puts the script in PREFIX/share/peridot.
+# `peridot post plot` and `post fragments` draw with matplotlib: they run python/peridot/plot.py
+# and plot_fragments.py with Debian's python3 (or the first python3 on PATH). cmake --install puts
+# the scripts in PREFIX/share/peridot.
 find_program(PERIDOT_PLOT_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT PERIDOT_PLOT_PYTHON)
   set(PERIDOT_PLOT_PYTHON python3)
@@ -13,4 +14,5 @@ endif()
 target_compile_definitions(peridot PRIVATE
   PERIDOT_PLOT_SCRIPT_SOURCE="${PROJECT_SOURCE_DIR}/python/peridot/plot.py"
   PERIDOT_PLOT_PYTHON="${PERIDOT_PLOT_PYTHON}")
-install(FILES ${PROJECT_SOURCE_DIR}/python/peridot/plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/peridot)
+install(FILES ${PROJECT_SOURCE_DIR}/python/peridot/plot.py
+              ${PROJECT_SOURCE_DIR}/python/peridot/plot_fragments.py DESTINATION ${CMAKE_INSTALL_DATADIR}/peridot)

@@ -13,6 +13,10 @@ namespace peridot::cli {
 std::vector<double> parse_numbers(const std::string& option, const std::string& text,
                                   const std::string& expected = "");
 
+// Runs python/peridot/SCRIPT (plot.py, plot_fragments.py: post_plot.cpp says where it is found)
+// with matplotlib's interpreter and these arguments; returns its exit status.
+int run_drawing(const std::string& script, const std::vector<std::string>& args);
+
 void add_post_cracks(CLI::App& post, std::function<int()>& action);
 void add_post_impact(CLI::App& post, std::function<int()>& action);
 void add_post_compare(CLI::App& post, std::function<int()>& action);

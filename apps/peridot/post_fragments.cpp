@@ -1,9 +1,14 @@
 // `peridot post fragments OUT_DIR`: the fragment-size distribution of a step, its Grady-Kipp
-// and Mott fits, and the Grady size.
+// and Mott fits, and the Grady size; and their figure, drawn by python/peridot/plot_fragments.py
+// (matplotlib): N(>m) with the two fits, and the cumulative number and mass fractions against
+// the equivalent diameter with the Grady size as a line.
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
 #include <memory>
+#include <stdexcept>
+#include <string>
 
 #include "peridot/core/error.hpp"
 #include "peridot/output/record.hpp"
@@ -14,7 +19,8 @@ namespace peridot::cli {
 
 void add_post_fragments(CLI::App& post, std::function<int()>& action) {
   struct Args {
-    std::string out_dir, output;
+    std::string out_dir, output, png;
+    bool no_png = false;
     post::FragmentPostOptions opt;
   };
   auto a = std::make_shared<Args>();
@@ -41,6 +47,8 @@ void add_post_fragments(CLI::App& post, std::function<int()>& action) {
   c->add_option("--block", a->opt.block,
                 "Only the fragments of this block's nodes (run.json's blocks), e.g. a projectile");
   c->add_option("-o,--output", a->output, "Folder for the CSV and JSON (OUT_DIR/fragment_stats)");
+  c->add_option("--png", a->png, "The figure (that folder's fragments_step_N.png)");
+  c->add_flag("--no-png", a->no_png, "Do not draw the figure (it needs Python 3 with matplotlib)");
   c->callback([a, &action] {
     action = [a] {
       if ((a->opt.strain_rate > 0) != (a->opt.fracture_energy > 0) && a->opt.grady_size <= 0)
@@ -49,8 +57,9 @@ void add_post_fragments(CLI::App& post, std::function<int()>& action) {
       const std::filesystem::path out = a->out_dir;
       if (std::filesystem::exists(out / output::kRecordFile)) output::start_recording(out, true);
       const post::FragmentPost p = post::analyze_fragments(out, a->opt);
-      const auto files = post::write_fragment_post(
-          p, a->output.empty() ? out / "fragment_stats" : std::filesystem::path(a->output));
+      const std::filesystem::path stats =
+          a->output.empty() ? out / "fragment_stats" : std::filesystem::path(a->output);
+      const auto files = post::write_fragment_post(p, stats);
       fmt::print("step {}{}: {} fragments, {} with at least {} node{}\n", p.step,
                  std::isfinite(p.time) ? fmt::format(" (t = {:.6g} s)", p.time) : "", p.fragments,
                  p.counted, p.min_nodes, p.min_nodes == 1 ? "" : "s");
@@ -77,6 +86,22 @@ void add_post_fragments(CLI::App& post, std::function<int()>& action) {
         fmt::print("Grady size {:.6g} m: mean diameter / Grady size = {:.3f}\n", p.grady_size,
                    p.mean_diameter / p.grady_size);
       for (const auto& f : files) fmt::print("wrote {}\n", f.string());
+      if (a->no_png) return 0;
+      if (p.counted == 0) {
+        fmt::print("no figure: no fragment counted\n");
+        return 0;
+      }
+      const std::string png =
+          a->png.empty() ? (stats / fmt::format("fragments_step_{:08d}.png", p.step)).string()
+                         : a->png;
+      const int status = run_drawing(
+          "plot_fragments.py",
+          {out.string(), "--stats", stats.string(), "--step", std::to_string(p.step), "-o", png});
+      if (status != 0)
+        throw std::runtime_error(fmt::format(
+            "the statistics are written to {}, but drawing {} failed (plot_fragments.py exit "
+            "status {}); --no-png skips the figure",
+            stats.string(), png, status));
       return 0;
     };
   });

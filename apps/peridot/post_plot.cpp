@@ -4,6 +4,7 @@
 // It finds the script at $PERIDOT_PLOT_SCRIPT, else where `cmake --install` puts it beside this
 // program (PREFIX/share/peridot/plot.py), else in the source tree the program was built from;
 // and the interpreter at $PERIDOT_PYTHON, else the python3 found when Peridot was configured.
+// `run_drawing` runs plot.py's sibling scripts (plot_fragments.py) from the same folder.
 #include <fmt/format.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -24,26 +25,28 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path plot_script() {
+// The drawing script `name` (plot.py or a sibling of it in python/peridot).
+fs::path drawing_script(const std::string& name) {
   std::vector<fs::path> tried;
   std::error_code ec;
   if (const char* env = std::getenv("PERIDOT_PLOT_SCRIPT")) {
-    if (!fs::is_regular_file(env, ec))
+    const fs::path script = fs::path(env).parent_path() / name;
+    if (!fs::is_regular_file(env, ec) || !fs::is_regular_file(script, ec))
       throw InputError(
-          fmt::format("PERIDOT_PLOT_SCRIPT='{}': no such file (expected the path "
-                      "of python/peridot/plot.py)",
-                      env));
-    return env;
+          fmt::format("PERIDOT_PLOT_SCRIPT='{}': no such file{} (expected the path "
+                      "of python/peridot/plot.py, with {} beside it)",
+                      env, fs::is_regular_file(env, ec) ? " as " + script.string() : "", name));
+    return script;
   }
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) tried.push_back(self.parent_path().parent_path() / "share" / "peridot" / "plot.py");
-  tried.emplace_back(PERIDOT_PLOT_SCRIPT_SOURCE);
+  if (!ec) tried.push_back(self.parent_path().parent_path() / "share" / "peridot" / name);
+  tried.push_back(fs::path(PERIDOT_PLOT_SCRIPT_SOURCE).parent_path() / name);
   std::string where;
   for (const auto& p : tried) {
     if (fs::is_regular_file(p, ec)) return p;
     where += "\n  " + p.string();
   }
-  throw InputError("peridot post plot: its drawing script plot.py is not at any of:" + where +
+  throw InputError("peridot post: its drawing script " + name + " is not at any of:" + where +
                    "\n(set PERIDOT_PLOT_SCRIPT to python/peridot/plot.py of Peridot's sources)");
 }
 
@@ -62,7 +65,7 @@ int run_program(const std::vector<std::string>& args) {
   if (pid == 0) {
     execvp(argv[0], argv.data());
     std::fprintf(stderr,
-                 "peridot post plot: cannot run '%s': %s (it needs Python 3 with matplotlib; "
+                 "peridot post: cannot run '%s': %s (it needs Python 3 with matplotlib; "
                  "Debian: python3-matplotlib; PERIDOT_PYTHON names another interpreter)\n",
                  argv[0], std::strerror(errno));
     _exit(2);
@@ -71,11 +74,18 @@ int run_program(const std::vector<std::string>& args) {
   while (waitpid(pid, &status, 0) < 0)
     if (errno != EINTR) throw std::runtime_error(fmt::format("waitpid: {}", std::strerror(errno)));
   if (WIFEXITED(status)) return WEXITSTATUS(status);
-  throw std::runtime_error(fmt::format("peridot post plot: {} ended by signal {}", args[0],
+  throw std::runtime_error(fmt::format("peridot post: {} ended by signal {}", args[0],
                                        WIFSIGNALED(status) ? WTERMSIG(status) : 0));
 }
 
 }  // namespace
+
+int run_drawing(const std::string& script, const std::vector<std::string>& args) {
+  std::vector<std::string> all{python(), drawing_script(script).string()};
+  all.insert(all.end(), args.begin(), args.end());
+  std::fflush(stdout);
+  return run_program(all);
+}
 
 void add_post_plot(CLI::App& post, std::function<int()>& action) {
   struct Args {
@@ -99,7 +109,7 @@ void add_post_plot(CLI::App& post, std::function<int()>& action) {
   c->add_flag("--logy", a->logy, "Logarithmic vertical axes");
   c->callback([a, &action] {
     action = [a] {
-      std::vector<std::string> args{python(), plot_script().string()};
+      std::vector<std::string> args;
       for (const auto& col : a->columns) args.push_back("--columns=" + col);
       args.push_back("--x=" + a->x);
       if (!a->output.empty()) args.push_back("--output=" + a->output);
@@ -108,8 +118,7 @@ void add_post_plot(CLI::App& post, std::function<int()>& action) {
       if (a->logy) args.push_back("--logy");
       args.push_back("--");  // the folders, even one whose name starts with '-'
       args.insert(args.end(), a->outs.begin(), a->outs.end());
-      std::fflush(stdout);
-      return run_program(args);
+      return run_drawing("plot.py", args);
     };
   });
 }

@@ -176,6 +176,23 @@ TEST_F(PostFragmentsRun, TheCommandWritesItsFilesAndNamesAMissingStep) {
   EXPECT_NE(r.out.find("Grady size"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(out() / "fragment_stats" / "distribution_step_00000002.csv"));
   EXPECT_TRUE(fs::exists(out() / "fragment_stats" / "summary_step_00000002.json"));
+  // The figure (python/peridot/plot_fragments.py): a PNG, named on stdout.
+  const fs::path png = out() / "fragment_stats" / "fragments_step_00000002.png";
+  EXPECT_EQ(test::slurp(png).compare(0, 8, "\x89PNG\r\n\x1a\n"), 0) << r.out;
+  EXPECT_NE(r.out.find("wrote out/fragment_stats/fragments_step_00000002.png"), std::string::npos)
+      << r.out;
+  fs::remove(png);
+  r = test::run_peridot({"post", "fragments", "out", "--no-png"}, dir_->path());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(fs::exists(png));
+  // A drawing that fails is an error that says the statistics are written.
+  r = test::run_peridot({"post", "fragments", "out", "--png", "f.png"}, dir_->path(),
+                        {.env = {"PERIDOT_PYTHON=/bin/false"}});
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("the statistics are written to out/fragment_stats, but drawing f.png "
+                       "failed (plot_fragments.py exit status 1); --no-png skips the figure"),
+            std::string::npos)
+      << r.err;
 
   // A file whose step does not fit a long is no table (it used to stop the command: "stol").
   std::ofstream(out() / "fragments" / "step_123456789012345678901.csv") << "x\n";

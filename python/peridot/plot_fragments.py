@@ -3,7 +3,7 @@
 Mott fits, and the cumulative number and mass fractions against the equivalent diameter with
 the Grady size as a line.
 
-usage: scripts/plot_fragments.py OUT_DIR [--stats OUT_DIR/fragment_stats] [--step N] [-o PNG]
+usage: python/peridot/plot_fragments.py OUT_DIR [--stats OUT_DIR/fragment_stats] [--step N] [-o PNG]
 
 Reads STATS/summary_step_N.json and STATS/distribution_step_N.csv (the newest step when --step
 is not given) and writes STATS/fragments_step_N.png (or -o). Uses Debian's python3-numpy and
@@ -81,7 +81,7 @@ def main():
                  f": {s['fragments']} fragments, {s['counted']} counted")
     out = args.output or os.path.join(stats, f"fragments_step_{step:08d}.png")
     fig.savefig(out, dpi=120, bbox_inches="tight")
-    print(out)
+    print(f"wrote {out}")
 
 
 if __name__ == "__main__":
