@@ -62,6 +62,7 @@ add_library(peridot_core
   peridot/problem/evaluate.cpp
   peridot/problem/time_step.cpp
   peridot/problem/distribute.cpp
+  peridot/problem/region.cpp
   peridot/problem/limits.cpp
   peridot/problem/mesh_sets.cpp
   peridot/solver/explicit.cpp

@@ -159,6 +159,13 @@ if(PERIDOT_MPI)
                    ${CMAKE_CURRENT_BINARY_DIR}/mpi_out/one_rank)
   set_tests_properties(Mpi.OneRankFails PROPERTIES ENVIRONMENT "${mpi_env}" TIMEOUT 400
                        PROCESSORS 2)
+  # Lattice blocks on 3 ranks: no rank's setup holds every node (problem/region.hpp).
+  add_test(NAME Mpi.RegionSetup.pmb_precrack
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/region_held.sh $<TARGET_FILE:peridot>
+                   ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/pmb_precrack.yaml
+                   ${CMAKE_CURRENT_BINARY_DIR}/mpi_out/region_pmb_precrack 3 0.7)
+  set_tests_properties(Mpi.RegionSetup.pmb_precrack PROPERTIES ENVIRONMENT "${mpi_env}"
+                       TIMEOUT 300 PROCESSORS 2)
   # Three nodes on five ranks: ranks that own nothing take part and finish.
   add_test(NAME Mpi.SameAnswers.empty_ranks
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/compare_ranks.sh $<TARGET_FILE:peridot>

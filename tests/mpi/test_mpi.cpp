@@ -8,6 +8,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <string>
 
 #include "peridot/config/config.hpp"
 #include "peridot/parallel/comm.hpp"
@@ -114,6 +115,54 @@ TEST(Mpi, GhostsAreExactlyWhatTheFamiliesReachAndTheExchangeFillsThem) {
   const double bonds = static_cast<double>(m.num_bonds());
   const double share = static_cast<double>(prob->global_bonds) / par::size();
   EXPECT_LE(par::max(bonds), 1.5 * share);
+}
+
+// Lattice blocks on several ranks: each rank generates only a share of the lattices and holds
+// its region (problem/region.hpp), never every node, and builds bitwise what the whole cloud
+// gives: the same owned nodes and ghosts in the same order, ids, positions, families, blocks'
+// ranges and exchange plan.
+TEST(Mpi, RegionSetupHoldsItsRegionAndBuildsWhatTheWholeCloudBuilds) {
+  // kDeck's blocks, the plate longer across y (the halo of kDeck's is nearly every node; the
+  // shares are slabs across y or z, problem/region.cpp).
+  std::string deck = kDeck;
+  deck.replace(deck.find("0.012, 0.009"), 12, "0.012, 0.045");
+  const config::Config cfg = config::parse_deck(deck, "mpi.yaml", ".");
+  const auto region = build_problem(cfg);
+  const auto whole = build_problem(cfg, BuildOptions{.whole_cloud = true});
+  const Model &a = region->model, &b = whole->model;
+  EXPECT_EQ(whole->setup_nodes_held, whole->global_nodes);
+  if (par::size() > 1) {
+    // A share of the rows, then a run of the serial order, then the owned nodes and the nodes
+    // near them: about a rank's share and its halo.
+    EXPECT_LT(par::max(static_cast<double>(region->setup_nodes_held)),
+              (par::size() == 2 ? 0.9 : 0.75) * static_cast<double>(region->global_nodes));
+    EXPECT_GT(region->setup_nodes_held, a.num_local() - 1);
+  }
+  ASSERT_EQ(a.num_nodes, b.num_nodes);
+  ASSERT_EQ(a.num_ghosts, b.num_ghosts);
+  EXPECT_EQ(a.global_index, b.global_index);
+  EXPECT_EQ(a.id, b.id);
+  EXPECT_EQ(a.x, b.x);  // bitwise: == on doubles
+  EXPECT_EQ(a.volume, b.volume);
+  EXPECT_EQ(a.density, b.density);
+  EXPECT_EQ(a.block, b.block);
+  EXPECT_EQ(a.families.offset, b.families.offset);
+  EXPECT_EQ(a.families.neighbor, b.families.neighbor);
+  EXPECT_EQ(a.bond_scale, b.bond_scale);
+  ASSERT_EQ(a.blocks.size(), b.blocks.size());
+  for (std::size_t k = 0; k < a.blocks.size(); ++k) {
+    EXPECT_EQ(a.blocks[k].begin, b.blocks[k].begin);
+    EXPECT_EQ(a.blocks[k].end, b.blocks[k].end);
+  }
+  ASSERT_EQ(region->halo.links.size(), whole->halo.links.size());
+  for (std::size_t k = 0; k < region->halo.links.size(); ++k) {
+    EXPECT_EQ(region->halo.links[k].rank, whole->halo.links[k].rank);
+    EXPECT_EQ(region->halo.links[k].send, whole->halo.links[k].send);
+    EXPECT_EQ(region->halo.links[k].recv_begin, whole->halo.links[k].recv_begin);
+    EXPECT_EQ(region->halo.links[k].recv_end, whole->halo.links[k].recv_end);
+  }
+  EXPECT_EQ(region->global_bonds, whole->global_bonds);
+  EXPECT_EQ(region->stable_time_step, whole->stable_time_step);
 }
 
 TEST(Mpi, ReproducibleSumsDoNotDependOnTheSplit) {

@@ -12,29 +12,40 @@
 
 namespace peridot::geometry {
 
-NodeCloud fill_lattice(const Shape& shape, double dx, double thickness) {
+LatticeGrid lattice_grid(const Shape& shape, double dx, double thickness) {
   const Aabb b = shape.bounds();
-  long n[3];
-  Vec3 first;
+  LatticeGrid g;
+  g.dx = dx;
   for (int d = 0; d < 3; ++d) {
     const double extent = b.hi[d] - b.lo[d];
-    n[d] = std::max(1L, std::lround(extent / dx));
+    g.n[d] = std::max(1L, std::lround(extent / dx));
     const double centre = 0.5 * (b.lo[d] + b.hi[d]);
-    first[d] = centre - 0.5 * static_cast<double>(n[d] - 1) * dx;
+    g.first[d] = centre - 0.5 * static_cast<double>(g.n[d] - 1) * dx;
   }
-  NodeCloud cloud;
-  const double tol = 1e-9 * dx;
-  const double vol = thickness > 0 ? dx * dx * thickness : dx * dx * dx;
-  for (long k = 0; k < n[2]; ++k)
-    for (long j = 0; j < n[1]; ++j)
-      for (long i = 0; i < n[0]; ++i) {
-        const Vec3 p{first.x + static_cast<double>(i) * dx, first.y + static_cast<double>(j) * dx,
-                     first.z + static_cast<double>(k) * dx};
-        if (shape.contains(p, tol)) {
-          cloud.position.push_back(p);
-          cloud.volume.push_back(vol);
-        }
+  g.volume = thickness > 0 ? dx * dx * thickness : dx * dx * dx;
+  return g;
+}
+
+void fill_lattice_rows(const Shape& shape, const LatticeGrid& g, long row_begin, long row_end,
+                       NodeCloud& cloud) {
+  const double dx = g.dx, tol = 1e-9 * dx;
+  for (long row = row_begin; row < row_end; ++row) {
+    const long j = row % g.n[1], k = row / g.n[1];
+    for (long i = 0; i < g.n[0]; ++i) {
+      const Vec3 p{g.first.x + static_cast<double>(i) * dx, g.first.y + static_cast<double>(j) * dx,
+                   g.first.z + static_cast<double>(k) * dx};
+      if (shape.contains(p, tol)) {
+        cloud.position.push_back(p);
+        cloud.volume.push_back(g.volume);
       }
+    }
+  }
+}
+
+NodeCloud fill_lattice(const Shape& shape, double dx, double thickness) {
+  const LatticeGrid g = lattice_grid(shape, dx, thickness);
+  NodeCloud cloud;
+  fill_lattice_rows(shape, g, 0, g.rows(), cloud);
   return cloud;
 }
 
@@ -47,9 +58,13 @@ std::uint64_t splitmix64(std::uint64_t& state) {
 }
 }  // namespace
 
-void apply_jitter(NodeCloud& cloud, double dx, double fraction, std::uint64_t seed, int dimension) {
+void apply_jitter(NodeCloud& cloud, double dx, double fraction, std::uint64_t seed, int dimension,
+                  std::uint64_t first_node) {
   if (fraction <= 0) return;
-  std::uint64_t state = seed;
+  // The stream is counter-based: after m draws the state is seed + m * 0x9e3779b97f4a7c15
+  // (mod 2^64), so node g's draws start there with m = g * dimension.
+  std::uint64_t state =
+      seed + first_node * static_cast<std::uint64_t>(dimension) * 0x9e3779b97f4a7c15ULL;
   for (Vec3& p : cloud.position)
     for (int d = 0; d < dimension; ++d) {
       const double u01 = static_cast<double>(splitmix64(state) >> 11) * 0x1.0p-53;

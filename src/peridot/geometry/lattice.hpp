@@ -22,10 +22,27 @@ struct NodeCloud {
 // carries dx^2 thickness.
 NodeCloud fill_lattice(const Shape& shape, double dx, double thickness = 0);
 
+// The same lattice by rows, for a rank that generates only a share of it: the grid before the
+// shape's test (n points per axis from `first`), whose rows (j, k) are numbered j + n[1] k in
+// the order fill_lattice visits them. fill_lattice is fill_lattice_rows over every row.
+struct LatticeGrid {
+  long n[3] = {1, 1, 1};
+  Vec3 first;
+  double dx = 0;
+  double volume = 0;  // of each node
+  long rows() const { return n[1] * n[2]; }
+};
+LatticeGrid lattice_grid(const Shape& shape, double dx, double thickness = 0);
+// Appends the points of rows [row_begin, row_end) that the shape contains, in lattice order.
+void fill_lattice_rows(const Shape& shape, const LatticeGrid& grid, long row_begin, long row_end,
+                       NodeCloud& cloud);
+
 // Deterministic jitter (splitmix64 stream from the seed; the same on every platform). In 2D
-// (dimension 2) only x and y move.
+// (dimension 2) only x and y move. first_node: the index in the whole lattice of the cloud's
+// first node, when the cloud is a share of it (the stream is counter-based, so a share gets
+// the offsets the whole would give its nodes).
 void apply_jitter(NodeCloud& cloud, double dx, double fraction, std::uint64_t seed,
-                  int dimension = 3);
+                  int dimension = 3, std::uint64_t first_node = 0);
 
 // Reads a Peridigm-style text node file: one node a line, "x y z block volume", '#' starts a
 // comment. When block_id >= 0 only lines with that block number are kept. Each column must

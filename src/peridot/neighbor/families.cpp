@@ -163,6 +163,16 @@ std::uint64_t spread3(std::uint64_t v) {  // 21 bits -> every third bit of 63
 }
 }  // namespace
 
+std::uint64_t morton_key(const double* p, const double* lo, double cell) {
+  std::uint64_t k = 0;
+  for (int d = 0; d < 3; ++d) {
+    const double q = std::floor((p[d] - lo[d]) / cell);
+    const auto c = static_cast<std::uint64_t>(std::clamp(q, 0.0, 2097151.0));
+    k |= spread3(c) << d;
+  }
+  return k;
+}
+
 std::vector<std::uint32_t> morton_order(std::span<const double> x, double cell) {
   const std::size_t n = x.size() / 3;
   std::vector<std::uint32_t> order(n);
@@ -172,15 +182,7 @@ std::vector<std::uint32_t> morton_order(std::span<const double> x, double cell) 
   for (std::size_t i = 0; i < n; ++i)
     for (int d = 0; d < 3; ++d) lo[d] = std::min(lo[d], x[3 * i + d]);
   std::vector<std::uint64_t> key(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint64_t k = 0;
-    for (int d = 0; d < 3; ++d) {
-      const double q = std::floor((x[3 * i + d] - lo[d]) / cell);
-      const auto c = static_cast<std::uint64_t>(std::clamp(q, 0.0, 2097151.0));
-      k |= spread3(c) << d;
-    }
-    key[i] = k;
-  }
+  for (std::size_t i = 0; i < n; ++i) key[i] = morton_key(&x[3 * i], lo, cell);
   std::stable_sort(order.begin(), order.end(),
                    [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
   return order;

@@ -40,5 +40,9 @@ std::vector<std::uint32_t> count_neighbors(std::span<const double> x,
 // Morton (Z-order) permutation of points: order[k] is the old index of the node placed at k.
 // Ties (same cell) keep their input order. cell is the quantisation length.
 std::vector<std::uint32_t> morton_order(std::span<const double> x, double cell);
+// The key morton_order sorts by: point p (3 values) quantised by cell from the origin lo (the
+// points' minimum on each axis), 21 bits per axis interleaved. A point's key needs only lo, so
+// ranks holding shares of the points compute the keys of the whole.
+std::uint64_t morton_key(const double* p, const double* lo, double cell);
 
 }  // namespace peridot::neighbor

@@ -50,7 +50,29 @@ bool beyond_memory(double bytes) {
   return !(bytes <= static_cast<double>(have ? have : std::numeric_limits<std::size_t>::max()));
 }
 
+// check_nodes' last test: the search grid over [lo, hi] with the model beyond the memory.
+bool grid_beyond_memory(double nodes, double bonds, const double lo[3], const double hi[3],
+                        double hmax) {
+  if (nodes == 0 || !(hmax > 0)) return false;
+  double cells = 1;
+  for (int d = 0; d < 3; ++d) cells *= std::floor((hi[d] - lo[d]) / hmax) + 1;
+  return beyond_memory(2.0 * (8.0 * cells + memory_estimate(nodes, bonds)));
+}
+
 }  // namespace
+
+bool lattice_grid_beyond_memory(const config::Config& cfg, std::span<const std::uint64_t> nodes,
+                                const double lo[3], const double hi[3]) {
+  double n = 0, bonds = 0, hmax = 0;
+  for (std::size_t b = 0; b < cfg.blocks.size(); ++b) {
+    const double reach = reach_of(cfg, cfg.blocks[b]);
+    hmax = std::max(hmax, reach);
+    n += static_cast<double>(nodes[b]);
+    bonds += static_cast<double>(nodes[b]) *
+             bonds_per_node(reach, cfg.blocks[b].spacing, cfg.discretization.dimension);
+  }
+  return grid_beyond_memory(n, bonds, lo, hi, hmax);
+}
 
 std::string format_bytes(double b) {
   const char* unit[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
@@ -171,7 +193,7 @@ void check_nodes(const config::Config& cfg, const std::vector<geometry::NodeClou
   double cells = 1;
   for (int d = 0; d < 3; ++d) cells *= std::floor((hi[d] - lo[d]) / hmax) + 1;
   const double grid = 8.0 * cells;
-  if (!beyond_memory(2.0 * (grid + bytes))) return;
+  if (!grid_beyond_memory(nodes, bonds, lo, hi, hmax)) return;
   // Name the node farthest from the middle of the model (the median in each direction).
   std::vector<double> coord;
   Vec3 mid;

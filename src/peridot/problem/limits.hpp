@@ -16,7 +16,9 @@
 //    positive normal double, the step count at most 2^53 (steps and times stay exact in the
 //    history), and one step at most ten times final_time.
 #include <cstddef>
+#include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -37,6 +39,11 @@ std::string format_bytes(double bytes);
 
 void check_lattices(const config::Config& cfg);
 void check_nodes(const config::Config& cfg, const std::vector<geometry::NodeCloud>& clouds);
+// check_nodes' test of the search grid from the figures of lattice blocks whose nodes no rank
+// holds all of: nodes per block and the nodes' bounding box [lo, hi]. True where check_nodes
+// would refuse the model (it then names the node farthest from the rest).
+bool lattice_grid_beyond_memory(const config::Config& cfg, std::span<const std::uint64_t> nodes,
+                                const double lo[3], const double hi[3]);
 // Each block's material, as calibrated for its horizon: a micromodulus that is a positive normal
 // double, a critical stretch that is positive (infinite: no failure).
 void check_materials(const config::Config& cfg,

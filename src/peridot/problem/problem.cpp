@@ -20,6 +20,7 @@
 #include "peridot/problem/limits.hpp"
 #include "peridot/problem/mesh_sets.hpp"
 #include "peridot/problem/periodic.hpp"
+#include "peridot/problem/region.hpp"
 
 namespace peridot {
 
@@ -122,39 +123,16 @@ void build_contact(Problem& prob, const config::Config& cfg) {
   if (settings || !surfaces.empty())
     prob.contact = std::make_unique<contact::Contact>(m, settings, std::move(surfaces));
 }
-}  // namespace
 
-std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
-  auto prob = std::make_unique<Problem>();
+// Steps 1-3 from the whole cloud (every rank generates or reads every node, then keeps its own
+// and its ghosts): node files, meshes, periodic cells, pressures, one process.
+void whole_cloud(Problem& problem, const config::Config& cfg, MeshSets& mesh_sets,
+                 std::vector<std::int64_t>& first_id, std::vector<std::vector<int>>& lines,
+                 std::vector<std::uint8_t>& facets) {
+  Problem* prob = &problem;
   Model& m = prob->model;
-
   const auto& disc = cfg.discretization;
   const double thickness = disc.dimension == 2 ? disc.thickness : 0.0;
-  auto context = [&](std::size_t b) {
-    MaterialContext ctx;
-    ctx.horizon = cfg.blocks[b].horizon;
-    ctx.spacing = cfg.blocks[b].spacing;
-    ctx.dimension = disc.dimension;
-    ctx.thickness = thickness;
-    ctx.plane_strain = disc.plane_strain;
-    return ctx;
-  };
-  m.dimension = disc.dimension;
-
-  // 1. Nodes, block by block (after the checks that refuse a lattice beyond the limits).
-  // What periodic cells do not do yet (before any node is made).
-  if (disc.is_periodic()) {
-    if (cfg.contact.enabled)
-      throw InputError(cfg.contact.loc,
-                       "node-to-node contact does not reach across a periodic cell's faces yet: "
-                       "a periodic model (discretization.periodic) runs without `contact`");
-    if (cfg.solver.type == "quasi_static" && disc.periodic_strain_rate != 0)
-      throw InputError(disc.periodic_loc,
-                       "the periodic cell's strain_rate moves its images with time, which only "
-                       "the explicit solver follows: a quasi-static periodic cell keeps its size");
-  }
-
-  check_lattices(cfg);
   std::vector<geometry::NodeCloud> clouds;
   std::size_t total = 0;
   // Pressures need the lattice points before jitter (loading/surface.hpp).
@@ -163,8 +141,6 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
                                       return bc.kind == config::BoundaryCondition::Kind::Pressure;
                                     });
   std::vector<std::vector<Vec3>> lattice_points;
-  // Node sets of mesh sets (geometry/mesh.hpp): per node set, the global ids it selects.
-  MeshSets mesh_sets(cfg);
   for (std::size_t b = 0; b < cfg.blocks.size(); ++b) {
     const auto& bc = cfg.blocks[b];
     geometry::NodeCloud cloud = bc.mesh ? mesh_sets.read(b, total)
@@ -206,8 +182,6 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   std::size_t at = 0;
   std::int64_t next_id = 0;
   // Where each node came from, for the errors that name a node (check_coincident).
-  std::vector<std::int64_t> first_id;
-  std::vector<std::vector<int>> lines;
   // Pressures: every node's lattice point and spacing, in the serial order.
   std::vector<Vec3> serial_points(pressure ? total : 0);
   std::vector<double> serial_spacing(pressure ? total : 0);
@@ -246,8 +220,7 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
   lattice_points.clear();
   // Every node's exposed facets, on the whole body before distribution: the same on any number
   // of ranks.
-  const std::vector<std::uint8_t> facets =
-      exposed_facets(serial_points, serial_spacing, disc.dimension);
+  facets = exposed_facets(serial_points, serial_spacing, disc.dimension);
   serial_points = {};
   serial_spacing = {};
 
@@ -278,6 +251,7 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
     m.id.push_back(m.id[src]);
   }
 
+  prob->setup_nodes_held = total + images.size();  // every node on every rank
   // 3. Families (distributed runs: this rank's nodes, its ghosts and the exchange plan;
   //    periodic cells: the images the families reach are ghosts too, on any number of ranks).
   {
@@ -299,6 +273,53 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
     }
     horizon = {};
   }
+}
+}  // namespace
+
+std::unique_ptr<Problem> build_problem(const config::Config& cfg, const BuildOptions& options) {
+  auto prob = std::make_unique<Problem>();
+  Model& m = prob->model;
+
+  const auto& disc = cfg.discretization;
+  const double thickness = disc.dimension == 2 ? disc.thickness : 0.0;
+  auto context = [&](std::size_t b) {
+    MaterialContext ctx;
+    ctx.horizon = cfg.blocks[b].horizon;
+    ctx.spacing = cfg.blocks[b].spacing;
+    ctx.dimension = disc.dimension;
+    ctx.thickness = thickness;
+    ctx.plane_strain = disc.plane_strain;
+    return ctx;
+  };
+  m.dimension = disc.dimension;
+
+  // 1. Nodes, block by block (after the checks that refuse a lattice beyond the limits).
+  // What periodic cells do not do yet (before any node is made).
+  if (disc.is_periodic()) {
+    if (cfg.contact.enabled)
+      throw InputError(cfg.contact.loc,
+                       "node-to-node contact does not reach across a periodic cell's faces yet: "
+                       "a periodic model (discretization.periodic) runs without `contact`");
+    if (cfg.solver.type == "quasi_static" && disc.periodic_strain_rate != 0)
+      throw InputError(disc.periodic_loc,
+                       "the periodic cell's strain_rate moves its images with time, which only "
+                       "the explicit solver follows: a quasi-static periodic cell keeps its size");
+  }
+
+  check_lattices(cfg);
+  std::vector<std::int64_t> first_id;   // per block, its first node's global id
+  std::vector<std::vector<int>> lines;  // per block, the node file's line of each node
+  std::vector<std::uint8_t> facets;     // pressures: every node's exposed facets
+  MeshSets mesh_sets(cfg);
+  if (RegionSetup region; !options.whole_cloud && region_setup_applies(cfg) &&
+                          build_region(m, prob->halo, cfg, region)) {
+    first_id = std::move(region.first_id);
+    lines.assign(cfg.blocks.size(), {});
+    prob->setup_nodes_held = region.held;
+  } else {
+    whole_cloud(*prob, cfg, mesh_sets, first_id, lines, facets);
+  }
+  std::size_t total = m.num_nodes;
   const std::size_t nloc = m.num_local();
   m.halo = &prob->halo;
   check_coincident(m, cfg, first_id, lines);

@@ -42,6 +42,9 @@ struct Problem {
   neighbor::CellMotion cell;
   // Global figures, summed over the ranks (the model's own counts are this rank's).
   std::size_t global_nodes = 0, global_bonds = 0, global_precracked_bonds = 0;
+  // The most node records this rank's setup held at once: distributed lattice blocks, its
+  // region (problem/region.hpp); otherwise every node (and image).
+  std::size_t setup_nodes_held = 0;
 
   // Internal force density of every node (materials), plus body forces at time t when given
   // a body-force array b (added into m.f), plus contact and surface forces. Rigid blocks take no
@@ -64,7 +67,12 @@ struct Problem {
 
 // Throws InputError for inputs that only show once the geometry exists (an empty block, a node
 // set that selects nothing).
-std::unique_ptr<Problem> build_problem(const config::Config& cfg);
+// options.whole_cloud: every rank generates every node even where its region would do (the
+// reference that the region setup, problem/region.hpp, must equal bitwise).
+struct BuildOptions {
+  bool whole_cloud = false;
+};
+std::unique_ptr<Problem> build_problem(const config::Config& cfg, const BuildOptions& options = {});
 
 // Silling-Askari stable time step: min over nodes of sqrt(2 rho_i / sum_j w_ij V_j c_ij / |xi_ij|)
 // (w the bond weight: influence function, partial volume, surface correction).

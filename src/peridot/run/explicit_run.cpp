@@ -335,6 +335,9 @@ int run_explicit(const config::Config& cfg, Problem& problem, const fs::path& di
   if (par::distributed()) {
     j["peak_memory_bytes_all_ranks"] = peak_sum;
     j["ghost_nodes"] = ghosts;
+    // The largest rank's setup held this many nodes at once (every node, unless its region).
+    j["setup_nodes_held"] =
+        static_cast<std::uint64_t>(par::max(static_cast<double>(prob->setup_nodes_held)));
   }
   if (prob->contact && prob->contact->node_contact()) {
     const auto& st = prob->contact->stats();

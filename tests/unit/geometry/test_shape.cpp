@@ -156,6 +156,35 @@ TEST(Geometry, UnionAndDifference) {
   EXPECT_NEAR(total_volume(cloud) / holed.volume(), 1.0, 0.01);
 }
 
+// A rank's share of a lattice (a slice of its rows, jittered from its first node's index) is
+// bitwise the same slice of the whole jittered lattice, in 3D and 2D.
+TEST(Geometry, LatticeSharesAreSlicesOfTheWholeLattice) {
+  const Cylinder cyl({0.01, -0.02, 0.0}, {0, 0.3, 1}, 0.33, 0.0, 0.71);
+  for (const double thickness : {0.0, 0.01}) {
+    const int dim = thickness > 0 ? 2 : 3;
+    const Shape& shape = cyl;
+    auto whole = fill_lattice(shape, 0.05, thickness);
+    apply_jitter(whole, 0.05, 0.3, 77, dim);
+    const LatticeGrid g = lattice_grid(shape, 0.05, thickness);
+    for (const long parts : {1L, 3L, 7L}) {
+      std::size_t first = 0;
+      for (long r = 0; r < parts; ++r) {
+        NodeCloud share;
+        fill_lattice_rows(shape, g, g.rows() * r / parts, g.rows() * (r + 1) / parts, share);
+        apply_jitter(share, 0.05, 0.3, 77, dim, first);
+        for (std::size_t i = 0; i < share.position.size(); ++i) {
+          ASSERT_LT(first + i, whole.position.size());
+          for (int d = 0; d < 3; ++d)
+            ASSERT_EQ(share.position[i][d], whole.position[first + i][d]) << r << " " << i;
+          ASSERT_EQ(share.volume[i], whole.volume[first + i]);
+        }
+        first += share.position.size();
+      }
+      EXPECT_EQ(first, whole.position.size());
+    }
+  }
+}
+
 TEST(Geometry, JitterIsBoundedAndReproducible) {
   const Box box({0, 0, 0}, {1, 1, 1});
   auto a = fill_lattice(box, 0.1), b = a, c = a;

@@ -1,0 +1,453 @@
+#include "peridot/problem/region.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <tuple>
+#include <utility>
+
+#include "peridot/geometry/lattice.hpp"
+#include "peridot/neighbor/families.hpp"
+#include "peridot/parallel/comm.hpp"
+#include "peridot/problem/bonds.hpp"
+#include "peridot/problem/limits.hpp"
+
+namespace peridot {
+
+bool region_setup_applies(const config::Config& cfg) {
+  if (!par::distributed() || cfg.discretization.is_periodic()) return false;
+  for (const auto& b : cfg.blocks)
+    if (!b.shape || b.mesh || b.node_file) return false;
+  for (const auto& bc : cfg.boundary_conditions)
+    if (bc.kind == config::BoundaryCondition::Kind::Pressure) return false;
+  for (const auto& ns : cfg.node_sets)
+    if (!ns.mesh_set.empty()) return false;  // refused once the blocks are read (MeshSets)
+  return !cfg.blocks.empty();
+}
+
+namespace {
+
+constexpr std::uint64_t kGolden = 0x9e3779b97f4a7c15ULL;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A node while setup moves it between ranks: its block, its index in its block's lattice
+// (generation order), its Morton key, once known its serial index, its position.
+struct Node {
+  std::uint16_t block = 0;
+  std::uint32_t gen = 0;
+  std::uint64_t key = 0;
+  std::uint32_t serial = 0;
+  std::uint32_t bonds = 0;  // its bond count, once known
+  double x[3] = {0, 0, 0};
+};
+constexpr std::size_t kWidth = 9;  // doubles per node on the wire (every field exact)
+
+void pack(const Node& n, std::vector<double>& out) {
+  out.insert(out.end(),
+             {static_cast<double>(n.block), static_cast<double>(n.gen),
+              static_cast<double>(n.key >> 32), static_cast<double>(n.key & 0xffffffffu),
+              static_cast<double>(n.serial), static_cast<double>(n.bonds), n.x[0], n.x[1], n.x[2]});
+}
+
+// What came from each rank, in rank order; source (when given): the rank each came from.
+std::vector<Node> unpack(const std::vector<std::vector<double>>& from,
+                         std::vector<int>* source = nullptr) {
+  std::vector<Node> out;
+  for (std::size_t r = 0; r < from.size(); ++r)
+    for (std::size_t k = 0; k + kWidth <= from[r].size(); k += kWidth) {
+      const double* v = &from[r][k];
+      Node n;
+      n.block = static_cast<std::uint16_t>(v[0]);
+      n.gen = static_cast<std::uint32_t>(v[1]);
+      n.key = static_cast<std::uint64_t>(v[2]) << 32 | static_cast<std::uint64_t>(v[3]);
+      n.serial = static_cast<std::uint32_t>(v[4]);
+      n.bonds = static_cast<std::uint32_t>(v[5]);
+      for (int d = 0; d < 3; ++d) n.x[d] = v[6 + d];
+      out.push_back(n);
+      if (source) source->push_back(static_cast<int>(r));
+    }
+  return out;
+}
+
+// The serial order: blocks in deck order, each by Morton key, ties in generation order (the
+// stable sort of neighbor::morton_order over the block in generation order).
+bool before(const Node& a, const Node& b) {
+  return std::tie(a.block, a.key, a.gen) < std::tie(b.block, b.key, b.gen);
+}
+
+struct Box {
+  double lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};
+  bool empty() const { return !(lo[0] <= hi[0]); }
+};
+
+// The boxes of groups of nodes (group(n) < groups): a block's share, or every node.
+template <class Group>
+std::vector<Box> boxes_of(const std::vector<Node>& nodes, std::size_t groups, Group&& group) {
+  std::vector<Box> out(groups);
+  for (const Node& n : nodes) {
+    Box& b = out[group(n)];
+    for (int d = 0; d < 3; ++d) {
+      b.lo[d] = std::min(b.lo[d], n.x[d]);
+      b.hi[d] = std::max(b.hi[d], n.x[d]);
+    }
+  }
+  return out;
+}
+
+// The box grown as distribute()'s near_points grows it: past the reach by a margin for the
+// rounding of the distance test and of the bounds.
+Box grown(Box b, double reach) {
+  if (b.empty()) return b;
+  double scale = 0;
+  for (int d = 0; d < 3; ++d) scale = std::max({scale, std::abs(b.lo[d]), std::abs(b.hi[d])});
+  const double margin = 1.001 * reach + 1e-12 * scale;
+  for (int d = 0; d < 3; ++d) {
+    b.lo[d] -= margin;
+    b.hi[d] += margin;
+  }
+  return b;
+}
+
+bool inside(const double* p, const Box& b) {
+  return p[0] >= b.lo[0] && p[0] <= b.hi[0] && p[1] >= b.lo[1] && p[1] <= b.hi[1] &&
+         p[2] >= b.lo[2] && p[2] <= b.hi[2];
+}
+
+// Every rank's nodes within reach of this rank's nodes: each rank sends the others those of its
+// nodes inside their grown boxes, one box per group of nodes (group(n) < groups: a block's
+// share, whose slabs lie far apart, or every node). source: the rank each came from.
+template <class Group>
+std::vector<Node> near_from_others(const std::vector<Node>& mine, double reach, std::size_t groups,
+                                   Group&& group, std::vector<int>* source) {
+  const int parts = par::size(), me = par::rank();
+  const std::vector<Box> own = boxes_of(mine, groups, group);
+  std::vector<double> flat(6 * groups);
+  for (std::size_t g = 0; g < groups; ++g)
+    for (int d = 0; d < 3; ++d) {
+      flat[6 * g + d] = own[g].lo[d];
+      flat[6 * g + 3 + d] = own[g].hi[d];
+    }
+  const std::vector<double> all = par::allgatherv(flat);
+  std::vector<std::vector<double>> to(static_cast<std::size_t>(parts));
+  for (int q = 0; q < parts; ++q) {
+    if (q == me) continue;
+    std::vector<Box> theirs;
+    for (std::size_t g = 0; g < groups; ++g) {
+      Box b;
+      for (int d = 0; d < 3; ++d) {
+        b.lo[d] = all[6 * (groups * static_cast<std::size_t>(q) + g) + d];
+        b.hi[d] = all[6 * (groups * static_cast<std::size_t>(q) + g) + 3 + d];
+      }
+      b = grown(b, reach);
+      if (!b.empty()) theirs.push_back(b);
+    }
+    for (const Node& n : mine)
+      for (const Box& b : theirs)
+        if (inside(n.x, b)) {
+          pack(n, to[static_cast<std::size_t>(q)]);
+          break;
+        }
+  }
+  return unpack(par::alltoallv(to), source);
+}
+
+// 1. This rank's share of every lattice: a slab of each block's rows (the rows (j, k) of a range
+//    of j or of k, whichever axis has more rows), jittered as the whole lattice would be: each
+//    row's first node index comes from every row's count (one value per row of the lattice).
+//    in_block: each block's node count.
+std::vector<Node> generate_shares(const config::Config& cfg, std::vector<double>& volume,
+                                  std::vector<std::uint64_t>& in_block) {
+  const auto& disc = cfg.discretization;
+  const double thickness = disc.dimension == 2 ? disc.thickness : 0.0;
+  const auto parts = static_cast<long>(par::size()), me = static_cast<long>(par::rank());
+  const std::size_t nb = cfg.blocks.size();
+  in_block.assign(nb, 0);
+  volume.assign(nb, 0.0);
+  std::vector<Node> nodes;
+  std::uint64_t total = 0;
+  for (std::size_t b = 0; b < nb; ++b) {
+    const auto& bc = cfg.blocks[b];
+    const geometry::LatticeGrid g = geometry::lattice_grid(*bc.shape, bc.spacing, thickness);
+    volume[b] = g.volume;
+    // Rank r's rows: j in [n1 r / P, n1 (r + 1) / P) for every k, or k in that range of n2.
+    const bool by_k = g.n[2] >= g.n[1];
+    auto rows_of = [&](long r) {
+      std::vector<long> rows;
+      const long n = by_k ? g.n[2] : g.n[1];
+      for (long s = n * r / parts; s < n * (r + 1) / parts; ++s)
+        for (long t = 0; t < (by_k ? g.n[1] : g.n[2]); ++t)
+          rows.push_back(by_k ? t + g.n[1] * s : s + g.n[1] * t);
+      std::sort(rows.begin(), rows.end());
+      return rows;
+    };
+    const std::vector<long> mine = rows_of(me);
+    geometry::NodeCloud share;
+    std::vector<std::uint32_t> row_count;
+    for (long row : mine) {
+      const std::size_t before_row = share.position.size();
+      geometry::fill_lattice_rows(*bc.shape, g, row, row + 1, share);
+      row_count.push_back(static_cast<std::uint32_t>(share.position.size() - before_row));
+    }
+    // Every row's count, in lattice order; a row's first node index is the sum before it.
+    const std::vector<std::uint32_t> counts = par::allgatherv(row_count);
+    std::vector<std::uint64_t> first(static_cast<std::size_t>(g.rows()) + 1, 0);
+    {
+      std::size_t at = 0;
+      for (long r = 0; r < parts; ++r)
+        for (long row : rows_of(r)) first[static_cast<std::size_t>(row) + 1] = counts[at++];
+      for (std::size_t row = 0; row + 1 < first.size(); ++row) first[row + 1] += first[row];
+    }
+    in_block[b] = first.back();
+    if (in_block[b] == 0)
+      throw InputError(bc.loc, fmt::format("the block has no nodes: its shape holds no lattice "
+                                           "point at spacing {}",
+                                           bc.spacing));
+    total += in_block[b];
+    std::size_t at = 0;
+    for (std::size_t r = 0; r < mine.size(); ++r) {
+      geometry::NodeCloud row;
+      row.position.assign(share.position.begin() + static_cast<std::ptrdiff_t>(at),
+                          share.position.begin() + static_cast<std::ptrdiff_t>(at + row_count[r]));
+      const std::uint64_t gen = first[static_cast<std::size_t>(mine[r])];
+      geometry::apply_jitter(row, bc.spacing, disc.jitter, disc.seed + kGolden * b, disc.dimension,
+                             gen);
+      for (std::size_t i = 0; i < row.position.size(); ++i) {
+        Node n;
+        n.block = static_cast<std::uint16_t>(b);
+        n.gen = static_cast<std::uint32_t>(gen + i);
+        for (int d = 0; d < 3; ++d) n.x[d] = row.position[i][d];
+        nodes.push_back(n);
+      }
+      at += row_count[r];
+    }
+  }
+  if (total > std::numeric_limits<std::uint32_t>::max())
+    throw InputError(cfg.blocks.front().loc, "more than 2^32 nodes");
+  return nodes;
+}
+
+// 2. The serial order without gathering: a sample sort by (block, key, generation index), after
+//    which this rank holds a run of the serial order, numbered by an exclusive scan of the runs.
+void sort_into_serial_order(std::vector<Node>& nodes) {
+  const auto parts = static_cast<std::size_t>(par::size()),
+             me = static_cast<std::size_t>(par::rank());
+  std::sort(nodes.begin(), nodes.end(), before);
+  constexpr std::size_t kSamples = 64;  // per rank
+  std::vector<double> mine;
+  const std::size_t k = std::min(kSamples, nodes.size());
+  for (std::size_t s = 0; s < k; ++s) pack(nodes[(2 * s + 1) * nodes.size() / (2 * k)], mine);
+  std::vector<Node> samples = unpack({par::allgatherv(mine)});
+  std::sort(samples.begin(), samples.end(), before);
+  std::vector<Node> splitters;
+  for (std::size_t r = 1; r < parts && !samples.empty(); ++r)
+    splitters.push_back(samples[r * samples.size() / parts]);
+  std::vector<std::vector<double>> to(parts);
+  std::size_t dest = 0;
+  for (const Node& n : nodes) {  // ascending: the destination only grows
+    while (dest < splitters.size() && !before(n, splitters[dest])) ++dest;
+    pack(n, to[dest]);
+  }
+  nodes = {};
+  nodes = unpack(par::alltoallv(to));
+  to = {};
+  std::sort(nodes.begin(), nodes.end(), before);
+  std::vector<std::uint64_t> runs(parts, 0);
+  runs[me] = nodes.size();
+  runs = par::sum(std::move(runs));
+  std::uint64_t at = 0;
+  for (std::size_t r = 0; r < me; ++r) at += runs[r];
+  for (Node& n : nodes) n.serial = static_cast<std::uint32_t>(at++);
+}
+
+}  // namespace
+
+bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, RegionSetup& out) {
+  const auto& disc = cfg.discretization;
+  const int parts = par::size(), me = par::rank();
+  const std::size_t nb = cfg.blocks.size();
+  if (nb > std::numeric_limits<std::uint16_t>::max())
+    throw InputError(cfg.blocks.back().loc, "too many blocks");
+  std::vector<double> volume;
+  std::vector<std::uint64_t> in_block;
+  std::vector<Node> nodes = generate_shares(cfg, volume, in_block);
+  out.held = nodes.size();
+
+  // Each block's jittered minimum (the Morton keys' origin) and the model's box, exactly (min
+  // and max do not depend on which rank holds a term).
+  std::vector<double> extent(3 * nb + 6, -kInf);  // -lo per block, -lo and hi of the model
+  for (const Node& n : nodes)
+    for (int d = 0; d < 3; ++d) {
+      extent[3 * n.block + d] = std::max(extent[3 * n.block + d], -n.x[d]);
+      extent[3 * nb + d] = std::max(extent[3 * nb + d], -n.x[d]);
+      extent[3 * nb + 3 + d] = std::max(extent[3 * nb + 3 + d], n.x[d]);
+    }
+  extent = par::max(std::move(extent));
+  {
+    // check_nodes on what it needs of lattices: one node of each block (every node of a lattice
+    // block has its volume), then its test of the search grid over the model's box.
+    std::vector<geometry::NodeCloud> one(nb);
+    for (std::size_t b = 0; b < nb; ++b) {
+      one[b].position.push_back({-extent[3 * b], -extent[3 * b + 1], -extent[3 * b + 2]});
+      one[b].volume.push_back(volume[b]);
+    }
+    check_nodes(cfg, one);
+    const double lo[3] = {-extent[3 * nb], -extent[3 * nb + 1], -extent[3 * nb + 2]};
+    if (lattice_grid_beyond_memory(cfg, in_block, lo, &extent[3 * nb + 3])) return false;
+  }
+  for (Node& n : nodes) {
+    const double lo[3] = {-extent[3 * n.block], -extent[3 * n.block + 1], -extent[3 * n.block + 2]};
+    n.key = neighbor::morton_key(n.x, lo, cfg.blocks[n.block].spacing);
+  }
+
+  // Search radii as build_problem's (overlap partial volumes reach a cell further).
+  std::vector<double> radius(nb);
+  for (std::size_t b = 0; b < nb; ++b)
+    radius[b] = cfg.blocks[b].horizon +
+                (disc.partial_volume == config::Discretization::PartialVolume::Overlap
+                     ? cell_radius(cfg.blocks[b].spacing, disc.dimension) * (1 - 1e-12)
+                     : 0.0);
+  const double reach = *std::max_element(radius.begin(), radius.end());
+
+  // Bond counts of this rank's shares (slabs), over them and the other ranks' nodes near each
+  // (a count is the number of points within the pair's horizon: whichever rank finds it).
+  {
+    std::vector<double> x, h;
+    {
+      const std::vector<Node> near = near_from_others(
+          nodes, reach, nb, [](const Node& n) { return std::size_t{n.block}; }, nullptr);
+      for (const std::vector<Node>* v : {&std::as_const(nodes), &near})
+        for (const Node& n : *v) {
+          x.insert(x.end(), {n.x[0], n.x[1], n.x[2]});
+          h.push_back(radius[n.block]);
+        }
+      out.held = std::max(out.held, nodes.size() + near.size());
+    }
+    const std::vector<std::uint32_t> bonds = neighbor::count_neighbors(x, h, 0, nodes.size());
+    for (std::size_t k = 0; k < nodes.size(); ++k) nodes[k].bonds = bonds[k];
+  }
+
+  // 2. The serial order; 3. the bisection from the runs (par::rcb_partition_shared: the serial
+  //    cuts, weights bond count + 1); 4. each node to its owner, in serial order there.
+  sort_into_serial_order(nodes);
+  out.held = std::max(out.held, nodes.size());
+  std::vector<int> owner;
+  {
+    std::vector<double> x(3 * nodes.size()), weight(nodes.size());
+    std::vector<std::uint32_t> index(nodes.size());
+    for (std::size_t k = 0; k < nodes.size(); ++k) {
+      for (int d = 0; d < 3; ++d) x[3 * k + d] = nodes[k].x[d];
+      weight[k] = 1.0 + nodes[k].bonds;
+      index[k] = nodes[k].serial;
+    }
+    owner = par::rcb_partition_shared(x, weight, index, parts, m.dimension);
+  }
+  {
+    std::vector<std::vector<double>> to(static_cast<std::size_t>(parts));
+    for (std::size_t k = 0; k < nodes.size(); ++k)
+      pack(nodes[k], to[static_cast<std::size_t>(owner[k])]);
+    nodes = {};
+    nodes = unpack(par::alltoallv(to));
+  }
+  auto by_serial = [](const Node& a, const Node& b) { return a.serial < b.serial; };
+  std::sort(nodes.begin(), nodes.end(), by_serial);
+
+  // 5. Ghosts: the other ranks' owned nodes near this rank's, with their owners; the families
+  //    of the owned nodes over both, listed by serial index as one process lists them.
+  std::vector<int> near_owner;
+  std::vector<Node> near = near_from_others(
+      nodes, reach, 1, [](const Node&) { return std::size_t{0}; }, &near_owner);
+  out.held = std::max(out.held, nodes.size() + near.size());
+  const std::size_t own = nodes.size();
+  // points: owned, then the near nodes; sorted by serial index into `order`.
+  std::vector<std::uint32_t> order(own + near.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<std::uint32_t>(k);
+  auto node_at = [&](std::uint32_t k) -> const Node& { return k < own ? nodes[k] : near[k - own]; };
+  auto owner_at = [&](std::uint32_t k) { return k < own ? me : near_owner[k - own]; };
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return node_at(a).serial < node_at(b).serial;
+  });
+  std::vector<double> x, h;
+  std::vector<std::uint32_t> query;
+  for (std::size_t s = 0; s < order.size(); ++s) {
+    const Node& n = node_at(order[s]);
+    x.insert(x.end(), {n.x[0], n.x[1], n.x[2]});
+    h.push_back(radius[n.block]);
+    if (order[s] < own) query.push_back(static_cast<std::uint32_t>(s));
+  }
+  neighbor::Families fam = neighbor::find_families(x, h, query);
+  x = {};
+  h = {};
+  // Ghosts grouped by owner, ascending serial index within (positions in `order`).
+  std::vector<std::uint32_t> ghosts;
+  {
+    std::vector<std::uint8_t> seen(order.size(), 0);
+    for (std::uint32_t s : fam.neighbor)
+      if (order[s] >= own && !seen[s]) {
+        seen[s] = 1;
+        ghosts.push_back(s);
+      }
+  }
+  std::sort(ghosts.begin(), ghosts.end(), [&](std::uint32_t a, std::uint32_t b) {
+    const int oa = owner_at(order[a]), ob = owner_at(order[b]);
+    return oa < ob || (oa == ob && a < b);
+  });
+  std::vector<std::uint32_t> local(order.size(), std::numeric_limits<std::uint32_t>::max());
+  for (std::size_t k = 0; k < own; ++k) local[query[k]] = static_cast<std::uint32_t>(k);
+  for (std::size_t k = 0; k < ghosts.size(); ++k)
+    local[ghosts[k]] = static_cast<std::uint32_t>(own + k);
+  for (auto& j : fam.neighbor) j = local[j];
+
+  // The model's arrays: owned nodes, then ghosts.
+  std::vector<std::uint64_t> block_begin(nb + 1, 0);
+  for (std::size_t b = 0; b < nb; ++b) block_begin[b + 1] = block_begin[b] + in_block[b];
+  out.first_id.assign(block_begin.begin(), block_begin.end() - 1);
+  const std::size_t nloc = own + ghosts.size();
+  m.x.resize(3 * nloc);
+  m.volume.resize(nloc);
+  m.density.resize(nloc);
+  m.block.resize(nloc);
+  m.id.resize(nloc);
+  m.global_index.resize(nloc);
+  std::vector<std::uint32_t> owned_serial(own), ghost_serial(ghosts.size());
+  std::vector<int> ghost_owner(ghosts.size());
+  for (std::size_t i = 0; i < nloc; ++i) {
+    const std::uint32_t k = i < own ? static_cast<std::uint32_t>(i) : order[ghosts[i - own]];
+    const Node& n = node_at(k);
+    for (int d = 0; d < 3; ++d) m.x[3 * i + d] = n.x[d];
+    m.volume[i] = volume[n.block];
+    m.density[i] = cfg.material(cfg.blocks[n.block].material).density;
+    m.block[i] = n.block;
+    m.id[i] = static_cast<std::int64_t>(block_begin[n.block] + n.gen);
+    m.global_index[i] = n.serial;
+    if (i < own) {
+      owned_serial[i] = n.serial;
+    } else {
+      ghost_serial[i - own] = n.serial;
+      ghost_owner[i - own] = owner_at(k);
+    }
+  }
+  m.blocks.clear();
+  for (std::size_t b = 0; b < nb; ++b) {
+    BlockInfo info;
+    info.name = cfg.blocks[b].name;
+    info.material = b;
+    info.spacing = cfg.blocks[b].spacing;
+    info.horizon = cfg.blocks[b].horizon;
+    auto at = [&](std::uint64_t s) {
+      return static_cast<std::size_t>(
+          std::lower_bound(owned_serial.begin(), owned_serial.end(), s) - owned_serial.begin());
+    };
+    info.begin = at(block_begin[b]);
+    info.end = at(block_begin[b + 1]);
+    m.blocks.push_back(info);
+  }
+  m.num_nodes = own;
+  m.num_ghosts = ghosts.size();
+  m.families = std::move(fam);
+  halo = par::build_halo(owned_serial, ghost_serial, ghost_owner);
+  return true;
+}
+
+}  // namespace peridot

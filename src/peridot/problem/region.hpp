@@ -1,0 +1,35 @@
+#pragma once
+// Distributed runs whose blocks are all lattices: each rank generates a share of every lattice
+// (a slice of its rows, jittered by the counter-based stream), and the serial order (the
+// per-block Morton order), the bond counts, the partition, the owned nodes and the ghosts come
+// from exchanges between the ranks, so that no rank ever holds every node. The result is what
+// the whole cloud and distribute() (problem/distribute.hpp) give, bitwise: the same nodes in
+// the same order with the same ids, families, ghosts and exchange plan.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "peridot/config/config.hpp"
+#include "peridot/model/model.hpp"
+#include "peridot/parallel/decomposition.hpp"
+
+namespace peridot {
+
+// Whether build_problem builds the deck's nodes so: a distributed run whose blocks are all
+// lattices (shapes), with no periodic axis (its images are made from the whole cloud) and no
+// pressure load (its exposed facets are found on the whole body's lattice points).
+bool region_setup_applies(const config::Config& cfg);
+
+struct RegionSetup {
+  std::vector<std::int64_t> first_id;  // per block, its first node's global id
+  std::size_t held = 0;                // the most node records this rank held at once
+};
+
+// Builds m's nodes (owned, then ghosts), families and global_index, and the halo, as
+// build_problem's nodes, order and distribute() do. Returns false, m untouched, where the whole
+// cloud must decide: the neighbour search's grid over the model's box would not fit in memory
+// (check_nodes names the farthest node). Throws InputError for an empty block or a node
+// volume out of range, as the whole-cloud path does.
+bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, RegionSetup& out);
+
+}  // namespace peridot
