@@ -3,7 +3,9 @@
 # two steps: on 1, 2 and 4 ranks (oversubscribed where the machine has fewer cores), one thread
 # each. Usage: bench/mpi/setup.sh [DECK] [BUILD_DIR]   (default: the full ceramic tile, build/)
 # Prints per rank count the run's setup_seconds (wall, run.json), each rank's CPU seconds and
-# peak RSS (/usr/bin/time), checks with `peridot post compare` that every rank count wrote what
+# peak RSS (/usr/bin/time), the largest rank's peak RSS at the end of setup and the most nodes
+# its setup held at once (run.json setup_peak_memory_bytes, setup_nodes_held; every node where
+# the run has no setup_nodes_held), checks with `peridot post compare` that every rank count wrote what
 # one process writes, then prints `peridot check --partition` for 2, 4 and 1024 ranks.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -26,7 +28,8 @@ if n != 1:
 open(sys.argv[2], "w").write(text)
 PY
 "$peridot" run "$short" -o "$out/serial" -q --threads 1
-printf "%6s %12s %28s %30s\n" "ranks" "setup (s)" "CPU s per rank" "peak RSS MB per rank"
+printf "%6s %10s %26s %28s %11s %11s\n" "ranks" "setup (s)" "CPU s per rank" "peak RSS MB per rank" \
+  "setup MB" "nodes held"
 for p in 1 2 4; do
   dir=$out/np$p
   # Each rank under /usr/bin/time, its figures in time.RANK.
@@ -39,7 +42,9 @@ for p in 1 2 4; do
     cpu="$cpu $u"
     rss="$rss $((m * 1024 / 1000000))"  # %M is in KiB
   done
-  printf "%6s %12.2f %28s %30s\n" "$p" "$(field "$dir/run.json" setup_seconds)" "$cpu" "$rss"
+  held=$(field "$dir/run.json" setup_nodes_held 2> /dev/null || field "$dir/run.json" nodes)
+  printf "%6s %10.2f %26s %28s %11d %11s\n" "$p" "$(field "$dir/run.json" setup_seconds)" "$cpu" "$rss" \
+    "$(($(field "$dir/run.json" setup_peak_memory_bytes | cut -d. -f1) / 1000000))" "$held"
   "$peridot" post compare "$out/serial" "$dir" > /dev/null ||
     { echo "np $p differs from one process" >&2; exit 1; }
 done

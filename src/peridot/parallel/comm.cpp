@@ -308,6 +308,43 @@ std::vector<std::vector<double>> alltoallv(const std::vector<std::vector<double>
   return to_rank;
 }
 
+std::vector<double> alltoallv(std::vector<double>&& send, const std::vector<std::size_t>& counts,
+                              std::vector<std::size_t>& recv_counts) {
+  const auto up = static_cast<std::size_t>(size());
+  recv_counts.assign(up, 0);
+#ifdef PERIDOT_HAVE_MPI
+  if (up > 1) {
+    constexpr std::size_t kMax = std::numeric_limits<int>::max();
+    if (send.size() > kMax)
+      throw std::length_error(
+          fmt::format("an all-to-all of {} values: MPI's int counts and "
+                      "displacements address at most 2^31 - 1",
+                      send.size()));
+    std::vector<int> scount(up), rcount(up), sdispl(up, 0), rdispl(up, 0);
+    for (std::size_t r = 0; r < up; ++r) {
+      scount[r] = static_cast<int>(counts[r]);
+      if (r > 0) sdispl[r] = sdispl[r - 1] + scount[r - 1];
+    }
+    MPI_Alltoall(scount.data(), 1, MPI_INT, rcount.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    std::size_t total = 0;
+    for (std::size_t r = 0; r < up; ++r) {
+      if (total + static_cast<std::size_t>(rcount[r]) > kMax)
+        throw std::length_error("an all-to-all past 2^31 - 1 values received");
+      rdispl[r] = static_cast<int>(total);
+      total += static_cast<std::size_t>(rcount[r]);
+      recv_counts[r] = static_cast<std::size_t>(rcount[r]);
+    }
+    std::vector<double> recv(total);
+    MPI_Alltoallv(send.data(), scount.data(), sdispl.data(), MPI_DOUBLE, recv.data(), rcount.data(),
+                  rdispl.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+    send = {};
+    return recv;
+  }
+#endif
+  recv_counts[0] = counts[0];
+  return std::move(send);
+}
+
 void broadcast(std::vector<double>& v) {
 #ifdef PERIDOT_HAVE_MPI
   if (size() == 1) return;

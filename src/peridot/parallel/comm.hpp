@@ -56,6 +56,11 @@ std::vector<std::int64_t> gatherv(const std::vector<std::int64_t>& mine);
 // Personalised exchange: to_rank[r] goes to rank r (to_rank has size() entries); returns, in
 // rank order, what each rank sent to this one.
 std::vector<std::vector<double>> alltoallv(const std::vector<std::vector<double>>& to_rank);
+// The same from one buffer, without a copy of it: send holds counts[0] values for rank 0, then
+// counts[1] for rank 1, ...; it is released once sent. Returns what came, in rank order,
+// recv_counts[r] values from rank r. Past 2^31 - 1 values a side: std::length_error.
+std::vector<double> alltoallv(std::vector<double>&& send, const std::vector<std::size_t>& counts,
+                              std::vector<std::size_t>& recv_counts);
 // Broadcast from rank 0 (or root).
 void broadcast(std::vector<double>& v);
 void broadcast(std::string& s, int root = 0);

@@ -42,29 +42,43 @@ struct Node {
   std::uint32_t bonds = 0;  // its bond count, once known
   double x[3] = {0, 0, 0};
 };
-constexpr std::size_t kWidth = 9;  // doubles per node on the wire (every field exact)
+// Doubles per node on the wire, every field exact: x, y, z, block 2^32 + gen, bonds 2^32 + serial
+// (bonds < 2^21). The key is not sent: the receiver computes it again from x.
+constexpr std::size_t kWidth = 5;
+constexpr double kTwo32 = 4294967296.0;
 
 void pack(const Node& n, std::vector<double>& out) {
   out.insert(out.end(),
-             {static_cast<double>(n.block), static_cast<double>(n.gen),
-              static_cast<double>(n.key >> 32), static_cast<double>(n.key & 0xffffffffu),
-              static_cast<double>(n.serial), static_cast<double>(n.bonds), n.x[0], n.x[1], n.x[2]});
+             {n.x[0], n.x[1], n.x[2], n.block * kTwo32 + n.gen, n.bonds * kTwo32 + n.serial});
 }
 
-// What came from each rank, in rank order; source (when given): the rank each came from.
-std::vector<Node> unpack(const std::vector<std::vector<double>>& from,
-                         std::vector<int>* source = nullptr) {
+// Sends to[r] to rank r (each released once copied into the one send buffer) and returns what
+// came, in rank order; source (when given): the rank each came from.
+std::vector<Node> exchange(std::vector<std::vector<double>>& to,
+                           std::vector<int>* source = nullptr) {
+  std::vector<std::size_t> counts(to.size()), recv_counts;
+  std::size_t total = 0;
+  for (std::size_t r = 0; r < to.size(); ++r) total += counts[r] = to[r].size();
+  std::vector<double> send;
+  send.reserve(total);
+  for (auto& t : to) {
+    send.insert(send.end(), t.begin(), t.end());
+    t = {};
+  }
+  const std::vector<double> recv = par::alltoallv(std::move(send), counts, recv_counts);
   std::vector<Node> out;
-  for (std::size_t r = 0; r < from.size(); ++r)
-    for (std::size_t k = 0; k + kWidth <= from[r].size(); k += kWidth) {
-      const double* v = &from[r][k];
+  out.reserve(recv.size() / kWidth);
+  std::size_t k = 0;
+  for (std::size_t r = 0; r < recv_counts.size(); ++r)
+    for (std::size_t end = k + recv_counts[r]; k + kWidth <= end; k += kWidth) {
+      const double* v = &recv[k];
       Node n;
-      n.block = static_cast<std::uint16_t>(v[0]);
-      n.gen = static_cast<std::uint32_t>(v[1]);
-      n.key = static_cast<std::uint64_t>(v[2]) << 32 | static_cast<std::uint64_t>(v[3]);
-      n.serial = static_cast<std::uint32_t>(v[4]);
-      n.bonds = static_cast<std::uint32_t>(v[5]);
-      for (int d = 0; d < 3; ++d) n.x[d] = v[6 + d];
+      for (int d = 0; d < 3; ++d) n.x[d] = v[d];
+      const auto a = static_cast<std::uint64_t>(v[3]), b = static_cast<std::uint64_t>(v[4]);
+      n.block = static_cast<std::uint16_t>(a >> 32);
+      n.gen = static_cast<std::uint32_t>(a & 0xffffffffu);
+      n.bonds = static_cast<std::uint32_t>(b >> 32);
+      n.serial = static_cast<std::uint32_t>(b & 0xffffffffu);
       out.push_back(n);
       if (source) source->push_back(static_cast<int>(r));
     }
@@ -150,7 +164,7 @@ std::vector<Node> near_from_others(const std::vector<Node>& mine, double reach, 
           break;
         }
   }
-  return unpack(par::alltoallv(to), source);
+  return exchange(to, source);
 }
 
 // 1. This rank's share of every lattice: a slab of each block's rows (the rows (j, k) of a range
@@ -230,15 +244,27 @@ std::vector<Node> generate_shares(const config::Config& cfg, std::vector<double>
 
 // 2. The serial order without gathering: a sample sort by (block, key, generation index), after
 //    which this rank holds a run of the serial order, numbered by an exclusive scan of the runs.
-void sort_into_serial_order(std::vector<Node>& nodes) {
+template <class Key>
+void sort_into_serial_order(std::vector<Node>& nodes, Key&& key) {
   const auto parts = static_cast<std::size_t>(par::size()),
              me = static_cast<std::size_t>(par::rank());
+  for (Node& n : nodes) key(n);
   std::sort(nodes.begin(), nodes.end(), before);
   constexpr std::size_t kSamples = 64;  // per rank
   std::vector<double> mine;
   const std::size_t k = std::min(kSamples, nodes.size());
   for (std::size_t s = 0; s < k; ++s) pack(nodes[(2 * s + 1) * nodes.size() / (2 * k)], mine);
-  std::vector<Node> samples = unpack({par::allgatherv(mine)});
+  const std::vector<double> all = par::allgatherv(mine);
+  std::vector<Node> samples;
+  for (std::size_t i = 0; i + kWidth <= all.size(); i += kWidth) {
+    Node n;
+    for (int d = 0; d < 3; ++d) n.x[d] = all[i + d];
+    const auto a = static_cast<std::uint64_t>(all[i + 3]);
+    n.block = static_cast<std::uint16_t>(a >> 32);
+    n.gen = static_cast<std::uint32_t>(a & 0xffffffffu);
+    key(n);
+    samples.push_back(n);
+  }
   std::sort(samples.begin(), samples.end(), before);
   std::vector<Node> splitters;
   for (std::size_t r = 1; r < parts && !samples.empty(); ++r)
@@ -250,8 +276,8 @@ void sort_into_serial_order(std::vector<Node>& nodes) {
     pack(n, to[dest]);
   }
   nodes = {};
-  nodes = unpack(par::alltoallv(to));
-  to = {};
+  nodes = exchange(to);
+  for (Node& n : nodes) key(n);
   std::sort(nodes.begin(), nodes.end(), before);
   std::vector<std::uint64_t> runs(parts, 0);
   runs[me] = nodes.size();
@@ -296,10 +322,6 @@ bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, RegionSe
     const double lo[3] = {-extent[3 * nb], -extent[3 * nb + 1], -extent[3 * nb + 2]};
     if (lattice_grid_beyond_memory(cfg, in_block, lo, &extent[3 * nb + 3])) return false;
   }
-  for (Node& n : nodes) {
-    const double lo[3] = {-extent[3 * n.block], -extent[3 * n.block + 1], -extent[3 * n.block + 2]};
-    n.key = neighbor::morton_key(n.x, lo, cfg.blocks[n.block].spacing);
-  }
 
   // Search radii as build_problem's (overlap partial volumes reach a cell further).
   std::vector<double> radius(nb);
@@ -330,7 +352,10 @@ bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, RegionSe
 
   // 2. The serial order; 3. the bisection from the runs (par::rcb_partition_shared: the serial
   //    cuts, weights bond count + 1); 4. each node to its owner, in serial order there.
-  sort_into_serial_order(nodes);
+  sort_into_serial_order(nodes, [&](Node& n) {
+    const double lo[3] = {-extent[3 * n.block], -extent[3 * n.block + 1], -extent[3 * n.block + 2]};
+    n.key = neighbor::morton_key(n.x, lo, cfg.blocks[n.block].spacing);
+  });
   out.held = std::max(out.held, nodes.size());
   std::vector<int> owner;
   {
@@ -348,7 +373,7 @@ bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, RegionSe
     for (std::size_t k = 0; k < nodes.size(); ++k)
       pack(nodes[k], to[static_cast<std::size_t>(owner[k])]);
     nodes = {};
-    nodes = unpack(par::alltoallv(to));
+    nodes = exchange(to);
   }
   auto by_serial = [](const Node& a, const Node& b) { return a.serial < b.serial; };
   std::sort(nodes.begin(), nodes.end(), by_serial);

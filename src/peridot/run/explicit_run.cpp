@@ -109,6 +109,7 @@ int run_explicit(const config::Config& cfg, Problem& problem, const fs::path& di
       prob->time_step);
   solver.set_rigid(prob->rigid.get());
   const double setup_seconds = wall.seconds();
+  const double setup_peak = static_cast<double>(peak_memory_bytes());  // this rank's, so far
 
   const long steps = prob->steps;
   const long fields_every = cfg.output.fields_every, history_every = cfg.output.history_every;
@@ -328,6 +329,7 @@ int run_explicit(const config::Config& cfg, Problem& problem, const fs::path& di
   j["wall_seconds"] = wall.seconds();
   j["bond_updates_per_second"] = rate;
   j["peak_memory_bytes"] = peak_max;  // the largest rank's
+  j["setup_peak_memory_bytes"] = par::max(setup_peak);  // the largest rank's, at the end of setup
   j["threads"] = threads;             // per rank
   j["ranks"] = par::size();
   if (restarted_at > 0) j["restarted_at_step"] = restarted_at;
