@@ -167,10 +167,9 @@ std::vector<Node> near_from_others(const std::vector<Node>& mine, double reach, 
   return exchange(to, source);
 }
 
-// 1. This rank's share of every lattice: a slab of each block's rows (the rows (j, k) of a range
-//    of j or of k, whichever axis has more rows), jittered as the whole lattice would be: each
-//    row's first node index comes from every row's count (one value per row of the lattice).
-//    in_block: each block's node count.
+// 1. This rank's share of every lattice: a block of each lattice's rows (j, k), a pencil along
+//    x, jittered as the whole lattice would be: each row's first node index comes from every
+//    row's count (one value per row of the lattice). in_block: each block's node count.
 std::vector<Node> generate_shares(const config::Config& cfg, std::vector<double>& volume,
                                   std::vector<std::uint64_t>& in_block) {
   const auto& disc = cfg.discretization;
@@ -185,16 +184,26 @@ std::vector<Node> generate_shares(const config::Config& cfg, std::vector<double>
     const auto& bc = cfg.blocks[b];
     const geometry::LatticeGrid g = geometry::lattice_grid(*bc.shape, bc.spacing, thickness);
     volume[b] = g.volume;
-    // Rank r's rows: j in [n1 r / P, n1 (r + 1) / P) for every k, or k in that range of n2.
-    const bool by_k = g.n[2] >= g.n[1];
+    // Rank r's rows: a block of the n1 x n2 rows (j, k), the ranks a p1 x p2 grid over them
+    // (p1 p2 = P, the blocks as near square as the divisors of P allow), so that a share's
+    // halo is small against it.
+    long p1 = 1;
+    for (long d = 1; d <= parts; ++d)
+      if (parts % d == 0) {
+        auto skew = [&](long q) {
+          const double a = static_cast<double>(g.n[1]) / static_cast<double>(q),
+                       c = static_cast<double>(g.n[2]) / static_cast<double>(parts / q);
+          return std::abs(std::log(a / c));
+        };
+        if (skew(d) < skew(p1)) p1 = d;
+      }
     auto rows_of = [&](long r) {
       std::vector<long> rows;
-      const long n = by_k ? g.n[2] : g.n[1];
-      for (long s = n * r / parts; s < n * (r + 1) / parts; ++s)
-        for (long t = 0; t < (by_k ? g.n[1] : g.n[2]); ++t)
-          rows.push_back(by_k ? t + g.n[1] * s : s + g.n[1] * t);
-      std::sort(rows.begin(), rows.end());
-      return rows;
+      const long r1 = r % p1, r2 = r / p1, p2 = parts / p1;
+      for (long k = g.n[2] * r2 / p2; k < g.n[2] * (r2 + 1) / p2; ++k)
+        for (long j = g.n[1] * r1 / p1; j < g.n[1] * (r1 + 1) / p1; ++j)
+          rows.push_back(j + g.n[1] * k);
+      return rows;  // ascending
     };
     const std::vector<long> mine = rows_of(me);
     geometry::NodeCloud share;
