@@ -123,7 +123,7 @@ TEST(Mpi, GhostsAreExactlyWhatTheFamiliesReachAndTheExchangeFillsThem) {
 // ranges and exchange plan.
 TEST(Mpi, RegionSetupHoldsItsRegionAndBuildsWhatTheWholeCloudBuilds) {
   // kDeck's blocks, the plate longer across y (the halo of kDeck's is nearly every node; the
-  // shares are slabs across y or z, problem/region.cpp).
+  // shares are blocks of the lattice rows along x, problem/region.cpp).
   std::string deck = kDeck;
   deck.replace(deck.find("0.012, 0.009"), 12, "0.012, 0.045");
   const config::Config cfg = config::parse_deck(deck, "mpi.yaml", ".");

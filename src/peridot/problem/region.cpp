@@ -131,7 +131,7 @@ bool inside(const double* p, const Box& b) {
 
 // Every rank's nodes within reach of this rank's nodes: each rank sends the others those of its
 // nodes inside their grown boxes, one box per group of nodes (group(n) < groups: a block's
-// share, whose slabs lie far apart, or every node). source: the rank each came from.
+// share, the blocks' shares lying far apart, or every node). source: the rank each came from.
 template <class Group>
 std::vector<Node> near_from_others(const std::vector<Node>& mine, double reach, std::size_t groups,
                                    Group&& group, std::vector<int>* source) {
@@ -341,7 +341,7 @@ bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, RegionSe
                      : 0.0);
   const double reach = *std::max_element(radius.begin(), radius.end());
 
-  // Bond counts of this rank's shares (slabs), over them and the other ranks' nodes near each
+  // Bond counts of this rank's shares, over them and the other ranks' nodes near each
   // (a count is the number of points within the pair's horizon: whichever rank finds it).
   {
     std::vector<double> x, h;

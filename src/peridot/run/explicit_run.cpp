@@ -329,9 +329,10 @@ int run_explicit(const config::Config& cfg, Problem& problem, const fs::path& di
   j["wall_seconds"] = wall.seconds();
   j["bond_updates_per_second"] = rate;
   j["peak_memory_bytes"] = peak_max;  // the largest rank's
-  j["setup_peak_memory_bytes"] = par::max(setup_peak);  // the largest rank's, at the end of setup
   j["threads"] = threads;             // per rank
   j["ranks"] = par::size();
+  // The largest rank's peak RSS at the end of setup.
+  j["setup_peak_memory_bytes"] = par::max(setup_peak);
   if (restarted_at > 0) j["restarted_at_step"] = restarted_at;
   if (!last_checkpoint.empty()) j["checkpoint"] = last_checkpoint;
   if (par::distributed()) {
