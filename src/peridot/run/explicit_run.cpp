@@ -109,6 +109,7 @@ int run_explicit(const config::Config& cfg, Problem& problem, const fs::path& di
       prob->time_step);
   solver.set_rigid(prob->rigid.get());
   const double setup_seconds = wall.seconds();
+  const double setup_peak = static_cast<double>(peak_memory_bytes());  // this rank's, so far
 
   const long steps = prob->steps;
   const long fields_every = cfg.output.fields_every, history_every = cfg.output.history_every;
@@ -330,11 +331,16 @@ int run_explicit(const config::Config& cfg, Problem& problem, const fs::path& di
   j["peak_memory_bytes"] = peak_max;  // the largest rank's
   j["threads"] = threads;             // per rank
   j["ranks"] = par::size();
+  // The largest rank's peak RSS at the end of setup.
+  j["setup_peak_memory_bytes"] = par::max(setup_peak);
   if (restarted_at > 0) j["restarted_at_step"] = restarted_at;
   if (!last_checkpoint.empty()) j["checkpoint"] = last_checkpoint;
   if (par::distributed()) {
     j["peak_memory_bytes_all_ranks"] = peak_sum;
     j["ghost_nodes"] = ghosts;
+    // The largest rank's setup held this many nodes at once (every node, unless its region).
+    j["setup_nodes_held"] =
+        static_cast<std::uint64_t>(par::max(static_cast<double>(prob->setup_nodes_held)));
   }
   if (prob->contact && prob->contact->node_contact()) {
     const auto& st = prob->contact->stats();
