@@ -229,3 +229,85 @@ TEST(ElasticPlastic, ExplicitEnergyBalanceClosesWithPlasticWork) {
   EXPECT_GT(b.dissipated, 0.1 * b.initial);
   EXPECT_LT(b.worst, 1e-2 * b.initial);
 }
+
+namespace {
+
+// The free plate of ExplicitEnergyBalanceClosesWithPlasticWork (Y = 100 MPa) at 10 times the
+// smooth initial velocity of Lps.EnergyConservation, over 200 stable time steps in n steps;
+// extra: more material keys. The largest |KE + SE + dissipated - E0| over the steps as a
+// fraction of E0, whether the dissipated energy ever fell, the bonds broken.
+struct Balance {
+  double worst = 0, dissipated = 0, fall = 0;
+  std::size_t broken = 0;
+};
+Balance plate_balance(const std::string& mat, int n) {
+  const std::string deck = test::free_plate_deck(mat, 10);
+  const double dt = test::problem_from_yaml(deck)->time_step;
+  auto prob = test::problem_from_yaml(test::edit(
+      deck, "final_time: 1.0e-3", fmt::format("final_time: {}, steps: {}", 200 * dt, n)));
+  Model& m = prob->model;
+  ExplicitSolver solver = test::explicit_solver(*prob);
+  solver.initialize(true);
+  const double e0 = kinetic_energy(m) + strain_energy(m);
+  Balance b;
+  for (int s = 1; s <= n; ++s) {
+    solver.step(true);
+    const double d = dissipated_energy(m);
+    b.fall = std::max(b.fall, b.dissipated - d);
+    b.dissipated = d;
+    b.worst = std::max(
+        b.worst, std::abs(kinetic_energy(m) + strain_energy(m) + d - e0 - solver.external_work()));
+  }
+  b.worst /= e0;
+  b.dissipated /= e0;
+  b.fall /= e0;
+  b.broken = count_broken(m);
+  return b;
+}
+
+const char* kFailure = ", failure: {critical_stretch: 4.0e-3}";
+
+}  // namespace
+
+TEST(ElasticPlastic, PlasticWorkBalanceIsSecondOrderInTheTimeStep) {
+  // Plastic flow, no failure: velocity Verlet's energy error, with the plastic work by the
+  // trapezoidal rule, falls as dt^2.
+  const Balance coarse = plate_balance(material("", 100e6), 200);
+  const Balance fine = plate_balance(material("", 100e6), 400);
+  const double order = std::log2(coarse.worst / fine.worst);
+  std::printf(
+      "plastic plate: plastic work %.3f E0; worst imbalance %.2e (dt), %.2e (dt/2): order %.2f\n",
+      fine.dissipated, coarse.worst, fine.worst, order);
+  EXPECT_GT(fine.dissipated, 0.1);
+  EXPECT_LT(coarse.worst, 1e-3);
+  EXPECT_NEAR(order, 2.0, 0.3);
+}
+
+TEST(ElasticPlastic, EnergyBalanceClosesWhileBondsBreak) {
+  // The plate yields and breaks (a quarter of its bonds): the energy that leaves with breaking
+  // bonds is charged as LPS charges it (the drop of the node's energy less velocity Verlet's
+  // half-kick share), the force is the gradient of the energy once families have lost bonds, and
+  // the plastic work's trapezoidal rule uses the norm over the bonds left. The balance then holds
+  // as LPS's does on the same plate, and closes as dt^2.
+  const std::string lps_mat =
+      std::string("{model: lps, density: 7800, youngs_modulus: 2e11, poissons_ratio: 0.3") +
+      kFailure + "}";
+  const Balance lps = plate_balance(lps_mat, 200);
+  const Balance elastic = plate_balance(material(kFailure, 1e12), 200);
+  const Balance coarse = plate_balance(material(kFailure, 100e6), 200);
+  const Balance fine = plate_balance(material(kFailure, 100e6), 400);
+  const double order = std::log2(coarse.worst / fine.worst);
+  std::printf(
+      "breaking plate: worst imbalance LPS %.2e (%zu bonds broken), elastic_plastic never "
+      "yielding %.2e (%zu), yielding %.2e (%zu; dissipated %.3f E0), at dt/2 %.2e: order %.2f\n",
+      lps.worst, lps.broken, elastic.worst, elastic.broken, coarse.worst, coarse.broken,
+      coarse.dissipated, fine.worst, order);
+  EXPECT_GT(coarse.broken, 10000u);
+  EXPECT_GT(coarse.dissipated, 0.05);
+  EXPECT_LT(elastic.worst, 2 * lps.worst + 1e-4);
+  EXPECT_LT(coarse.worst, 2 * lps.worst + 1e-4);
+  EXPECT_GT(order, 1.6);
+  // Without yield the broken bonds' energy only grows (as LPS's).
+  EXPECT_EQ(elastic.fall, 0.0);
+  EXPECT_EQ(lps.fall, 0.0);
+}

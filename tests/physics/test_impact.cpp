@@ -173,7 +173,7 @@ TEST(Impact, ElasticPlasticRodErodesAndKeepsAResidualFragment) {
       residual->mass * 1e3, rod_mass * 1e3, residual->velocity.z, rod_v, eq_max, worst_balance,
       std::abs(momentum_z() - p0) / std::abs(p0));
   EXPECT_GT(eq_max, 0.1);  // the nose flows
-  // Measured: 4.05 g of 11.26 g come out whole at 712 m/s (the rod's centre of mass 637 m/s), the
+  // Measured: 3.98 g of 11.26 g come out whole at 712 m/s (the rod's centre of mass 634 m/s), the
   // rest is dust; the coarse rod (1 mm spacing) erodes more than the example's.
   EXPECT_LT(residual->mass, 0.9 * rod_mass);   // the rod erodes
   EXPECT_GT(residual->mass, 0.25 * rod_mass);  // but a residual rod comes out
@@ -181,11 +181,11 @@ TEST(Impact, ElasticPlasticRodErodesAndKeepsAResidualFragment) {
   EXPECT_GT(rod_v, -0.95 * 903.9);             // but slower
   // Contact forces come in equal and opposite pairs and the bonds' too: momentum is kept.
   EXPECT_LT(std::abs(momentum_z() - p0), 1e-9 * std::abs(p0));
-  // kinetic + strain + contact + dissipated: 1.6e-2 measured (8e-3 with the elastic rod). A
-  // broken bond's energy is the node's elastic energy with it less without it, which the
-  // dilatation's change can make negative: in the examples the rod's breaking drives
-  // dissipated_energy down (examples/ceramic-tile/README.md).
-  EXPECT_LT(worst_balance, 3e-2);
+  // kinetic + strain + contact + dissipated: 3.3e-3 measured (8e-3 with the elastic LPS rod;
+  // 1.6e-2 before elastic_plastic's force was the gradient of its energy in families that have
+  // lost bonds and its breaking bonds were charged as LPS's are). A broken bond's energy can
+  // still be negative (docs/theory.md, elastic_plastic): dissipated_energy may fall.
+  EXPECT_LT(worst_balance, 1e-2);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "peridot/material/elastic_plastic.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
@@ -49,7 +50,10 @@ std::vector<StateField> ElasticPlasticMaterial::state_fields() const {
   work.dissipation = true;
   StateField yield =
       node_state("yield_factor", K::Scratch, "–",
-                 "1/(1 + alpha dlambda) and dlambda of the node's return (pass 1)", 2);
+                 "1/(1 + alpha dlambda), dlambda and alpha S/m of the node's return (pass 1; S "
+                 "= sum w (e^d - e^dp) |xi| V); ||t^d(n)|| over the bonds left where bonds broke "
+                 "(pass 0, else 0)",
+                 4);
   yield.exchange = 1;
   StateField norm = node_state("deviatoric_norm", K::History, "N/m^5",
                                "||t^d|| of the node's deviatoric force state");
@@ -86,6 +90,20 @@ inline double deviatoric(const ordinary::Block& g, const ordinary::Bond& b, doub
   return b.e - theta * b.r0 / g.theta_factor;
 }
 
+// Node i's force state on a bond (its share of the bond's force density, w times), the
+// derivative of its elastic energy W = kappa theta^2/2 + alpha/2 sum w x^2 V (x = e^d - e^dp) with
+// respect to the bond's extension:
+//   t = w (pressure_coef theta/m |xi| + alpha x - alpha |xi| S/m),  S = sum_j w x_j |xi_j| V_j.
+// S vanishes for a whole family with m its lattice sum (e^dp stays deviatoric); it does not once
+// bonds have broken (the family's sum of w |xi|^2 V is less than m, and the broken bonds took
+// their e^dp with them) or with the analytic m, and without it the force would not be the
+// gradient of W: the energy balance would not close.
+inline double force_state(const ordinary::Block& g, std::size_t i, double w,
+                          const ordinary::Bond& b, double theta, double edp, double a, double S) {
+  return w * ((g.pressure_coef * theta * g.inv_m[i] - a * S * g.inv_m[i]) * b.r0 +
+              a * (deviatoric(g, b, theta) - edp));
+}
+
 }  // namespace
 
 void ElasticPlasticMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
@@ -100,13 +118,18 @@ void ElasticPlasticMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
   const double dev = dev_;
 
   if (pass == 0) {
-    // Energy that leaves with failing bonds: the node's elastic energy with and without them, its
-    // plastic state as committed.
+    // Energy that leaves with failing bonds, its plastic state as committed: the drop of the
+    // node's elastic energy at this configuration, W(with them) - W(without), less half the work
+    // that the change of its force states does over the step's extension increments de = dt (v_j
+    // - v_i) . y/|y| (v the mid-step velocity): velocity Verlet's second half-kick uses the
+    // forces after the break (as LPS and PMB charge it).
+    const double *Vel = m.v.data(), step_dt = m.step_dt;
+    double* yield = yield_->write();
     ordinary::dilatation_pass(g, [&](std::size_t i) {
       const double th_old = ordinary::dilatation_with(g, i, true);
       const double th_new = ordinary::dilatation_with(g, i, false);
       const double a = dev * g.inv_m[i];
-      double d_old = 0, d_new = 0, spring = 0;
+      double d_old = 0, d_new = 0, s_old = 0, s_new = 0, spring = 0;
       for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
         if (!g.intact[k]) continue;
         const std::size_t j = g.nb[k];
@@ -118,13 +141,48 @@ void ElasticPlasticMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
         }
         const double x_old = deviatoric(g, b, th_old) - edp[k - b0];
         d_old += w * x_old * x_old * g.V[j];
+        s_old += w * x_old * b.r0 * g.V[j];
         if (g.intact[k] != 2) {
           const double x_new = deviatoric(g, b, th_new) - edp[k - b0];
           d_new += w * x_new * x_new * g.V[j];
+          s_new += w * x_new * b.r0 * g.V[j];
         }
       }
+      // With it, ||t^d(n)|| over the bonds left, for the trapezoidal rule of pass 1's plastic
+      // work: the committed norm is over the old family (and its dilatation), which the break
+      // changes at once. t^d(n) = alpha (x - de + dtheta |xi|/tf), dtheta the dilatation's
+      // increment over the bonds left: sum w (y + c |xi|)^2 V with y = x - de, c = dtheta/tf.
+      double work = 0, yy = 0, yz = 0, zd = 0, zz = 0;
+      for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+        if (!g.intact[k]) continue;
+        const std::size_t j = g.nb[k];
+        const ordinary::Bond b = g.at(i, j);
+        const double w = g.weight(k);
+        const double de =
+            step_dt *
+            ((Vel[3 * j] - Vel[3 * i]) * b.ex + (Vel[3 * j + 1] - Vel[3 * i + 1]) * b.ey +
+             (Vel[3 * j + 2] - Vel[3 * i + 2]) * b.ez) /
+            b.r;
+        if (!g.same(j)) {
+          if (g.intact[k] == 2) work += 0.5 * ordinary::spring_force(g, j, w, b) * de * g.V[j];
+          continue;
+        }
+        const double t_old = force_state(g, i, w, b, th_old, edp[k - b0], a, s_old);
+        const double t_new =
+            g.intact[k] == 2 ? 0.0 : force_state(g, i, w, b, th_new, edp[k - b0], a, s_new);
+        work += (t_old - t_new) * de * g.V[j];
+        if (g.intact[k] != 2) {
+          const double y = deviatoric(g, b, th_new) - edp[k - b0] - de;
+          yy += w * y * y * g.V[j];
+          yz += w * y * b.r0 * g.V[j];
+          zd += w * b.r0 * de * g.V[j];
+          zz += w * b.r0 * b.r0 * g.V[j];
+        }
+      }
+      const double c = zd * g.inv_m[i];  // dtheta/tf = (tf sum w |xi| de V / m)/tf
+      yield[4 * i + 3] = a * std::sqrt(std::max(0.0, yy + 2 * c * yz + c * c * zz));
       return 0.5 * g.kappa * (th_old * th_old - th_new * th_new) + 0.5 * a * (d_old - d_new) +
-             spring;
+             spring - 0.5 * work;
     });
     return;
   }
@@ -147,10 +205,12 @@ void ElasticPlasticMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
     const std::uint32_t* nb = g.nb;
     const float* S = g.S;
     const double tf = g.theta_factor;
-    auto yield_return = [&](std::size_t i, double t2, double a) {
+    auto yield_return = [&](std::size_t i, double t2, double s, double a) {
       const double T = std::sqrt(t2);
       const double kk = std::sqrt(2.0 * psi_factor_ * g.inv_m[i]);  // psi0 = k^2 Y^2 / 2
       const double Yn = Y_ + H_ * eq_now[i];
+      const double tn = yield[4 * i + 3] > 0 ? yield[4 * i + 3] : tn_now[i];
+      yield[4 * i + 3] = 0;
       double scale = 1.0, dlam = 0.0, eq = eq_now[i], wk = wk_now[i];
       if (T > kk * Yn) {
         dlam = (T - kk * Yn) / (a * kk * Yn + H_ * kk * kk * T);
@@ -160,10 +220,12 @@ void ElasticPlasticMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
         // The plastic work of the step, sum t^d de^dp w V with de^dp = dlambda t^d(n+1), by the
         // trapezoidal rule that velocity Verlet's work follows: t^d(n) . t^d(n+1) taken as
         // ||t^d(n)|| ||t^d(n+1)|| (the flow direction changes little within a step).
-        wk += dlam * 0.5 * (tn_now[i] + td) * td;
+        wk += dlam * 0.5 * (tn + td) * td;
       }
-      yield[2 * i] = scale;
-      yield[2 * i + 1] = dlam;
+      yield[4 * i] = scale;
+      yield[4 * i + 1] = dlam;
+      // The returned e^d - e^dp is the trial one times scale.
+      yield[4 * i + 2] = a * (scale * s) * g.inv_m[i];
       eq_next[i] = eq;
       wk_next[i] = wk;
       tn_next[i] = T * scale;
@@ -176,11 +238,12 @@ void ElasticPlasticMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
 #pragma omp for schedule(static)
         for (std::size_t i = g.begin; i < g.end; ++i) {
           const double a = dev * g.inv_m[i], th = g.theta[i];
-          double t2 = 0;
+          double t2 = 0, s = 0;
           if (split) {
             const std::uint64_t k0 = g.off[i], nk = g.off[i + 1] - k0;
-            if (terms.size() < nk) terms.resize(nk);
+            if (terms.size() < 2 * nk) terms.resize(2 * nk);
             double* c = terms.data();
+            double* cs = c + nk;
 #pragma omp simd
             for (std::uint64_t q = 0; q < nk; ++q) {
               const std::uint64_t k = k0 + q;
@@ -188,21 +251,27 @@ void ElasticPlasticMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
               const ordinary::Bond b = ordinary::bond(X, U, i, j, 0.0);
               double w = 1.0;
               if constexpr (kWeighted) w = static_cast<double>(S[k]);
-              const double tr = a * ((b.e - th * b.r0 / tf) - edp[k - b0]);
+              const double x = (b.e - th * b.r0 / tf) - edp[k - b0], tr = a * x;
               c[q] = w * tr * tr * V[j];
+              cs[q] = w * x * b.r0 * V[j];
             }
             for (std::uint64_t q = 0; q < nk; ++q)
-              if (intact[k0 + q]) t2 += c[q];
+              if (intact[k0 + q]) {
+                t2 += c[q];
+                s += cs[q];
+              }
           } else {
             for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
               const std::size_t j = g.nb[k];
               if (!g.intact[k] || !g.same(j)) continue;
               const ordinary::Bond b = g.at(i, j);
-              const double tr = a * (deviatoric(g, b, th) - edp[k - b0]);
-              t2 += g.weight(k) * tr * tr * g.V[j];
+              const double w = g.weight(k);
+              const double x = deviatoric(g, b, th) - edp[k - b0], tr = a * x;
+              t2 += w * tr * tr * g.V[j];
+              s += w * x * b.r0 * g.V[j];
             }
           }
-          yield_return(i, t2, a);
+          yield_return(i, t2, s, a);
         }
       }
     };
@@ -239,8 +308,8 @@ void ElasticPlasticMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
 #pragma omp for schedule(static)
         for (std::size_t i = g.begin; i < g.end; ++i) {
           const double th_i = theta[i], a_i = dev * inv_m[i];
-          const double p_i = pc * th_i * inv_m[i];
-          const double sc_i = yread[2 * i], dl_i = yread[2 * i + 1];
+          const double p_i = pc * th_i * inv_m[i] - yread[4 * i + 2];
+          const double sc_i = yread[4 * i], dl_i = yread[4 * i + 1];
           const std::uint64_t k0 = off[i], nk = off[i + 1] - k0;
           if (terms.size() < 3 * nk) terms.resize(3 * nk);
           double* hx = terms.data();
@@ -256,11 +325,12 @@ void ElasticPlasticMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
             if constexpr (kWeighted) w = static_cast<double>(S[k]);
             const double td_i = sc_i * (a_i * ((b.e - th_i * b.r0 / tf) - edp[kb]));
             const double th_j = theta[j], a_j = dev * inv_m[j];
-            const double td_j = yread[2 * j] * (a_j * ((b.e - th_j * b.r0 / tf) - mir[kb]));
+            const double td_j = yread[4 * j] * (a_j * ((b.e - th_j * b.r0 / tf) - mir[kb]));
             // Broken bonds keep their committed state: the second loop copies it back.
             edp_next[kb] = edp[kb] + dl_i * td_i;
-            mir_next[kb] = mir[kb] + yread[2 * j + 1] * td_j;
-            const double t = w * ((p_i + pc * th_j * inv_m[j]) * b.r0 + td_i + td_j);
+            mir_next[kb] = mir[kb] + yread[4 * j + 1] * td_j;
+            const double p_j = pc * th_j * inv_m[j] - yread[4 * j + 2];
+            const double t = w * ((p_i + p_j) * b.r0 + td_i + td_j);
             const double h = t * V[j] / b.r;
             hx[q] = h * b.ex;
             hy[q] = h * b.ey;
@@ -293,8 +363,8 @@ void ElasticPlasticMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
 #pragma omp parallel for schedule(static)
   for (std::size_t i = g.begin; i < g.end; ++i) {
     const double th_i = g.theta[i], a_i = dev * inv_m[i];
-    const double p_i = g.pressure_coef * th_i * inv_m[i];
-    const double sc_i = yread[2 * i], dl_i = yread[2 * i + 1];
+    const double p_i = g.pressure_coef * th_i * inv_m[i] - yread[4 * i + 2];
+    const double sc_i = yread[4 * i], dl_i = yread[4 * i + 1];
     double fx = 0, fy = 0, fz = 0, dev_energy = 0, spring = 0, sig[6] = {0, 0, 0, 0, 0, 0};
     for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
       const std::size_t kb = k - b0;
@@ -312,9 +382,10 @@ void ElasticPlasticMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
         edp_next[kb] = edp[kb] + dl_i * td_i;
         // The other end's state, advanced with its own yield factors: the bits it computes.
         const double th_j = g.theta[j], a_j = dev * inv_m[j];
-        const double td_j = yread[2 * j] * (a_j * (deviatoric(g, b, th_j) - mir[kb]));
-        mir_next[kb] = mir[kb] + yread[2 * j + 1] * td_j;
-        t = w * ((p_i + g.pressure_coef * th_j * inv_m[j]) * b.r0 + td_i + td_j);
+        const double td_j = yread[4 * j] * (a_j * (deviatoric(g, b, th_j) - mir[kb]));
+        mir_next[kb] = mir[kb] + yread[4 * j + 1] * td_j;
+        const double p_j = g.pressure_coef * th_j * inv_m[j] - yread[4 * j + 2];
+        t = w * ((p_i + p_j) * b.r0 + td_i + td_j);
         if (energy) dev_energy += w * td_i * td_i * g.V[j];
       } else {
         edp_next[kb] = edp[kb];

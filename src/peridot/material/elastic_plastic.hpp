@@ -15,13 +15,18 @@
 //   (H = 0: the radial return t^d = sqrt(2 psi0) t^d_trial / T of shared/REFERENCE.md)
 //   W = k theta^2 / 2 + sum (t^d)^2 w V / (2 alpha)   (elastic);  dissipated: the plastic work,
 //   per step dlambda (||t^d(n)|| + ||t^d(n+1)||)/2 ||t^d(n+1)|| (the trapezoidal rule of velocity
-//   Verlet's work, the flow direction taken as constant over the step)
+//   Verlet's work, the flow direction taken as constant over the step; ||t^d(n)|| over the bonds
+//   left where bonds broke in the step)
+//   force state t = dW/de = w (3K theta/m |xi| + t^d - alpha |xi| S/m), S = sum w (e^d - e^dp)
+//   |xi| V: S = 0 in a whole family, not once bonds have broken (docs/theory.md)
+//   a failing bond takes the drop of W with it less half the work of the change of the node's
+//   force states over the step (velocity Verlet's half-kick, as LPS)
 //
 // State: per bond its plastic extension and the mirror of the other end's; per node eps_p
 // (output `plastic_strain`) and the plastic work (counted in dissipated_energy); output `stress`
 // (material/ordinary_state.hpp, add_stress) on energy steps. Passes:
-// 0 dilatation and failure; 1 each node's yield (1/(1 + alpha dlambda), dlambda), exchanged to
-// the ghosts; 2 forces. No tangent (quasi-static: method relaxation).
+// 0 dilatation and failure; 1 each node's yield (1/(1 + alpha dlambda), dlambda, alpha S/m),
+// exchanged to the ghosts; 2 forces. No tangent (quasi-static: method relaxation).
 #include <vector>
 
 #include "peridot/material/material.hpp"
