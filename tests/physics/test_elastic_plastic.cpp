@@ -284,7 +284,7 @@ TEST(ElasticPlastic, PlasticWorkBalanceIsSecondOrderInTheTimeStep) {
 }
 
 TEST(ElasticPlastic, EnergyBalanceClosesWhileBondsBreak) {
-  // The plate yields and breaks (a quarter of its bonds): the energy that leaves with breaking
+  // The plate yields and breaks (18,888 bonds at dt): the energy that leaves with breaking
   // bonds is charged as LPS charges it (the drop of the node's energy less velocity Verlet's
   // half-kick share), the force is the gradient of the energy once families have lost bonds, and
   // the plastic work's trapezoidal rule uses the norm over the bonds left. The balance then holds
