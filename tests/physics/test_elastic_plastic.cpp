@@ -284,11 +284,12 @@ TEST(ElasticPlastic, PlasticWorkBalanceIsSecondOrderInTheTimeStep) {
 }
 
 TEST(ElasticPlastic, EnergyBalanceClosesWhileBondsBreak) {
-  // The plate yields and breaks (18,888 bonds at dt): the energy that leaves with breaking
+  // The plate yields and breaks (14,944 bonds at dt): the energy that leaves with breaking
   // bonds is charged as LPS charges it (the drop of the node's energy less velocity Verlet's
   // half-kick share), the force is the gradient of the energy once families have lost bonds, and
   // the plastic work's trapezoidal rule uses the norm over the bonds left. The balance then holds
-  // as LPS's does on the same plate, and closes as dt^2.
+  // as LPS's does on the same plate, and closes nearly as dt^2 (1.67: the work of the isotropic
+  // force state on the plastic flow, at nodes that lost bonds, is taken at the step's end).
   const std::string lps_mat =
       std::string("{model: lps, density: 7800, youngs_modulus: 2e11, poissons_ratio: 0.3") +
       kFailure + "}";
@@ -306,8 +307,11 @@ TEST(ElasticPlastic, EnergyBalanceClosesWhileBondsBreak) {
   EXPECT_GT(coarse.dissipated, 0.05);
   EXPECT_LT(elastic.worst, 2 * lps.worst + 1e-4);
   EXPECT_LT(coarse.worst, 2 * lps.worst + 1e-4);
-  EXPECT_GT(order, 1.6);
-  // Without yield the broken bonds' energy only grows (as LPS's).
+  EXPECT_GT(order, 1.5);
+  // The dissipated energy never falls: the dilatation is the elastic one, which a failing bond
+  // with a large plastic extension does not move by that extension.
+  EXPECT_EQ(coarse.fall, 0.0);
+  EXPECT_EQ(fine.fall, 0.0);
   EXPECT_EQ(elastic.fall, 0.0);
   EXPECT_EQ(lps.fall, 0.0);
 }

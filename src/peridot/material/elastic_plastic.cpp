@@ -109,11 +109,17 @@ inline double force_state(const ordinary::Block& g, std::size_t i, double w,
 void ElasticPlasticMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
                                             const ForceCall& call, int pass) const {
   const bool energy = call.energy;
-  const ordinary::Block g =
-      ordinary::block_of(m, blk, pairs, call.hold_bonds ? kNoFailure : s0_, alpha_, kappa_,
-                         m.dimension == 3 ? 3.0 * K_ : 2.0 * kappa_);
+  ordinary::Block g = ordinary::block_of(m, blk, pairs, call.hold_bonds ? kNoFailure : s0_, alpha_,
+                                         kappa_, m.dimension == 3 ? 3.0 * K_ : 2.0 * kappa_);
   const std::size_t b0 = edp_->bond_begin;
   const double* edp = edp_->read();
+  // theta is the elastic dilatation, (tf/m) sum w |xi| (e - e^dp) V with e^dp as committed: the
+  // same as Mitchell's over a whole family (e^dp stays deviatoric there), but where a bond with a
+  // large plastic extension fails it does not move by that extension, which would turn a
+  // permanent stretch into a volumetric elastic strain (energy out of nothing at a compressed
+  // node: the dissipated energy fell while a rod eroded).
+  g.offset = edp;
+  g.offset_begin = b0;
   const double* mir = mirror_->read();
   const double dev = dev_;
 
@@ -221,6 +227,11 @@ void ElasticPlasticMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
         // trapezoidal rule that velocity Verlet's work follows: t^d(n) . t^d(n+1) taken as
         // ||t^d(n)|| ||t^d(n+1)|| (the flow direction changes little within a step).
         wk += dlam * 0.5 * (tn + td) * td;
+        // With bonds lost, the flow is not orthogonal to |xi| over the bonds left (sum w |xi|
+        // de^dp V = dlambda scale alpha S), and the isotropic part of the force state, which
+        // the plastic extensions now enter through theta, works on it too: -dW/de^dp = t.
+        wk += (g.pressure_coef * g.theta[i] * g.inv_m[i] - a * scale * s * g.inv_m[i]) * dlam *
+              scale * a * s;
       }
       yield[4 * i] = scale;
       yield[4 * i + 1] = dlam;

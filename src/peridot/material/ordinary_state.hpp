@@ -81,6 +81,10 @@ struct Block {
   double theta_factor;   // 3 (3D) or 2 (2D)
   double kappa;          // bulk-like modulus: K (3D), k2 (2D)
   double pressure_coef;  // 3K (3D), 2 k2 (2D): t = pressure_coef theta/m zeta + t^d
+  // Per-bond extensions that the dilatation leaves out (entry k - offset_begin; null: none):
+  // elastic_plastic's plastic extensions, so that theta is the elastic dilatation.
+  const double* offset = nullptr;
+  std::size_t offset_begin = 0;
 
   double weight(std::uint64_t k) const { return S ? static_cast<double>(S[k]) : 1.0; }
   bool same(std::size_t j) const { return bk[j] == own; }
@@ -92,6 +96,10 @@ struct Block {
   }
   Bond at(std::size_t i, std::size_t j) const { return bond(X, U, i, j, strain0(i, j)); }
   double s0_to(std::size_t j) const { return same(j) ? s0 : pairs->s0_of(own, bk[j]); }
+  // The extension bond k adds to the dilatation.
+  double dilating(std::uint64_t k, const Bond& b) const {
+    return offset ? b.e - offset[k - offset_begin] : b.e;
+  }
 };
 
 // s0: the block's critical stretch in this evaluation (+infinity while bonds are held).
@@ -170,7 +178,7 @@ void dilatation_pass(const Block& g, Lost&& lost) {
         any_break = true;
         continue;
       }
-      if (g.same(j)) sum += g.weight(k) * b.r0 * b.e * g.V[j];
+      if (g.same(j)) sum += g.weight(k) * b.r0 * g.dilating(k, b) * g.V[j];
     }
     if (any_break) {
       for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
@@ -195,7 +203,7 @@ inline double dilatation_with(const Block& g, std::size_t i, bool with) {
     const std::size_t j = g.nb[k];
     if (!g.same(j)) continue;
     const Bond b = g.at(i, j);
-    sum += g.weight(k) * b.r0 * b.e * g.V[j];
+    sum += g.weight(k) * b.r0 * g.dilating(k, b) * g.V[j];
   }
   return g.theta_factor * sum * g.inv_m[i];
 }
