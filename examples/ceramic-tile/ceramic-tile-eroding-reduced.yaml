@@ -26,7 +26,7 @@ materials:
     poissons_ratio: 0.29
     yield_stress: 1.506e9    # Johnson-Cook A of the tungsten alloy (Johnson & Cook 1983)
     hardening_modulus: 5.0e8 # secant of B eps^n (B = 177 MPa, n = 0.12) up to eps = 0.3
-    failure: {critical_stretch: 0.25}   # chosen to the residual rod mass (README.md)
+    failure: {critical_stretch: 0.10}   # chosen to the residual rod mass (README.md)
 blocks:
   - name: tile
     material: alumina
