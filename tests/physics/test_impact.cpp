@@ -115,8 +115,8 @@ TEST(Impact, CoarseTileSlowsTheRodAndIsDamagedUnderIt) {
 }
 
 // The coarse tile struck by a tungsten heavy alloy rod that yields and breaks (the yield stress
-// and hardening of examples/ceramic-tile/ceramic-tile-eroding.yaml; a critical stretch of 0.10,
-// which the example's finer rods tried too: it erodes them more than the experiment's). The
+// and hardening of examples/ceramic-tile/ceramic-tile-eroding.yaml; a critical stretch of 0.05:
+// this coarse rod's bonds are longer, and at the example's 0.10 it keeps 10.14 of 11.26 g). The
 // residual rod is its largest fragment, the fragment labels telling the rod's (a label is the
 // smallest serial index of its nodes, and no bond joins the rod to the tile).
 TEST(Impact, ElasticPlasticRodErodesAndKeepsAResidualFragment) {
