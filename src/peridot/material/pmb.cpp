@@ -92,11 +92,10 @@ PmbMaterial::PmbMaterial(const MaterialParams& p, const MaterialContext& ctx)
   const auto tau = p.values.optional_number("damping_time");
   for (const char* key : {"yield_stress", "damping_time"}) {
     if (!p.values.has(key)) continue;
-    if (p.failure.energy_criterion || p.failure.alpha > 0 || p.failure.force_on_breaking_step ||
-        weibull_ > 0)
-      p.values.fail(key, fmt::format("{} takes the stretch criterion with a constant critical "
-                                     "stretch: leave out criterion: energy, alpha, "
-                                     "force_on_breaking_step and weibull_modulus",
+    if (p.failure.energy_criterion || p.failure.alpha > 0 || p.failure.force_on_breaking_step)
+      p.values.fail(key, fmt::format("{} takes the stretch criterion with a fixed critical "
+                                     "stretch (weibull_modulus may scatter it): leave out "
+                                     "criterion: energy, alpha and force_on_breaking_step",
                                      key));
   }
   if (sigma_y) {
@@ -187,6 +186,12 @@ void PmbMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
     in.plastic_work = plastic_work_;
     in.stretch_prev = stretch_prev_;
     in.viscous_work = viscous_work_;
+    if (weibull_ > 0 && !call.hold_bonds) {
+      // The statistical strength, each node's s0 w_n, in size_per_node's layout.
+      size_per_node(m, blk);
+      in.strength = strength_.data();
+      in.strength_base = m.halo && !m.halo->empty() ? 0 : blk.begin;
+    }
     pmb_forces_inelastic(m, blk.begin, blk.end, c_, s0, alpha_, mixed, energy, in);
     return;
   }

@@ -98,6 +98,11 @@ struct InelasticBonds {
   double s_yield = kNoFailure, tau = 0;
   StateArray *plastic = nullptr, *plastic_work = nullptr, *stretch_prev = nullptr,
              *viscous_work = nullptr;
+  // Statistical strength: node n's critical stretch strength[n - strength_base] (its block's
+  // nodes, or every local node in a distributed run); a bond within the block breaks above the
+  // smaller of its ends'. Null: s0 for every bond.
+  const double* strength = nullptr;
+  std::size_t strength_base = 0;
 };
 void pmb_forces_inelastic(Model& m, std::size_t begin, std::size_t end, double c, double s0,
                           double alpha, const BondPairs* pairs, bool energy,

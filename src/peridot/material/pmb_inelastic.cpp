@@ -2,6 +2,7 @@
 // visco-micro-elastic bonds (material/pmb.hpp, pmb_forces_inelastic). One node at a time, its
 // family in order; both ends of a bond compute the same stretch from the negated vectors and
 // advance the same per-bond state, so a bond yields, flows and breaks alike at both ends.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -42,6 +43,8 @@ void pmb_forces_inelastic(Model& m, std::size_t begin, std::size_t end, double c
   double* vw_next = viscous ? in.viscous_work->write() : nullptr;
   const double dt = m.history_dt, sy = in.s_yield, tau = in.tau;
   const std::size_t own = begin < end ? bk[begin] : 0;
+  const double* str = in.strength;
+  const std::size_t sb = in.strength_base;
 
   if (!pairs && !dT) {
     // One block without thermal strain: each node's bonds in two loops, the first computing
@@ -122,7 +125,8 @@ void pmb_forces_inelastic(Model& m, std::size_t begin, std::size_t end, double c
               continue;
             }
             if constexpr (kPlastic) plastic_work += bp[q];
-            if (!(bs[q] <= s0l) && intact[k] != kBondNoFail) {
+            const double s0b = str ? std::min(str[i - sb], str[nb[k] - sb]) : s0l;
+            if (!(bs[q] <= s0b) && intact[k] != kBondNoFail) {
               intact[k] = kBondBroken;
               lost += be[q];
               if constexpr (kViscous) sn_next[kb] = sn[kb];
@@ -181,7 +185,9 @@ void pmb_forces_inelastic(Model& m, std::size_t begin, std::size_t end, double c
       const double r = std::sqrt(madd(ez, ez, madd(ex, ex, ey * ey)));
       const bool inside = !pairs || bk[j] == own;
       const double c = inside ? c_own : pairs->c_of(own, bk[j]);
-      const double s0 = inside ? s0_own : pairs->s0_of(own, bk[j]);
+      const double s0 = !inside ? pairs->s0_of(own, bk[j])
+                        : str   ? std::min(str[i - sb], str[j - sb])
+                                : s0_own;
       const double alpha = pairs ? 0.5 * (pairs->alpha[own] + pairs->alpha[bk[j]]) : alpha_own;
       const double strain0 = dT ? alpha * 0.5 * (dT[i] + dT[j]) : 0.0;
       const double s = pmb_law::stretch(r, r0, strain0);

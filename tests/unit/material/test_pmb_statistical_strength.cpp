@@ -2,8 +2,8 @@
 // Weibull draw of the given modulus, and a bond breaks when its stretch passes the smaller of
 // its nodes' values. Checked: the draws have the modulus's scatter and the bonds' strengths the
 // mean s0; under a uniform stretch exactly the bonds weaker than it break, as many as the
-// Weibull distribution says (PMB and correspondence); the draw depends only on the seed and the
-// node's serial index.
+// Weibull distribution says (PMB, micro-plastic PMB and correspondence); the draw depends only
+// on the seed and the node's serial index.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -95,6 +95,40 @@ TEST(StatisticalStrength, AUniformStretchBreaksExactlyTheWeakerBonds) {
   EXPECT_NEAR(static_cast<double>(broken) / static_cast<double>(m.num_bonds()), expected, 0.03);
   EXPECT_GT(broken, m.num_bonds() / 10);
   EXPECT_LT(broken, m.num_bonds() / 2);
+}
+
+TEST(StatisticalStrength, MicroPlasticBondsBreakAtTheirWeakerEnd) {
+  // EMU's micro-plastic bonds take the same draw: under a uniform stretch past their yield
+  // stretch (s_Y = 1.4e7 / (2.749 K) = 5.1e-4 < eps) the bonds flow, and exactly those whose
+  // weaker end's s0 w_n is below eps break; the others carry c s_Y.
+  const double eps = 0.8e-3;
+  std::string deck = block("critical_stretch: 1.0e-3, weibull_modulus: 3, strength_seed: 11");
+  deck = test::edit(deck, "bulk_modulus: 1.0e10,", "bulk_modulus: 1.0e10, yield_stress: 1.4e7,");
+  auto p = test::problem_from_yaml(deck);
+  Model& m = p->model;
+  for (std::size_t i = 0; i < m.num_local(); ++i)
+    for (int d = 0; d < 3; ++d) m.u[3 * i + d] = eps * m.x[3 * i + d];
+  p->compute_forces(false, nullptr);
+  auto w = [&](std::size_t i) {
+    return 1.0e-3 * weibull_strength(11, m.global_index.empty() ? i : m.global_index[i], 3.0);
+  };
+  std::size_t broken = 0, wrong = 0;
+  for (std::size_t i = 0; i < m.num_nodes; ++i)
+    for (std::size_t b = m.families.offset[i]; b < m.families.offset[i + 1]; ++b) {
+      const bool weak = std::min(w(i), w(m.families.neighbor[b])) < eps;
+      broken += !m.intact[b];
+      wrong += weak != !m.intact[b];
+    }
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_GT(broken, m.num_bonds() / 10);
+  EXPECT_LT(broken, m.num_bonds() / 2);
+  // Without the draw no bond reaches s0 = 1e-3.
+  auto q = test::problem_from_yaml(test::edit(deck, ", weibull_modulus: 3, strength_seed: 11", ""));
+  Model& n = q->model;
+  for (std::size_t i = 0; i < n.num_local(); ++i)
+    for (int d = 0; d < 3; ++d) n.u[3 * i + d] = eps * n.x[3 * i + d];
+  q->compute_forces(false, nullptr);
+  EXPECT_EQ(std::count(n.intact.begin(), n.intact.end(), std::uint8_t{0}), 0);
 }
 
 TEST(StatisticalStrength, TheDrawDependsOnTheSeedAndTheNodeOnly) {
