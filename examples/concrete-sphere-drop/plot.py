@@ -1,10 +1,12 @@
 #!/usr/bin/python3
 """Concrete sphere drop figures, one run per grid spacing: the damage on the sphere's x-z
-mid-plane at the last frame, the cumulative fragment-size distributions (the seed's figure),
-and the centre-of-mass velocity and plate force against time (the rebound).
+mid-plane at the last frame, the fragments seen from above and from the side (each colour one
+fragment, dust grey), the cumulative fragment-size distributions (the seed's figure), and the
+centre-of-mass velocity and plate force against time (the rebound).
 
 usage: examples/concrete-sphere-drop/plot.py RUN_DIR [RUN_DIR ...] [-o DIR]
-Writes DIR/damage.png, DIR/fragment-sizes.png and DIR/rebound.png (DIR: this folder). Reads
+Writes DIR/damage.png, DIR/fragments.png, DIR/fragment-sizes.png and DIR/rebound.png (DIR:
+this folder). Reads
 each run's history.csv, its last fragments/step_N.csv and fields/step_N.vtu. Uses Debian's
 python3-numpy, python3-matplotlib and python3-vtk9.
 """
@@ -66,6 +68,38 @@ def main():
         ax.axhline(0, color="k", lw=1)
     fig.colorbar(sc, ax=axes[0].tolist(), label="damage")
     fig.savefig(os.path.join(args.output, "damage.png"), dpi=110)
+
+    # The fragments at the last frame, from above (x-y) and from the side (x-z), the ten
+    # largest each in its own colour, the smaller ones black, dust grey.
+    fig, axes = plt.subplots(2, len(args.runs), figsize=(5 * len(args.runs), 9), squeeze=False)
+    for k, (run, name) in enumerate(zip(args.runs, names)):
+        r = vtk.vtkXMLUnstructuredGridReader()
+        r.SetFileName(last(run, "fields/step_*.vtu"))
+        r.Update()
+        g = r.GetOutput()
+        X = vtk_to_numpy(g.GetPoints().GetData())
+        lab = vtk_to_numpy(g.GetPointData().GetArray("fragment"))
+        vol = vtk_to_numpy(g.GetPointData().GetArray("volume"))
+        dx = np.cbrt(np.median(vol))
+        labels, counts = np.unique(lab[lab >= 0], return_counts=True)
+        big = labels[np.argsort(-counts)][:10]
+        colour = np.full((len(lab), 4), (0.0, 0.0, 0.0, 1.0))
+        colour[lab < 0] = (0.75, 0.75, 0.75, 0.4)
+        for c, l in enumerate(big):
+            colour[lab == l] = plt.cm.tab10(c)
+        order = np.argsort(-X[:, 2])  # from above: the top drawn last
+        for row, (a, b, lab_a, lab_b, o) in enumerate(
+                [(0, 1, "x", "y", order[::-1]), (0, 2, "x", "z", np.argsort(X[:, 1])[::-1])]):
+            ax = axes[row][k]
+            ax.scatter(1e3 * X[o, a], 1e3 * X[o, b], c=colour[o], s=4 * (dx / 3.75e-3) ** 2,
+                       linewidths=0)
+            ax.set_aspect("equal")
+            ax.set_xlabel(f"{lab_a} (mm)")
+            ax.set_ylabel(f"{lab_b} (mm)")
+            ax.set_title(f"{name}: fragments from {'above' if row == 0 else 'the side'}",
+                         fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.output, "fragments.png"), dpi=110)
 
     # The cumulative distribution: the mass fraction of the body in fragments smaller than d,
     # dust (nodes of damage >= 0.5, in no fragment) counted below the grid spacing.

@@ -7,7 +7,7 @@
 # breaks from it) and bonds that break in tension at the critical stretch of G_f. The wall is
 # the plane z = 0; the sphere starts 0.5 mm above it. A bond breaks when its stretch less the
 # plastic stretch along it (the two ends' mean E_p) exceeds the critical stretch.
-title: Concrete sphere drop, 15 cm at 32.4 m/s, 3.75 mm
+title: Concrete sphere drop (Drucker-Prager), 15 cm at 32.4 m/s, 3.75 mm
 discretization: {spacing: 3.75e-3, horizon_factor: 3.015}
 materials:
   concrete:
@@ -25,7 +25,7 @@ walls:
   - {name: plate, point: [0, 0, 0], normal: [0, 0, 1], stiffness: 1.0e18}
 solver: {final_time: 1.0e-3}
 output:
-  directory: out/concrete-sphere-drop-3.75mm
+  directory: out/concrete-sphere-drop-dp-3.75mm
   fields: {every: 100}
   history: {every: 10}
   fragments: {every: 100}

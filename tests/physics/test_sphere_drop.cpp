@@ -1,11 +1,15 @@
-// The concrete sphere drop of examples/concrete-sphere-drop, coarse (10 mm, 1 ms): the plate
-// arrests the sphere, its impulse equals the sphere's change of momentum, crushing (plastic work
-// and broken bonds) takes most of the impact energy, and fragments plus dust hold the body's
-// mass. At this spacing (a horizon of 30 mm in a 150 mm sphere) the sphere ends as dust; the
-// example's README gives the 5 and 3.75 mm runs, which rebound with fragments.
+// The concrete sphere drop of examples/concrete-sphere-drop (micro-plastic PMB bonds with
+// self-contact and Weibull strengths), coarse (7.5 mm, 1 ms): the plate arrests the sphere,
+// its impulse equals the sphere's change of momentum, crushing (plastic work and broken bonds)
+// takes most of the impact energy, and fragments plus dust hold the body's mass. The sphere
+// splits along meridian planes: at least four pieces of 2% of the mass or more, each thrown
+// outward, away from the axis (six, of 2.6-7.2%, at 11-12 m/s). At this spacing (a horizon of
+// 23 mm in a 150 mm sphere) two thirds of the mass ends as dust; the example's README gives the
+// 5 and 3.75 mm runs, where the four largest pieces hold 48% and 62% and the dust 42% and 31%.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "../regression/binary.hpp"
@@ -15,10 +19,11 @@
 namespace peridot {
 namespace {
 
-TEST(SphereDrop, ConcreteSphereIsArrestedWithMomentumAndMassKept) {
+TEST(SphereDrop, ConcreteSphereSplitsWithMomentumAndMassKept) {
   test::ScratchDir dir("peridot-sphere-drop");
   std::string deck = test::example_deck("concrete-sphere-drop/sphere-drop.yaml");
-  deck = test::edit(deck, "spacing: 5.0e-3", "spacing: 1.0e-2");
+  deck = test::edit(deck, "spacing: 5.0e-3", "spacing: 7.5e-3");
+  deck = test::edit(deck, "radius: 6.75e-3", "radius: 1.0125e-2");  // R_c = 1.35 dx
   deck = test::edit(deck, "history: {every: 10}", "history: {every: 1}");
   std::ofstream(dir.path() / "coarse.yaml") << deck;
   const auto r =
@@ -48,8 +53,29 @@ TEST(SphereDrop, ConcreteSphereIsArrestedWithMomentumAndMassKept) {
   // Crushing takes most of the energy.
   EXPECT_GT(last[dis], 0.5 * first[ke]);
   EXPECT_GT(last[dust], 0.0);
+  EXPECT_LT(last[dust], 0.8 * M);
   // Fragments and dust hold the body's mass.
   EXPECT_NEAR(last[n] * last[mean] + last[dust], M, 1e-9 * M);
+  // The meridian pieces: at least four of 2% of M or more, each moving away from the axis.
+  std::filesystem::path table;  // the last step's fragments
+  for (const auto& e : std::filesystem::directory_iterator(dir.path() / "out" / "fragments"))
+    if (table.empty() || e.path().filename() > table.filename()) table = e.path();
+  ASSERT_FALSE(table.empty());
+  const auto fr = post::read_numeric_csv(table, table.filename().string());
+  const std::size_t mass = fr.column("mass"), x = fr.column("x"), y = fr.column("y"),
+                    vx = fr.column("vx"), vy = fr.column("vy");
+  int pieces = 0;
+  for (const auto& row : fr.rows) {
+    if (row[mass] < 0.02 * M) continue;
+    const double r = std::hypot(row[x], row[y]);
+    if (r < 0.01) continue;  // a cap on the axis
+    const double outward = (row[x] * row[vx] + row[y] * row[vy]) / r;
+    std::printf("piece of %.1f%% at r = %.0f mm, moving outward at %.1f m/s\n", 100 * row[mass] / M,
+                1e3 * r, outward);
+    EXPECT_GT(outward, 5.0);
+    ++pieces;
+  }
+  EXPECT_GE(pieces, 4);
 }
 
 }  // namespace
