@@ -3,7 +3,7 @@
 // its impulse equals the sphere's change of momentum, crushing (plastic work and broken bonds)
 // takes most of the impact energy, and fragments plus dust hold the body's mass. The sphere
 // splits along meridian planes: at least four pieces of 2% of the mass or more, each thrown
-// outward, away from the axis (six, of 2.6-7.2%, at 11-12 m/s). At this spacing (a horizon of
+// outward, away from the axis (six, of 2.7-7.2%, at 11-12 m/s). At this spacing (a horizon of
 // 23 mm in a 150 mm sphere) two thirds of the mass ends as dust; the example's README gives the
 // 5 and 3.75 mm runs, where the four largest pieces hold 48% and 62% and the dust 42% and 31%.
 #include <gtest/gtest.h>
