@@ -131,7 +131,7 @@ if(PERIDOT_MPI)
                          TIMEOUT 300 PROCESSORS 2)
   endforeach()
   foreach(deck pmb_precrack lps_thermal quasi_static surfaces_rigid contact silling_askari materials
-          correspondence fragments weibull friction pressure periodic)
+          correspondence fragments weibull weibull_plastic friction pressure periodic)
     add_test(NAME Mpi.SameAnswers.${deck}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/compare_ranks.sh $<TARGET_FILE:peridot>
                      ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/${deck}.yaml
@@ -141,7 +141,7 @@ if(PERIDOT_MPI)
   endforeach()
   # A checkpoint continued on another number of ranks (1 -> 3, 2 -> 1): the same outputs.
   foreach(case "materials 5" "surfaces_rigid 30" "silling_askari 4" "contact 6" "quasi_static 1"
-               "fragments 8" "weibull 10" "friction 6" "periodic 10")
+               "fragments 8" "weibull 10" "weibull_plastic 10" "friction 6" "periodic 10")
     string(REPLACE " " ";" args "${case}")
     list(GET args 0 deck)
     list(GET args 1 every)
