@@ -102,8 +102,9 @@ def main():
     fig.savefig(os.path.join(args.output, "fragments.png"), dpi=110)
 
     # The cumulative distribution: the mass fraction of the body in fragments smaller than d,
-    # dust (nodes of damage >= 0.5, in no fragment) counted below the grid spacing.
-    fig, a = plt.subplots(figsize=(7, 4.4))
+    # dust (nodes of damage >= 0.5, in no fragment) counted below the grid spacing (left); and
+    # the fragments alone, as fractions of their own mass (right).
+    fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.4))
     for run, name in zip(args.runs, names):
         with open(last(run, "fragments/step_*.csv")) as f:
             rows = list(csv.DictReader(f))
@@ -117,12 +118,20 @@ def main():
         y = np.concatenate([[dust], dust + np.cumsum(mass) / total, [1.0]])
         a.step(x, y, where="post",
                label=f"{name}: {len(dia)} fragment(s), dust {100 * dust:.0f}%")
-    a.set_xscale("log")
+        keep = mass > 0
+        b.step(np.concatenate([[1e3 * dia[keep][0]], 1e3 * dia[keep], [300.0]]),
+               np.concatenate([[0.0], np.cumsum(mass[keep]) / mass.sum(), [1.0]]), where="post",
+               label=name)
+    for ax in (a, b):
+        ax.set_xscale("log")
+        ax.set_ylim(0, 1.05)
+        ax.set_xlabel("equivalent diameter d (mm)")
+        ax.legend(fontsize=8, loc="upper left")
     a.set_xlim(1, 300)
-    a.set_ylim(0, 1.05)
     a.set_xlabel("equivalent diameter d (mm); dust drawn at 1 mm")
-    a.set_ylabel("mass fraction in fragments smaller than d")
-    a.legend(fontsize=8, loc="upper left")
+    a.set_ylabel("fraction of the body in fragments < d")
+    b.set_xlim(10, 300)
+    b.set_ylabel("fraction of the fragments' mass, < d")
     fig.tight_layout()
     fig.savefig(os.path.join(args.output, "fragment-sizes.png"), dpi=110)
 

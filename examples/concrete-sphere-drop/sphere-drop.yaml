@@ -8,9 +8,10 @@
 # (Weibull modulus 5, a coefficient of variation of 0.23 on the bonds: chosen, not measured).
 # Self-contact with EMU's and LAMMPS PERI's short-range force (LAMMPS's R_c = 1.35 dx, its k the
 # bulk modulus, acting on bonded pairs too) keeps crushed and broken material from passing
-# through itself. The wall is the plane z = 0; the sphere starts 0.5 mm above it.
+# through itself. The nodes are jittered (up to 0.2 dx per component), so that cracks need not
+# follow the lattice's planes. The wall is the plane z = 0; the sphere starts 0.5 mm above it.
 title: Concrete sphere drop, 15 cm at 32.4 m/s, micro-plastic PMB, 5 mm
-discretization: {spacing: 5.0e-3, horizon_factor: 3.015}
+discretization: {spacing: 5.0e-3, horizon_factor: 3.015, jitter: 0.2}
 materials:
   concrete:
     model: pmb
