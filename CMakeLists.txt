@@ -70,6 +70,25 @@ peridot_optional_library(GMSH gmsh.h gmsh "Read Gmsh .msh meshes with the Gmsh l
 peridot_optional_library(EXODUS exodusII.h exoIIv2c
                          "Write and read Exodus II files with libexodusii" libexodusii-dev)
 
+# PETSc (Debian: libpetsc-real-dev, over OpenMPI): the quasi-static method newton_krylov
+# (solver/newton_krylov.cpp). Found through its pkg-config file; only its include directories
+# (as system headers) and libraries are taken, not its Cflags (-D_FORTIFY_SOURCE=2 warns in
+# unoptimised builds, which -Werror would fail). It needs the MPI build.
+pkg_check_modules(PETSC QUIET petsc)
+if(PETSC_FOUND AND PERIDOT_MPI)
+  set(petsc_default ON)
+else()
+  set(petsc_default OFF)
+endif()
+option(PERIDOT_PETSC "Quasi-static method newton_krylov on PETSc (needs PERIDOT_MPI)" ${petsc_default})
+if(PERIDOT_PETSC AND NOT PETSC_FOUND)
+  message(FATAL_ERROR "PERIDOT_PETSC is ON but petsc.pc was not found (Debian: libpetsc-real-dev)")
+endif()
+if(PERIDOT_PETSC AND NOT PERIDOT_MPI)
+  message(FATAL_ERROR "PERIDOT_PETSC needs PERIDOT_MPI (PETSc runs over MPI)")
+endif()
+message(STATUS "Peridot PETSC: ${PERIDOT_PETSC}")
+
 add_compile_options(-Wall -Wextra -Wpedantic -Werror)
 # Nothing reads errno after a math call; without this, sqrt is a call that blocks vectorisation.
 add_compile_options(-fno-math-errno)

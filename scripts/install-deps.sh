@@ -6,6 +6,7 @@ packages=(build-essential cmake ninja-build pkg-config clang-format
   libeigen3-dev libhdf5-dev libgtest-dev libgmock-dev libbenchmark-dev libopenmpi-dev openmpi-bin
   libgmsh-dev gmsh  # Gmsh meshes (.msh blocks; the mesh tests make their meshes with it)
   libexodusii-dev  # Exodus II output and meshes (output.format: [exodus], nodes: {exodus: ...})
+  libpetsc-real-dev  # PETSc: the quasi-static method newton_krylov (distributed Newton)
   python3-matplotlib python3-numpy pybind11-dev python3-dev  # the Python module and its test
   clang libclang-rt-dev libomp-dev)  # CI's sanitizer and fuzzing build (clang, libFuzzer, OpenMP)
 missing=()

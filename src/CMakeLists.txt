@@ -152,9 +152,18 @@ if(PERIDOT_MPI)
   target_link_libraries(peridot_core PUBLIC MPI::MPI_CXX)
   target_compile_definitions(peridot_core PUBLIC PERIDOT_HAVE_MPI=1)
 endif()
+# Newton-Krylov on PETSc (solver/newton_krylov.cpp), when PERIDOT_PETSC. Without it the
+# method is refused at the deck (config/deck_solver.cpp reads PERIDOT_HAVE_PETSC too).
+if(PERIDOT_PETSC)
+  target_sources(peridot_core PRIVATE peridot/solver/newton_krylov.cpp)
+  target_include_directories(peridot_core SYSTEM PRIVATE ${PETSC_INCLUDE_DIRS})
+  target_link_libraries(peridot_core PRIVATE ${PETSC_LINK_LIBRARIES})
+  target_compile_definitions(peridot_core PUBLIC PERIDOT_HAVE_PETSC=1)
+endif()
 # GCC 12 reports a false -Wmaybe-uninitialized inside its AVX-512 intrinsics as Eigen's sparse
 # solvers use them (avx512fintrin.h, _mm512_undefined_pd). (Clang has no such option.)
-set_source_files_properties(peridot/solver/quasi_static.cpp peridot/solver/tangent.cpp PROPERTIES
+set_source_files_properties(peridot/solver/quasi_static.cpp peridot/solver/tangent.cpp
+  peridot/solver/newton_krylov.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 # PERIDOT_FUZZ: the code that reads input (decks, node files, expressions, frames) and the
 # checks that refuse a deck before its lattice is built carry libFuzzer's coverage

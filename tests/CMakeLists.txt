@@ -168,6 +168,25 @@ if(PERIDOT_MPI)
                        TIMEOUT 300 PROCESSORS 2)
 endif()
 
+# Newton-Krylov on PETSc (solver/newton_krylov.hpp): a binary of its own, whose main
+# initialises and finalises MPI as `peridot` does (PETSc runs over MPI), so that the other test
+# binaries do not load PETSc's libraries. Under the sanitizers LeakSanitizer is off for it, as
+# for the MPI tests: Open MPI keeps its allocations to the end of the process (PETSc itself is
+# finalised, before MPI).
+if(PERIDOT_PETSC)
+  add_executable(peridot_petsc_tests physics/test_newton_krylov.cpp)
+  target_link_libraries(peridot_petsc_tests PRIVATE peridot_core GTest::gtest)
+  target_compile_definitions(peridot_petsc_tests PRIVATE
+    PERIDOT_BINARY="$<TARGET_FILE:peridot>"
+    PERIDOT_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+    PERIDOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PERIDOT_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/petsc_out")
+  add_dependencies(peridot_petsc_tests peridot)
+  gtest_discover_tests(peridot_petsc_tests
+    PROPERTIES ENVIRONMENT "${mpi_env}" TIMEOUT 600 PROCESSORS 2
+    DISCOVERY_TIMEOUT 60)
+endif()
+
 if(PERIDOT_FUZZ)
   add_subdirectory(fuzz)
 endif()

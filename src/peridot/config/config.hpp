@@ -125,9 +125,11 @@ struct Solver {
   // A time step above the stable one is an input error unless this is set (then a warning).
   bool allow_unstable_time_step = false;
   // type quasi_static: load steps over the load parameter t in (0, final_time], equilibrium by
-  // relaxation or newton, bonds broken between equilibrium solves (solver/quasi_static.hpp).
+  // relaxation, newton or newton_krylov, bonds broken between equilibrium solves
+  // (solver/quasi_static.hpp).
   std::string method = "relaxation";
   std::string linear_solver = "ldlt";
+  std::string preconditioner = "gamg";  // newton_krylov: gamg | bjacobi
   double tolerance = 1e-6;
   long max_iterations = 0;  // per equilibrium solve; 0: the method's default
   long max_break_passes = 100;

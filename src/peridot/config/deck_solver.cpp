@@ -25,9 +25,24 @@ void parse_quasi_static(const MapReader& s, Config& c) {
   q.final_time_loc = s.loc("final_time");
   q.method = s.string("method", "relaxation");
   q.method_loc = s.loc("method");
-  if (q.method != "relaxation" && q.method != "newton")
-    s.fail("method", fmt::format("expected 'relaxation' or 'newton', got '{}'{}", q.method,
-                                 did_you_mean(q.method, {"relaxation", "newton"})));
+  if (q.method != "relaxation" && q.method != "newton" && q.method != "newton_krylov")
+    s.fail("method",
+           fmt::format("expected 'relaxation', 'newton' or 'newton_krylov', got '{}'{}", q.method,
+                       did_you_mean(q.method, {"relaxation", "newton", "newton_krylov"})));
+  q.preconditioner = s.string("preconditioner", "gamg");
+  if (q.preconditioner != "gamg" && q.preconditioner != "bjacobi")
+    s.fail("preconditioner",
+           fmt::format("expected 'gamg' or 'bjacobi', got '{}'{}", q.preconditioner,
+                       did_you_mean(q.preconditioner, {"gamg", "bjacobi"})));
+  if (q.method != "newton_krylov" && s.has("preconditioner"))
+    s.fail("preconditioner", "applies to method newton_krylov only");
+    // After the checks of its keys, so that those read the same in every build.
+#ifndef PERIDOT_HAVE_PETSC
+  if (q.method == "newton_krylov")
+    s.fail("method",
+           "newton_krylov needs a build with PETSc, and this one has none (Debian: "
+           "libpetsc-real-dev, then configure with -DPERIDOT_PETSC=ON): use newton or relaxation");
+#endif
   q.linear_solver = s.string("linear_solver", "ldlt");
   if (q.linear_solver != "ldlt" && q.linear_solver != "cg")
     s.fail("linear_solver", fmt::format("expected 'ldlt' or 'cg', got '{}'{}", q.linear_solver,
@@ -77,10 +92,11 @@ void parse_quasi_static(const MapReader& s, Config& c) {
 }  // namespace
 
 void read_solver(const MapReader& top, Config& c) {
-  MapReader s = top.map("solver", {"type", "final_time", "time_step", "steps", "safety_factor",
-                                   "allow_unstable_time_step", "method", "tolerance",
-                                   "max_iterations", "max_break_passes", "linear_solver",
-                                   "density_factor", "on_failure", "break_during_relaxation"});
+  MapReader s =
+      top.map("solver", {"type", "final_time", "time_step", "steps", "safety_factor",
+                         "allow_unstable_time_step", "method", "tolerance", "max_iterations",
+                         "max_break_passes", "linear_solver", "density_factor", "on_failure",
+                         "break_during_relaxation", "preconditioner"});
   c.solver.loc = s.loc();
   c.solver.type = s.string("type", "explicit");
   if (c.solver.type != "explicit" && c.solver.type != "quasi_static")
@@ -92,7 +108,7 @@ void read_solver(const MapReader& top, Config& c) {
   } else {
     for (const char* k :
          {"method", "tolerance", "max_iterations", "max_break_passes", "linear_solver",
-          "density_factor", "on_failure", "break_during_relaxation"})
+          "density_factor", "on_failure", "break_during_relaxation", "preconditioner"})
       if (s.has(k)) s.fail(k, "applies to solver type quasi_static only");
     c.solver.final_time = s.optional_positive("final_time");
     c.solver.time_step = s.optional_positive("time_step");

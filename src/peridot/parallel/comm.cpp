@@ -101,7 +101,24 @@ void init(int* argc, char*** argv) {
 #endif
 }
 
+namespace {
+std::vector<void (*)()>& finalizers() {
+  static std::vector<void (*)()> f;
+  return f;
+}
+}  // namespace
+
+void at_finalize(void (*fn)()) {
+  finalizers().push_back(fn);
+}
+
 void finalize() {
+  auto& f = finalizers();
+  while (!f.empty()) {
+    void (*fn)() = f.back();
+    f.pop_back();
+    fn();
+  }
 #ifdef PERIDOT_HAVE_MPI
   if (active()) MPI_Finalize();
 #endif

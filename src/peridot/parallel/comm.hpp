@@ -15,6 +15,9 @@ namespace peridot::par {
 // (main calls this first); finalize at exit.
 void init(int* argc, char*** argv);
 void finalize();
+// A library on MPI (PETSc) that must be finalised before MPI: finalize runs fn first (the last
+// registered first).
+void at_finalize(void (*fn)());
 
 int rank();
 int size();

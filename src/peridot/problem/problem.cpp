@@ -362,22 +362,26 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg) {
 
   // What distributed runs do not do yet (every rank sees the same deck, so every rank throws).
   // Newton needs every deformable block's tangent stiffness (solver/tangent.cpp).
-  if (cfg.solver.type == "quasi_static" && cfg.solver.method == "newton")
+  if (cfg.solver.type == "quasi_static" &&
+      (cfg.solver.method == "newton" || cfg.solver.method == "newton_krylov"))
     for (std::size_t b = 0; b < cfg.blocks.size(); ++b)
       if (!cfg.blocks[b].rigid && !prob->materials[b]->has_tangent())
         throw InputError(cfg.solver.method_loc,
-                         fmt::format("method: newton needs the tangent stiffness of every "
+                         fmt::format("method: {} needs the tangent stiffness of every "
                                      "block, and block '{}' (material '{}', model '{}') has none: "
                                      "use method: relaxation",
-                                     cfg.blocks[b].name, cfg.blocks[b].material,
+                                     cfg.solver.method, cfg.blocks[b].name, cfg.blocks[b].material,
                                      prob->materials[b]->model_name()));
 
+#ifndef PERIDOT_HAVE_PETSC
+  // With PETSc, newton under mpirun is the distributed newton_krylov (run/quasi_static_run.cpp).
   if (par::distributed()) {
     if (cfg.solver.type == "quasi_static" && cfg.solver.method == "newton")
       throw InputError(cfg.solver.method_loc,
-                       "method: newton runs on one process only: use relaxation with "
-                       "mpirun, or run without mpirun");
+                       "method: newton runs on one process only in a build without PETSc: use "
+                       "relaxation with mpirun, or run without mpirun");
   }
+#endif
 
   // 5. Bond weights (influence function, partial volumes, surface correction), pre-cracks,
   //    weighted volumes.

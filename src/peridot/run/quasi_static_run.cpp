@@ -23,8 +23,15 @@ namespace peridot {
 
 QuasiStaticOptions quasi_static_options(const config::Solver& sc, long steps) {
   QuasiStaticOptions opts;
-  opts.method = sc.method == "newton" ? QuasiStaticOptions::Method::Newton
-                                      : QuasiStaticOptions::Method::Relaxation;
+  using Method = QuasiStaticOptions::Method;
+  // Under mpirun, newton is the distributed newton_krylov (Eigen's solvers are serial).
+  opts.method = sc.method == "newton_krylov" || (sc.method == "newton" && par::distributed())
+                    ? Method::NewtonKrylov
+                : sc.method == "newton" ? Method::Newton
+                                        : Method::Relaxation;
+  opts.krylov.preconditioner = sc.preconditioner == "bjacobi"
+                                   ? KrylovOptions::Preconditioner::BlockJacobi
+                                   : KrylovOptions::Preconditioner::Gamg;
   opts.linear =
       sc.linear_solver == "cg" ? QuasiStaticOptions::Linear::Cg : QuasiStaticOptions::Linear::Ldlt;
   opts.steps = steps;
@@ -54,6 +61,8 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
   const auto& sc = cfg.solver;
   QuasiStaticSolver solver = quasi_static_solver(prob, quasi_static_options(sc, prob.steps));
   const QuasiStaticOptions& opts = solver.options();
+  // What runs (run.json's method): under mpirun, newton is newton_krylov.
+  const bool krylov = opts.method == QuasiStaticOptions::Method::NewtonKrylov;
   msg.line(fmt::format("quasi-static: {} load steps to t = {:.6g}, {} (tolerance {:.3g})",
                        opts.steps, opts.final_time, sc.method, opts.tolerance));
 
@@ -162,7 +171,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     j["version"] = kVersion;
     j["deck"] = cfg.file;
     j["solver"] = "quasi_static";
-    j["method"] = sc.method;
+    j["method"] = krylov ? "newton_krylov" : sc.method;
     j["dimension"] = cfg.discretization.dimension;
     j["nodes"] = prob.global_nodes;
     j["bonds"] = prob.global_bonds;
@@ -293,12 +302,14 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
   const double loop_seconds = par::max(loop.seconds());
   const std::size_t broken_now = count_broken(m) - broken_at_start;
   const double peak = par::max(static_cast<double>(peak_memory_bytes()));
-  msg.line(fmt::format("{} {} load steps in {:.1f} s ({} solver iterations{})",
-                       interrupted ? "interrupted after"
-                       : stopped   ? "stopped after"
-                                   : "done:",
-                       done - restarted_at, loop_seconds, total_iterations,
-                       fallbacks ? fmt::format(", {} Newton fallbacks", fallbacks) : ""));
+  msg.line(
+      fmt::format("{} {} load steps in {:.1f} s ({} solver iterations{}{})",
+                  interrupted ? "interrupted after"
+                  : stopped   ? "stopped after"
+                              : "done:",
+                  done - restarted_at, loop_seconds, total_iterations,
+                  krylov ? fmt::format(", {} Krylov iterations", solver.linear_iterations()) : "",
+                  fallbacks ? fmt::format(", {} Newton fallbacks", fallbacks) : ""));
   if (interrupted)
     msg.line(fmt::format("checkpoint: {}; continue with: peridot run {} --resume {}",
                          last_checkpoint, cfg.file, dir.string()));
@@ -313,7 +324,8 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
   j["version"] = kVersion;
   j["deck"] = cfg.file;
   j["solver"] = "quasi_static";
-  j["method"] = sc.method;
+  // What ran: under mpirun, newton is newton_krylov.
+  j["method"] = krylov ? "newton_krylov" : sc.method;
   j["dimension"] = cfg.discretization.dimension;
   if (auto per = periodic_record(prob); !per.is_null()) j["periodic"] = per;
   j["nodes"] = prob.global_nodes;
@@ -324,6 +336,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
   j["final_time"] = solver.time();
   j["solver_iterations"] = total_iterations;
   j["newton_fallbacks"] = fallbacks;
+  if (krylov) j["krylov_iterations"] = solver.linear_iterations();
   j["unconverged_steps"] = failed;
   j["setup_seconds"] = setup_seconds;
   j["loop_seconds"] = loop_seconds;

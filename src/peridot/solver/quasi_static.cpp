@@ -17,8 +17,7 @@ namespace peridot {
 QuasiStaticSolver::QuasiStaticSolver(Model& m, const Loads& loads, const BondPairs& pairs,
                                      ForceFn forces, QuasiStaticOptions opts)
     : m_(m), loads_(loads), pairs_(pairs), forces_(std::move(forces)), opts_(opts) {
-  if (opts_.max_iterations <= 0)
-    opts_.max_iterations = opts_.method == QuasiStaticOptions::Method::Newton ? 30 : 100000;
+  if (opts_.max_iterations <= 0) opts_.max_iterations = opts_.newtonian() ? 30 : 100000;
   fixed_.assign(3 * m_.num_nodes, 0);
   for (const auto& dof : loads_.dofs) fixed_[3 * dof.node + dof.component] = 1;
   // 2D models: z stays 0 (not an unknown: its stiffness would be the geometric part alone).
@@ -248,8 +247,7 @@ QuasiStaticSolver::Solve QuasiStaticSolver::relax(LoadStepReport& rep) {
   Solve s;
   for (int attempt = 0;; ++attempt) {
     // As the fallback of Newton, relaxation gets its own default limit.
-    s = relax_once(opts_.method == QuasiStaticOptions::Method::Newton ? 100000
-                                                                      : opts_.max_iterations);
+    s = relax_once(opts_.newtonian() ? 100000 : opts_.max_iterations);
     iterations += s.iterations;
     if (!s.diverged || attempt == 4) break;
     m_.u = u_start;
@@ -283,17 +281,63 @@ void assemble_shifted(const Model& m, const BondPairs& pairs,
 }
 }  // namespace
 
-QuasiStaticSolver::Solve QuasiStaticSolver::newton() {
-  Solve out;
-  const std::size_t n = m_.num_nodes;
+bool QuasiStaticSolver::linear_solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& du, bool& stale,
+                                     double rtol) {
+  stale = false;
+  if (opts_.method == QuasiStaticOptions::Method::NewtonKrylov) return krylov_solve(rhs, du, rtol);
   const bool direct = opts_.linear == QuasiStaticOptions::Linear::Ldlt;
   if (!factor_) factor_ = std::make_shared<Factor>();
   Factor& F = *factor_;
+  // The LDLT factorisation is kept while it keeps cutting the residual tenfold per iteration
+  // (modified Newton; also across load steps and bond breaks); otherwise the tangent is
+  // assembled anew.
+  const bool reuse = direct && F.valid;
   Eigen::SparseMatrix<double> K;
+  bool ok = true;
+  if (!reuse) assemble_shifted(m_, pairs_, free_index_, n_free_, K);
+  if (direct) {
+    if (!reuse) {
+      F.ldlt.compute(K);
+      F.valid = F.ldlt.info() == Eigen::Success;
+      ok = F.valid;
+      F.u = m_.u;
+      F.intact = m_.intact;
+    }
+    stale = reuse;
+    if (ok) du = F.ldlt.solve(rhs);
+  } else {
+    Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg;
+    cg.setTolerance(std::min(1e-3 * opts_.tolerance, 1e-8));
+    cg.setMaxIterations(std::max<Eigen::Index>(1000, 4 * n_free_));
+    cg.compute(K);
+    du = cg.solve(rhs);
+    ok = cg.info() == Eigen::Success;
+  }
+  if (!ok || !du.allFinite()) {
+    F.valid = false;
+    return false;
+  }
+  return true;
+}
+
+void QuasiStaticSolver::drop_factor() {
+  if (factor_) factor_->valid = false;
+}
+
+#ifndef PERIDOT_HAVE_PETSC
+// The deck refuses newton_krylov in a build without PETSc (config/deck_solver.cpp).
+bool QuasiStaticSolver::krylov_solve(const Eigen::VectorXd&, Eigen::VectorXd&, double) {
+  linear_message_ = "newton_krylov needs a build with PETSc";
+  return false;
+}
+#endif
+
+QuasiStaticSolver::Solve QuasiStaticSolver::newton() {
+  Solve out;
+  const std::size_t n = m_.num_nodes;
   Eigen::VectorXd rhs(n_free_), du(n_free_);
   forces();
   double res = residual_norm();
-  bool stale = false;  // the factorisation in use was computed at an earlier iterate
   for (long it = 0;; ++it) {
     const double ref = reference_norm();
     out.iterations = it;
@@ -315,33 +359,14 @@ QuasiStaticSolver::Solve QuasiStaticSolver::newton() {
     }
     for (std::size_t d = 0; d < 3 * n; ++d)
       if (free_index_[d] >= 0) rhs[free_index_[d]] = m_.f[d] * m_.volume[d / 3];
-    // The LDLT factorisation is kept while it keeps cutting the residual tenfold per
-    // iteration (modified Newton; also across load steps and bond breaks); otherwise the
-    // tangent is assembled anew.
-    const bool reuse = direct && F.valid;
-    bool ok = true;
-    if (!reuse) assemble_shifted(m_, pairs_, free_index_, n_free_, K);
-    if (direct) {
-      if (!reuse) {
-        F.ldlt.compute(K);
-        F.valid = F.ldlt.info() == Eigen::Success;
-        ok = F.valid;
-        F.u = m_.u;
-        F.intact = m_.intact;
-      }
-      stale = reuse;
-      if (ok) du = F.ldlt.solve(rhs);
-    } else {
-      Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg;
-      cg.setTolerance(std::min(1e-3 * opts_.tolerance, 1e-8));
-      cg.setMaxIterations(std::max<Eigen::Index>(1000, 4 * n_free_));
-      cg.compute(K);
-      du = cg.solve(rhs);
-      ok = cg.info() == Eigen::Success;
-    }
-    if (!ok || !du.allFinite()) {
-      F.valid = false;
+    // An iterative solve goes as far as this step needs (inexact Newton): a fraction of the
+    // reduction left to the tolerance, between 1e-8 and 1e-2.
+    const double rtol = std::clamp(0.3 * opts_.tolerance * ref / res, 1e-8, 1e-2);
+    bool stale = false;  // the factorisation in use was computed at an earlier iterate
+    linear_message_.clear();
+    if (!linear_solve(rhs, du, stale, rtol)) {
       out.message = "Newton: the tangent system could not be solved";
+      if (!linear_message_.empty()) out.message += " (" + linear_message_ + ")";
       return out;
     }
     // Backtracking line search on ||f V||.
@@ -355,7 +380,7 @@ QuasiStaticSolver::Solve QuasiStaticSolver::newton() {
       const double r = residual_norm();
       if (std::isfinite(r) && r <= (1 - 1e-4 * alpha) * res) {
         // A kept factorisation that no longer converges fast is dropped.
-        if (stale && r > 0.1 * res) F.valid = false;
+        if (stale && r > 0.1 * res) drop_factor();
         res = r;
         accepted = true;
         break;
@@ -365,7 +390,7 @@ QuasiStaticSolver::Solve QuasiStaticSolver::newton() {
       m_.u = u0;
       forces();
       if (stale) {  // retry with a fresh tangent before giving up
-        F.valid = false;
+        drop_factor();
         continue;
       }
       out.message = "Newton: the line search found no decrease of the residual";
@@ -527,6 +552,7 @@ void QuasiStaticSolver::restore(const Saved& s) {
   if (loads_.temperature_varies()) loads_.temperature_change(m_, time_, m_.temperature_change);
   m_.history_dt = 0;
   factor_.reset();
+  if (krylov_) krylov_->reset();
   if (!s.factor_u.empty()) {
     // The kept factorisation, computed again at the state it was computed at.
     factor_ = std::make_shared<Factor>();

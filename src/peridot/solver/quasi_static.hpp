@@ -32,6 +32,7 @@
 // back to relaxation from the last iterate. The LDLT factorisation is kept across iterations,
 // bond breaks and load steps while each iteration with it cuts the residual at least tenfold
 // (modified Newton); otherwise the tangent is assembled and factorised anew.
+#include <Eigen/Core>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -41,14 +42,17 @@
 #include "peridot/loading/loads.hpp"
 #include "peridot/material/material.hpp"
 #include "peridot/model/model.hpp"
+#include "peridot/solver/newton_krylov.hpp"
 
 namespace peridot {
 
 struct QuasiStaticOptions {
-  enum class Method { Relaxation, Newton };
+  enum class Method { Relaxation, Newton, NewtonKrylov };
   enum class Linear { Ldlt, Cg };
   Method method = Method::Relaxation;
   Linear linear = Linear::Ldlt;
+  KrylovOptions krylov;  // newton_krylov (solver/newton_krylov.hpp)
+  bool newtonian() const { return method != Method::Relaxation; }
   long steps = 1;
   double final_time = 1;
   double tolerance = 1e-6;
@@ -93,6 +97,8 @@ class QuasiStaticSolver {
   const std::vector<double>& reaction() const { return reaction_; }
   const std::vector<double>& body_force() const { return body_; }
   const QuasiStaticOptions& options() const { return opts_; }
+  // newton_krylov: the Krylov iterations of the run so far (each one force evaluation).
+  long linear_iterations() const { return linear_iterations_; }
 
   // What a checkpoint keeps between load steps (run/checkpoint.hpp), in this process's node and
   // dof order. Newton's kept factorisation is kept as the state it was computed at (factor_u,
@@ -122,6 +128,11 @@ class QuasiStaticSolver {
   Solve relax(LoadStepReport& rep);
   Solve relax_once(long max_iterations);
   Solve newton();
+  // One Newton direction: K du = rhs over the free dofs (rtol: for an iterative solver);
+  // stale: du came from a factorisation kept from an earlier iterate.
+  bool linear_solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& du, bool& stale, double rtol);
+  bool krylov_solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& du, double rtol);
+  void drop_factor();
   void forces();                 // held bonds, into m.f
   double residual_norm() const;  // ||f V|| over free dofs
   // The Euclidean norm of the reactions of every rank's prescribed dofs.
@@ -147,6 +158,9 @@ class QuasiStaticSolver {
   std::vector<double> lambda_;  // fictitious density per node
   struct Factor;                // Newton's kept LDLT factorisation
   std::shared_ptr<Factor> factor_;
+  std::shared_ptr<NewtonKrylov> krylov_;  // newton_krylov's PETSc solver
+  std::string linear_message_;            // why the last linear solve failed
+  long linear_iterations_ = 0;            // Krylov iterations (newton_krylov), in all
   std::vector<double> body_, body_prev_, reaction_, reaction_prev_, u_prev_, u_last_;
 };
 

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "peridot/parallel/comm.hpp"
+
 namespace peridot {
 
 namespace {
@@ -59,15 +61,15 @@ class RowAccumulator {
         B[3 * r + c] += (s_par - s_perp) * n[r] * n[c] + (r == c ? s_perp : 0.0);
   }
   // Emits -V_i B as triplets of the free rows and columns, and clears.
-  void emit(std::size_t i, double Vi, const std::vector<std::int64_t>& free_index,
-            std::vector<Eigen::Triplet<double>>& out) {
+  void emit(std::size_t i, double Vi, const std::vector<std::int64_t>& row_index,
+            const std::vector<std::int64_t>& col_index, std::vector<Eigen::Triplet<double>>& out) {
     std::sort(touched_.begin(), touched_.end());
     for (int r = 0; r < 3; ++r) {
-      const std::int64_t row = free_index[3 * i + r];
+      const std::int64_t row = row_index[3 * i + r];
       if (row < 0) continue;
       for (std::uint32_t l : touched_)
         for (int c = 0; c < 3; ++c) {
-          const std::int64_t col = free_index[3 * l + c];
+          const std::int64_t col = col_index[3 * l + c];
           const double v = acc_[9 * l + 3 * r + c];
           if (col >= 0 && v != 0.0) out.emplace_back(row, col, -Vi * v);
         }
@@ -87,10 +89,12 @@ class RowAccumulator {
 
 }  // namespace
 
-void assemble_tangent(const Model& m, const BondPairs& pairs,
-                      const std::vector<std::int64_t>& free_index, std::int64_t n_free,
-                      Eigen::SparseMatrix<double>& K) {
+void assemble_tangent_rows(const Model& m, const BondPairs& pairs,
+                           const std::vector<std::int64_t>& row_index,
+                           const std::vector<std::int64_t>& col_index, bool neighbour_dilatation,
+                           std::vector<std::vector<Eigen::Triplet<double>>>& rows) {
   const std::size_t n = m.num_nodes;
+  const bool one_process = par::size() == 1;
   const auto& off = m.families.offset;
   const auto& nbr = m.families.neighbor;
   const bool any_state = !m.inverse_weighted_volume.empty();
@@ -101,10 +105,11 @@ void assemble_tangent(const Model& m, const BondPairs& pairs,
   auto weight = [&](std::uint64_t k) {
     return m.bond_scale.empty() ? 1.0 : static_cast<double>(m.bond_scale[k]);
   };
-  // The node whose displacement a neighbour takes: itself, or for a periodic cell's image its
-  // source (one process: every ghost is an image, and u_image = u_source).
+  // The node whose displacement a neighbour takes: itself, or on one process, for a periodic
+  // cell's image, its source (every ghost is then an image, and u_image = u_source). A ghost of
+  // a distributed run stays itself: col_index names its owner's column.
   auto column = [&](std::size_t j) -> std::size_t {
-    return j < n ? j : static_cast<std::size_t>(m.global_index[j]);
+    return j < n || !one_process ? j : static_cast<std::size_t>(m.global_index[j]);
   };
 
   // Per state bond i->k: d theta_i / d u_k = q w |xi| V_k n / m_i (and minus their sum for u_i).
@@ -132,13 +137,13 @@ void assemble_tangent(const Model& m, const BondPairs& pairs,
     acc.outer(owner, h, self, 1.0);
   };
 
-  std::vector<std::vector<Eigen::Triplet<double>>> rows(n);
+  rows.assign(n, {});
 #pragma omp parallel
   {
-    RowAccumulator acc(n);
+    RowAccumulator acc(m.num_local());
 #pragma omp for schedule(dynamic, 64)
     for (std::size_t i = 0; i < n; ++i) {
-      if (free_index[3 * i] < 0 && free_index[3 * i + 1] < 0 && free_index[3 * i + 2] < 0) continue;
+      if (row_index[3 * i] < 0 && row_index[3 * i + 1] < 0 && row_index[3 * i + 2] < 0) continue;
       const std::size_t bi = m.block[i];
       double h[3] = {0, 0, 0};  // sum_j V_j w |xi| a_i / m_i n_ij: the theta_i coupling
       bool state_node = false;
@@ -168,12 +173,20 @@ void assemble_tangent(const Model& m, const BondPairs& pairs,
         // theta_j coupling: V_j w |xi| a_j / m_j n_ij outer d theta_j / du.
         const double pj = Vj * w * b.r0 * aj * imj;
         const double p[3] = {pj * b.n[0], pj * b.n[1], pj * b.n[2]};
-        add_theta_gradient(acc, column(j), p);  // an image's dilatation is its source's
+        // An image's dilatation is its source's; a ghost's family is its owner's (not here).
+        if (neighbour_dilatation && column(j) < n) add_theta_gradient(acc, column(j), p);
       }
       if (state_node) add_theta_gradient(acc, i, h);
-      acc.emit(i, m.volume[i], free_index, rows[i]);
+      acc.emit(i, m.volume[i], row_index, col_index, rows[i]);
     }
   }
+}
+
+void assemble_tangent(const Model& m, const BondPairs& pairs,
+                      const std::vector<std::int64_t>& free_index, std::int64_t n_free,
+                      Eigen::SparseMatrix<double>& K) {
+  std::vector<std::vector<Eigen::Triplet<double>>> rows;
+  assemble_tangent_rows(m, pairs, free_index, free_index, true, rows);
   std::size_t nnz = 0;
   for (const auto& r : rows) nnz += r.size();
   std::vector<Eigen::Triplet<double>> all;

@@ -20,6 +20,17 @@
 
 namespace peridot {
 
+// The rows of the owned nodes as triplets (row, column, value), rows[i] those of node i:
+// row_index[3 i + c] numbers the row of dof (i, c) of an owned node, col_index[3 l + c] the
+// column of dof (l, c) of any local node (owned or ghost); -1 leaves a row or column out.
+// neighbour_dilatation: the coupling through a neighbour j's dilatation (the 2 delta stencil of
+// LPS); it needs j's family, so it is left out for ghosts, and everywhere when false.
+void assemble_tangent_rows(const Model& m, const BondPairs& pairs,
+                           const std::vector<std::int64_t>& row_index,
+                           const std::vector<std::int64_t>& col_index, bool neighbour_dilatation,
+                           std::vector<std::vector<Eigen::Triplet<double>>>& rows);
+
+// One process: K over the free dofs.
 // free_index[3 i + c]: the row of dof (i, c), or -1 when prescribed; n_free rows in all.
 void assemble_tangent(const Model& m, const BondPairs& pairs,
                       const std::vector<std::int64_t>& free_index, std::int64_t n_free,

@@ -1,0 +1,220 @@
+// The quasi-static method newton_krylov (solver/newton_krylov.hpp, PETSc) against newton with
+// Eigen's LDLT: the same equilibria, load step by load step, to the solver tolerance, for PMB and
+// LPS and both preconditioners; and the same answers on 1, 2 and 3 ranks (runs of `peridot run`
+// under mpirun, compared frame by frame by node id). Its own binary (peridot_petsc_tests) with a
+// main that initialises and finalises MPI as `peridot` does, since PETSc runs over MPI.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "peridot/config/config.hpp"
+#include "peridot/parallel/comm.hpp"
+#include "peridot/post/csv.hpp"
+#include "peridot/post/frames.hpp"
+#include "peridot/problem/problem.hpp"
+#include "peridot/run/quasi_static_run.hpp"
+
+namespace peridot {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  EXPECT_TRUE(in.good()) << "cannot read " << p;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
+}
+
+double max_abs(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v) m = std::max(m, std::abs(x));
+  return m;
+}
+
+struct Solved {
+  std::vector<double> u;                      // the last step's displacements
+  std::vector<std::vector<double>> reaction;  // per load step
+  std::size_t broken = 0;
+  long krylov_iterations = 0;
+};
+
+Solved solve(const std::string& yaml, long steps) {
+  const config::Config cfg = config::parse_deck(yaml, "test.yaml", ".");
+  std::unique_ptr<Problem> prob = build_problem(cfg);
+  QuasiStaticSolver qs = quasi_static_solver(*prob, quasi_static_options(cfg.solver, prob->steps));
+  Solved out;
+  qs.initialize(false);
+  for (long s = 0; s < steps; ++s) {
+    const LoadStepReport rep = qs.step(false);
+    EXPECT_TRUE(rep.converged) << cfg.solver.method << ", step " << s + 1 << ": " << rep.message;
+    EXPECT_EQ(rep.fallbacks, 0) << cfg.solver.method << ", step " << s + 1 << ": " << rep.message;
+    out.reaction.push_back(qs.reaction());
+  }
+  out.u.assign(prob->model.u.begin(),
+               prob->model.u.begin() + static_cast<std::ptrdiff_t>(3 * prob->model.num_nodes));
+  out.broken = count_broken(prob->model);
+  out.krylov_iterations = qs.linear_iterations();
+  return out;
+}
+
+// A bar fixed at one end and pulled at the other (displacement), with a notch that lets bonds
+// break in the last steps.
+std::string bar(const std::string& material, const std::string& solver) {
+  return "discretization: {spacing: 1.0e-3, horizon_factor: 3.015}\n"
+         "blocks:\n"
+         "  - {name: bar, material: m, shape: {box: {min: [0, 0, 0], max: [0.02, 0.008, "
+         "0.004]}}}\n"
+         "materials:\n  m: " +
+         material +
+         "\n"
+         "precracks:\n"
+         "  - {rectangle: {corner: [0.0095, -1, -1], edge1: [0, 1.004, 0], edge2: [0, 0, 3]}}\n"
+         "node_sets:\n"
+         "  left: {block: bar, box: {min: [0, 0, 0], max: [0.0025, 0.008, 0.004]}}\n"
+         "  right: {block: bar, box: {min: [0.0175, 0, 0], max: [0.02, 0.008, 0.004]}}\n"
+         "boundary_conditions:\n"
+         "  - {node_set: left, displacement: [0, 0, 0]}\n"
+         "  - {node_set: right, displacement: {x: \"1.0e-4 * t\", y: \"2.0e-5 * t\", z: \"0\"}}\n"
+         "solver: {type: quasi_static, steps: 4, tolerance: 1.0e-9, " +
+         solver + "}\n";
+}
+
+constexpr const char* kPmb =
+    "{model: pmb, density: 1200, youngs_modulus: 3.0e9, failure: {critical_stretch: 4.0e-3}}";
+constexpr const char* kLps =
+    "{model: lps, density: 1200, bulk_modulus: 3.9e9, shear_modulus: 0.93e9, failure: "
+    "{critical_stretch: 4.0e-3}}";
+
+void expect_same_equilibria(const char* material, const std::string& krylov) {
+  const Solved ref = solve(bar(material, "method: newton"), 4);
+  const Solved nk = solve(bar(material, "method: newton_krylov, " + krylov), 4);
+  ASSERT_EQ(ref.u.size(), nk.u.size());
+  double du = 0;
+  for (std::size_t d = 0; d < ref.u.size(); ++d) du = std::max(du, std::abs(ref.u[d] - nk.u[d]));
+  const double rel_u = du / max_abs(ref.u);
+  double rel_r = 0;
+  for (std::size_t s = 0; s < ref.reaction.size(); ++s) {
+    double dr = 0;
+    for (std::size_t k = 0; k < ref.reaction[s].size(); ++k)
+      dr = std::max(dr, std::abs(ref.reaction[s][k] - nk.reaction[s][k]));
+    rel_r = std::max(rel_r, dr / max_abs(ref.reaction[s]));
+  }
+  std::printf(
+      "%s, %s: %zu bonds broken; %ld Krylov iterations; max |du|/max |u| = %.3g, "
+      "max |dR|/max |R| = %.3g\n",
+      material, krylov.c_str(), ref.broken, nk.krylov_iterations, rel_u, rel_r);
+  EXPECT_GT(ref.broken, 0u) << "the test should break bonds";
+  EXPECT_EQ(ref.broken, nk.broken);
+  EXPECT_GT(nk.krylov_iterations, 0);
+  EXPECT_LT(rel_u, 1e-6);
+  EXPECT_LT(rel_r, 1e-6);
+}
+
+TEST(NewtonKrylov, MatchesNewtonPmbGamg) {
+  expect_same_equilibria(kPmb, "preconditioner: gamg");
+}
+TEST(NewtonKrylov, MatchesNewtonPmbBlockJacobi) {
+  expect_same_equilibria(kPmb, "preconditioner: bjacobi");
+}
+TEST(NewtonKrylov, MatchesNewtonLpsGamg) {
+  expect_same_equilibria(kLps, "preconditioner: gamg");
+}
+TEST(NewtonKrylov, MatchesNewtonLpsBlockJacobi) {
+  expect_same_equilibria(kLps, "preconditioner: bjacobi");
+}
+
+// tests/mpi/newton_krylov.yaml: method newton on one process (LDLT), against newton_krylov on
+// 1 and 3 ranks and newton on 2 (there the distributed newton_krylov): every frame's
+// displacements (by node id) and damage, and the history's reactions and broken bonds.
+TEST(NewtonKrylov, SameAnswersOnOneTwoAndThreeRanks) {
+  const fs::path out = fs::path(PERIDOT_TEST_OUT) / "newton_krylov_ranks";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const std::string deck = read_text(fs::path(PERIDOT_SOURCE_DIR) / "tests/mpi/newton_krylov.yaml");
+  const fs::path newton = out / "newton.yaml", krylov = out / "newton_krylov.yaml";
+  std::ofstream(newton) << deck;
+  std::ofstream(krylov) << replace(deck, "method: newton", "method: newton_krylov");
+  auto run = [&](const std::string& launcher, const fs::path& d, const std::string& name) {
+    const std::string cmd = fmt::format("{} {} run {} -o {} -q --threads 1", launcher,
+                                        PERIDOT_BINARY, d.string(), (out / name).string());
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    return out / name;
+  };
+  const fs::path ref = run("", newton, "serial");
+  const std::string mpi = fmt::format("{} -n", PERIDOT_MPIEXEC);
+  const std::vector<fs::path> runs = {run(mpi + " 1", krylov, "np1"),
+                                      run(mpi + " 2", newton, "np2"),
+                                      run(mpi + " 3", krylov, "np3")};
+  EXPECT_NE(read_text(runs[1] / "run.json").find("\"ranks\": 2"), std::string::npos);
+  const auto fa = post::read_pvd(ref);
+  const post::NumericCsv ha = post::read_numeric_csv(ref / "history.csv", "history");
+  for (const fs::path& b : runs) {
+    const auto fb = post::read_pvd(b);
+    ASSERT_EQ(fa.size(), fb.size()) << b;
+    for (std::size_t k = 0; k < fa.size(); ++k) {
+      const post::Frame A = post::read_frame(fa[k].file), B = post::read_frame(fb[k].file);
+      std::map<std::int64_t, std::size_t> at;
+      const auto ida = A.integers("id"), idb = B.integers("id");
+      ASSERT_EQ(ida.size(), idb.size());
+      for (std::size_t i = 0; i < idb.size(); ++i) at[idb[i]] = i;
+      const auto ua = A.doubles("displacement"), ub = B.doubles("displacement");
+      const auto da = A.doubles("damage"), db = B.doubles("damage");
+      double diff = 0, dmg = 0;
+      for (std::size_t i = 0; i < ida.size(); ++i) {
+        const std::size_t j = at.at(ida[i]);
+        for (int c = 0; c < 3; ++c) diff = std::max(diff, std::abs(ua[3 * i + c] - ub[3 * j + c]));
+        dmg = std::max(dmg, std::abs(da[i] - db[j]));
+      }
+      const double rel = diff / std::max(max_abs(ua), 1e-300);
+      std::printf("%s frame %zu: max |du|/max |u| = %.3g, max |d damage| = %.3g\n",
+                  b.filename().c_str(), k, rel, dmg);
+      EXPECT_LT(rel, 1e-6) << b << " frame " << k;
+      EXPECT_EQ(dmg, 0.0) << b << " frame " << k;
+    }
+    const post::NumericCsv hb = post::read_numeric_csv(b / "history.csv", "history");
+    ASSERT_EQ(ha.rows.size(), hb.rows.size());
+    for (std::size_t c = 0; c < ha.header.size(); ++c) {
+      const std::string& name = ha.header[c];
+      if (name != "broken_bonds" && name.find("reaction") == std::string::npos) continue;
+      const auto cb = std::find(hb.header.begin(), hb.header.end(), name) - hb.header.begin();
+      double scale = 0, diff = 0;
+      for (std::size_t r = 0; r < ha.rows.size(); ++r) {
+        scale = std::max(scale, std::abs(ha.rows[r][c]));
+        diff = std::max(diff, std::abs(ha.rows[r][c] - hb.rows[r][static_cast<std::size_t>(cb)]));
+      }
+      if (name == "broken_bonds")
+        EXPECT_EQ(diff, 0.0) << b;
+      else
+        EXPECT_LE(diff, 1e-6 * scale) << b << " " << name;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace peridot
+
+int main(int argc, char** argv) {
+  peridot::par::init(&argc, &argv);
+  ::testing::InitGoogleTest(&argc, argv);
+  const int rc = RUN_ALL_TESTS();
+  peridot::par::finalize();
+  return rc;
+}
