@@ -128,22 +128,11 @@ void expect_same_equilibria(const char* material, const std::string& krylov) {
   EXPECT_LT(rel_r, 1e-6);
 }
 
-TEST(NewtonKrylov, MatchesNewtonPmbGamg) {
-  expect_same_equilibria(kPmb, "preconditioner: gamg");
-}
-TEST(NewtonKrylov, MatchesNewtonPmbBlockJacobi) {
-  expect_same_equilibria(kPmb, "preconditioner: bjacobi");
-}
-TEST(NewtonKrylov, MatchesNewtonLpsGamg) {
-  expect_same_equilibria(kLps, "preconditioner: gamg");
-}
-TEST(NewtonKrylov, MatchesNewtonLpsBlockJacobi) {
-  expect_same_equilibria(kLps, "preconditioner: bjacobi");
-}
-
 // tests/mpi/newton_krylov.yaml: method newton on one process (LDLT), against newton_krylov on
 // 1 and 3 ranks and newton on 2 (there the distributed newton_krylov): every frame's
-// displacements (by node id) and damage, and the history's reactions and broken bonds.
+// displacements (by node id) and damage, and the history's reactions and broken bonds. First in
+// the file: once this process has run PETSc (the tests below), MPI's environment would pass to
+// the mpirun it starts.
 TEST(NewtonKrylov, SameAnswersOnOneTwoAndThreeRanks) {
   const fs::path out = fs::path(PERIDOT_TEST_OUT) / "newton_krylov_ranks";
   fs::remove_all(out);
@@ -191,21 +180,38 @@ TEST(NewtonKrylov, SameAnswersOnOneTwoAndThreeRanks) {
     }
     const post::NumericCsv hb = post::read_numeric_csv(b / "history.csv", "history");
     ASSERT_EQ(ha.rows.size(), hb.rows.size());
+    // Reactions to within 1e-6 of the largest reaction (the solver's tolerance is 1e-9 of it).
+    double scale = 0;
+    for (std::size_t c = 0; c < ha.header.size(); ++c)
+      if (ha.header[c].find("reaction") != std::string::npos)
+        for (const auto& row : ha.rows) scale = std::max(scale, std::abs(row[c]));
+    EXPECT_GT(scale, 0.0);
     for (std::size_t c = 0; c < ha.header.size(); ++c) {
       const std::string& name = ha.header[c];
       if (name != "broken_bonds" && name.find("reaction") == std::string::npos) continue;
       const auto cb = std::find(hb.header.begin(), hb.header.end(), name) - hb.header.begin();
-      double scale = 0, diff = 0;
-      for (std::size_t r = 0; r < ha.rows.size(); ++r) {
-        scale = std::max(scale, std::abs(ha.rows[r][c]));
+      double diff = 0;
+      for (std::size_t r = 0; r < ha.rows.size(); ++r)
         diff = std::max(diff, std::abs(ha.rows[r][c] - hb.rows[r][static_cast<std::size_t>(cb)]));
-      }
       if (name == "broken_bonds")
         EXPECT_EQ(diff, 0.0) << b;
       else
         EXPECT_LE(diff, 1e-6 * scale) << b << " " << name;
     }
   }
+}
+
+TEST(NewtonKrylov, MatchesNewtonPmbGamg) {
+  expect_same_equilibria(kPmb, "preconditioner: gamg");
+}
+TEST(NewtonKrylov, MatchesNewtonPmbBlockJacobi) {
+  expect_same_equilibria(kPmb, "preconditioner: bjacobi");
+}
+TEST(NewtonKrylov, MatchesNewtonLpsGamg) {
+  expect_same_equilibria(kLps, "preconditioner: gamg");
+}
+TEST(NewtonKrylov, MatchesNewtonLpsBlockJacobi) {
+  expect_same_equilibria(kLps, "preconditioner: bjacobi");
 }
 
 }  // namespace
