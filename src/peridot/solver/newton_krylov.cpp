@@ -72,6 +72,16 @@ PetscErrorCode shell_mult(Mat A, Vec xv, Vec yv) {
   PetscFunctionReturn(0);
 }
 
+// The preconditioner: an inner PC on the assembled matrix alone. (As the KSP's own PC, GAMG
+// would smooth the finest level with the operator, a force evaluation per smoothing step.)
+PetscErrorCode shell_pc_apply(PC pc, Vec x, Vec y) {
+  void* ctx = nullptr;
+  PetscFunctionBeginUser;
+  PetscCall(PCShellGetContext(pc, &ctx));
+  PetscCall(PCApply(static_cast<PC>(ctx), x, y));
+  PetscFunctionReturn(0);
+}
+
 }  // namespace
 
 struct NewtonKrylov::Impl {
@@ -81,6 +91,7 @@ struct NewtonKrylov::Impl {
   std::vector<std::int64_t> row_index, col_index;
   Mat A = nullptr, P = nullptr;
   KSP ksp = nullptr;
+  PC inner = nullptr;  // on P alone
   Vec b = nullptr, x = nullptr;
   Shell shell;
   bool valid = false;
@@ -90,6 +101,7 @@ struct NewtonKrylov::Impl {
     PetscBool done = PETSC_TRUE;
     if (PetscFinalized(&done) != 0 || done) return;
     if (ksp) KSPDestroy(&ksp);
+    if (inner) PCDestroy(&inner);
     if (A) MatDestroy(&A);
     if (P) MatDestroy(&P);
     if (b) VecDestroy(&b);
@@ -180,14 +192,21 @@ struct NewtonKrylov::Impl {
     check(KSPCreate(PETSC_COMM_WORLD, &ksp), "KSPCreate");
     check(KSPSetType(ksp, KSPGMRES), "KSPSetType");
     check(KSPGMRESSetRestart(ksp, 100), "KSPGMRESSetRestart");
+    check(PCCreate(PETSC_COMM_WORLD, &inner), "PCCreate");
+    check(PCSetType(inner, opts.preconditioner == KrylovOptions::Preconditioner::Gamg ? PCGAMG
+                                                                                      : PCBJACOBI),
+          "PCSetType");
     PC pc = nullptr;
     check(KSPGetPC(ksp, &pc), "KSPGetPC");
-    check(PCSetType(
-              pc, opts.preconditioner == KrylovOptions::Preconditioner::Gamg ? PCGAMG : PCBJACOBI),
-          "PCSetType");
-    // PETSc's own options (PETSC_OPTIONS) may tune it further, with the prefix qs_.
+    check(PCSetType(pc, PCSHELL), "PCSetType");
+    check(PCShellSetContext(pc, inner), "PCShellSetContext");
+    check(PCShellSetApply(pc, shell_pc_apply), "PCShellSetApply");
+    // PETSc's own options (PETSC_OPTIONS) may tune them further: the prefix qs_ for the Krylov
+    // solver, qs_inner_ for the preconditioner.
     check(KSPSetOptionsPrefix(ksp, "qs_"), "KSPSetOptionsPrefix");
     check(KSPSetFromOptions(ksp), "KSPSetFromOptions");
+    check(PCSetOptionsPrefix(inner, "qs_inner_"), "PCSetOptionsPrefix");
+    check(PCSetFromOptions(inner), "PCSetFromOptions");
   }
 };
 
@@ -255,9 +274,9 @@ NewtonKrylov::Result NewtonKrylov::solve(const Model& m, const BondPairs& pairs,
       ++builds_;
       out.rebuilt = true;
       check(KSPSetOperators(I.ksp, I.A, I.P), "KSPSetOperators");
+      check(PCSetOperators(I.inner, I.P, I.P), "PCSetOperators");
+      check(PCSetUp(I.inner), "PCSetUp");
     }
-    check(KSPSetReusePreconditioner(I.ksp, rebuild ? PETSC_FALSE : PETSC_TRUE),
-          "KSPSetReusePreconditioner");
     check(KSPSetTolerances(I.ksp, rtol, 0.0, PETSC_DEFAULT, 2000), "KSPSetTolerances");
     PetscScalar* ba = nullptr;
     check(VecGetArray(I.b, &ba), "VecGetArray");
