@@ -995,8 +995,22 @@ TEST_F(DeckErrors, QuasiStaticTakesNoTimeStep) {
 
 TEST_F(DeckErrors, QuasiStaticUnknownMethod) {
   const std::string text = quasi_static_deck("  method: newtn\n");
+  expect_deck_error(
+      text, line_of(text, "method:"), "solver.method",
+      {"expected 'relaxation', 'newton' or 'newton_krylov'", "did you mean 'newton'"});
+}
+
+// newton_krylov runs on PETSc: a build without it refuses the method at its key (exit 2); a
+// build with it takes the deck.
+TEST_F(DeckErrors, QuasiStaticNewtonKrylovNeedsPetsc) {
+  const std::string text = quasi_static_deck("  method: newton_krylov\n");
+#ifdef PERIDOT_HAVE_PETSC
+  const auto r = run_peridot({"check", write("deck.yaml", text)}, dir_);
+  EXPECT_EQ(r.status, 0) << r.err;
+#else
   expect_deck_error(text, line_of(text, "method:"), "solver.method",
-                    {"expected 'relaxation' or 'newton'", "did you mean 'newton'"});
+                    {"newton_krylov needs a build with PETSc"});
+#endif
 }
 
 TEST_F(DeckErrors, QuasiStaticBreakDuringRelaxation) {
