@@ -552,7 +552,7 @@ void QuasiStaticSolver::restore(const Saved& s) {
   if (loads_.temperature_varies()) loads_.temperature_change(m_, time_, m_.temperature_change);
   m_.history_dt = 0;
   factor_.reset();
-  if (krylov_) krylov_->reset();
+  krylov_.reset();  // newton_krylov assembles its preconditioner anew
   if (!s.factor_u.empty()) {
     // The kept factorisation, computed again at the state it was computed at.
     factor_ = std::make_shared<Factor>();
