@@ -4,6 +4,8 @@
 # per run in OUT/sweep.csv.
 # Usage: [DECK=cell.yaml] examples/sphere-fragmentation/sweep.sh PERIDOT OUT [RATES] [SPACINGS]
 #   RATES default "50 100 250 500 1000 5000" (1/s), SPACINGS default "3.0e-3 2.0e-3" (m).
+#   DECK=sphere-glass.yaml G0=3.8 RHO=2440: the soda-lime glass sphere (G0 and RHO give the
+#   Grady size: the deck's fracture energy and density; the alumina's by default).
 set -euo pipefail
 peridot=${1:?usage: sweep.sh PERIDOT OUT [RATES] [SPACINGS]}
 out=${2:?usage: sweep.sh PERIDOT OUT [RATES] [SPACINGS]}
@@ -11,6 +13,8 @@ rates=${3:-50 100 250 500 1000 5000}
 spacings=${4:-3.0e-3 2.0e-3}
 here=$(cd "$(dirname "$0")" && pwd)
 deck=${DECK:-sphere.yaml}
+g0=${G0:-53.5}
+rho=${RHO:-3900}
 mkdir -p "$out"
 echo "strain_rate,spacing,nodes,fragments,counted,dust_fraction,largest_fraction,mean_diameter,median_diameter,grady_size,wall_seconds" > "$out/sweep.csv"
 for dx in $spacings; do
@@ -23,7 +27,7 @@ for dx in $spacings; do
     grep -q "\"$rate\*x\"" "$out/rate${rate}_dx${dx}.yaml"
     if grep -q "strain_rate:" "$here/$deck"; then grep -q "strain_rate: $rate}" "$out/rate${rate}_dx${dx}.yaml"; fi
     "$peridot" run "$out/rate${rate}_dx${dx}.yaml" -q
-    "$peridot" post fragments "$run" --strain-rate "$rate" --fracture-energy 53.5 --density 3900 --min-nodes 4 > /dev/null
+    "$peridot" post fragments "$run" --strain-rate "$rate" --fracture-energy "$g0" --density "$rho" --min-nodes 4 > /dev/null
     python3 - "$run" "$rate" "$dx" >> "$out/sweep.csv" <<'PY'
 import glob, json, sys
 run, rate, dx = sys.argv[1:]
