@@ -186,7 +186,8 @@ endif()
 # initialises and finalises MPI as `peridot` does (PETSc runs over MPI), so that the other test
 # binaries do not load PETSc's libraries. Under the sanitizers LeakSanitizer is off for it, as
 # for the MPI tests: Open MPI keeps its allocations to the end of the process (PETSc itself is
-# finalised, before MPI).
+# finalised, before MPI). Its main sets that and the MPI environment itself: gtest_discover_tests
+# would pass only the first variable of ${mpi_env} on.
 if(PERIDOT_PETSC)
   add_executable(peridot_petsc_tests physics/test_newton_krylov.cpp)
   target_link_libraries(peridot_petsc_tests PRIVATE peridot_core GTest::gtest)
@@ -196,8 +197,7 @@ if(PERIDOT_PETSC)
     PERIDOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PERIDOT_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/petsc_out")
   add_dependencies(peridot_petsc_tests peridot)
-  gtest_discover_tests(peridot_petsc_tests
-    PROPERTIES ENVIRONMENT "${mpi_env}" TIMEOUT 600 PROCESSORS 2
+  gtest_discover_tests(peridot_petsc_tests PROPERTIES TIMEOUT 600 PROCESSORS 2
     DISCOVERY_TIMEOUT 60)
 endif()
 

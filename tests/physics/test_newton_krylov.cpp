@@ -5,6 +5,7 @@
 // main that initialises and finalises MPI as `peridot` does, since PETSc runs over MPI.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -217,7 +218,35 @@ TEST(NewtonKrylov, MatchesNewtonLpsBlockJacobi) {
 }  // namespace
 }  // namespace peridot
 
+// Open MPI keeps its allocations to the end of the process: LeakSanitizer is off in this binary,
+// as ENVIRONMENT turns it off for the MPI tests (gtest_discover_tests passes one variable of a
+// list on, so this binary sets its own).
+#if defined(__SANITIZE_ADDRESS__)
+#define PERIDOT_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define PERIDOT_TEST_ASAN 1
+#endif
+#endif
+#ifdef PERIDOT_TEST_ASAN
+extern "C" __attribute__((used)) const char* __asan_default_options() {
+  return "detect_leaks=0";
+}
+#endif
+
 int main(int argc, char** argv) {
+  // One thread, as ctest gives the other tests (OpenMP read OMP_NUM_THREADS before main: spinning
+  // threads on a shared core made these tests several times slower). The environment wins.
+  if (!std::getenv("OMP_NUM_THREADS")) omp_set_num_threads(1);
+  // For the runs under mpirun (SameAnswersOnOneTwoAndThreeRanks): as root in CI, three ranks on
+  // fewer cores; one thread a rank. What the environment already says wins.
+  for (const char* v :
+       {"OMPI_ALLOW_RUN_AS_ROOT=1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1",
+        "OMPI_MCA_rmaps_base_oversubscribe=1", "OMP_NUM_THREADS=1", "OMP_WAIT_POLICY=passive"}) {
+    const std::string s = v;
+    const auto eq = s.find('=');
+    setenv(s.substr(0, eq).c_str(), s.substr(eq + 1).c_str(), 0);
+  }
   peridot::par::init(&argc, &argv);
   ::testing::InitGoogleTest(&argc, argv);
   const int rc = RUN_ALL_TESTS();
