@@ -8,10 +8,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <numbers>
+#include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "peridot/config/config.hpp"
+#include "peridot/post/jintegral.hpp"
 #include "peridot/run/quasi_static_run.hpp"
 
 namespace peridot {
@@ -143,6 +149,106 @@ TEST(SenB, BreakingDuringRelaxationKeepsThePeakWithFewerIterations) {
       "SEN(B) by relaxation: peak %.4g N / %.4g N, broken %zu / %zu, iterations %ld / %ld "
       "(breaking at equilibrium only / during relaxation)\n",
       p0, p1, at_rest.broken, during.broken, at_rest.iterations, during.iterations);
+}
+
+// The example's 2D deck at its own lattice (dx = 0.25 mm), linear: bonds that never break, one
+// load step of 10 um (J's ratio to ISO's drifts by 2% per 0.1 mm of load-pin travel, measured: the
+// geometric nonlinearity of the PD fields under the small-strain Hooke's law of `post
+// jintegral`), the pre-crack ending at y = a, and the deck's text edited (each `from` must occur).
+struct LinearSenb {
+  double load = 0;  // N, the whole specimen
+  double j = 0;     // J/m^2 on the annulus 2 delta < r < 2.3 mm about the tip
+};
+
+LinearSenb linear_senb(double a, const std::vector<std::pair<std::string, std::string>>& more) {
+  const std::string file = std::string(PERIDOT_SOURCE_DIR) + "/examples/pmma-senb/senb-2d.yaml";
+  std::ifstream in(file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  char end[64];
+  std::snprintf(end, sizeof end, "end: [0, %.9g]", a);
+  std::vector<std::pair<std::string, std::string>> edits = {
+      {"end: [0, 0.0024]", end},
+      {"critical_stretch: 1.3e-2", "critical_stretch: 1.0"},
+      {"steps: 80", "steps: 1"},
+      {"-4.0e-4 * t", "-1.0e-5 * t"},
+      {"tolerance: 1.0e-6", "tolerance: 1.0e-10"}};
+  edits.insert(edits.end(), more.begin(), more.end());
+  for (const auto& [from, to] : edits) {
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+  }
+  const config::Config cfg =
+      config::parse_deck(text, file, std::string(PERIDOT_SOURCE_DIR) + "/examples/pmma-senb");
+  auto prob = build_problem(cfg);
+  QuasiStaticSolver qs = quasi_static_solver(*prob, quasi_static_options(cfg.solver, 1));
+  qs.initialize(false);
+  const LoadStepReport rep = qs.step(false);
+  EXPECT_TRUE(rep.converged) << rep.message;
+  const NodeSetData* pin = nullptr;
+  for (const auto& ns : prob->node_sets)
+    if (ns.name == "load_pin") pin = &ns;
+  EXPECT_NE(pin, nullptr);
+  LinearSenb out;
+  for (std::size_t k = 0; pin && k < prob->loads.dofs.size(); ++k) {
+    const auto& dof = prob->loads.dofs[k];
+    if (dof.component == 1 && std::binary_search(pin->nodes.begin(), pin->nodes.end(), dof.node))
+      out.load -= qs.reaction()[k];
+  }
+  const Model& m = prob->model;
+  post::JFields f;
+  f.positions.assign(m.x.begin(), m.x.begin() + 3 * m.num_nodes);
+  f.displacement.assign(m.u.begin(), m.u.begin() + 3 * m.num_nodes);
+  f.volume.assign(m.volume.begin(), m.volume.begin() + m.num_nodes);
+  f.cracks.push_back(post::JFields::segment(Vec3{0, -0.001, 0}, Vec3{0, a, 0}));
+  const double K = 3.9e9, G = 0.93e9;
+  const post::JMaterial mat{9 * K * G / (3 * K + G), (3 * K - 2 * G) / (2 * (3 * K + G)), true,
+                            0.004};
+  post::JOptions o;
+  o.tip = {0, a, 0};
+  o.direction = {0, 1, 0};
+  o.inner = 1.51e-3;  // 2 delta
+  o.radius = 2.3e-3;  // inside the beam: the bottom face is a = 2.4 mm below the tip
+  o.gradient_radius = 3.015 * 2.5e-4;
+  o.open_stretch = 1.0;
+  out.j = post::jintegral(f, mat, o).j;
+  return out;
+}
+
+TEST(SenB, RollerSupportsGiveTheIsoEnergyReleaseRate) {
+  // The example's beam below its peak: its energy release rate G = P^2/(2B) dC/da (C = d/P, the
+  // compliance, by central differences over a = 2.4 +- 0.25 mm: one row of nodes each way) and
+  // the J-integral of `post jintegral` at a = 2.4 mm against ISO 13586's K^2/E' for the same
+  // load. With the deck's roller supports (the bottom row's 2 nodes nearest x = +-16 mm) the
+  // beam gives G 4% under ISO's and J 5% under (measured: 0.960 and 0.948). Supports held over a
+  // patch of 4 x 2 nodes (0.75 x 0.5 mm, the deck's before 2026-12-18) restrain the beam's ends
+  // and take 9% more off J (measured: G 0.871 of ISO's, J 0.860).
+  const double W = 0.008, B = 0.004, d = 1.0e-5, h = 2.5e-4, a = 0.0024;
+  const double K = 3.9e9, G = 0.93e9;
+  const double E_prime = 4 * G * (3 * K + G) / (3 * K + 4 * G);
+  const auto iso = [&](double P) {
+    return std::pow(P / (B * std::sqrt(W)) * f_senb(a / W), 2) / E_prime;
+  };
+  const LinearSenb lo = linear_senb(a - h, {}), mid = linear_senb(a, {}),
+                   hi = linear_senb(a + h, {});
+  const double dC_da = (d / hi.load - d / lo.load) / (2 * h);
+  const double g = mid.load * mid.load / (2 * B) * dC_da;
+  const double j_iso = iso(mid.load);
+  EXPECT_NEAR(g / j_iso, 1, 0.06);
+  EXPECT_NEAR(mid.j / j_iso, 1, 0.08);
+  EXPECT_NEAR(mid.j / g, 1, 0.05);
+  const LinearSenb held =
+      linear_senb(a, {{"rectangle: {min: [-0.0163, 0], max: [-0.0157, 0.0003]}",
+                       "rectangle: {min: [-0.016375, 0], max: [-0.015625, 0.0005]}"},
+                      {"rectangle: {min: [0.0157, 0], max: [0.0163, 0.0003]}",
+                       "rectangle: {min: [0.015625, 0], max: [0.016375, 0.0005]}"}});
+  EXPECT_LT(held.j / iso(held.load), mid.j / j_iso - 0.05);
+  std::printf(
+      "SEN(B), linear, a = 2.4 mm: P %.4g N; G (compliance) / ISO %.4f, J / ISO %.4f; "
+      "supports held over 4 x 2 nodes: J / ISO %.4f\n",
+      mid.load, g / j_iso, mid.j / j_iso, held.j / iso(held.load));
 }
 
 }  // namespace
