@@ -105,7 +105,7 @@ void ViscoelasticMaterial::compute_forces(Model& m, const BlockInfo& blk, const 
     // . y/|y| (v the mid-step velocity): velocity Verlet's second half-kick uses the forces after
     // the break (as LPS and PMB charge it).
     const double *Vel = m.v.data(), step_dt = m.step_dt, pc = g.pressure_coef;
-    ordinary::dilatation_pass(g, [&](std::size_t i) {
+    auto lost = [&](std::size_t i) {
       const double th_old = ordinary::dilatation_with(g, i, true);
       const double th_new = ordinary::dilatation_with(g, i, false);
       const double a = dev * g.inv_m[i];
@@ -160,19 +160,16 @@ void ViscoelasticMaterial::compute_forces(Model& m, const BlockInfo& blk, const 
       }
       return 0.5 * g.kappa * (th_old * th_old - th_new * th_new) +
              0.5 * dev * g.inv_m[i] * (d_old - d_new) + spring - 0.5 * work;
-    });
+    };
     // sigma = alpha S/m (alpha = dev/m), S = sum w (e^d - lam e^b(n+1)) |xi| V over the bonds
-    // left, with e^b(n+1) as pass 1 advances it: the force state's term -w sigma |xi|
-    // that makes it dW/de. S is 0 for a whole family (m the family's sum of w |xi|^2 V, e^b a sum
-    // of past e^d), not once bonds have broken: there sigma, elsewhere exactly 0, which leaves
-    // the forces of whole families their bits.
+    // left, with e^b(n+1) as pass 1 advances it: the force state's term -w sigma |xi| that makes
+    // it dW/de. S is 0 for a whole family (m the family's sum of w |xi|^2 V, e^b a sum of past
+    // e^d), not once bonds have broken: there sigma, elsewhere exactly 0, which leaves the forces
+    // of whole families their bits.
     double* sig = sigma_->write();
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = g.begin; i < g.end; ++i) {
-      bool lost = false;
-      for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) lost |= g.intact[k] == 0;
+    auto sigma = [&](std::size_t i, bool whole) {
       double S = 0;
-      if (lost) {
+      if (!whole) {
         const double th_i = g.theta[i];
         for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
           const std::size_t j = g.nb[k];
@@ -184,8 +181,9 @@ void ViscoelasticMaterial::compute_forces(Model& m, const BlockInfo& blk, const 
           S += g.weight(k) * (ed_i - lam * eb_i) * b.r0 * g.V[j];
         }
       }
-      sig[i] = lost ? dev * g.inv_m[i] * S * g.inv_m[i] : 0.0;
-    }
+      sig[i] = whole ? 0.0 : dev * g.inv_m[i] * S * g.inv_m[i];
+    };
+    ordinary::dilatation_pass(g, lost, sigma);
     return;
   }
 
