@@ -20,7 +20,9 @@ std::vector<ParamSpec> ElasticPlasticMaterial::parameters() {
                            0.0));
   p.push_back(failure_param({"stretch"}));
   p.push_back(thermal_expansion_param());
-  p.push_back(weighted_volume_param());
+  // The lattice sum only: the analytic m needs the surface term at every node, which LPS's force
+  // states have and this model's have not.
+  p.push_back(weighted_volume_param(false));
   return p;
 }
 

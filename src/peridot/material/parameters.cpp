@@ -128,7 +128,11 @@ ParamSpec thermal_expansion_param() {
                       0.0);
 }
 
-ParamSpec weighted_volume_param() {
+ParamSpec weighted_volume_param(bool analytic) {
+  if (!analytic)
+    return choice_param("weighted_volume", {"numerical"}, "numerical",
+                        "The lattice sum m = Σ ω|ξ|² V (the model's force states lack the surface "
+                        "term the continuum value needs).");
   return choice_param("weighted_volume", {"numerical", "analytic"}, "numerical",
                       "The lattice sum m = Σ ω|ξ|² V, or the continuum value.");
 }

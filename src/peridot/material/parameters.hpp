@@ -57,7 +57,7 @@ ParamSpec table_param(std::string key, std::vector<ParamSpec> fields, std::strin
 std::vector<ParamSpec> density_and_moduli_params();  // density, the four elastic moduli
 ParamSpec influence_param();
 ParamSpec thermal_expansion_param();
-ParamSpec weighted_volume_param();
+ParamSpec weighted_volume_param(bool analytic = true);  // false: `numerical` only
 // failure: {critical_stretch | fracture_energy, criterion, ...}; extra: model-specific keys.
 ParamSpec failure_param(std::vector<std::string> criteria, std::vector<ParamSpec> extra = {});
 
