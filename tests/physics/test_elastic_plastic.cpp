@@ -1,7 +1,8 @@
 // Elastic-plastic state-based solid (material/elastic_plastic.hpp): a bulk node under uniaxial
 // stress yields at Y (3D with overlap partial volumes, plane stress, plane strain), hydrostatic
 // expansion never yields, the plateau and elastic unloading of a bar, the energy balance with the
-// plastic work counted.
+// plastic work counted. Beside it, the same breaking plate in LPS (numerical and analytic m) and
+// in the viscoelastic solid: the balance closes as dt^2 once families have lost bonds.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -314,4 +315,68 @@ TEST(ElasticPlastic, EnergyBalanceClosesWhileBondsBreak) {
   EXPECT_EQ(fine.fall, 0.0);
   EXPECT_EQ(elastic.fall, 0.0);
   EXPECT_EQ(lps.fall, 0.0);
+}
+
+namespace {
+
+// The plate of EnergyBalanceClosesWhileBondsBreak in an elastic LPS (extra: more keys) or a
+// viscoelastic solid: at dt and dt/2, printed with the order of the worst imbalance in dt.
+struct Orders {
+  Balance coarse, fine;
+  double order;
+};
+Orders balance_orders(const char* name, const std::string& mat) {
+  Orders o{plate_balance(mat, 200), plate_balance(mat, 400), 0};
+  o.order = std::log2(o.coarse.worst / o.fine.worst);
+  std::printf(
+      "breaking %s plate: %zu bonds broken; worst imbalance %.2e (dt), %.2e (dt/2): order "
+      "%.2f\n",
+      name, o.coarse.broken, o.coarse.worst, o.fine.worst, o.order);
+  return o;
+}
+
+std::string lps_material(const std::string& extra = "") {
+  return std::string("{model: lps, density: 7800, youngs_modulus: 2e11, poissons_ratio: 0.3") +
+         kFailure + extra + "}";
+}
+
+}  // namespace
+
+TEST(Lps, EnergyBalanceClosesWhileBondsBreak) {
+  // Once a family has lost bonds, sum w |xi|^2 V over the bonds left is less than m, and the
+  // force state is the derivative of the node's energy only with the term -(b/m) |xi| S/m, S =
+  // sum w e^d |xi| V = theta (m - m')/tf: with it the balance closes as dt^2.
+  const Orders o = balance_orders("LPS", lps_material());
+  EXPECT_GT(o.coarse.broken, 2000u);
+  EXPECT_GT(o.order, 1.7);
+  EXPECT_EQ(o.coarse.fall, 0.0);
+}
+
+TEST(Lps, AnalyticWeightedVolumeConservesEnergyAsDtSquared) {
+  // With the continuum m, sum w |xi|^2 V over a family is not m (at the surface by far): S is not
+  // 0 for whole families either, and without its term the force is not the gradient of W (main
+  // before the fix: 2.78e-3 at dt, 2.94e-3 at dt/2). The term is kept for every node there, with
+  // failure (7,486 bonds broken) and without.
+  const Orders intact = balance_orders(
+      "LPS (analytic m, no failure)",
+      std::string("{model: lps, density: 7800, youngs_modulus: 2e11, poissons_ratio: "
+                  "0.3, weighted_volume: analytic}"));
+  const Orders o = balance_orders("LPS (analytic m)", lps_material(", weighted_volume: analytic"));
+  EXPECT_EQ(intact.coarse.broken, 0u);
+  EXPECT_GT(intact.order, 1.7);
+  EXPECT_GT(o.coarse.broken, 2000u);
+  EXPECT_GT(o.order, 1.7);
+}
+
+TEST(Viscoelastic, EnergyBalanceClosesWhileBondsBreak) {
+  // The back extensions of the bonds left carry the old family's history, so S = sum w (e^d -
+  // lambda e^b) |xi| V is not 0 once bonds break; with the S term in the force state and
+  // failing bonds charged as LPS charges them the balance closes as dt^2.
+  const Orders o = balance_orders(
+      "viscoelastic",
+      std::string("{model: viscoelastic, density: 8000, bulk_modulus: 1.6e11, shear_modulus: "
+                  "7.9e10, relaxation_fraction: 0.5, relaxation_time: 2.0e-6") +
+          kFailure + "}");
+  EXPECT_GT(o.coarse.broken, 1000u);
+  EXPECT_GT(o.order, 1.7);
 }

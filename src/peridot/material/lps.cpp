@@ -66,7 +66,7 @@ void dilatation_pass(const Args& g, std::size_t begin, std::size_t end) {
 #pragma omp parallel for schedule(static)
   for (std::size_t i = begin; i < end; ++i) {
     double sum = 0;
-    int any_break = 0;
+    int any_break = 0, lost = 0;
     const std::uint64_t k0 = g.off[i], k1 = g.off[i + 1];
     const std::uint32_t* nb = g.nb;
     const std::uint8_t* intact = g.intact;
@@ -76,7 +76,7 @@ void dilatation_pass(const Args& g, std::size_t begin, std::size_t end) {
     const double ui = U[3 * i], vi = U[3 * i + 1], wi = U[3 * i + 2];
     // The sums are vectorised (omp simd): their order is fixed by the build, not the thread
     // count, so results stay identical for any number of threads.
-#pragma omp simd reduction(+ : sum) reduction(| : any_break)
+#pragma omp simd reduction(+ : sum) reduction(| : any_break, lost)
     for (std::uint64_t k = k0; k < k1; ++k) {
       // Written out (no Bond aggregate, no short-circuit, pointers hoisted) so that the loop
       // vectorises.
@@ -97,10 +97,13 @@ void dilatation_pass(const Args& g, std::size_t begin, std::size_t end) {
       const int was = intact[k];
       const int holds = (e <= s0 * r0 ? 1 : 0) | (was >> 1);  // kBondNoFail (3) always holds
       any_break |= was & (1 - holds);
+      lost |= 1 - (was & holds);
       sum += static_cast<double>(was & holds) * same * w * r0 * e * V[j];
     }
     if (any_break) break_bonds<Mixed, Scaled, Thermal>(g, i);
-    g.theta[i] = g.theta_factor * sum * g.inv_m[i];
+    const double theta = g.theta_factor * sum * g.inv_m[i];
+    g.theta[i] = theta;
+    g.sig[g.sig_stride * i] = lps_detail::sigma_after<Mixed, Scaled>(g, i, theta, lost != 0);
   }
 }
 
@@ -110,6 +113,7 @@ void force_pass(const Args& g, std::size_t begin, std::size_t end) {
   for (std::size_t i = begin; i < end; ++i) {
     double fx = 0, fy = 0, fz = 0, dev = 0, spring = 0;
     const double inv_mi = g.inv_m[i], ti = g.theta[i], qi = ti * inv_mi;
+    const double si = g.sig[g.sig_stride * i];
 #pragma omp simd reduction(+ : fx, fy, fz, dev, spring)
     for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
       const double live = g.intact[k] ? 1.0 : 0.0;  // broken bonds add exactly nothing
@@ -122,10 +126,12 @@ void force_pass(const Args& g, std::size_t begin, std::size_t end) {
       if constexpr (Mixed) {
         const std::size_t bj = g.bk[j];
         if (bj == g.own) {
-          t = w * (g.a * b.r0 * (qi + g.theta[j] * inv_mj) + g.b * b.e * (inv_mi + inv_mj));
+          t = w * (g.a * b.r0 * (qi + g.theta[j] * inv_mj) +
+                   (g.b * b.e * (inv_mi + inv_mj) - b.r0 * (si + g.sig[g.sig_stride * j])));
         } else if (g.pairs->state_based[bj]) {
+          // (Node j's own sigma term, its material's, is left out.)
           t = w *
-              (g.a * b.r0 * qi + g.b * b.e * inv_mi +
+              (g.a * b.r0 * qi + (g.b * b.e * inv_mi - b.r0 * si) +
                (g.pairs->state_a[bj] * b.r0 * g.theta[j] + g.pairs->state_b[bj] * b.e) * inv_mj);
         } else {
           const double c = g.pairs->c_of(g.own, bj), s = b.e / b.r0;
@@ -134,7 +140,8 @@ void force_pass(const Args& g, std::size_t begin, std::size_t end) {
           if constexpr (Energy) spring += 0.25 * c * w * s * s * b.r0 * g.V[j];
         }
       } else {
-        t = w * (g.a * b.r0 * (qi + g.theta[j] * inv_mj) + g.b * b.e * (inv_mi + inv_mj));
+        t = w * (g.a * b.r0 * (qi + g.theta[j] * inv_mj) +
+                 (g.b * b.e * (inv_mi + inv_mj) - b.r0 * (si + g.sig[g.sig_stride * j])));
       }
       if constexpr (Energy) {
         if (state) {
@@ -211,7 +218,7 @@ void dilatation_avx512(const Args& g, std::size_t begin, std::size_t end) {
     const __m512d ui = _mm512_set1_pd(g.U[3 * i]), vi = _mm512_set1_pd(g.U[3 * i + 1]),
                   wi = _mm512_set1_pd(g.U[3 * i + 2]);
     __m512d sum = _mm512_setzero_pd();
-    unsigned any_break = 0;
+    unsigned any_break = 0, lost = 0;
     const std::uint64_t k0 = g.off[i], k1 = g.off[i + 1];
     for (std::uint64_t k = k0; k < k1; k += 8) {
       Lanes b;
@@ -219,6 +226,7 @@ void dilatation_avx512(const Args& g, std::size_t begin, std::size_t end) {
       const __m512d Vj = _mm512_i32gather_pd(b.j, g.V, 8);
       const __mmask8 holds = _mm512_cmp_pd_mask(b.e, _mm512_mul_pd(s0, b.r0), _CMP_LE_OQ) | b.keep;
       any_break |= b.was & ~holds;
+      lost |= b.lanes & ~b.was;  // lanes of bonds broken before
       __m512d term = b.r0;
       if constexpr (Scaled)
         term = _mm512_mul_pd(_mm512_cvtps_pd(_mm256_maskz_loadu_ps(b.lanes, g.S + k)), term);
@@ -228,8 +236,10 @@ void dilatation_avx512(const Args& g, std::size_t begin, std::size_t end) {
     if (any_break) break_bonds<false, Scaled, false>(g, i);
     const double theta = g.theta_factor * _mm512_reduce_add_pd(sum) * g.inv_m[i];
     g.theta[i] = theta;
-    // The row pass 1 reads for neighbour i: theta_i / m_i, 1 / m_i, V_i.
-    _mm256_storeu_pd(g.rows + 4 * i, _mm256_setr_pd(theta * g.inv_m[i], g.inv_m[i], g.V[i], 0.0));
+    const double sigma =
+        lps_detail::sigma_after<false, Scaled>(g, i, theta, (lost | any_break) != 0);
+    // The row pass 1 reads for neighbour i: theta_i / m_i, 1 / m_i, V_i, sigma_i.
+    _mm256_storeu_pd(g.rows + 4 * i, _mm256_setr_pd(theta * g.inv_m[i], g.inv_m[i], g.V[i], sigma));
   }
 }
 
@@ -241,7 +251,7 @@ void force_avx512(const Args& g, std::size_t begin, std::size_t end) {
   for (std::size_t i = begin; i < end; ++i) {
     const double inv_mi = g.inv_m[i], ti = g.theta[i];
     const __m512d qi = _mm512_set1_pd(ti * inv_mi), mi = _mm512_set1_pd(inv_mi),
-                  tiv = _mm512_set1_pd(ti);
+                  tiv = _mm512_set1_pd(ti), si = _mm512_set1_pd(g.rows[4 * i + 3]);
     const __m512d xi = _mm512_set1_pd(g.X[3 * i]), yi = _mm512_set1_pd(g.X[3 * i + 1]),
                   zi = _mm512_set1_pd(g.X[3 * i + 2]);
     const __m512d ui = _mm512_set1_pd(g.U[3 * i]), vi = _mm512_set1_pd(g.U[3 * i + 1]),
@@ -251,11 +261,14 @@ void force_avx512(const Args& g, std::size_t begin, std::size_t end) {
     for (std::uint64_t k = k0; k < k1; k += 8) {
       Lanes b;
       load_bonds(g, k, k1, xi, yi, zi, ui, vi, wi, b);
-      __m512d qj, mj, Vj, unused;
-      simd::load_columns4(g.rows, b.jj, qj, mj, Vj, unused);
-      // t = w (a |xi| (theta_i/m_i + theta_j/m_j) + b e (1/m_i + 1/m_j)); 0 for broken bonds.
-      __m512d t = _mm512_fmadd_pd(_mm512_mul_pd(a, b.r0), _mm512_add_pd(qi, qj),
-                                  _mm512_mul_pd(_mm512_mul_pd(bm, b.e), _mm512_add_pd(mi, mj)));
+      __m512d qj, mj, Vj, sj;
+      simd::load_columns4(g.rows, b.jj, qj, mj, Vj, sj);
+      // t = w (a |xi| (theta_i/m_i + theta_j/m_j) + (b e (1/m_i + 1/m_j) - |xi| (sigma_i +
+      // sigma_j))); 0 for broken bonds. sigma_i + sigma_j = 0 leaves the sum's bits as they were.
+      __m512d t = _mm512_fmadd_pd(
+          _mm512_mul_pd(a, b.r0), _mm512_add_pd(qi, qj),
+          _mm512_fnmadd_pd(b.r0, _mm512_add_pd(si, sj),
+                           _mm512_mul_pd(_mm512_mul_pd(bm, b.e), _mm512_add_pd(mi, mj))));
       __m512d w = _mm512_set1_pd(1.0);
       if constexpr (Scaled) {
         w = _mm512_cvtps_pd(_mm256_maskz_loadu_ps(b.lanes, g.S + k));
@@ -360,6 +373,7 @@ void dilatation_avx2(const Args& g, std::size_t begin, std::size_t end) {
                   wi = _mm256_set1_pd(g.U[3 * i + 2]);
     __m256d sum = _mm256_setzero_pd();
     int any_break = 0;
+    std::uint64_t was_count = 0;  // fewer than the family's bonds: some broke before
     const std::uint64_t k0 = g.off[i], k1 = g.off[i + 1];
     for (std::uint64_t k = k0; k < k1; k += 4) {
       Lanes4 b;
@@ -368,6 +382,7 @@ void dilatation_avx2(const Args& g, std::size_t begin, std::size_t end) {
       const __m256d holds =
           _mm256_or_pd(_mm256_cmp_pd(b.e, _mm256_mul_pd(s0, b.r0), _CMP_LE_OQ), b.keep);
       any_break |= b.wasm & ~_mm256_movemask_pd(holds);
+      was_count += static_cast<unsigned>(__builtin_popcount(static_cast<unsigned>(b.wasm)));
       __m256d term = b.r0;
       if constexpr (Scaled) term = _mm256_mul_pd(weights4(g.S, k, k1), term);
       term = _mm256_mul_pd(term, b.e);
@@ -376,8 +391,10 @@ void dilatation_avx2(const Args& g, std::size_t begin, std::size_t end) {
     if (any_break) break_bonds<false, Scaled, false>(g, i);
     const double theta = g.theta_factor * reduce4(sum) * g.inv_m[i];
     g.theta[i] = theta;
-    // The row pass 1 reads for neighbour i: theta_i / m_i, 1 / m_i, V_i.
-    _mm256_storeu_pd(g.rows + 4 * i, _mm256_setr_pd(theta * g.inv_m[i], g.inv_m[i], g.V[i], 0.0));
+    const double sigma =
+        lps_detail::sigma_after<false, Scaled>(g, i, theta, any_break || was_count != k1 - k0);
+    // The row pass 1 reads for neighbour i: theta_i / m_i, 1 / m_i, V_i, sigma_i.
+    _mm256_storeu_pd(g.rows + 4 * i, _mm256_setr_pd(theta * g.inv_m[i], g.inv_m[i], g.V[i], sigma));
   }
 }
 
@@ -389,7 +406,7 @@ void force_avx2(const Args& g, std::size_t begin, std::size_t end) {
   for (std::size_t i = begin; i < end; ++i) {
     const double inv_mi = g.inv_m[i], ti = g.theta[i];
     const __m256d qi = _mm256_set1_pd(ti * inv_mi), mi = _mm256_set1_pd(inv_mi),
-                  tiv = _mm256_set1_pd(ti);
+                  tiv = _mm256_set1_pd(ti), si = _mm256_set1_pd(g.rows[4 * i + 3]);
     const __m256d xi = _mm256_set1_pd(g.X[3 * i]), yi = _mm256_set1_pd(g.X[3 * i + 1]),
                   zi = _mm256_set1_pd(g.X[3 * i + 2]);
     const __m256d ui = _mm256_set1_pd(g.U[3 * i]), vi = _mm256_set1_pd(g.U[3 * i + 1]),
@@ -399,11 +416,14 @@ void force_avx2(const Args& g, std::size_t begin, std::size_t end) {
     for (std::uint64_t k = k0; k < k1; k += 4) {
       Lanes4 b;
       load_bonds4(g, k, k1, xi, yi, zi, ui, vi, wi, b);
-      __m256d qj, mj, Vj, unused;
-      simd::load_columns4(g.rows, b.jj, qj, mj, Vj, unused);
-      // t = w (a |xi| (theta_i/m_i + theta_j/m_j) + b e (1/m_i + 1/m_j)); 0 for broken bonds.
-      __m256d t = _mm256_fmadd_pd(_mm256_mul_pd(a, b.r0), _mm256_add_pd(qi, qj),
-                                  _mm256_mul_pd(_mm256_mul_pd(bm, b.e), _mm256_add_pd(mi, mj)));
+      __m256d qj, mj, Vj, sj;
+      simd::load_columns4(g.rows, b.jj, qj, mj, Vj, sj);
+      // t = w (a |xi| (theta_i/m_i + theta_j/m_j) + (b e (1/m_i + 1/m_j) - |xi| (sigma_i +
+      // sigma_j))); 0 for broken bonds. sigma_i + sigma_j = 0 leaves the sum's bits as they were.
+      __m256d t = _mm256_fmadd_pd(
+          _mm256_mul_pd(a, b.r0), _mm256_add_pd(qi, qj),
+          _mm256_fnmadd_pd(b.r0, _mm256_add_pd(si, sj),
+                           _mm256_mul_pd(_mm256_mul_pd(bm, b.e), _mm256_add_pd(mi, mj))));
       __m256d w = _mm256_set1_pd(1.0);
       if constexpr (Scaled) {
         w = weights4(g.S, k, k1);
@@ -467,15 +487,16 @@ void run_pass(const Args& g, std::size_t begin, std::size_t end, int pass, bool 
 void LpsMaterial::setup(const Model& m, const BondPairs& pairs, std::size_t block) {
   // The rows exist from setup on every rank (exchange_scratch is a collective), for a block
   // whose bonds stay within it (BondPairs::isolated: the same on every rank).
+  // The scalar passes keep sigma in the rows' 4th column where the rows exist, else in sigma_.
 #if defined(PERIDOT_SIMD_AVX512) || defined(PERIDOT_SIMD_AVX2)
   if (!pairs.mixed(block)) rows_.assign(4 * m.num_local(), 0.0);
-#else
-  (void)m, (void)pairs, (void)block;
 #endif
+  if (rows_.empty()) sigma_.assign(m.num_local(), 0.0);
 }
 
 void LpsMaterial::exchange_scratch(const par::Halo& halo, int after_pass) const {
   if (after_pass == 0 && !rows_.empty()) halo.exchange(rows_, 4);
+  if (after_pass == 0 && !sigma_.empty()) halo.exchange(sigma_, 1);
 }
 
 void LpsMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
@@ -507,7 +528,10 @@ void LpsMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
          kappa_,
          theta_factor_,
          call.hold_bonds ? kNoFailure : s0_,
-         alpha_};
+         alpha_,
+         nullptr,
+         1,
+         analytic_m_};
   const bool mixed = pairs.mixed(own), scaled = g.S != nullptr, thermal = g.dT != nullptr;
 #if defined(PERIDOT_SIMD_AVX512) || defined(PERIDOT_SIMD_AVX2)
   // The vector path (one block, no thermal load) gathers with signed 32-bit indices and hands
@@ -518,6 +542,13 @@ void LpsMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
     if (rows_.size() == 4 * m.num_local()) g.rows = rows_.data();
   }
 #endif
+  if (rows_.size() == 4 * m.num_local()) {
+    g.sig = rows_.data() + 3;
+    g.sig_stride = 4;
+  } else {
+    if (pass == 0 && sigma_.size() != m.num_local()) sigma_.assign(m.num_local(), 0.0);
+    g.sig = sigma_.data();
+  }
   const int key = (mixed ? 4 : 0) + (scaled ? 2 : 0) + (thermal ? 1 : 0);
   switch (key) {
     case 0:

@@ -30,7 +30,42 @@ struct Args {
   const BondPairs* pairs;
   std::size_t own;
   double a, b, kappa, theta_factor, s0, alpha;
+  // Per node, sigma = (b/tf) theta (m - m')/m^2 (m' = sum w |xi|^2 V over the bonds counted in
+  // theta): the force state's term -sigma |xi| that makes it the derivative of the node's energy
+  // once its family has lost bonds (lps.hpp). sig[stride i]: the 4th column of rows_ where it
+  // exists, else LpsMaterial::sigma_.
+  double* sig;
+  std::size_t sig_stride;
+  bool s_always;  // the analytic m: S is not 0 for a whole family either
 };
+
+// sigma of a node from its dilatation, m' (sum w |xi|^2 V over the bonds counted in theta) and
+// 1/m.
+inline double sigma_of(const Args& g, double theta, double mp, double inv_m) {
+  return g.b / g.theta_factor * theta * (1.0 - mp * inv_m) * inv_m;
+}
+
+// sigma of node i after its dilatation pass (theta its dilatation; lost: whether its family has
+// a bond theta leaves out, broken now or before). A whole family with the numerical m has m' = m
+// (to rounding): sigma is then exactly 0, and its forces keep their bits. Elsewhere m' is summed
+// here, over the bonds left (rare, so the dilatation loop carries no extra sum): with the
+// analytic m, at every node.
+template <bool Mixed, bool Scaled>
+inline double sigma_after(const Args& g, std::size_t i, double theta, bool lost) {
+  if (!(lost || g.s_always)) return 0.0;
+  double mp = 0;
+  for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+    if (!g.intact[k]) continue;
+    const std::size_t j = g.nb[k];
+    if constexpr (Mixed) {
+      if (g.bk[j] != g.own && !g.pairs->state_based[g.bk[j]]) continue;
+    }
+    const double r0 = bond(g.X, g.U, i, j, 0.0).r0;
+    const double w = Scaled ? g.S[k] : 1.0;
+    mp += w * r0 * r0 * g.V[j];
+  }
+  return sigma_of(g, theta, mp, g.inv_m[i]);
+}
 
 // Thermal strain of bond i-j: the mean expansion coefficient of the two blocks times the mean
 // temperature change of the two ends (0 without thermal load).
@@ -62,9 +97,13 @@ inline void break_bonds(const Args& g, std::size_t i) {
     if constexpr (Mixed) return g.bk[j] == g.own || g.pairs->state_based[g.bk[j]] != 0;
     return true;
   };
-  double sum_old = 0, sum_new = 0, spring_lost = 0;
+  double sum_old = 0, sum_new = 0, spring_lost = 0, mp_old = 0, mp_new = 0;
+  bool lost_old = false;  // whether the family had lost bonds before
   for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
-    if (!g.intact[k]) continue;
+    if (!g.intact[k]) {
+      lost_old = true;
+      continue;
+    }
     const std::size_t j = g.nb[k];
     const Bond b = bond_at<Mixed, Thermal>(g, i, j);
     const double w = Scaled ? g.S[k] : 1.0;
@@ -72,7 +111,11 @@ inline void break_bonds(const Args& g, std::size_t i) {
     const bool fails = !(b.e <= s0 * b.r0) && g.intact[k] != kBondNoFail;
     if (is_state(j)) {
       sum_old += w * b.r0 * b.e * g.V[j];
-      if (!fails) sum_new += w * b.r0 * b.e * g.V[j];
+      mp_old += w * b.r0 * b.r0 * g.V[j];
+      if (!fails) {
+        sum_new += w * b.r0 * b.e * g.V[j];
+        mp_new += w * b.r0 * b.r0 * g.V[j];
+      }
     } else if (fails) {
       const double sv = b.e / b.r0;
       spring_lost += 0.25 * g.pairs->c_of(g.own, g.bk[j]) * w * sv * sv * b.r0 * g.V[j];
@@ -81,6 +124,9 @@ inline void break_bonds(const Args& g, std::size_t i) {
   }
   const double th_old = g.theta_factor * sum_old * inv_m;
   const double th_new = g.theta_factor * sum_new * inv_m;
+  // As sigma_after computes them (the old one 0 if the family was whole).
+  const double sig_old = lost_old || g.s_always ? sigma_of(g, th_old, mp_old, inv_m) : 0.0;
+  const double sig_new = sigma_of(g, th_new, mp_new, inv_m);
   // Consistency with velocity Verlet: the step's second half-kick uses the forces after
   // the break, so the energy that leaves is the drop at u(n+1) less half the work the
   // change of i's force states, t_old - t_new, does over the step's extension increments
@@ -107,14 +153,14 @@ inline void break_bonds(const Args& g, std::size_t i) {
     }
     const double d_old = b.e - th_old * b.r0 / g.theta_factor;
     dev_old += w * d_old * d_old * g.V[j];
-    const double t_old = w * (g.a * b.r0 * th_old + g.b * b.e) * inv_m;
+    const double t_old = w * ((g.a * b.r0 * th_old + g.b * b.e) * inv_m - sig_old * b.r0);
     if (fails) {
       g.intact[k] = 0;
       work += t_old * de * g.V[j];
     } else {
       const double d_new = b.e - th_new * b.r0 / g.theta_factor;
       dev_new += w * d_new * d_new * g.V[j];
-      const double t_new = w * (g.a * b.r0 * th_new + g.b * b.e) * inv_m;
+      const double t_new = w * ((g.a * b.r0 * th_new + g.b * b.e) * inv_m - sig_new * b.r0);
       work += (t_old - t_new) * de * g.V[j];
     }
   }

@@ -163,15 +163,22 @@ inline void add_stress(double* sig, double h, const Bond& b, const double* X, st
 // after breaking the bonds whose stretch exceeds their critical stretch (kBondNoFail bonds never
 // break). Where node i has bonds that fail, they are first marked 2 and lost(i) is called: it
 // returns the energy density that leaves node i with them (its energy with the bonds marked 2
-// less its energy without them, at this configuration); then they are broken.
-template <class Lost>
-void dilatation_pass(const Block& g, Lost&& lost) {
+// less its energy without them, at this configuration); then they are broken. Then, with theta_i
+// written, after(i, whole) (whole: no bond of the family broken, now or before).
+struct NoAfter {
+  void operator()(std::size_t, bool) const {}
+};
+template <class Lost, class After = NoAfter>
+void dilatation_pass(const Block& g, Lost&& lost, After&& after = After{}) {
 #pragma omp parallel for schedule(static)
   for (std::size_t i = g.begin; i < g.end; ++i) {
     double sum = 0;
-    bool any_break = false;
+    bool any_break = false, any_broken = false;
     for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
-      if (!g.intact[k]) continue;
+      if (!g.intact[k]) {
+        any_broken = true;
+        continue;
+      }
       const std::size_t j = g.nb[k];
       const Bond b = g.at(i, j);
       if (!(b.e <= g.s0_to(j) * b.r0) && g.intact[k] != kBondNoFail) {
@@ -192,6 +199,7 @@ void dilatation_pass(const Block& g, Lost&& lost) {
         if (g.intact[k] == 2) g.intact[k] = kBondBroken;
     }
     g.theta[i] = g.theta_factor * sum * g.inv_m[i];
+    after(i, !(any_break || any_broken));
   }
 }
 

@@ -52,6 +52,11 @@ std::vector<StateField> ViscoelasticMaterial::state_fields() const {
                                  "yz, xz), on energy steps",
                                  6);
   stress.output = true;
+  StateField sigma = node_state("viscous_sigma", K::Scratch, "N/m^6",
+                                "sigma = (alpha/m) S, S = sum w (e^d - lambda e^b) |xi| V, where "
+                                "the family has lost bonds (else 0): the force state's -sigma |xi| "
+                                "(pass 0)");
+  sigma.exchange = 0;
   return {
       bond_state("back_extension", "m",
                  "back extension e^b of each bond, at the node that owns it"),
@@ -60,7 +65,8 @@ std::vector<StateField> ViscoelasticMaterial::state_fields() const {
       bond_state("extension_previous", "m", "the bond's extension e at the last committed step"),
       th_prev,
       work,
-      stress};
+      stress,
+      sigma};
 }
 
 void ViscoelasticMaterial::bind(MaterialState& state, std::size_t block) {
@@ -70,6 +76,7 @@ void ViscoelasticMaterial::bind(MaterialState& state, std::size_t block) {
   theta_prev_ = &state.at("dilatation_previous", block);
   work_ = &state.at("viscous_dissipation", block);
   stress_ = &state.at("stress", block);
+  sigma_ = &state.at("viscous_sigma", block);
 }
 
 void ViscoelasticMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
@@ -83,13 +90,28 @@ void ViscoelasticMaterial::compute_forces(Model& m, const BlockInfo& blk, const 
   const double* mir = mirror_->read();
   const double lam = lambda_, dev = dev_, tf = g.theta_factor;
 
+  // The back extensions' update over the step: e^b(n+1) from e^d(n), e^d(n+1) and e^b(n).
+  const double dt = m.history_dt;
+  const double decay = dt > 0 ? std::exp(-dt / tau_) : 1.0;
+  const double beta = dt > 0 ? 1.0 - (tau_ / dt) * (1.0 - decay) : 0.0;
+  auto advance = [&](double ed0, double ed1, double b_old) {
+    return ed0 * (1.0 - decay) + b_old * decay + beta * (ed1 - ed0);
+  };
+  const double* e_prev = e_prev_->read();
+  const double* th_prev = theta_prev_->read();
+
   if (pass == 0) {
-    // Energy that leaves with failing bonds: the node's energy with and without them, the back
-    // extensions as committed.
-    ordinary::dilatation_pass(g, [&](std::size_t i) {
+    // Energy that leaves with failing bonds, the back extensions as committed: the drop of the
+    // node's energy at this configuration, W(with them) - W(without), less half the work that the
+    // change of its force states does over the step's extension increments de = dt (v_j - v_i)
+    // . y/|y| (v the mid-step velocity): velocity Verlet's second half-kick uses the forces after
+    // the break (as LPS and PMB charge it).
+    const double *Vel = m.v.data(), step_dt = m.step_dt, pc = g.pressure_coef;
+    auto lost = [&](std::size_t i) {
       const double th_old = ordinary::dilatation_with(g, i, true);
       const double th_new = ordinary::dilatation_with(g, i, false);
-      double d_old = 0, d_new = 0, spring = 0;
+      const double a = dev * g.inv_m[i];
+      double d_old = 0, d_new = 0, s_old = 0, s_new = 0, spring = 0;
       for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
         if (!g.intact[k]) continue;
         const std::size_t j = g.nb[k];
@@ -103,21 +125,72 @@ void ViscoelasticMaterial::compute_forces(Model& m, const BlockInfo& blk, const 
           const double ed = b.e - th * b.r0 / tf, x = ed - eb[k - b0];
           return (1 - lam) * ed * ed + lam * x * x;
         };
+        auto s_of = [&](double th) { return (b.e - th * b.r0 / tf - lam * eb[k - b0]) * b.r0; };
         d_old += w * energy_of(th_old) * g.V[j];
-        if (g.intact[k] != 2) d_new += w * energy_of(th_new) * g.V[j];
+        s_old += w * s_of(th_old) * g.V[j];
+        if (g.intact[k] != 2) {
+          d_new += w * energy_of(th_new) * g.V[j];
+          s_new += w * s_of(th_new) * g.V[j];
+        }
+      }
+      // Node i's force state on a bond with dilatation th and sum S, t = w (pc th/m |xi| + a
+      // ((1 - lam) e^d + lam (e^d - e^b)) - a S/m |xi|).
+      auto force_state = [&](double w, const ordinary::Bond& b, std::uint64_t k, double th,
+                             double S) {
+        const double ed = b.e - th * b.r0 / tf;
+        return w * ((pc * th * g.inv_m[i] - a * S * g.inv_m[i]) * b.r0 +
+                    a * ((1 - lam) * ed + lam * (ed - eb[k - b0])));
+      };
+      double work = 0;
+      for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+        if (!g.intact[k]) continue;
+        const std::size_t j = g.nb[k];
+        const ordinary::Bond b = g.at(i, j);
+        const double w = g.weight(k);
+        const double de =
+            step_dt *
+            ((Vel[3 * j] - Vel[3 * i]) * b.ex + (Vel[3 * j + 1] - Vel[3 * i + 1]) * b.ey +
+             (Vel[3 * j + 2] - Vel[3 * i + 2]) * b.ez) /
+            b.r;
+        if (!g.same(j)) {
+          if (g.intact[k] == 2) work += 0.5 * ordinary::spring_force(g, j, w, b) * de * g.V[j];
+          continue;
+        }
+        const double t_old = force_state(w, b, k, th_old, s_old);
+        const double t_new = g.intact[k] == 2 ? 0.0 : force_state(w, b, k, th_new, s_new);
+        work += (t_old - t_new) * de * g.V[j];
       }
       return 0.5 * g.kappa * (th_old * th_old - th_new * th_new) +
-             0.5 * dev * g.inv_m[i] * (d_old - d_new) + spring;
-    });
+             0.5 * dev * g.inv_m[i] * (d_old - d_new) + spring - 0.5 * work;
+    };
+    // sigma = alpha S/m (alpha = dev/m), S = sum w (e^d - lam e^b(n+1)) |xi| V over the bonds
+    // left, with e^b(n+1) as pass 1 advances it: the force state's term -w sigma |xi| that makes
+    // it dW/de. S is 0 for a whole family (m the family's sum of w |xi|^2 V, e^b a sum of past
+    // e^d), not once bonds have broken: there sigma, elsewhere exactly 0, which leaves the forces
+    // of whole families their bits.
+    double* sig = sigma_->write();
+    auto sigma = [&](std::size_t i, bool whole) {
+      double S = 0;
+      if (!whole) {
+        const double th_i = g.theta[i];
+        for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+          const std::size_t j = g.nb[k];
+          if (!g.intact[k] || !g.same(j)) continue;
+          const std::size_t kb = k - b0;
+          const ordinary::Bond b = g.at(i, j);
+          const double ed_i = b.e - th_i * b.r0 / tf, ed0_i = e_prev[kb] - th_prev[i] * b.r0 / tf;
+          const double eb_i = advance(ed0_i, ed_i, eb[kb]);
+          S += g.weight(k) * (ed_i - lam * eb_i) * b.r0 * g.V[j];
+        }
+      }
+      sig[i] = whole ? 0.0 : dev * g.inv_m[i] * S * g.inv_m[i];
+    };
+    ordinary::dilatation_pass(g, lost, sigma);
     return;
   }
 
   // Pass 1: back extensions at both ends of each bond (own and mirror), forces.
-  const double dt = m.history_dt;
-  const double decay = dt > 0 ? std::exp(-dt / tau_) : 1.0;
-  const double beta = dt > 0 ? 1.0 - (tau_ / dt) * (1.0 - decay) : 0.0;
-  const double* e_prev = e_prev_->read();
-  const double* th_prev = theta_prev_->read();
+  const double* sgm = sigma_->read();
   const double* wk_now = work_->read();
   double* eb_next = eb_->write();
   double* mir_next = mirror_->write();
@@ -126,10 +199,6 @@ void ViscoelasticMaterial::compute_forces(Model& m, const BlockInfo& blk, const 
   double* wk_next = work_->write();
   double* stress = stress_->write();
   const double* inv_m = g.inv_m;
-  // e^b(n+1) from e^d(n), e^d(n+1) and e^b(n).
-  auto advance = [&](double ed0, double ed1, double b_old) {
-    return ed0 * (1.0 - decay) + b_old * decay + beta * (ed1 - ed0);
-  };
   if (!energy && !g.dT && !pairs.mixed(g.own)) {
     // The common case (no energy, no thermal strain, every bond inside the block) in two loops
     // per node: the first computes each bond's terms and back extensions, independently of the
@@ -151,7 +220,7 @@ void ViscoelasticMaterial::compute_forces(Model& m, const BlockInfo& blk, const 
         for (std::size_t i = g.begin; i < g.end; ++i) {
           const double th_i = theta[i], a_i = dev * inv_m[i];
           const double p_i = pc * th_i * inv_m[i];
-          const double thp_i = th_prev[i];
+          const double thp_i = th_prev[i], s_i = sgm[i];
           const std::uint64_t k0 = off[i], nk = off[i + 1] - k0;
           if (terms.size() < 4 * nk) terms.resize(4 * nk);
           double* hx = terms.data();
@@ -176,7 +245,8 @@ void ViscoelasticMaterial::compute_forces(Model& m, const BlockInfo& blk, const 
             eb_next[kb] = eb_i;
             mir_next[kb] = eb_j;
             e_prev_next[kb] = b.e;
-            const double t = w * ((p_i + pc * th_j * inv_m[j]) * b.r0 + td_i + td_j);
+            const double t =
+                w * ((p_i + pc * th_j * inv_m[j]) * b.r0 + td_i + td_j - b.r0 * (s_i + sgm[j]));
             hd[q] = w * lam * 0.5 * ((ed0_i - eb[kb]) + (ed_i - eb_i)) * (eb_i - eb[kb]) * V[j];
             const double h = t * V[j] / b.r;
             hx[q] = h * b.ex;
@@ -241,7 +311,8 @@ void ViscoelasticMaterial::compute_forces(Model& m, const BlockInfo& blk, const 
         eb_next[kb] = eb_i;
         mir_next[kb] = eb_j;
         e_prev_next[kb] = b.e;
-        t = w * ((p_i + g.pressure_coef * th_j * inv_m[j]) * b.r0 + td_i + td_j);
+        t = w * ((p_i + g.pressure_coef * th_j * inv_m[j]) * b.r0 + td_i + td_j -
+                 b.r0 * (sgm[i] + sgm[j]));
         dissipated += w * lam * 0.5 * ((ed0_i - eb[kb]) + (ed_i - eb_i)) * (eb_i - eb[kb]) * g.V[j];
         if (energy) {
           const double x = ed_i - eb_i;

@@ -9,6 +9,9 @@
 //     e^b(n+1) = e^d(n) (1 - decay) + e^b(n) decay + beta (e^d(n+1) - e^d(n))
 //   e^d(n) from the bond's extension and the node's dilatation at the last committed step.
 //   W = k theta^2/2 + (alpha/2) sum [(1 - lambda)(e^d)^2 + lambda (e^d - e^b)^2] w V;
+//   the force state is dW/de at fixed e^b: t = w (pc theta/m |xi| + t^d - alpha |xi| S/m), S =
+//   sum w (e^d - lambda e^b) |xi| V, which is 0 for a whole family (e^b a sum of past e^d) and
+//   is kept (scratch `viscous_sigma`, pass 0) only where the family has lost bonds;
 //   dissipated: lambda alpha sum (e^d - e^b)_mid (e^b(n+1) - e^b(n)) w V per step (the midpoint
 //   of the step's two states, so that the dashpot's work balances the spring's energy exactly).
 // Continuum: the shear relaxation modulus mu(t) = mu [(1 - lambda) + lambda exp(-t/tau)]; the
@@ -47,7 +50,7 @@ class ViscoelasticMaterial final : public Material {
   double density_, K_, G_, kappa_, c_, s0_, alpha_, lambda_, tau_;
   double dev_;  // alpha m: 15G (3D), 8G (2D)
   StateArray *eb_ = nullptr, *mirror_ = nullptr, *e_prev_ = nullptr, *theta_prev_ = nullptr,
-             *work_ = nullptr, *stress_ = nullptr;
+             *work_ = nullptr, *stress_ = nullptr, *sigma_ = nullptr;
 };
 
 }  // namespace peridot
