@@ -137,11 +137,7 @@ inline void break_bonds(const Args& g, std::size_t i) {
     if (!g.intact[k]) continue;
     const std::size_t j = g.nb[k];
     const Bond b = bond_at<Mixed, Thermal>(g, i, j);
-    const double de =
-        g.step_dt *
-        ((g.Vel[3 * j] - g.Vel[3 * i]) * b.ex + (g.Vel[3 * j + 1] - g.Vel[3 * i + 1]) * b.ey +
-         (g.Vel[3 * j + 2] - g.Vel[3 * i + 2]) * b.ez) /
-        b.r;
+    const double de = ordinary::extension_increment(g.Vel, g.step_dt, i, j, b);
     const double w = Scaled ? g.S[k] : 1.0;
     const bool fails = g.intact[k] == 2;
     if (!is_state(j)) {

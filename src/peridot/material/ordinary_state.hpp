@@ -45,6 +45,17 @@ inline Bond bond(const double* X, const double* U, std::size_t i, std::size_t j,
   return b;
 }
 
+// Bond (i, j)'s extension increment over the step, de = dt (v_j - v_i) . y/|y| with v the
+// mid-step velocity during the force evaluation (dt = 0 at the first): the breaking-bond charge's
+// half-kick share (LPS, viscoelastic, elastic_plastic).
+inline double extension_increment(const double* Vel, double step_dt, std::size_t i, std::size_t j,
+                                  const Bond& b) {
+  return step_dt *
+         ((Vel[3 * j] - Vel[3 * i]) * b.ex + (Vel[3 * j + 1] - Vel[3 * i + 1]) * b.ey +
+          (Vel[3 * j + 2] - Vel[3 * i + 2]) * b.ez) /
+         b.r;
+}
+
 // The elastic constants of an ordinary state-based model with constant influence: K, G, the
 // bulk-like modulus (3D K, 2D k2), alpha m (15G in 3D, 8G in 2D), the PMB micromodulus of the
 // bulk-like modulus (the time step, bonds to other blocks) and the critical stretch of the

@@ -147,11 +147,7 @@ void ViscoelasticMaterial::compute_forces(Model& m, const BlockInfo& blk, const 
         const std::size_t j = g.nb[k];
         const ordinary::Bond b = g.at(i, j);
         const double w = g.weight(k);
-        const double de =
-            step_dt *
-            ((Vel[3 * j] - Vel[3 * i]) * b.ex + (Vel[3 * j + 1] - Vel[3 * i + 1]) * b.ey +
-             (Vel[3 * j + 2] - Vel[3 * i + 2]) * b.ez) /
-            b.r;
+        const double de = ordinary::extension_increment(Vel, step_dt, i, j, b);
         if (!g.same(j)) {
           if (g.intact[k] == 2) work += 0.5 * ordinary::spring_force(g, j, w, b) * de * g.V[j];
           continue;
