@@ -126,6 +126,34 @@ void assemble_tangent_rows(const Model& m, const BondPairs& pairs,
         for (int c = 0; c < 3; ++c) G[3 * k + c] = s * b.n[c];
       }
   }
+  // The coefficient of theta_i in a state bond's |xi| term: a_i/m_i, less LPS's surface term
+  // sigma_i = c_i theta_i with c_i = b_i/q (1 - m'_i/m_i)/m_i, m'_i = sum w |xi|^2 V over the
+  // intact state bonds (material/lps_kernels.hpp, sigma_of): 0 to rounding for a whole family
+  // with the lattice sum m, not once bonds have broken or with the analytic m. A ghost of a
+  // distributed run leaves its own out (its family is its owner's).
+  std::vector<double> A;
+  if (any_state) {
+    A.assign(n, 0.0);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t bi = m.block[i];
+      if (!pairs.state_based[bi] || i >= m.num_local()) continue;
+      double mp = 0;
+      for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
+        const std::size_t j = nbr[k];
+        if (!m.intact[k] || !is_state(i, j)) continue;
+        const double r0 = bond_geom(m, pairs, i, j).r0;
+        mp += weight(k) * r0 * r0 * m.volume[j];
+      }
+      const double imi = m.inverse_weighted_volume[i];
+      A[i] = pairs.state_a[bi] * imi - pairs.state_b[bi] / q * (1.0 - mp * imi) * imi;
+    }
+  }
+  auto coefficient = [&](std::size_t j) {
+    const std::size_t c = column(j);
+    if (c < m.num_local()) return A[c];
+    return pairs.state_a[m.block[j]] * m.inverse_weighted_volume[j];
+  };
   auto add_theta_gradient = [&](RowAccumulator& acc, std::size_t owner, const double h[3]) {
     double self[3] = {0, 0, 0};
     for (std::uint64_t k = off[owner]; k < off[owner + 1]; ++k) {
@@ -162,16 +190,15 @@ void assemble_tangent_rows(const Model& m, const BondPairs& pairs,
         }
         state_node = true;
         const double imi = m.inverse_weighted_volume[i], imj = m.inverse_weighted_volume[j];
-        const double ai = pairs.state_a[bi], aj = pairs.state_a[bj];
+        const double Ai = A[i], Aj = coefficient(j);  // a_i/m_i - c_i, a_j/m_j - c_j
         const double bb = pairs.state_b[bi] * imi + pairs.state_b[bj] * imj;
-        const double t =
-            w * (b.r0 * (ai * m.dilatation[i] * imi + aj * m.dilatation[j] * imj) + b.e * bb);
+        const double t = w * (b.r0 * (Ai * m.dilatation[i] + Aj * m.dilatation[j]) + b.e * bb);
         acc.bond(column(j), b.n, Vj * w * bb, Vj * t / b.r);
         acc.bond(i, b.n, -Vj * w * bb, -Vj * t / b.r);
-        const double hi = Vj * w * b.r0 * ai * imi;
+        const double hi = Vj * w * b.r0 * Ai;
         for (int c = 0; c < 3; ++c) h[c] += hi * b.n[c];
-        // theta_j coupling: V_j w |xi| a_j / m_j n_ij outer d theta_j / du.
-        const double pj = Vj * w * b.r0 * aj * imj;
+        // theta_j coupling: V_j w |xi| (a_j / m_j - c_j) n_ij outer d theta_j / du.
+        const double pj = Vj * w * b.r0 * Aj;
         const double p[3] = {pj * b.n[0], pj * b.n[1], pj * b.n[2]};
         // An image's dilatation is its source's; a ghost's family is its owner's (not here).
         if (neighbour_dilatation && column(j) < n) add_theta_gradient(acc, column(j), p);
