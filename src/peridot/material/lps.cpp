@@ -490,6 +490,8 @@ void LpsMaterial::setup(const Model& m, const BondPairs& pairs, std::size_t bloc
   // The scalar passes keep sigma in the rows' 4th column where the rows exist, else in sigma_.
 #if defined(PERIDOT_SIMD_AVX512) || defined(PERIDOT_SIMD_AVX2)
   if (!pairs.mixed(block)) rows_.assign(4 * m.num_local(), 0.0);
+#else
+  (void)pairs, (void)block;
 #endif
   if (rows_.empty()) sigma_.assign(m.num_local(), 0.0);
 }
