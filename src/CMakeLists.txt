@@ -110,6 +110,7 @@ set_source_files_properties(peridot/material/pmb.cpp peridot/material/lps.cpp
   peridot/material/viscoelastic.cpp peridot/material/correspondence.cpp
   peridot/material/drucker_prager.cpp PROPERTIES
   COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
+
 target_include_directories(peridot_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -32,8 +32,12 @@ void fill_lattice_rows(const Shape& shape, const LatticeGrid& g, long row_begin,
   for (long row = row_begin; row < row_end; ++row) {
     const long j = row % g.n[1], k = row / g.n[1];
     for (long i = 0; i < g.n[0]; ++i) {
-      const Vec3 p{g.first.x + static_cast<double>(i) * dx, g.first.y + static_cast<double>(j) * dx,
-                   g.first.z + static_cast<double>(k) * dx};
+      // first + i dx as one fused multiply-add (std::fma: the same bits with or without an FMA
+      // unit, and whatever the compiler fuses elsewhere): a point meant to sit on a plane
+      // (CENS's pre-crack at x = 0) falls on the same side in every build.
+      const Vec3 p{std::fma(static_cast<double>(i), dx, g.first.x),
+                   std::fma(static_cast<double>(j), dx, g.first.y),
+                   std::fma(static_cast<double>(k), dx, g.first.z)};
       if (shape.contains(p, tol)) {
         cloud.position.push_back(p);
         cloud.volume.push_back(g.volume);
