@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "peridot/material/ordinary_state.hpp"
@@ -160,29 +161,23 @@ void ElasticPlasticMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
       // work: the committed norm is over the old family (and its dilatation), which the break
       // changes at once. t^d(n) = alpha (x - de + dtheta |xi|/tf), dtheta the dilatation's
       // increment over the bonds left: sum w (y + c |xi|)^2 V with y = x - de, c = dtheta/tf.
-      double work = 0, yy = 0, yz = 0, zd = 0, zz = 0;
-      for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
-        if (!g.intact[k]) continue;
-        const std::size_t j = g.nb[k];
-        const ordinary::Bond b = g.at(i, j);
-        const double w = g.weight(k);
-        const double de = ordinary::extension_increment(Vel, step_dt, i, j, b);
-        if (!g.same(j)) {
-          if (g.intact[k] == 2) work += 0.5 * ordinary::spring_force(g, j, w, b) * de * g.V[j];
-          continue;
-        }
-        const double t_old = force_state(g, i, w, b, th_old, edp[k - b0], a, s_old);
-        const double t_new =
-            g.intact[k] == 2 ? 0.0 : force_state(g, i, w, b, th_new, edp[k - b0], a, s_new);
-        work += (t_old - t_new) * de * g.V[j];
-        if (g.intact[k] != 2) {
-          const double y = deviatoric(g, b, th_new) - edp[k - b0] - de;
-          yy += w * y * y * g.V[j];
-          yz += w * y * b.r0 * g.V[j];
-          zd += w * b.r0 * de * g.V[j];
-          zz += w * b.r0 * b.r0 * g.V[j];
-        }
-      }
+      double yy = 0, yz = 0, zd = 0, zz = 0;
+      const double work = ordinary::force_change_work(
+          g, i, Vel, step_dt,
+          [&](std::uint64_t k, const ordinary::Bond& b, double w) {
+            return std::pair{
+                force_state(g, i, w, b, th_old, edp[k - b0], a, s_old),
+                g.intact[k] == 2 ? 0.0 : force_state(g, i, w, b, th_new, edp[k - b0], a, s_new)};
+          },
+          [&](std::uint64_t k, const ordinary::Bond& b, double w, double de) {
+            if (g.intact[k] == 2) return;
+            const std::size_t j = g.nb[k];
+            const double y = deviatoric(g, b, th_new) - edp[k - b0] - de;
+            yy += w * y * y * g.V[j];
+            yz += w * y * b.r0 * g.V[j];
+            zd += w * b.r0 * de * g.V[j];
+            zz += w * b.r0 * b.r0 * g.V[j];
+          });
       const double c = zd * g.inv_m[i];  // dtheta/tf = (tf sum w |xi| de V / m)/tf
       yield[4 * i + 3] = a * std::sqrt(std::max(0.0, yy + 2 * c * yz + c * c * zz));
       return 0.5 * g.kappa * (th_old * th_old - th_new * th_new) + 0.5 * a * (d_old - d_new) +

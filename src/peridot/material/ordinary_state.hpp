@@ -148,6 +148,32 @@ inline Block block_of(Model& m, const BlockInfo& blk, const BondPairs& pairs, do
 inline double spring_force(const Block& g, std::size_t j, double w, const Bond& b) {
   return g.pairs->c_of(g.own, g.bk[j]) * w * (b.e / b.r0);
 }
+
+// The work the change of node i's force states does over the step's extension increments: the
+// half-kick share of a breaking bond's charge (viscoelastic, elastic_plastic). Over i's intact
+// bonds, (t_old - t_new) de V_j for its own block's bonds, with force(k, b, w) giving {t_old,
+// t_new} (t_new 0 for a failing bond), and 1/2 the spring force times de V_j for a failing bond
+// to another block; visit(k, b, w, de) sees each own-block bond after its term.
+template <class Force, class Visit>
+double force_change_work(const Block& g, std::size_t i, const double* Vel, double step_dt,
+                         Force&& force, Visit&& visit) {
+  double work = 0;
+  for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
+    if (!g.intact[k]) continue;
+    const std::size_t j = g.nb[k];
+    const Bond b = g.at(i, j);
+    const double w = g.weight(k);
+    const double de = extension_increment(Vel, step_dt, i, j, b);
+    if (!g.same(j)) {
+      if (g.intact[k] == 2) work += 0.5 * spring_force(g, j, w, b) * de * g.V[j];
+      continue;
+    }
+    const auto [t_old, t_new] = force(k, b, w);
+    work += (t_old - t_new) * de * g.V[j];
+    visit(k, b, w, de);
+  }
+  return work;
+}
 inline double spring_energy(const Block& g, std::size_t j, double w, const Bond& b) {
   const double s = b.e / b.r0;
   return 0.25 * g.pairs->c_of(g.own, g.bk[j]) * w * s * s * b.r0 * g.V[j];

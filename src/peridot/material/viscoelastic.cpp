@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "peridot/material/ordinary_state.hpp"
@@ -141,21 +142,13 @@ void ViscoelasticMaterial::compute_forces(Model& m, const BlockInfo& blk, const 
         return w * ((pc * th * g.inv_m[i] - a * S * g.inv_m[i]) * b.r0 +
                     a * ((1 - lam) * ed + lam * (ed - eb[k - b0])));
       };
-      double work = 0;
-      for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
-        if (!g.intact[k]) continue;
-        const std::size_t j = g.nb[k];
-        const ordinary::Bond b = g.at(i, j);
-        const double w = g.weight(k);
-        const double de = ordinary::extension_increment(Vel, step_dt, i, j, b);
-        if (!g.same(j)) {
-          if (g.intact[k] == 2) work += 0.5 * ordinary::spring_force(g, j, w, b) * de * g.V[j];
-          continue;
-        }
-        const double t_old = force_state(w, b, k, th_old, s_old);
-        const double t_new = g.intact[k] == 2 ? 0.0 : force_state(w, b, k, th_new, s_new);
-        work += (t_old - t_new) * de * g.V[j];
-      }
+      const double work = ordinary::force_change_work(
+          g, i, Vel, step_dt,
+          [&](std::uint64_t k, const ordinary::Bond& b, double w) {
+            return std::pair{force_state(w, b, k, th_old, s_old),
+                             g.intact[k] == 2 ? 0.0 : force_state(w, b, k, th_new, s_new)};
+          },
+          [](std::uint64_t, const ordinary::Bond&, double, double) {});
       return 0.5 * g.kappa * (th_old * th_old - th_new * th_new) +
              0.5 * dev * g.inv_m[i] * (d_old - d_new) + spring - 0.5 * work;
     };
