@@ -173,6 +173,12 @@ if(PERIDOT_MPI)
                    ${CMAKE_CURRENT_BINARY_DIR}/mpi_out/region_pmb_precrack 3 0.7)
   set_tests_properties(Mpi.RegionSetup.pmb_precrack PROPERTIES ENVIRONMENT "${mpi_env}"
                        TIMEOUT 300 PROCESSORS 2)
+  # A node file on 3 ranks: each reads its part of the lines, none holds every node.
+  add_test(NAME Mpi.RegionSetup.node_file
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/node_file_held.sh $<TARGET_FILE:peridot>
+                   ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/mpi_out/region_node_file 3 0.7)
+  set_tests_properties(Mpi.RegionSetup.node_file PROPERTIES ENVIRONMENT "${mpi_env}"
+                       TIMEOUT 300 PROCESSORS 2)
   # Three nodes on five ranks: ranks that own nothing take part and finish.
   add_test(NAME Mpi.SameAnswers.empty_ranks
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/compare_ranks.sh $<TARGET_FILE:peridot>

@@ -83,6 +83,40 @@ void node_file(std::string_view data) {
     if (!cloud.position.empty()) check_nodes(cfg, {cloud});
   } catch (const InputError&) {
   }
+  // Read in parts (a distributed run's region setup, problem/region.cpp), the file gives the
+  // whole read's nodes and lines, or its error.
+  geometry::NodeCloud whole;
+  std::string whole_error;
+  try {
+    whole = geometry::read_node_file(file.string(), 1);
+  } catch (const InputError& e) {
+    whole_error = e.what();
+  }
+  for (const int parts : {1, 2, 3, 7}) {
+    geometry::NodeCloud joined;
+    std::string error;
+    int first = 1;
+    for (int p = 0; p < parts; ++p) {
+      const geometry::NodeFilePart part = geometry::read_node_file_part(file.string(), p, parts);
+      try {
+        if (error.empty()) geometry::parse_node_file_part(file.string(), part, first, 1, joined);
+      } catch (const InputError& e) {
+        error = e.what();
+      }
+      first += static_cast<int>(part.lines);
+    }
+    bool same = error == whole_error;
+    if (same && error.empty()) {
+      same = joined.line == whole.line && joined.volume == whole.volume &&
+             joined.position.size() == whole.position.size();
+      for (std::size_t i = 0; same && i < whole.position.size(); ++i)
+        for (int d = 0; d < 3; ++d) same = same && joined.position[i][d] == whole.position[i][d];
+    }
+    if (!same)
+      throw std::logic_error("the node file read in " + std::to_string(parts) +
+                             " parts differs from the whole read: '" + error + "' against '" +
+                             whole_error + "'");
+  }
 }
 
 void expression(std::string_view data) {

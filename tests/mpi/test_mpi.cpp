@@ -2,15 +2,21 @@
 // runs 1 to 4). The ghosts are exactly the nodes the families reach, the exchange delivers their
 // owners' values, every family lists the same bonds in the same order as one process would,
 // and the reproducible sums do not depend on how the terms are split.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 #include <string>
 
 #include "peridot/config/config.hpp"
+#include "peridot/core/error.hpp"
+#include "peridot/geometry/lattice.hpp"
 #include "peridot/parallel/comm.hpp"
 #include "peridot/parallel/decomposition.hpp"
 #include "peridot/parallel/reduce.hpp"
@@ -117,27 +123,12 @@ TEST(Mpi, GhostsAreExactlyWhatTheFamiliesReachAndTheExchangeFillsThem) {
   EXPECT_LE(par::max(bonds), 1.5 * share);
 }
 
-// Lattice blocks on several ranks: each rank generates only a share of the lattices and holds
-// its region (problem/region.hpp), never every node, and builds bitwise what the whole cloud
-// gives: the same owned nodes and ghosts in the same order, ids, positions, families, blocks'
-// ranges and exchange plan.
-TEST(Mpi, RegionSetupHoldsItsRegionAndBuildsWhatTheWholeCloudBuilds) {
-  // kDeck's blocks, the plate longer across y (the halo of kDeck's is nearly every node; the
-  // shares are blocks of the lattice rows along x, problem/region.cpp).
-  std::string deck = kDeck;
-  deck.replace(deck.find("0.012, 0.009"), 12, "0.012, 0.045");
-  const config::Config cfg = config::parse_deck(deck, "mpi.yaml", ".");
-  const auto region = build_problem(cfg);
-  const auto whole = build_problem(cfg, BuildOptions{.whole_cloud = true});
+// The region setup's problem is bitwise the whole cloud's: the same owned nodes and ghosts in
+// the same order, ids, positions, volumes, families, bond weights, blocks' ranges and exchange
+// plan.
+void expect_same(const Problem& r, const Problem& w) {
+  const Problem *region = &r, *whole = &w;
   const Model &a = region->model, &b = whole->model;
-  EXPECT_EQ(whole->setup_nodes_held, whole->global_nodes);
-  if (par::size() > 1) {
-    // A share of the rows, then a run of the serial order, then the owned nodes and the nodes
-    // near them: about a rank's share and its halo.
-    EXPECT_LT(par::max(static_cast<double>(region->setup_nodes_held)),
-              (par::size() == 2 ? 0.9 : 0.75) * static_cast<double>(region->global_nodes));
-    EXPECT_GT(region->setup_nodes_held, a.num_local() - 1);
-  }
   ASSERT_EQ(a.num_nodes, b.num_nodes);
   ASSERT_EQ(a.num_ghosts, b.num_ghosts);
   EXPECT_EQ(a.global_index, b.global_index);
@@ -163,6 +154,193 @@ TEST(Mpi, RegionSetupHoldsItsRegionAndBuildsWhatTheWholeCloudBuilds) {
   }
   EXPECT_EQ(region->global_bonds, whole->global_bonds);
   EXPECT_EQ(region->stable_time_step, whole->stable_time_step);
+}
+
+// Lattice blocks on several ranks: each rank generates only a share of the lattices and holds
+// its region (problem/region.hpp), never every node, and builds bitwise what the whole cloud
+// gives: the same owned nodes and ghosts in the same order, ids, positions, families, blocks'
+// ranges and exchange plan.
+TEST(Mpi, RegionSetupHoldsItsRegionAndBuildsWhatTheWholeCloudBuilds) {
+  // kDeck's blocks, the plate longer across y (the halo of kDeck's is nearly every node; the
+  // shares are blocks of the lattice rows along x, problem/region.cpp).
+  std::string deck = kDeck;
+  deck.replace(deck.find("0.012, 0.009"), 12, "0.012, 0.045");
+  const config::Config cfg = config::parse_deck(deck, "mpi.yaml", ".");
+  const auto region = build_problem(cfg);
+  const auto whole = build_problem(cfg, BuildOptions{.whole_cloud = true});
+  const Model& a = region->model;
+  EXPECT_EQ(whole->setup_nodes_held, whole->global_nodes);
+  if (par::size() > 1) {
+    // A share of the rows, then a run of the serial order, then the owned nodes and the nodes
+    // near them: about a rank's share and its halo.
+    EXPECT_LT(par::max(static_cast<double>(region->setup_nodes_held)),
+              (par::size() == 2 ? 0.9 : 0.75) * static_cast<double>(region->global_nodes));
+    EXPECT_GT(region->setup_nodes_held, a.num_local() - 1);
+  }
+  expect_same(*region, *whole);
+}
+
+// A node file's path that every rank shares; rank 0 writes text there.
+std::string shared_file(const std::string& name, const std::string& text) {
+  std::string path;
+  if (par::is_root()) {
+    path = (std::filesystem::temp_directory_path() /
+            fmt::format("peridot-mpi-{}-{}", ::getpid(), name))
+               .string();
+    std::ofstream(path, std::ios::binary) << text;
+  }
+  par::broadcast(path);
+  par::barrier();
+  return path;
+}
+
+// Jittered nodes of a box of n[0] x n[1] x n[2] cells of spacing dx from lo: "x y z id volume"
+// lines (fmt's shortest decimal form, which reads back exactly).
+void box_lines(std::string& out, const double lo[3], const long n[3], double dx, int id,
+               std::uint64_t& state, std::size_t& count) {
+  auto next = [&] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  for (long k = 0; k < n[2]; ++k)
+    for (long j = 0; j < n[1]; ++j)
+      for (long i = 0; i < n[0]; ++i) {
+        const double p[3] = {lo[0] + (i + 0.5 + 0.4 * (next() - 0.5)) * dx,
+                             lo[1] + (j + 0.5 + 0.4 * (next() - 0.5)) * dx,
+                             lo[2] + (k + 0.5 + 0.4 * (next() - 0.5)) * dx};
+        out += fmt::format("{} {} {} {} {}\n", p[0], p[1], p[2], id,
+                           dx * dx * dx * (0.9 + 0.2 * next()));
+        if (++count % 97 == 0) out += "# a comment line\n\n   \t\n";
+      }
+}
+
+// The node file of NodeFileDeck: a plate (block 1 of the file) and a tab beside it (block 2),
+// their lines interleaved by rows, with comments and blank lines; the last line ends without
+// '\n'. bad_node > 0: that node's line (counted among the node lines, from 1) lacks its block
+// column, and *bad_line is its number.
+std::string node_file_text(int bad_node = 0, int* bad_line = nullptr) {
+  std::string plate, tab;
+  std::uint64_t state = 7;
+  std::size_t count = 0;
+  const double plate_lo[3] = {0, 0, 0}, tab_lo[3] = {0.002, 0.045, 0};
+  const long plate_n[3] = {12, 45, 3}, tab_n[3] = {8, 6, 4};
+  box_lines(plate, plate_lo, plate_n, 1.0e-3, 1, state, count);
+  box_lines(tab, tab_lo, tab_n, 0.75e-3, 2, state, count);
+  std::string text = "# x y z block volume\n";
+  std::size_t a = 0, b = 0;
+  while (a < plate.size() || b < tab.size()) {
+    for (int r = 0; r < 40 && a < plate.size(); ++r) {
+      const std::size_t e = plate.find('\n', a) + 1;
+      text.append(plate, a, e - a);
+      a = e;
+    }
+    for (int r = 0; r < 7 && b < tab.size(); ++r) {
+      const std::size_t e = tab.find('\n', b) + 1;
+      text.append(tab, b, e - b);
+      b = e;
+    }
+  }
+  text.pop_back();  // the last line without '\n'
+  int line = 0, node = 0;
+  for (std::size_t at = 0; bad_node > 0 && at < text.size(); at = text.find('\n', at) + 1) {
+    ++line;
+    const std::size_t eol = text.find('\n', at);
+    const std::string_view l(text.data() + at, eol - at);
+    if (l.find_first_not_of(" \t") == std::string_view::npos || l[0] == '#') continue;
+    if (++node < bad_node) continue;
+    const std::size_t last = text.rfind(' ', eol), id = text.rfind(' ', last - 1);
+    text.erase(id, last - id);  // " 1 0.00095" -> " 0.00095"
+    *bad_line = line;
+    break;
+  }
+  return text;
+}
+
+std::string node_file_deck(const std::string& path) {
+  return fmt::format(
+      R"(discretization: {{spacing: 1.0e-3, horizon_factor: 3.015, jitter: 0.2, seed: 3}}
+blocks:
+  - {{name: plate, material: m, nodes: {{file: {0}, block_id: 1}}}}
+  - {{name: disk, material: m, spacing: 0.7e-3,
+     shape: {{cylinder: {{base: [0.006, 0.0045, 0.003], axis: [0, 0, 1], radius: 0.003, length: 0.003}}}}}}
+  - {{name: tab, material: m, spacing: 0.75e-3, nodes: {{file: {0}, block_id: 2}}}}
+materials:
+  m: {{model: lps, density: 2000, youngs_modulus: 1.0e9, poissons_ratio: 0.25}}
+precracks:
+  - {{rectangle: {{corner: [0, 0.0045, -1], edge1: [0.005, 0, 0], edge2: [0, 0, 3]}}}}
+solver: {{steps: 1, time_step: 1.0e-8}}
+)",
+      path);
+}
+
+// Node-file blocks (with a lattice block between them) on several ranks: each rank reads the
+// lines that start in its 1/P of the file's bytes, and the region setup builds bitwise what
+// the whole cloud gives (every rank reading the whole file).
+TEST(Mpi, RegionSetupReadsANodeFileInPartsAndBuildsWhatTheWholeCloudBuilds) {
+  const std::string path = shared_file("nodes.txt", node_file_text());
+  const config::Config cfg = config::parse_deck(node_file_deck(path), "mpi.yaml", ".");
+  const auto region = build_problem(cfg);
+  const auto whole = build_problem(cfg, BuildOptions{.whole_cloud = true});
+  EXPECT_EQ(whole->setup_nodes_held, whole->global_nodes);
+  EXPECT_EQ(par::sum(std::uint64_t{region->model.blocks[0].size()}), 12u * 45 * 3);
+  EXPECT_EQ(par::sum(std::uint64_t{region->model.blocks[2].size()}), 8u * 6 * 4);
+  if (par::size() > 1) {
+    EXPECT_LT(par::max(static_cast<double>(region->setup_nodes_held)),
+              (par::size() == 2 ? 0.9 : 0.75) * static_cast<double>(region->global_nodes));
+  }
+  expect_same(*region, *whole);
+  if (par::is_root()) std::filesystem::remove(path);
+}
+
+// A malformed line in any rank's part, and coincident nodes on lines of different parts, give
+// the errors one process gives: the file, the line and the column.
+TEST(Mpi, RegionSetupOfANodeFileNamesTheBadLineOnAnyRankCount) {
+  for (int node : {1, 700, 1500}) {
+    int bad = 0;
+    const std::string path = shared_file("bad.txt", node_file_text(node, &bad));
+    const config::Config cfg = config::parse_deck(node_file_deck(path), "mpi.yaml", ".");
+    std::string serial;
+    try {
+      geometry::read_node_file(path, 1);
+    } catch (const InputError& e) {
+      serial = e.what();
+    }
+    ASSERT_NE(serial.find(fmt::format("{}:{}:", path, bad)), std::string::npos) << serial;
+    try {
+      build_problem(cfg);
+      ADD_FAILURE() << "no error for the line " << bad;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), serial);
+    }
+    par::barrier();
+    if (par::is_root()) std::filesystem::remove(path);
+  }
+  // Line 3's node again on line 1600 (the plate's, within its part on 2-4 ranks).
+  std::string text = node_file_text();
+  std::size_t at = 0;
+  for (int l = 1; l < 3; ++l) at = text.find('\n', at) + 1;
+  const std::string third = text.substr(at, text.find('\n', at) - at);
+  at = 0;
+  for (int l = 1; l < 1600; ++l) at = text.find('\n', at) + 1;
+  text.replace(at, text.find('\n', at) - at, third);
+  const std::string path = shared_file("twice.txt", text);
+  const config::Config cfg = config::parse_deck(node_file_deck(path), "mpi.yaml", ".");
+  std::string region_error, whole_error;
+  try {
+    build_problem(cfg);
+  } catch (const InputError& e) {
+    region_error = e.what();
+  }
+  try {
+    build_problem(cfg, BuildOptions{.whole_cloud = true});
+  } catch (const InputError& e) {
+    whole_error = e.what();
+  }
+  EXPECT_NE(region_error.find("line 3 of"), std::string::npos) << region_error;
+  EXPECT_NE(region_error.find("line 1600 of"), std::string::npos) << region_error;
+  EXPECT_EQ(region_error, whole_error);
+  par::barrier();
+  if (par::is_root()) std::filesystem::remove(path);
 }
 
 TEST(Mpi, ReproducibleSumsDoNotDependOnTheSplit) {

@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string_view>
@@ -118,56 +119,115 @@ std::string parse_block(const Token& t, long& value) {
 }
 }  // namespace
 
-NodeCloud read_node_file(const std::string& path, long block_id) {
+namespace {
+// One line of a node file (its number lineno): the node it gives, appended to cloud when its
+// block column is block_id (block_id < 0: any), or an InputError naming the file, the line and
+// the column.
+void parse_node_line(const std::string& path, int lineno, std::string_view line, long block_id,
+                     NodeCloud& cloud) {
+  if (const auto hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+  const std::vector<Token> cols = tokens_of(line);
+  if (cols.empty()) return;  // blank or comment
+  auto fail = [&](int column, const std::string& message) {
+    throw InputError(SourceLoc{path, lineno, column, ""}, message);
+  };
+  const std::string expected = "expected 5 columns 'x y z block volume'";
+  double v[5] = {0, 0, 0, 0, 0};
+  long blk = 0;
+  // 'x y z volume' is a common format that lacks the block column.
+  if (cols.size() == 4)
+    fail(cols[3].column,
+         fmt::format("4 columns, {}: a file of 'x y z volume' needs a block column (e.g. 1) "
+                     "before the volume",
+                     expected));
+  // Every column present is checked, in order, before the count: a header without '#' or a
+  // bad number is named as such.
+  for (std::size_t c = 0; c < std::min<std::size_t>(cols.size(), 5); ++c) {
+    const std::string why = c == 3 ? parse_block(cols[c], blk) : parse_number(cols[c], v[c]);
+    if (!why.empty())
+      fail(cols[c].column, fmt::format("column {} ({}): '{}' {} ({}{})", c + 1, kColumns[c],
+                                       cols[c].text, why, expected,
+                                       lineno == 1 && c == 0 && why == "is not a number"
+                                           ? "; a header line must start with '#'"
+                                           : ""));
+  }
+  if (cols.size() < 5)
+    fail(cols.back().column, fmt::format("{} columns, {}", cols.size(), expected));
+  if (cols.size() > 5)
+    fail(cols[5].column, fmt::format("unexpected extra column '{}' ({})", cols[5].text, expected));
+  const double vol = v[4];
+  if (!(vol > 0)) fail(cols[4].column, fmt::format("node volume must be positive, got {}", vol));
+  if (block_id >= 0 && blk != block_id) return;
+  cloud.position.push_back({v[0], v[1], v[2]});
+  cloud.volume.push_back(vol);
+  cloud.line.push_back(lineno);
+}
+
+std::ifstream open_node_file(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw InputError(SourceLoc{path, 0, 0, ""}, "is a folder, not a node file");
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(SourceLoc{path, 0, 0, ""}, "cannot open node file");
+  return in;
+}
+}  // namespace
+
+NodeCloud read_node_file(const std::string& path, long block_id) {
+  std::ifstream in = open_node_file(path);
   NodeCloud cloud;
   std::string line;
   int lineno = 0;
-  const std::string expected = "expected 5 columns 'x y z block volume'";
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
-    const std::vector<Token> cols = tokens_of(line);
-    if (cols.empty()) continue;  // blank or comment
-    auto fail = [&](int column, const std::string& message) {
-      throw InputError(SourceLoc{path, lineno, column, ""}, message);
-    };
-    double v[5] = {0, 0, 0, 0, 0};
-    long blk = 0;
-    // 'x y z volume' is a common format that lacks the block column.
-    if (cols.size() == 4)
-      fail(cols[3].column,
-           fmt::format("4 columns, {}: a file of 'x y z volume' needs a block column (e.g. 1) "
-                       "before the volume",
-                       expected));
-    // Every column present is checked, in order, before the count: a header without '#' or a
-    // bad number is named as such.
-    for (std::size_t c = 0; c < std::min<std::size_t>(cols.size(), 5); ++c) {
-      const std::string why = c == 3 ? parse_block(cols[c], blk) : parse_number(cols[c], v[c]);
-      if (!why.empty())
-        fail(cols[c].column, fmt::format("column {} ({}): '{}' {} ({}{})", c + 1, kColumns[c],
-                                         cols[c].text, why, expected,
-                                         lineno == 1 && c == 0 && why == "is not a number"
-                                             ? "; a header line must start with '#'"
-                                             : ""));
-    }
-    if (cols.size() < 5)
-      fail(cols.back().column, fmt::format("{} columns, {}", cols.size(), expected));
-    if (cols.size() > 5)
-      fail(cols[5].column,
-           fmt::format("unexpected extra column '{}' ({})", cols[5].text, expected));
-    const double vol = v[4];
-    if (!(vol > 0)) fail(cols[4].column, fmt::format("node volume must be positive, got {}", vol));
-    if (block_id >= 0 && blk != block_id) continue;
-    cloud.position.push_back({v[0], v[1], v[2]});
-    cloud.volume.push_back(vol);
-    cloud.line.push_back(lineno);
-  }
+  while (std::getline(in, line)) parse_node_line(path, ++lineno, line, block_id, cloud);
   return cloud;
+}
+
+NodeFilePart read_node_file_part(const std::string& path, int part, int parts) {
+  std::ifstream in = open_node_file(path);
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<std::uint64_t>(in.tellg());
+  const std::uint64_t begin = size * static_cast<std::uint64_t>(part) /
+                              static_cast<std::uint64_t>(parts),
+                      end = size * static_cast<std::uint64_t>(part + 1) /
+                            static_cast<std::uint64_t>(parts);
+  NodeFilePart out;
+  // The first line that starts at or after begin: a line starts at 0 and after each '\n'.
+  std::uint64_t first = begin;
+  if (begin > 0) {
+    in.seekg(static_cast<std::streamoff>(begin - 1));
+    std::string skip;
+    std::getline(in, skip);  // to the '\n' at or after begin - 1
+    if (!in) return out;     // no '\n' there: the part holds no line's start
+    first = begin + skip.size();
+  }
+  if (first >= end) return out;
+  in.clear();
+  in.seekg(static_cast<std::streamoff>(first));
+  out.text.resize(end - first);
+  in.read(out.text.data(), static_cast<std::streamsize>(end - first));
+  out.text.resize(static_cast<std::size_t>(in.gcount()));
+  // The line that starts before end runs on to its '\n'.
+  if (!out.text.empty() && out.text.back() != '\n') {
+    std::string rest;
+    if (std::getline(in, rest)) {
+      out.text += rest;
+      if (!in.eof()) out.text += '\n';
+    }
+  }
+  for (char c : out.text) out.lines += c == '\n' ? 1 : 0;
+  if (!out.text.empty() && out.text.back() != '\n') ++out.lines;
+  return out;
+}
+
+void parse_node_file_part(const std::string& path, const NodeFilePart& part, int first_line,
+                          long block_id, NodeCloud& cloud) {
+  std::string_view text = part.text;
+  int lineno = first_line;
+  while (!text.empty()) {
+    const std::size_t eol = text.find('\n');
+    parse_node_line(path, lineno++, text.substr(0, eol), block_id, cloud);
+    text = eol == std::string_view::npos ? std::string_view{} : text.substr(eol + 1);
+  }
 }
 
 }  // namespace peridot::geometry

@@ -50,4 +50,18 @@ void apply_jitter(NodeCloud& cloud, double dx, double fraction, std::uint64_t se
 // Errors name the file, the line and the column, and say why.
 NodeCloud read_node_file(const std::string& path, long block_id);
 
+// The same file read in parts, for a rank that holds only its share of the nodes: part p of P
+// holds the lines that start in bytes [S p / P, S (p + 1) / P) of the file's S bytes (a line
+// starts at byte 0 and after each '\n'), and reads only those bytes and the rest of its last
+// line. Its first line's number is 1 + the lines of the parts before it.
+struct NodeFilePart {
+  std::string text;         // the part's lines, each ending in '\n' but perhaps the file's last
+  std::uint64_t lines = 0;  // how many
+};
+NodeFilePart read_node_file_part(const std::string& path, int part, int parts);
+// The nodes of a part whose first line is first_line, as read_node_file reads those lines
+// (the same errors, at the same file, line and column).
+void parse_node_file_part(const std::string& path, const NodeFilePart& part, int first_line,
+                          long block_id, NodeCloud& cloud);
+
 }  // namespace peridot::geometry

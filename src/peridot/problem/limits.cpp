@@ -61,17 +61,20 @@ bool grid_beyond_memory(double nodes, double bonds, const double lo[3], const do
 
 }  // namespace
 
-bool lattice_grid_beyond_memory(const config::Config& cfg, std::span<const std::uint64_t> nodes,
-                                const double lo[3], const double hi[3]) {
+bool nodes_beyond_memory(const config::Config& cfg, std::span<const std::uint64_t> nodes,
+                         const double lo[3], const double hi[3]) {
   double n = 0, bonds = 0, hmax = 0;
+  bool node_file = false;
   for (std::size_t b = 0; b < cfg.blocks.size(); ++b) {
     const double reach = reach_of(cfg, cfg.blocks[b]);
     hmax = std::max(hmax, reach);
     n += static_cast<double>(nodes[b]);
     bonds += static_cast<double>(nodes[b]) *
              bonds_per_node(reach, cfg.blocks[b].spacing, cfg.discretization.dimension);
+    node_file = node_file || cfg.blocks[b].node_file.has_value();
   }
-  return grid_beyond_memory(n, bonds, lo, hi, hmax);
+  return (node_file && beyond_memory(memory_estimate(n, bonds))) ||
+         grid_beyond_memory(n, bonds, lo, hi, hmax);
 }
 
 std::string format_bytes(double b) {
@@ -296,7 +299,7 @@ std::vector<std::string> overlap_warnings(const Model& m, const config::Config& 
 
 void check_coincident(const Model& m, const config::Config& cfg,
                       const std::vector<std::int64_t>& first_id,
-                      const std::vector<std::vector<int>>& lines) {
+                      const std::vector<NodeLines>& lines) {
   // The first pair by the smaller global id, then the larger, over every rank: the same error
   // for any threads and ranks. Each pair is found from the families (the bonds of owned nodes).
   constexpr double kNone = std::numeric_limits<double>::infinity();
@@ -341,8 +344,16 @@ void check_coincident(const Model& m, const config::Config& cfg,
     const config::Block& bc = cfg.blocks[b];
     spacing = std::min(spacing, bc.spacing);
     const std::int64_t index = ids[e] - first_id[b];
-    if (bc.node_file && !lines[b].empty()) {  // a Gmsh mesh's nodes have no line
-      const int line = lines[b][static_cast<std::size_t>(index)];
+    // The node's line, from the rank that read it (a Gmsh mesh's nodes have none).
+    double held = -1;
+    if (bc.node_file) {
+      const NodeLines& nl = lines[b];
+      const auto k = static_cast<std::uint64_t>(index);
+      if (k >= nl.first && k - nl.first < nl.line.size()) held = nl.line[k - nl.first];
+      held = par::max(held);
+    }
+    if (held > 0) {
+      const int line = static_cast<int>(held);
       names[e] = fmt::format("the node of line {} of '{}' (block '{}') at ({:.6g}, {:.6g}, {:.6g})",
                              line, *bc.node_file, bc.name, d[4 * e], d[4 * e + 1], d[4 * e + 2]);
       where = SourceLoc{*bc.node_file, line, 1, ""};

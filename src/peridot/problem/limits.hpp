@@ -39,11 +39,12 @@ std::string format_bytes(double bytes);
 
 void check_lattices(const config::Config& cfg);
 void check_nodes(const config::Config& cfg, const std::vector<geometry::NodeCloud>& clouds);
-// check_nodes' test of the search grid from the figures of lattice blocks whose nodes no rank
-// holds all of: nodes per block and the nodes' bounding box [lo, hi]. True where check_nodes
-// would refuse the model (it then names the node farthest from the rest).
-bool lattice_grid_beyond_memory(const config::Config& cfg, std::span<const std::uint64_t> nodes,
-                                const double lo[3], const double hi[3]);
+// check_nodes' tests of the memory and the search grid from the figures of blocks whose nodes
+// no rank holds all of (lattices, node files read in parts): nodes per block and the nodes'
+// bounding box [lo, hi]. True where check_nodes would refuse the model (it then names the key,
+// or the node farthest from the rest).
+bool nodes_beyond_memory(const config::Config& cfg, std::span<const std::uint64_t> nodes,
+                         const double lo[3], const double hi[3]);
 // Each block's material, as calibrated for its horizon: a micromodulus that is a positive normal
 // double, a critical stretch that is positive (infinite: no failure).
 void check_materials(const config::Config& cfg,
@@ -60,10 +61,14 @@ std::vector<std::string> overlap_warnings(const Model& m, const config::Config& 
 // Nodes closer than 1e-6 of the spacing (the smaller of their blocks') are an input error
 // naming both (node files: their file and line; lattices: block, index and position), found
 // from the families. first_id: per block, its first node's global id; lines: per block, the
-// node file's line of each node (empty for lattices).
+// node file's line of each node this rank read (empty for lattices and meshes).
+struct NodeLines {
+  std::uint64_t first = 0;  // the block's node (generation order) whose line is line[0]
+  std::vector<int> line;
+};
 void check_coincident(const Model& m, const config::Config& cfg,
                       const std::vector<std::int64_t>& first_id,
-                      const std::vector<std::vector<int>>& lines);
+                      const std::vector<NodeLines>& lines);
 
 // The stable time step of the contact: for each node of a deformable block in a contact pair,
 // sqrt(2 rho / (A W)), A the pair's contact coefficient and W the volume of the other block's

@@ -127,7 +127,7 @@ void build_contact(Problem& prob, const config::Config& cfg) {
 // Steps 1-3 from the whole cloud (every rank generates or reads every node, then keeps its own
 // and its ghosts): node files, meshes, periodic cells, pressures, one process.
 void whole_cloud(Problem& problem, const config::Config& cfg, MeshSets& mesh_sets,
-                 std::vector<std::int64_t>& first_id, std::vector<std::vector<int>>& lines,
+                 std::vector<std::int64_t>& first_id, std::vector<NodeLines>& lines,
                  std::vector<std::uint8_t>& facets) {
   Problem* prob = &problem;
   Model& m = prob->model;
@@ -188,7 +188,7 @@ void whole_cloud(Problem& problem, const config::Config& cfg, MeshSets& mesh_set
   for (std::size_t b = 0; b < clouds.size(); ++b) {
     auto& cloud = clouds[b];
     first_id.push_back(next_id);
-    lines.push_back(std::move(cloud.line));
+    lines.push_back({0, std::move(cloud.line)});
     std::vector<double> xs(3 * cloud.position.size());
     for (std::size_t i = 0; i < cloud.position.size(); ++i)
       for (int d = 0; d < 3; ++d) xs[3 * i + d] = cloud.position[i][d];
@@ -307,14 +307,14 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg, const BuildOpt
   }
 
   check_lattices(cfg);
-  std::vector<std::int64_t> first_id;   // per block, its first node's global id
-  std::vector<std::vector<int>> lines;  // per block, the node file's line of each node
-  std::vector<std::uint8_t> facets;     // pressures: every node's exposed facets
+  std::vector<std::int64_t> first_id;  // per block, its first node's global id
+  std::vector<NodeLines> lines;        // per block, the node file's line of each node
+  std::vector<std::uint8_t> facets;    // pressures: every node's exposed facets
   MeshSets mesh_sets(cfg);
   if (RegionSetup region; !options.whole_cloud && region_setup_applies(cfg) &&
                           build_region(m, prob->halo, cfg, region)) {
     first_id = std::move(region.first_id);
-    lines.assign(cfg.blocks.size(), {});
+    lines = std::move(region.lines);
     prob->setup_nodes_held = region.held;
   } else {
     whole_cloud(*prob, cfg, mesh_sets, first_id, lines, facets);

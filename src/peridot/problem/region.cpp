@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <limits>
 #include <tuple>
@@ -19,7 +20,7 @@ namespace peridot {
 bool region_setup_applies(const config::Config& cfg) {
   if (!par::distributed() || cfg.discretization.is_periodic()) return false;
   for (const auto& b : cfg.blocks)
-    if (!b.shape || b.mesh || b.node_file) return false;
+    if (b.mesh || (!b.shape && !b.node_file)) return false;
   for (const auto& bc : cfg.boundary_conditions)
     if (bc.kind == config::BoundaryCondition::Kind::Pressure) return false;
   for (const auto& ns : cfg.node_sets)
@@ -32,8 +33,9 @@ namespace {
 constexpr std::uint64_t kGolden = 0x9e3779b97f4a7c15ULL;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// A node while setup moves it between ranks: its block, its index in its block's lattice
-// (generation order), its Morton key, once known its serial index, its position.
+// A node while setup moves it between ranks: its block, its index in its block's lattice or
+// node file (generation order), its Morton key, once known its serial index, its position and
+// (node files) its volume.
 struct Node {
   std::uint16_t block = 0;
   std::uint32_t gen = 0;
@@ -41,21 +43,38 @@ struct Node {
   std::uint32_t serial = 0;
   std::uint32_t bonds = 0;  // its bond count, once known
   double x[3] = {0, 0, 0};
+  double volume = 0;  // node files' nodes; a lattice block's nodes have their block's
 };
-// Doubles per node on the wire, every field exact: x, y, z, block 2^32 + gen, bonds 2^32 + serial
-// (bonds < 2^21). The key is not sent: the receiver computes it again from x.
-constexpr std::size_t kWidth = 5;
 constexpr double kTwo32 = 4294967296.0;
 
-void pack(const Node& n, std::vector<double>& out) {
-  out.insert(out.end(),
-             {n.x[0], n.x[1], n.x[2], n.block * kTwo32 + n.gen, n.bonds * kTwo32 + n.serial});
-}
+// Doubles per node on the wire, every field exact: x, y, z, block 2^32 + gen, bonds 2^32 + serial
+// (bonds < 2^21), and where a block is a node file's, the volume. The key is not sent: the
+// receiver computes it again from x.
+struct Wire {
+  std::size_t width = 5;
+
+  void pack(const Node& n, std::vector<double>& out) const {
+    out.insert(out.end(),
+               {n.x[0], n.x[1], n.x[2], n.block * kTwo32 + n.gen, n.bonds * kTwo32 + n.serial});
+    if (width > 5) out.push_back(n.volume);
+  }
+  Node unpack(const double* v) const {
+    Node n;
+    for (int d = 0; d < 3; ++d) n.x[d] = v[d];
+    const auto a = static_cast<std::uint64_t>(v[3]), b = static_cast<std::uint64_t>(v[4]);
+    n.block = static_cast<std::uint16_t>(a >> 32);
+    n.gen = static_cast<std::uint32_t>(a & 0xffffffffu);
+    n.bonds = static_cast<std::uint32_t>(b >> 32);
+    n.serial = static_cast<std::uint32_t>(b & 0xffffffffu);
+    if (width > 5) n.volume = v[5];
+    return n;
+  }
+};
 
 // Sends to[r] to rank r (each released once copied into the one send buffer) and returns what
 // came, in rank order; source (when given): the rank each came from.
-std::vector<Node> exchange(std::vector<std::vector<double>>& to,
-                           std::vector<int>* source = nullptr) {
+std::vector<Node> send_nodes(const Wire& wire, std::vector<std::vector<double>>& to,
+                             std::vector<int>* source = nullptr) {
   std::vector<std::size_t> counts(to.size()), recv_counts;
   std::size_t total = 0;
   for (std::size_t r = 0; r < to.size(); ++r) total += counts[r] = to[r].size();
@@ -67,19 +86,11 @@ std::vector<Node> exchange(std::vector<std::vector<double>>& to,
   }
   const std::vector<double> recv = par::alltoallv(std::move(send), counts, recv_counts);
   std::vector<Node> out;
-  out.reserve(recv.size() / kWidth);
+  out.reserve(recv.size() / wire.width);
   std::size_t k = 0;
   for (std::size_t r = 0; r < recv_counts.size(); ++r)
-    for (std::size_t end = k + recv_counts[r]; k + kWidth <= end; k += kWidth) {
-      const double* v = &recv[k];
-      Node n;
-      for (int d = 0; d < 3; ++d) n.x[d] = v[d];
-      const auto a = static_cast<std::uint64_t>(v[3]), b = static_cast<std::uint64_t>(v[4]);
-      n.block = static_cast<std::uint16_t>(a >> 32);
-      n.gen = static_cast<std::uint32_t>(a & 0xffffffffu);
-      n.bonds = static_cast<std::uint32_t>(b >> 32);
-      n.serial = static_cast<std::uint32_t>(b & 0xffffffffu);
-      out.push_back(n);
+    for (std::size_t end = k + recv_counts[r]; k + wire.width <= end; k += wire.width) {
+      out.push_back(wire.unpack(&recv[k]));
       if (source) source->push_back(static_cast<int>(r));
     }
   return out;
@@ -133,8 +144,8 @@ bool inside(const double* p, const Box& b) {
 // nodes inside their grown boxes, one box per group of nodes (group(n) < groups: a block's
 // share, the blocks' shares lying far apart, or every node). source: the rank each came from.
 template <class Group>
-std::vector<Node> near_from_others(const std::vector<Node>& mine, double reach, std::size_t groups,
-                                   Group&& group, std::vector<int>* source) {
+std::vector<Node> near_from_others(const Wire& wire, const std::vector<Node>& mine, double reach,
+                                   std::size_t groups, Group&& group, std::vector<int>* source) {
   const int parts = par::size(), me = par::rank();
   const std::vector<Box> own = boxes_of(mine, groups, group);
   std::vector<double> flat(6 * groups);
@@ -160,28 +171,99 @@ std::vector<Node> near_from_others(const std::vector<Node>& mine, double reach, 
     for (const Node& n : mine)
       for (const Box& b : theirs)
         if (inside(n.x, b)) {
-          pack(n, to[static_cast<std::size_t>(q)]);
+          wire.pack(n, to[static_cast<std::size_t>(q)]);
           break;
         }
   }
-  return exchange(to, source);
+  return send_nodes(wire, to, source);
+}
+
+// The exclusive sum over the ranks before this one of each rank's value, and the total.
+std::uint64_t before_me(std::uint64_t mine, std::uint64_t& total) {
+  std::vector<std::uint64_t> all(static_cast<std::size_t>(par::size()), 0);
+  all[static_cast<std::size_t>(par::rank())] = mine;
+  all = par::sum(std::move(all));
+  std::uint64_t at = 0;
+  total = 0;
+  for (std::size_t r = 0; r < all.size(); ++r) {
+    if (static_cast<int>(r) == par::rank()) at = total;
+    total += all[r];
+  }
+  return at;
+}
+
+// 1b. This rank's part of a node file's block: the lines that start in its 1/P of the file's
+//     bytes (geometry::read_node_file_part), numbered from the lines of the parts before it;
+//     its nodes' generation indices from the nodes of the parts before it. False where some
+//     rank's part is not what read_node_file reads without an error (a malformed line, a
+//     node off z = 0 in 2D, a volume below the smallest normal double) or the block has no
+//     node: the whole cloud then reads the files and throws read_node_file's and check_nodes'
+//     errors, naming the file and the line, as one process does.
+bool read_node_file_share(const config::Config& cfg, std::size_t b, std::vector<Node>& nodes,
+                          NodeLines& lines, std::uint64_t& in_block) {
+  const auto& bc = cfg.blocks[b];
+  geometry::NodeCloud cloud;
+  bool bad = false;
+  {
+    geometry::NodeFilePart part;
+    try {
+      part = geometry::read_node_file_part(*bc.node_file, par::rank(), par::size());
+    } catch (const InputError&) {
+      bad = true;  // a folder, or no file to open
+    }
+    std::uint64_t all_lines = 0;
+    const std::uint64_t first_line = 1 + before_me(part.lines, all_lines);
+    try {
+      if (!bad && all_lines < static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
+        geometry::parse_node_file_part(*bc.node_file, part, static_cast<int>(first_line),
+                                       bc.node_file_block, cloud);
+      else
+        bad = true;
+    } catch (const InputError&) {
+      bad = true;
+    }
+  }
+  for (std::size_t i = 0; i < cloud.position.size() && !bad; ++i)
+    bad = (cfg.discretization.dimension == 2 && cloud.position[i].z != 0) ||
+          !(cloud.volume[i] >= DBL_MIN) || !std::isfinite(cloud.volume[i]);
+  if (par::any(bad)) return false;
+  const std::uint64_t first = before_me(cloud.position.size(), in_block);
+  if (in_block == 0) return false;
+  for (std::size_t i = 0; i < cloud.position.size(); ++i) {
+    Node n;
+    n.block = static_cast<std::uint16_t>(b);
+    n.gen = static_cast<std::uint32_t>(first + i);
+    for (int d = 0; d < 3; ++d) n.x[d] = cloud.position[i][d];
+    n.volume = cloud.volume[i];
+    nodes.push_back(n);
+  }
+  lines.first = first;
+  lines.line = std::move(cloud.line);
+  return true;
 }
 
 // 1. This rank's share of every lattice: a block of each lattice's rows (j, k), a pencil along
 //    x, jittered as the whole lattice would be: each row's first node index comes from every
-//    row's count (one value per row of the lattice). in_block: each block's node count.
-std::vector<Node> generate_shares(const config::Config& cfg, std::vector<double>& volume,
-                                  std::vector<std::uint64_t>& in_block) {
+//    row's count (one value per row of the lattice); and its part of every node file's block.
+//    in_block: each block's node count. False where the whole cloud must read the node files.
+bool generate_shares(const config::Config& cfg, std::vector<double>& volume,
+                     std::vector<std::uint64_t>& in_block, std::vector<Node>& nodes,
+                     std::vector<NodeLines>& lines) {
   const auto& disc = cfg.discretization;
   const double thickness = disc.dimension == 2 ? disc.thickness : 0.0;
   const auto parts = static_cast<long>(par::size()), me = static_cast<long>(par::rank());
   const std::size_t nb = cfg.blocks.size();
   in_block.assign(nb, 0);
   volume.assign(nb, 0.0);
-  std::vector<Node> nodes;
+  lines.assign(nb, {});
   std::uint64_t total = 0;
   for (std::size_t b = 0; b < nb; ++b) {
     const auto& bc = cfg.blocks[b];
+    if (bc.node_file) {
+      if (!read_node_file_share(cfg, b, nodes, lines[b], in_block[b])) return false;
+      total += in_block[b];
+      continue;
+    }
     const geometry::LatticeGrid g = geometry::lattice_grid(*bc.shape, bc.spacing, thickness);
     volume[b] = g.volume;
     // Rank r's rows: a block of the n1 x n2 rows (j, k), the ranks a p1 x p2 grid over them
@@ -248,13 +330,13 @@ std::vector<Node> generate_shares(const config::Config& cfg, std::vector<double>
   }
   if (total > std::numeric_limits<std::uint32_t>::max())
     throw InputError(cfg.blocks.front().loc, "more than 2^32 nodes");
-  return nodes;
+  return true;
 }
 
 // 2. The serial order without gathering: a sample sort by (block, key, generation index), after
 //    which this rank holds a run of the serial order, numbered by an exclusive scan of the runs.
 template <class Key>
-void sort_into_serial_order(std::vector<Node>& nodes, Key&& key) {
+void sort_into_serial_order(const Wire& wire, std::vector<Node>& nodes, Key&& key) {
   const auto parts = static_cast<std::size_t>(par::size()),
              me = static_cast<std::size_t>(par::rank());
   for (Node& n : nodes) key(n);
@@ -262,15 +344,11 @@ void sort_into_serial_order(std::vector<Node>& nodes, Key&& key) {
   constexpr std::size_t kSamples = 64;  // per rank
   std::vector<double> mine;
   const std::size_t k = std::min(kSamples, nodes.size());
-  for (std::size_t s = 0; s < k; ++s) pack(nodes[(2 * s + 1) * nodes.size() / (2 * k)], mine);
+  for (std::size_t s = 0; s < k; ++s) wire.pack(nodes[(2 * s + 1) * nodes.size() / (2 * k)], mine);
   const std::vector<double> all = par::allgatherv(mine);
   std::vector<Node> samples;
-  for (std::size_t i = 0; i + kWidth <= all.size(); i += kWidth) {
-    Node n;
-    for (int d = 0; d < 3; ++d) n.x[d] = all[i + d];
-    const auto a = static_cast<std::uint64_t>(all[i + 3]);
-    n.block = static_cast<std::uint16_t>(a >> 32);
-    n.gen = static_cast<std::uint32_t>(a & 0xffffffffu);
+  for (std::size_t i = 0; i + wire.width <= all.size(); i += wire.width) {
+    Node n = wire.unpack(&all[i]);
     key(n);
     samples.push_back(n);
   }
@@ -282,10 +360,10 @@ void sort_into_serial_order(std::vector<Node>& nodes, Key&& key) {
   std::size_t dest = 0;
   for (const Node& n : nodes) {  // ascending: the destination only grows
     while (dest < splitters.size() && !before(n, splitters[dest])) ++dest;
-    pack(n, to[dest]);
+    wire.pack(n, to[dest]);
   }
   nodes = {};
-  nodes = exchange(to);
+  nodes = send_nodes(wire, to);
   for (Node& n : nodes) key(n);
   std::sort(nodes.begin(), nodes.end(), before);
   std::vector<std::uint64_t> runs(parts, 0);
@@ -304,9 +382,13 @@ bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, RegionSe
   const std::size_t nb = cfg.blocks.size();
   if (nb > std::numeric_limits<std::uint16_t>::max())
     throw InputError(cfg.blocks.back().loc, "too many blocks");
+  Wire wire;
+  for (const auto& b : cfg.blocks)
+    if (b.node_file) wire.width = 6;  // the nodes carry their volumes
   std::vector<double> volume;
   std::vector<std::uint64_t> in_block;
-  std::vector<Node> nodes = generate_shares(cfg, volume, in_block);
+  std::vector<Node> nodes;
+  if (!generate_shares(cfg, volume, in_block, nodes, out.lines)) return false;
   out.held = nodes.size();
 
   // Each block's jittered minimum (the Morton keys' origin) and the model's box, exactly (min
@@ -321,15 +403,17 @@ bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, RegionSe
   extent = par::max(std::move(extent));
   {
     // check_nodes on what it needs of lattices: one node of each block (every node of a lattice
-    // block has its volume), then its test of the search grid over the model's box.
+    // block has its volume; a node file's were checked as read), then its tests of the memory
+    // and the search grid over the model's box.
     std::vector<geometry::NodeCloud> one(nb);
-    for (std::size_t b = 0; b < nb; ++b) {
-      one[b].position.push_back({-extent[3 * b], -extent[3 * b + 1], -extent[3 * b + 2]});
-      one[b].volume.push_back(volume[b]);
-    }
+    for (std::size_t b = 0; b < nb; ++b)
+      if (!cfg.blocks[b].node_file) {
+        one[b].position.push_back({-extent[3 * b], -extent[3 * b + 1], -extent[3 * b + 2]});
+        one[b].volume.push_back(volume[b]);
+      }
     check_nodes(cfg, one);
     const double lo[3] = {-extent[3 * nb], -extent[3 * nb + 1], -extent[3 * nb + 2]};
-    if (lattice_grid_beyond_memory(cfg, in_block, lo, &extent[3 * nb + 3])) return false;
+    if (nodes_beyond_memory(cfg, in_block, lo, &extent[3 * nb + 3])) return false;
   }
 
   // Search radii as build_problem's (overlap partial volumes reach a cell further).
@@ -341,13 +425,36 @@ bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, RegionSe
                      : 0.0);
   const double reach = *std::max_element(radius.begin(), radius.end());
 
+  // A node file's part is a run of its lines, whose box may be all of the block (a file in
+  // layers, or in no order): the nodes go first to the pieces of a bisection by node count
+  // (ties by global id), boxes that hold 1/P of the nodes each, so that the nodes near a
+  // rank's are its halo, not the model.
+  std::vector<std::uint64_t> block_begin(nb + 1, 0);
+  for (std::size_t b = 0; b < nb; ++b) block_begin[b + 1] = block_begin[b] + in_block[b];
+  if (wire.width > 5) {
+    std::vector<double> x(3 * nodes.size()), weight(nodes.size(), 1.0);
+    std::vector<std::uint32_t> id(nodes.size());
+    for (std::size_t k = 0; k < nodes.size(); ++k) {
+      for (int d = 0; d < 3; ++d) x[3 * k + d] = nodes[k].x[d];
+      id[k] = static_cast<std::uint32_t>(block_begin[nodes[k].block] + nodes[k].gen);
+    }
+    const std::vector<int> piece = par::rcb_partition_shared(x, weight, id, parts, m.dimension);
+    x = {};
+    std::vector<std::vector<double>> to(static_cast<std::size_t>(parts));
+    for (std::size_t k = 0; k < nodes.size(); ++k)
+      wire.pack(nodes[k], to[static_cast<std::size_t>(piece[k])]);
+    nodes = {};
+    nodes = send_nodes(wire, to);
+    out.held = std::max(out.held, nodes.size());
+  }
+
   // Bond counts of this rank's shares, over them and the other ranks' nodes near each
   // (a count is the number of points within the pair's horizon: whichever rank finds it).
   {
     std::vector<double> x, h;
     {
       const std::vector<Node> near = near_from_others(
-          nodes, reach, nb, [](const Node& n) { return std::size_t{n.block}; }, nullptr);
+          wire, nodes, reach, nb, [](const Node& n) { return std::size_t{n.block}; }, nullptr);
       for (const std::vector<Node>* v : {&std::as_const(nodes), &near})
         for (const Node& n : *v) {
           x.insert(x.end(), {n.x[0], n.x[1], n.x[2]});
@@ -361,7 +468,7 @@ bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, RegionSe
 
   // 2. The serial order; 3. the bisection from the runs (par::rcb_partition_shared: the serial
   //    cuts, weights bond count + 1); 4. each node to its owner, in serial order there.
-  sort_into_serial_order(nodes, [&](Node& n) {
+  sort_into_serial_order(wire, nodes, [&](Node& n) {
     const double lo[3] = {-extent[3 * n.block], -extent[3 * n.block + 1], -extent[3 * n.block + 2]};
     n.key = neighbor::morton_key(n.x, lo, cfg.blocks[n.block].spacing);
   });
@@ -380,9 +487,9 @@ bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, RegionSe
   {
     std::vector<std::vector<double>> to(static_cast<std::size_t>(parts));
     for (std::size_t k = 0; k < nodes.size(); ++k)
-      pack(nodes[k], to[static_cast<std::size_t>(owner[k])]);
+      wire.pack(nodes[k], to[static_cast<std::size_t>(owner[k])]);
     nodes = {};
-    nodes = exchange(to);
+    nodes = send_nodes(wire, to);
   }
   auto by_serial = [](const Node& a, const Node& b) { return a.serial < b.serial; };
   std::sort(nodes.begin(), nodes.end(), by_serial);
@@ -391,7 +498,7 @@ bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, RegionSe
   //    of the owned nodes over both, listed by serial index as one process lists them.
   std::vector<int> near_owner;
   std::vector<Node> near = near_from_others(
-      nodes, reach, 1, [](const Node&) { return std::size_t{0}; }, &near_owner);
+      wire, nodes, reach, 1, [](const Node&) { return std::size_t{0}; }, &near_owner);
   out.held = std::max(out.held, nodes.size() + near.size());
   const std::size_t own = nodes.size();
   // points: owned, then the near nodes; sorted by serial index into `order`.
@@ -434,8 +541,6 @@ bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, RegionSe
   for (auto& j : fam.neighbor) j = local[j];
 
   // The model's arrays: owned nodes, then ghosts.
-  std::vector<std::uint64_t> block_begin(nb + 1, 0);
-  for (std::size_t b = 0; b < nb; ++b) block_begin[b + 1] = block_begin[b] + in_block[b];
   out.first_id.assign(block_begin.begin(), block_begin.end() - 1);
   const std::size_t nloc = own + ghosts.size();
   m.x.resize(3 * nloc);
@@ -450,7 +555,7 @@ bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, RegionSe
     const std::uint32_t k = i < own ? static_cast<std::uint32_t>(i) : order[ghosts[i - own]];
     const Node& n = node_at(k);
     for (int d = 0; d < 3; ++d) m.x[3 * i + d] = n.x[d];
-    m.volume[i] = volume[n.block];
+    m.volume[i] = cfg.blocks[n.block].node_file ? n.volume : volume[n.block];
     m.density[i] = cfg.material(cfg.blocks[n.block].material).density;
     m.block[i] = n.block;
     m.id[i] = static_cast<std::int64_t>(block_begin[n.block] + n.gen);

@@ -12,6 +12,7 @@
 #include "peridot/config/config.hpp"
 #include "peridot/model/model.hpp"
 #include "peridot/parallel/decomposition.hpp"
+#include "peridot/problem/limits.hpp"
 
 namespace peridot {
 
@@ -23,6 +24,7 @@ bool region_setup_applies(const config::Config& cfg);
 struct RegionSetup {
   std::vector<std::int64_t> first_id;  // per block, its first node's global id
   std::size_t held = 0;                // the most node records this rank held at once
+  std::vector<NodeLines> lines;        // per block, the lines of the node file this rank read
 };
 
 // Builds m's nodes (owned, then ghosts), families and global_index, and the halo, as

@@ -205,6 +205,77 @@ TEST(Geometry, JitterIsBoundedAndReproducible) {
   EXPECT_TRUE(differs);
 }
 
+// A node file read in P parts (each the lines that start in its 1/P of the bytes) gives the
+// whole read's nodes, volumes and lines, in order, whatever the line ends, comments, blank and
+// long lines, and for more parts than lines (empty parts).
+TEST(Geometry, NodeFileReadInPartsGivesTheWholeFile) {
+  const auto path = std::filesystem::temp_directory_path() / "peridot_nodes_parts_test.txt";
+  std::string many = "# header\n";
+  for (int i = 0; i < 50; ++i) {
+    many += std::to_string(i) + "e-3 0.5 -1 " + std::to_string(1 + i % 2) + " 1e-9";
+    many += i % 5 == 0 ? "   # a comment that runs on for a while, longer than most lines\n"
+                       : (i % 7 == 0 ? "\r\n\n\t\n# note\n" : "\n");
+  }
+  for (const std::string& text :
+       {many, many.substr(0, many.size() - 1), std::string(), std::string("\n"),
+        std::string("0 0 0 1 1e-9"), std::string("\n\n0 0 0 1 1e-9\n\n")}) {
+    {
+      std::ofstream f(path, std::ios::binary);
+      f << text;
+    }
+    for (const long block : {-1L, 2L}) {
+      const auto whole = read_node_file(path.string(), block);
+      for (int parts = 1; parts <= 9; ++parts) {
+        NodeCloud joined;
+        int first = 1;
+        for (int p = 0; p < parts; ++p) {
+          const NodeFilePart part = read_node_file_part(path.string(), p, parts);
+          parse_node_file_part(path.string(), part, first, block, joined);
+          first += static_cast<int>(part.lines);
+        }
+        EXPECT_EQ(first - 1, static_cast<int>(std::count(text.begin(), text.end(), '\n') +
+                                              (!text.empty() && text.back() != '\n')));
+        ASSERT_EQ(joined.position.size(), whole.position.size()) << parts << " parts";
+        EXPECT_EQ(joined.line, whole.line) << parts << " parts";
+        EXPECT_EQ(joined.volume, whole.volume);
+        for (std::size_t i = 0; i < whole.position.size(); ++i)
+          EXPECT_EQ(joined.position[i].x, whole.position[i].x);
+      }
+    }
+  }
+  // A bad line is the same error in whichever part it falls.
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << many << "0 0 oops 1 1e-9\n" << many;
+  }
+  std::string expected;
+  try {
+    read_node_file(path.string(), -1);
+  } catch (const InputError& e) {
+    expected = e.what();
+  }
+  ASSERT_NE(
+      expected.find(":" + std::to_string(std::count(many.begin(), many.end(), '\n') + 1) + ":"),
+      std::string::npos)
+      << expected;
+  for (int parts = 1; parts <= 9; ++parts) {
+    std::string got;
+    int first = 1;
+    NodeCloud joined;
+    for (int p = 0; p < parts; ++p) {
+      const NodeFilePart part = read_node_file_part(path.string(), p, parts);
+      try {
+        if (got.empty()) parse_node_file_part(path.string(), part, first, -1, joined);
+      } catch (const InputError& e) {
+        got = e.what();
+      }
+      first += static_cast<int>(part.lines);
+    }
+    EXPECT_EQ(got, expected) << parts << " parts";
+  }
+  std::filesystem::remove(path);
+}
+
 TEST(Geometry, NodeFileReadsAndFilters) {
   const auto path = std::filesystem::temp_directory_path() / "peridot_nodes_test.txt";
   {
