@@ -343,6 +343,63 @@ TEST(Mpi, RegionSetupOfANodeFileNamesTheBadLineOnAnyRankCount) {
   if (par::is_root()) std::filesystem::remove(path);
 }
 
+// An Abaqus .inp bar of nx x ny x nz hexes of 1 mm below z = 0, its elements written layer by
+// layer (z outermost), with the node set END of its nodes on x = 0.
+std::string inp_bar(int nx, int ny, int nz) {
+  auto node = [&](int i, int j, int k) { return 1 + i + (nx + 1) * (j + (ny + 1) * k); };
+  std::string text = "*HEADING\n a bar\n*NODE\n";
+  for (int k = 0; k <= nz; ++k)
+    for (int j = 0; j <= ny; ++j)
+      for (int i = 0; i <= nx; ++i)
+        text += fmt::format("{}, {}, {}, {}\n", node(i, j, k), i * 1e-3, j * 1e-3, (k - nz) * 1e-3);
+  text += "*ELEMENT, TYPE=C3D8, ELSET=BAR\n";
+  int e = 0;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        text += fmt::format("{}, {}, {}, {}, {}, {}, {}, {}, {}\n", ++e, node(i, j, k),
+                            node(i + 1, j, k), node(i + 1, j + 1, k), node(i, j + 1, k),
+                            node(i, j, k + 1), node(i + 1, j, k + 1), node(i + 1, j + 1, k + 1),
+                            node(i, j + 1, k + 1));
+  text += "*NSET, NSET=END\n";
+  for (int k = 0; k <= nz; ++k)
+    for (int j = 0; j <= ny; ++j) text += fmt::format("{}\n", node(0, j, k));
+  return text;
+}
+
+// A mesh block (under the node file's plate, bonded to it) on several ranks: every rank reads the
+// whole mesh (its readers read whole files) and keeps 1/P of its elements; the problem, and the
+// node set given by the mesh's set, are bitwise the whole cloud's.
+TEST(Mpi, RegionSetupOfAMeshBuildsWhatTheWholeCloudBuilds) {
+  const std::string mesh = shared_file("bar.inp", inp_bar(30, 8, 3));
+  const std::string nodes = shared_file("nodes.txt", node_file_text());
+  std::string deck = node_file_deck(nodes);
+  deck.replace(deck.find("  - {name: disk"), 0,
+               fmt::format("  - {{name: bar, material: m, nodes: {{mesh: {}}}}}\n", mesh));
+  deck.replace(deck.find("precracks:"), 0,
+               "node_sets: {end: {block: bar, mesh_set: end}}\n"
+               "boundary_conditions: [{node_set: end, displacement: {x: 0, y: 0, z: 0}}]\n");
+  const config::Config cfg = config::parse_deck(deck, "mpi.yaml", ".");
+  const auto region = build_problem(cfg);
+  const auto whole = build_problem(cfg, BuildOptions{.whole_cloud = true});
+  EXPECT_EQ(par::sum(std::uint64_t{region->model.blocks[1].size()}), 30u * 8 * 3);
+  // Every rank held the whole mesh while it read it, and then 1/P of it.
+  if (par::size() > 1) {
+    EXPECT_LT(par::max(static_cast<double>(region->setup_nodes_held)),
+              static_cast<double>(whole->setup_nodes_held));
+  }
+  expect_same(*region, *whole);
+  ASSERT_EQ(region->node_sets.size(), 1u);
+  EXPECT_EQ(region->node_sets[0].global_size, 8u * 3);
+  EXPECT_EQ(region->node_sets[0].nodes, whole->node_sets[0].nodes);
+  EXPECT_EQ(region->loads.dofs.size(), whole->loads.dofs.size());
+  par::barrier();
+  if (par::is_root()) {
+    std::filesystem::remove(mesh);
+    std::filesystem::remove(nodes);
+  }
+}
+
 TEST(Mpi, ReproducibleSumsDoNotDependOnTheSplit) {
   // Terms of mixed signs and magnitudes; each rank takes an uneven slice.
   const std::size_t n = 10007;

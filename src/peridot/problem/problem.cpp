@@ -7,6 +7,7 @@
 #include <limits>
 #include <numbers>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 
 #include "peridot/damage/precrack.hpp"
@@ -310,14 +311,16 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg, const BuildOpt
   std::vector<std::int64_t> first_id;  // per block, its first node's global id
   std::vector<NodeLines> lines;        // per block, the node file's line of each node
   std::vector<std::uint8_t> facets;    // pressures: every node's exposed facets
-  MeshSets mesh_sets(cfg);
+  std::optional<MeshSets> mesh_sets;
+  mesh_sets.emplace(cfg);
   if (RegionSetup region; !options.whole_cloud && region_setup_applies(cfg) &&
-                          build_region(m, prob->halo, cfg, region)) {
+                          build_region(m, prob->halo, cfg, *mesh_sets, region)) {
     first_id = std::move(region.first_id);
     lines = std::move(region.lines);
     prob->setup_nodes_held = region.held;
   } else {
-    whole_cloud(*prob, cfg, mesh_sets, first_id, lines, facets);
+    mesh_sets.emplace(cfg);  // what the region setup read of the meshes' sets, forgotten
+    whole_cloud(*prob, cfg, *mesh_sets, first_id, lines, facets);
   }
   std::size_t total = m.num_nodes;
   const std::size_t nloc = m.num_local();
@@ -463,7 +466,7 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg, const BuildOpt
     data.name = ns.name;
     data.nodes = select_nodes(m, blocks, ns.region.get(), tol);
     if (!ns.mesh_set.empty())
-      mesh_sets.keep(data.nodes, m, static_cast<std::size_t>(&ns - cfg.node_sets.data()));
+      mesh_sets->keep(data.nodes, m, static_cast<std::size_t>(&ns - cfg.node_sets.data()));
     data.global_size = par::sum(std::uint64_t{data.nodes.size()});
     if (data.global_size == 0) {
       // A block reduced to one node by a spacing larger than its shape is the likely cause.

@@ -20,11 +20,9 @@ namespace peridot {
 bool region_setup_applies(const config::Config& cfg) {
   if (!par::distributed() || cfg.discretization.is_periodic()) return false;
   for (const auto& b : cfg.blocks)
-    if (b.mesh || (!b.shape && !b.node_file)) return false;
+    if (!b.shape && !b.node_file) return false;
   for (const auto& bc : cfg.boundary_conditions)
     if (bc.kind == config::BoundaryCondition::Kind::Pressure) return false;
-  for (const auto& ns : cfg.node_sets)
-    if (!ns.mesh_set.empty()) return false;  // refused once the blocks are read (MeshSets)
   return !cfg.blocks.empty();
 }
 
@@ -246,9 +244,9 @@ bool read_node_file_share(const config::Config& cfg, std::size_t b, std::vector<
 //    x, jittered as the whole lattice would be: each row's first node index comes from every
 //    row's count (one value per row of the lattice); and its part of every node file's block.
 //    in_block: each block's node count. False where the whole cloud must read the node files.
-bool generate_shares(const config::Config& cfg, std::vector<double>& volume,
+bool generate_shares(const config::Config& cfg, MeshSets& mesh_sets, std::vector<double>& volume,
                      std::vector<std::uint64_t>& in_block, std::vector<Node>& nodes,
-                     std::vector<NodeLines>& lines) {
+                     std::vector<NodeLines>& lines, std::size_t& held) {
   const auto& disc = cfg.discretization;
   const double thickness = disc.dimension == 2 ? disc.thickness : 0.0;
   const auto parts = static_cast<long>(par::size()), me = static_cast<long>(par::rank());
@@ -259,6 +257,42 @@ bool generate_shares(const config::Config& cfg, std::vector<double>& volume,
   std::uint64_t total = 0;
   for (std::size_t b = 0; b < nb; ++b) {
     const auto& bc = cfg.blocks[b];
+    if (bc.mesh) {
+      // The mesh readers (Gmsh's API, the .inp and Exodus readers) read the whole mesh: every
+      // rank reads it, with the global ids of its mesh sets' nodes, and keeps its 1/P of the
+      // elements in the mesh's order.
+      geometry::NodeCloud cloud;
+      try {
+        cloud = mesh_sets.read(b, total);
+      } catch (const InputError&) {
+        return false;  // every rank alike: the whole cloud names it
+      }
+      const std::size_t n = cloud.position.size();
+      held = std::max(held, nodes.size() + n);
+      for (std::size_t k = 0; k < n; ++k)
+        if ((disc.dimension == 2 && cloud.position[k].z != 0) || !(cloud.volume[k] >= DBL_MIN) ||
+            !std::isfinite(cloud.volume[k]))
+          return false;
+      if (n == 0) return false;
+      in_block[b] = n;
+      const std::size_t k0 = n * static_cast<std::size_t>(me) / static_cast<std::size_t>(parts),
+                        k1 = n * static_cast<std::size_t>(me + 1) / static_cast<std::size_t>(parts);
+      for (std::size_t k = k0; k < k1; ++k) {
+        Node node;
+        node.block = static_cast<std::uint16_t>(b);
+        node.gen = static_cast<std::uint32_t>(k);
+        for (int d = 0; d < 3; ++d) node.x[d] = cloud.position[k][d];
+        node.volume = cloud.volume[k];
+        nodes.push_back(node);
+      }
+      if (!cloud.line.empty()) {  // an .inp's elements: their lines
+        lines[b].first = k0;
+        lines[b].line.assign(cloud.line.begin() + static_cast<std::ptrdiff_t>(k0),
+                             cloud.line.begin() + static_cast<std::ptrdiff_t>(k1));
+      }
+      total += n;
+      continue;
+    }
     if (bc.node_file) {
       if (!read_node_file_share(cfg, b, nodes, lines[b], in_block[b])) return false;
       total += in_block[b];
@@ -328,6 +362,7 @@ bool generate_shares(const config::Config& cfg, std::vector<double>& volume,
       at += row_count[r];
     }
   }
+  mesh_sets.check_found();
   if (total > std::numeric_limits<std::uint32_t>::max())
     throw InputError(cfg.blocks.front().loc, "more than 2^32 nodes");
   return true;
@@ -376,7 +411,8 @@ void sort_into_serial_order(const Wire& wire, std::vector<Node>& nodes, Key&& ke
 
 }  // namespace
 
-bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, RegionSetup& out) {
+bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, MeshSets& mesh_sets,
+                  RegionSetup& out) {
   const auto& disc = cfg.discretization;
   const int parts = par::size(), me = par::rank();
   const std::size_t nb = cfg.blocks.size();
@@ -388,8 +424,8 @@ bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, RegionSe
   std::vector<double> volume;
   std::vector<std::uint64_t> in_block;
   std::vector<Node> nodes;
-  if (!generate_shares(cfg, volume, in_block, nodes, out.lines)) return false;
-  out.held = nodes.size();
+  if (!generate_shares(cfg, mesh_sets, volume, in_block, nodes, out.lines, out.held)) return false;
+  out.held = std::max(out.held, nodes.size());
 
   // Each block's jittered minimum (the Morton keys' origin) and the model's box, exactly (min
   // and max do not depend on which rank holds a term).

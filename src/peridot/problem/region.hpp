@@ -1,10 +1,13 @@
 #pragma once
-// Distributed runs whose blocks are all lattices: each rank generates a share of every lattice
-// (a slice of its rows, jittered by the counter-based stream), and the serial order (the
-// per-block Morton order), the bond counts, the partition, the owned nodes and the ghosts come
-// from exchanges between the ranks, so that no rank ever holds every node. The result is what
-// the whole cloud and distribute() (problem/distribute.hpp) give, bitwise: the same nodes in
-// the same order with the same ids, families, ghosts and exchange plan.
+// Distributed runs whose blocks are lattices, node files and meshes: each rank generates a share
+// of every lattice (a slice of its rows, jittered by the counter-based stream), reads the lines
+// of each node file that start in its 1/P of the file's bytes, and keeps 1/P of each mesh's
+// elements (the mesh readers read the whole mesh on every rank: Gmsh's API, the .inp and Exodus
+// readers read whole files); the serial order (the per-block Morton order), the bond counts, the
+// partition, the owned nodes and the ghosts come from exchanges between the ranks, so that no
+// rank holds every node after its reading. The result is what the whole cloud and distribute()
+// (problem/distribute.hpp) give, bitwise: the same nodes in the same order with the same ids,
+// families, ghosts and exchange plan.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -13,12 +16,14 @@
 #include "peridot/model/model.hpp"
 #include "peridot/parallel/decomposition.hpp"
 #include "peridot/problem/limits.hpp"
+#include "peridot/problem/mesh_sets.hpp"
 
 namespace peridot {
 
-// Whether build_problem builds the deck's nodes so: a distributed run whose blocks are all
-// lattices (shapes), with no periodic axis (its images are made from the whole cloud) and no
-// pressure load (its exposed facets are found on the whole body's lattice points).
+// Whether build_problem builds the deck's nodes so: a distributed run whose blocks are
+// lattices (shapes), node files or meshes, with no periodic axis (its images are made from the
+// whole cloud) and no pressure load (its exposed facets are found on the whole body's lattice
+// points).
 bool region_setup_applies(const config::Config& cfg);
 
 struct RegionSetup {
@@ -28,10 +33,15 @@ struct RegionSetup {
 };
 
 // Builds m's nodes (owned, then ghosts), families and global_index, and the halo, as
-// build_problem's nodes, order and distribute() do. Returns false, m untouched, where the whole
-// cloud must decide: the neighbour search's grid over the model's box would not fit in memory
-// (check_nodes names the farthest node). Throws InputError for an empty block or a node
-// volume out of range, as the whole-cloud path does.
-bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, RegionSetup& out);
+// build_problem's nodes, order and distribute() do; mesh_sets reads the meshes (and keeps the
+// global ids of their sets' nodes, as the whole cloud's reading does). Returns false, m
+// untouched, where the whole cloud must decide (with mesh_sets made again): the model or the
+// neighbour search's grid over the model's box would not fit in memory (check_nodes names the
+// farthest node), or a node file or mesh is not what the whole cloud reads without an error
+// (a malformed line, an empty block, a volume out of range): the whole cloud then throws the
+// error one process throws, naming the file and the line. Throws InputError for an empty
+// lattice block or a lattice node volume out of range, as the whole-cloud path does.
+bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, MeshSets& mesh_sets,
+                  RegionSetup& out);
 
 }  // namespace peridot
