@@ -11,13 +11,16 @@
 # P b2/(b1 + b2) = 0.625 P and the outer P b1/(b1 + b2) = 0.375 P, and the shear between the
 # inner points is Q = P (b2 - b1)/(b1 + b2) = P/4, the moment at the notch M = Q c. A pivot is
 # not a boundary condition here: the two top pins move down in the fixed ratio
-# u_inner/u_outer = 1.274 that gives that split on the notched beam (from two linear runs, README);
+# u_inner/u_outer = 1.226 that gives that split on the notched beam (from two linear runs, README);
 # a4pb_plot.py prints the split the run had at the peak. The bending moment peaks at the inner
 # pins (|M| = 0.375 P x 16 mm there against Qc = 0.25 P c at the notch), where the bond
 # model's tensile strength, about E' s_c = 40 MPa, is below PMMA's (about 70 MPa): with bonds
 # free to break everywhere the beam broke under the inner load pin before the notch grew
 # (measured), so bonds break only within 10 mm of the notch (no_fail outside it); the crack
-# from the notch stays inside that zone.
+# from the notch stays inside that zone. The four pins are rollers: the row of nodes on the face
+# within 0.6 mm of the pin's x (2 nodes at dx = 0.5 mm and at 1 mm), as the SEN(B) deck's
+# supports; wider held patches restrain the beam's rotation at the pins
+# (examples/pmma-senb/README.md, "J-integral").
 title: PMMA A4PB, 2D plane strain, W = 16 mm, a/W = 0.3, c = 6 mm
 discretization:
   dimension: 2
@@ -39,10 +42,10 @@ materials:
 precracks:
   - segment: {start: [-0.006, -0.001], end: [-0.006, 0.0048]}   # a = 0.3 W at x = -c
 node_sets:
-  support_inner: {block: beam, rectangle: {min: [0.023, 0], max: [0.025, 0.0005]}}
-  support_outer: {block: beam, rectangle: {min: [-0.041, 0], max: [-0.039, 0.0005]}}
-  load_inner:    {block: beam, rectangle: {min: [-0.025, 0.0155], max: [-0.023, 0.016]}}
-  load_outer:    {block: beam, rectangle: {min: [0.039, 0.0155], max: [0.041, 0.016]}}
+  support_inner: {block: beam, rectangle: {min: [0.0234, 0], max: [0.0246, 0.0006]}}
+  support_outer: {block: beam, rectangle: {min: [-0.0406, 0], max: [-0.0394, 0.0006]}}
+  load_inner:    {block: beam, rectangle: {min: [-0.0246, 0.0154], max: [-0.0234, 0.016]}}
+  load_outer:    {block: beam, rectangle: {min: [0.0394, 0.0154], max: [0.0406, 0.016]}}
   outside_notch_zone:   # bonds break only within 10 mm of the notch (x = -c +- 10 mm)
     block: beam
     difference:
@@ -52,7 +55,7 @@ no_fail: [outside_notch_zone]
 boundary_conditions:
   - {node_set: support_inner, displacement: {x: 0, y: 0}}
   - {node_set: support_outer, displacement: {y: 0}}
-  - {node_set: load_inner, displacement: {y: "-1.274 * 1.2e-3 * t"}}
+  - {node_set: load_inner, displacement: {y: "-1.226 * 1.2e-3 * t"}}
   - {node_set: load_outer, displacement: {y: "-1.2e-3 * t"}}
 solver:
   type: quasi_static

@@ -3,7 +3,10 @@
 # II); the specimen of examples/pmma-senb/senb.yaml. W = 8 mm, S = 32 mm, length 36 mm, a/W = 0.3,
 # LPS K = 3.9 GPa, G = 0.93 GPa, delta = 0.754 mm (3.015 dx), dx = 0.25 mm, critical stretch
 # 1.3e-2. Three-point bending under displacement control: the load pin at the top centre moves
-# down 0.8 mm over 80 load steps; the support pins at x = +-16 mm hold the bottom edge.
+# down 0.8 mm over 80 load steps; the support pins at x = +-16 mm hold the bottom edge. The
+# supports are rollers, as in senb-2d.yaml: the bottom row of nodes within 0.3 mm of x = +-16 mm
+# (2 nodes at dx = 0.25 mm). A wider held patch restrains the beam's rotation at the supports
+# (examples/pmma-senb/README.md, "J-integral").
 title: PMMA MMB, 2D plane strain, W = 8 mm, a/W = 0.3, crack offset d = 4 mm
 discretization:
   dimension: 2
@@ -25,8 +28,8 @@ materials:
 precracks:
   - segment: {start: [0.004, -0.001], end: [0.004, 0.0024]}  # a = 0.3 W, offset d
 node_sets:
-  support_left:  {block: beam, rectangle: {min: [-0.016375, 0], max: [-0.015625, 0.0005]}}
-  support_right: {block: beam, rectangle: {min: [0.015625, 0], max: [0.016375, 0.0005]}}
+  support_left:  {block: beam, rectangle: {min: [-0.0163, 0], max: [-0.0157, 0.0003]}}
+  support_right: {block: beam, rectangle: {min: [0.0157, 0], max: [0.0163, 0.0003]}}
   load_pin:      {block: beam, rectangle: {min: [-0.000375, 0.0075], max: [0.000375, 0.008]}}
 boundary_conditions:
   - {node_set: support_left, displacement: {x: 0, y: 0}}

@@ -165,7 +165,7 @@ TEST(PmmaA4pb, CracksLeaveTheNotchAtThePeakTurnedTowardsTheInnerLoadPin) {
     EXPECT_GT(r.broken, 100u) << "c = " << c;
     // At the peak, the mixed-mode K by He & Hutchinson: the energy release rate
     // (K_I^2 + K_II^2)/E' is below the model's G0 (bond stretch breaks a mixed-mode crack
-    // before G reaches G0, as in the CENS). Measured 0.745 (c = 6) and 0.508 (c = 3) of sqrt(E'G0).
+    // before G reaches G0, as in the CENS). Measured 0.670 (c = 6) and 0.540 (c = 3) of sqrt(E'G0).
     const auto [k1, k2] = a4pb_k(r.load[peak], c);
     const double ratio = std::hypot(k1, k2) / K0;
     EXPECT_GT(ratio, 0.4) << "c = " << c;
@@ -180,7 +180,7 @@ TEST(PmmaA4pb, CracksLeaveTheNotchAtThePeakTurnedTowardsTheInnerLoadPin) {
         "sqrt(K_I^2 + K_II^2)/sqrt(E'G0) = %.3f; crack %.1f mm at %.1f deg to the notch\n",
         c * 1e3, r.load[peak], peak + 1, k1 / 1e6, k2 / 1e6, ratio, b.length * 1e3, angle[k]);
   }
-  // Turned towards the inner load pin (-x) (at this coarse horizon by 13 and 9 degrees only;
+  // Turned towards the inner load pin (-x) (at this coarse horizon by 18 and 9 degrees only;
   // the example's runs: README), and the smaller offset, with less bending at the notch,
   // breaks at a higher load.
   for (int k = 0; k < 2; ++k) {
