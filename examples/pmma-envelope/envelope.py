@@ -43,8 +43,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 DELTA_FINE, DELTA_A4PB = 3.015 * 2.5e-4, 3.015 * 5.0e-4
-# The loads the examples' READMEs report (measured 2026-12-13), when no run folder is given.
-DEFAULT_LOADS = {"senb": 77.4, "mmb-d4": 85.6, "mmb-d8": 131.2}
+# The loads the examples' READMEs report (measured 2026-12-18: roller supports, the LPS after the
+# lpsenergy fix), when no run folder is given.
+DEFAULT_LOADS = {"senb": 74.33, "mmb-d4": 82.3, "mmb-d8": 122.3}
 
 
 def f_senb(alpha):
