@@ -57,7 +57,28 @@ add_executable(peridot_tests
   regression/test_import_peridigm.cpp
 )
 # The kernel test's reference must perform exactly the floating-point operations it spells out.
-set_source_files_properties(unit/material/test_pmb.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(unit/material/test_pmb.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off
+                                                                  SKIP_PRECOMPILE_HEADERS ON)
+# The headers every test file parses, precompiled once for clang (CI's sanitizer build): at -O0
+# the parse is most of a test file's compile, and test_energy.cpp took 0.9 s of CPU with them
+# against 3.2 s without (six files: 14.8 against 26.6 s). With GCC -O1 (the Release build) they
+# saved 13%, and GCC 12 then reported false -Warray-bounds and -Wstringop-overflow inside
+# std::string's operator+ in some files, so GCC builds compile without them. ccache cannot cache
+# a compilation that reads a precompiled header without extra settings, so a build that names a
+# compiler launcher compiles without them unless it asks for them.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(pch_default ON)
+else()
+  set(pch_default OFF)
+endif()
+option(PERIDOT_TEST_PCH "Precompile the test files' common headers" ${pch_default})
+if(PERIDOT_TEST_PCH)
+  target_precompile_headers(peridot_tests PRIVATE
+    <gtest/gtest.h> <fmt/format.h> <nlohmann/json.hpp>
+    <algorithm> <array> <cmath> <cstdio> <filesystem> <fstream> <map> <memory> <numbers>
+    <random> <regex> <sstream> <string> <vector>
+    support.hpp)
+endif()
 target_link_libraries(peridot_tests PRIVATE peridot_core GTest::gtest_main)
 # The mesh and Exodus tests make their meshes with the Gmsh API (without Gmsh those parts
 # skip), so they are a binary of their own: libgmsh brings some 90 shared libraries, whose
