@@ -55,6 +55,9 @@ struct Solved {
   std::vector<std::vector<double>> reaction;  // per load step
   std::size_t broken = 0;
   long krylov_iterations = 0;
+  std::vector<std::uint8_t> intact;       // the last step's bond states
+  std::vector<std::size_t> broken_after;  // broken bonds after each load step
+  long newton_breaks = 0, break_passes = 0, iterations = 0;
 };
 
 Solved solve(const std::string& yaml, long steps) {
@@ -68,7 +71,12 @@ Solved solve(const std::string& yaml, long steps) {
     EXPECT_TRUE(rep.converged) << cfg.solver.method << ", step " << s + 1 << ": " << rep.message;
     EXPECT_EQ(rep.fallbacks, 0) << cfg.solver.method << ", step " << s + 1 << ": " << rep.message;
     out.reaction.push_back(qs.reaction());
+    out.broken_after.push_back(count_broken(prob->model));
+    out.newton_breaks += rep.newton_breaks;
+    out.break_passes += rep.break_passes;
+    out.iterations += rep.iterations;
   }
+  out.intact = prob->model.intact;
   out.u.assign(prob->model.u.begin(),
                prob->model.u.begin() + static_cast<std::ptrdiff_t>(3 * prob->model.num_nodes));
   out.broken = count_broken(prob->model);
@@ -129,8 +137,41 @@ void expect_same_equilibria(const char* material, const std::string& krylov) {
   EXPECT_LT(rel_r, 1e-6);
 }
 
+// break_during_newton: bonds that break at Newton's iterates (below the relative residual
+// given) instead of only at equilibrium reach the same crack in this bar, bond for bond, and the
+// same equilibria, load step by load step, to the solver tolerance, with fewer break passes.
+// The bar's notch is a step load: the whole ligament breaks in one load step, row by row.
+void expect_same_crack_breaking_in_newton(const std::string& method) {
+  const std::string deck = replace(bar(kLps, "method: " + method), "steps: 4", "steps: 3");
+  const Solved ref = solve(deck, 3);
+  const Solved in = solve(replace(deck, "steps: 3", "steps: 3, break_during_newton: 1.0e-3"), 3);
+  std::printf(
+      "%s: at equilibrium %zu bonds broken, %ld break passes, %ld iterations, %ld Krylov; "
+      "in Newton %zu broken, %ld break passes + %ld in Newton, %ld iterations, %ld Krylov\n",
+      method.c_str(), ref.broken, ref.break_passes, ref.iterations, ref.krylov_iterations,
+      in.broken, in.break_passes, in.newton_breaks, in.iterations, in.krylov_iterations);
+  EXPECT_GT(ref.break_passes, 2) << "the test should break bonds over several passes";
+  EXPECT_GT(in.newton_breaks, 0) << "bonds should break at Newton's iterates";
+  EXPECT_LT(in.break_passes, ref.break_passes);
+  EXPECT_EQ(ref.broken_after, in.broken_after);
+  ASSERT_EQ(ref.intact.size(), in.intact.size());
+  std::size_t differ = 0;
+  for (std::size_t k = 0; k < ref.intact.size(); ++k) differ += ref.intact[k] != in.intact[k];
+  EXPECT_EQ(differ, 0u) << "bonds in a different state";
+  double du = 0;
+  for (std::size_t d = 0; d < ref.u.size(); ++d) du = std::max(du, std::abs(ref.u[d] - in.u[d]));
+  EXPECT_LT(du / max_abs(ref.u), 1e-6);
+  for (std::size_t s = 0; s < ref.reaction.size(); ++s) {
+    double dr = 0;
+    for (std::size_t k = 0; k < ref.reaction[s].size(); ++k)
+      dr = std::max(dr, std::abs(ref.reaction[s][k] - in.reaction[s][k]));
+    EXPECT_LT(dr, 1e-6 * max_abs(ref.reaction[s])) << "step " << s + 1;
+  }
+}
+
 // tests/mpi/newton_krylov.yaml: method newton on one process (LDLT), against newton_krylov on
-// 1 and 3 ranks and newton on 2 (there the distributed newton_krylov): every frame's
+// 1 and 3 ranks and newton on 2 (there the distributed newton_krylov), and newton_krylov with
+// break_during_newton on 2 and 3 ranks: every frame's
 // displacements (by node id) and damage, and the history's reactions and broken bonds. First in
 // the file: once this process has run PETSc (the tests below), MPI's environment would pass to
 // the mpirun it starts.
@@ -139,9 +180,13 @@ TEST(NewtonKrylov, SameAnswersOnOneTwoAndThreeRanks) {
   fs::remove_all(out);
   fs::create_directories(out);
   const std::string deck = read_text(fs::path(PERIDOT_SOURCE_DIR) / "tests/mpi/newton_krylov.yaml");
-  const fs::path newton = out / "newton.yaml", krylov = out / "newton_krylov.yaml";
+  const fs::path newton = out / "newton.yaml", krylov = out / "newton_krylov.yaml",
+                 breaking = out / "newton_krylov_breaking.yaml";
   std::ofstream(newton) << deck;
   std::ofstream(krylov) << replace(deck, "method: newton", "method: newton_krylov");
+  // Bonds breaking at Newton's iterates (break_during_newton) reach the same crack here.
+  std::ofstream(breaking) << replace(deck, "method: newton",
+                                     "method: newton_krylov, break_during_newton: 1.0e-3");
   auto run = [&](const std::string& launcher, const fs::path& d, const std::string& name) {
     const std::string cmd = fmt::format("{} {} run {} -o {} -q --threads 1", launcher,
                                         PERIDOT_BINARY, d.string(), (out / name).string());
@@ -150,9 +195,10 @@ TEST(NewtonKrylov, SameAnswersOnOneTwoAndThreeRanks) {
   };
   const fs::path ref = run("", newton, "serial");
   const std::string mpi = fmt::format("{} -n", PERIDOT_MPIEXEC);
-  const std::vector<fs::path> runs = {run(mpi + " 1", krylov, "np1"),
-                                      run(mpi + " 2", newton, "np2"),
-                                      run(mpi + " 3", krylov, "np3")};
+  const std::vector<fs::path> runs = {
+      run(mpi + " 1", krylov, "np1"), run(mpi + " 2", newton, "np2"),
+      run(mpi + " 3", krylov, "np3"), run(mpi + " 2", breaking, "np2_breaking"),
+      run(mpi + " 3", breaking, "np3_breaking")};
   EXPECT_NE(read_text(runs[1] / "run.json").find("\"ranks\": 2"), std::string::npos);
   const auto fa = post::read_pvd(ref);
   const post::NumericCsv ha = post::read_numeric_csv(ref / "history.csv", "history");
@@ -213,6 +259,12 @@ TEST(NewtonKrylov, MatchesNewtonLpsGamg) {
 }
 TEST(NewtonKrylov, MatchesNewtonLpsBlockJacobi) {
   expect_same_equilibria(kLps, "preconditioner: bjacobi");
+}
+TEST(NewtonKrylov, BreakingInNewtonGivesTheSameCrack) {
+  expect_same_crack_breaking_in_newton("newton_krylov");
+}
+TEST(NewtonKrylov, BreakingInNewtonGivesTheSameCrackLdlt) {
+  expect_same_crack_breaking_in_newton("newton");
 }
 
 }  // namespace

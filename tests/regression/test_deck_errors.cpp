@@ -1022,6 +1022,18 @@ TEST_F(DeckErrors, QuasiStaticBreakDuringRelaxation) {
                     "solver.break_during_relaxation", {"applies to method relaxation only"});
 }
 
+TEST_F(DeckErrors, QuasiStaticBreakDuringNewton) {
+  std::string text = quasi_static_deck("  method: newton\n  break_during_newton: 2\n");
+  expect_deck_error(text, line_of(text, "break_during_newton:"), "solver.break_during_newton",
+                    {"expected a relative residual < 1, got 2"});
+  text = quasi_static_deck("  method: newton\n  break_during_newton: -1.0e-3\n");
+  expect_deck_error(text, line_of(text, "break_during_newton:"), "solver.break_during_newton",
+                    {"expected"});
+  text = quasi_static_deck("  break_during_newton: 1.0e-3\n");
+  expect_deck_error(text, line_of(text, "break_during_newton:"), "solver.break_during_newton",
+                    {"applies to methods newton and newton_krylov only"});
+}
+
 TEST_F(DeckErrors, QuasiStaticKeyOnExplicitSolver) {
   const std::string text = replaced(kGood, "steps: 5", "steps: 5\n  method: newton");
   expect_deck_error(text, line_of(text, "method:"), "solver.method",

@@ -135,6 +135,7 @@ struct Solver {
   long max_break_passes = 100;
   double density_factor = 1.5;
   double break_during_relaxation = 0;  // relative residual below which relaxation breaks bonds
+  double break_during_newton = 0;      // the same for Newton's iterates (newton, newton_krylov)
   bool stop_on_failure = true;         // on_failure: stop | continue
   SourceLoc loc;
   SourceLoc final_time_loc, time_step_loc, steps_loc;

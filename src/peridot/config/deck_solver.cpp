@@ -66,6 +66,16 @@ void parse_quasi_static(const MapReader& s, Config& c) {
     if (q.method != "relaxation")
       s.fail("break_during_relaxation", "applies to method relaxation only");
   }
+  if (s.has("break_during_newton")) {
+    q.break_during_newton = s.positive("break_during_newton", 1e-3);
+    if (q.break_during_newton >= 1)
+      s.fail("break_during_newton",
+             fmt::format("expected a relative residual < 1, got {}", q.break_during_newton));
+    if (q.method == "relaxation")
+      s.fail("break_during_newton",
+             "applies to methods newton and newton_krylov only (relaxation has "
+             "break_during_relaxation)");
+  }
   const std::string on_failure = s.string("on_failure", "stop");
   if (on_failure != "stop" && on_failure != "continue")
     s.fail("on_failure", fmt::format("expected 'stop' or 'continue', got '{}'{}", on_failure,
@@ -96,7 +106,7 @@ void read_solver(const MapReader& top, Config& c) {
       top.map("solver", {"type", "final_time", "time_step", "steps", "safety_factor",
                          "allow_unstable_time_step", "method", "tolerance", "max_iterations",
                          "max_break_passes", "linear_solver", "density_factor", "on_failure",
-                         "break_during_relaxation", "preconditioner"});
+                         "break_during_relaxation", "break_during_newton", "preconditioner"});
   c.solver.loc = s.loc();
   c.solver.type = s.string("type", "explicit");
   if (c.solver.type != "explicit" && c.solver.type != "quasi_static")
@@ -106,9 +116,9 @@ void read_solver(const MapReader& top, Config& c) {
   if (c.solver.type == "quasi_static") {
     parse_quasi_static(s, c);
   } else {
-    for (const char* k :
-         {"method", "tolerance", "max_iterations", "max_break_passes", "linear_solver",
-          "density_factor", "on_failure", "break_during_relaxation", "preconditioner"})
+    for (const char* k : {"method", "tolerance", "max_iterations", "max_break_passes",
+                          "linear_solver", "density_factor", "on_failure",
+                          "break_during_relaxation", "break_during_newton", "preconditioner"})
       if (s.has(k)) s.fail(k, "applies to solver type quasi_static only");
     c.solver.final_time = s.optional_positive("final_time");
     c.solver.time_step = s.optional_positive("time_step");

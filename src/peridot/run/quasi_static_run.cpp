@@ -40,6 +40,7 @@ QuasiStaticOptions quasi_static_options(const config::Solver& sc, long steps) {
   opts.max_iterations = sc.max_iterations;
   opts.max_break_passes = sc.max_break_passes;
   opts.break_during_relaxation = sc.break_during_relaxation;
+  opts.break_during_newton = sc.break_during_newton;
   opts.density_factor = sc.density_factor;
   return opts;
 }
@@ -119,11 +120,13 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
   };
   auto describe = [&](long s, const LoadStepReport& rep) {
     return fmt::format(
-        "load step {}/{}  t = {:.6g}  iterations {}  residual {:.3g}{}  break passes {}{}  "
+        "load step {}/{}  t = {:.6g}  iterations {}  residual {:.3g}{}  break passes {}{}{}  "
         "broken bonds {}",
         s, opts.steps, solver.time(), rep.iterations, rep.residual,
         rep.converged ? "" : " (NOT CONVERGED)", rep.break_passes,
-        rep.break_capped ? " (capped)" : "", count_broken(m) - broken_at_start);
+        rep.break_capped ? " (capped)" : "",
+        rep.newton_breaks > 0 ? fmt::format(" (+{} in Newton)", rep.newton_breaks) : "",
+        count_broken(m) - broken_at_start);
   };
 
   const long steps = prob.steps;

@@ -332,14 +332,42 @@ bool QuasiStaticSolver::krylov_solve(const Eigen::VectorXd&, Eigen::VectorXd&, d
 }
 #endif
 
-QuasiStaticSolver::Solve QuasiStaticSolver::newton() {
+bool QuasiStaticSolver::break_bonds() {
+  const std::size_t before = count_broken(m_);
+  hold_ = false;
+  forces();  // breaks the bonds past their critical stretch at this state
+  hold_ = true;
+  if (count_broken(m_) == before) return false;
+  forces();  // the forces without them
+  return true;
+}
+
+QuasiStaticSolver::Solve QuasiStaticSolver::newton(LoadStepReport& rep) {
   Solve out;
   const std::size_t n = m_.num_nodes;
   Eigen::VectorXd rhs(n_free_), du(n_free_);
   forces();
   double res = residual_norm();
-  for (long it = 0;; ++it) {
-    const double ref = reference_norm();
+  // break_during_newton: the iterates whose relative residual is below it may break bonds; the
+  // iteration limit counts the iterations since bonds last broke (each break breaks at least
+  // one bond, so that the solve ends).
+  const double break_below = opts_.break_during_newton;
+  bool breaking = false;  // bonds broke at an iterate of this solve
+  long since_break = 0;
+  for (long it = 0;; ++it, ++since_break) {
+    double ref = reference_norm();
+    out.breaks_checked = false;
+    if (break_below > 0 && std::isfinite(res) && relative_residual(res, ref) < break_below) {
+      if (break_bonds()) {
+        ++rep.newton_breaks;
+        breaking = true;
+        since_break = 0;
+        res = residual_norm();
+        ref = reference_norm();
+      } else {
+        out.breaks_checked = true;
+      }
+    }
     out.iterations = it;
     out.residual = relative_residual(res, ref);
     if (!std::isfinite(res)) {
@@ -350,18 +378,21 @@ QuasiStaticSolver::Solve QuasiStaticSolver::newton() {
       out.converged = true;
       return out;
     }
-    if (it == opts_.max_iterations) {
+    if (since_break == opts_.max_iterations) {
       out.message = fmt::format(
           "Newton did not converge in {} iterations (relative residual "
           "{:.3g})",
-          it, out.residual);
+          since_break, out.residual);
       return out;
     }
     for (std::size_t d = 0; d < 3 * n; ++d)
       if (free_index_[d] >= 0) rhs[free_index_[d]] = m_.f[d] * m_.volume[d / 3];
     // An iterative solve goes as far as this step needs (inexact Newton): a fraction of the
-    // reduction left to the tolerance, between 1e-8 and 1e-2.
-    const double rtol = std::clamp(0.3 * opts_.tolerance * ref / res, 1e-8, 1e-2);
+    // reduction left to the tolerance, between 1e-8 and 1e-2. While bonds break inside the
+    // solve, an iterate above break_during_newton only has to come below it (more bonds may
+    // break there).
+    const double target = breaking && out.residual > break_below ? break_below : opts_.tolerance;
+    const double rtol = std::clamp(0.3 * target * ref / res, 1e-8, 1e-2);
     bool stale = false;  // the factorisation in use was computed at an earlier iterate
     linear_message_.clear();
     if (!linear_solve(rhs, du, stale, rtol)) {
@@ -402,7 +433,7 @@ QuasiStaticSolver::Solve QuasiStaticSolver::newton() {
 QuasiStaticSolver::Solve QuasiStaticSolver::solve(LoadStepReport& rep) {
   if (opts_.method == QuasiStaticOptions::Method::Relaxation) return relax(rep);
   const std::vector<double> u_start = m_.u;
-  Solve s = newton();
+  Solve s = newton(rep);
   if (s.converged) return s;
   ++rep.fallbacks;
   rep.message += s.message + "; fell back to relaxation. ";
@@ -421,7 +452,8 @@ LoadStepReport QuasiStaticSolver::equilibrate(bool energy) {
   Solve s = solve(rep);
   rep.iterations += s.iterations;
   bool converged = s.converged;
-  while (s.converged) {
+  // (A Newton solve that let bonds break at its converged state leaves none to break there.)
+  while (s.converged && !s.breaks_checked) {
     const std::size_t before = count_broken(m_);
     hold_ = false;
     forces();  // breaks the bonds past their critical stretch at this equilibrium

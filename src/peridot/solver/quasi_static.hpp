@@ -11,7 +11,8 @@
 //      with break_during_relaxation = r > 0, relaxation also breaks them at every iteration
 //      whose relative residual is below r, so that a running crack advances within one solve
 //      instead of one re-solve per row of bonds (the end state is still an equilibrium in
-//      which no intact bond is past its critical stretch);
+//      which no intact bond is past its critical stretch); break_during_newton = r does the
+//      same at Newton's iterates (one Newton iteration per row of bonds instead of a solve);
 //   4. reactions R = -(f - b) V on the prescribed dofs, and the work they did.
 //
 // Convergence: ||f V||_2 over the free dofs <= tolerance x the reference force, the larger of
@@ -62,6 +63,10 @@ struct QuasiStaticOptions {
   // Relaxation: > 0 lets bonds break during the iterations once the relative residual is
   // below this value (the break passes at equilibrium still follow); 0: only at equilibrium.
   double break_during_relaxation = 0;
+  // Newton (newton, newton_krylov): > 0 lets bonds break at every Newton iterate whose relative
+  // residual is below this value, and the linear solves aim at that residual while bonds break
+  // (the break passes at equilibrium still follow); 0: only at equilibrium.
+  double break_during_newton = 0;
 };
 
 struct LoadStepReport {
@@ -69,6 +74,7 @@ struct LoadStepReport {
   double residual = 0;        // relative residual of the last solve
   bool converged = true;      // every solve of the step converged
   long break_passes = 0;      // re-solves after bonds broke
+  long newton_breaks = 0;     // Newton iterates at which bonds broke (break_during_newton)
   bool break_capped = false;  // bonds were still breaking at max_break_passes
   long fallbacks = 0;         // Newton solves that fell back to relaxation
   long restarts = 0;          // relaxations restarted with a heavier density
@@ -121,13 +127,16 @@ class QuasiStaticSolver {
     long iterations = 0;
     double residual = 0;
     bool converged = false, diverged = false;
+    // The bonds were let break at the final state already (break_during_newton), and none did.
+    bool breaks_checked = false;
     std::string message;
   };
   LoadStepReport equilibrate(bool energy);
   Solve solve(LoadStepReport& rep);
   Solve relax(LoadStepReport& rep);
   Solve relax_once(long max_iterations);
-  Solve newton();
+  Solve newton(LoadStepReport& rep);
+  bool break_bonds();  // one evaluation that lets bonds break; true when some did
   // One Newton direction: K du = rhs over the free dofs (rtol: for an iterative solver);
   // stale: du came from a factorisation kept from an earlier iterate.
   bool linear_solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& du, bool& stale, double rtol);
