@@ -141,8 +141,8 @@ void expect_same_equilibria(const char* material, const std::string& krylov) {
 // given) instead of only at equilibrium reach the same crack in this bar, bond for bond, and the
 // same equilibria, load step by load step, to the solver tolerance, with fewer break passes.
 // The bar's notch is a step load: the whole ligament breaks in one load step, row by row.
-void expect_same_crack_breaking_in_newton(const std::string& method) {
-  const std::string deck = replace(bar(kLps, "method: " + method), "steps: 4", "steps: 3");
+void expect_same_crack_breaking_in_newton(const char* material, const std::string& method) {
+  const std::string deck = replace(bar(material, "method: " + method), "steps: 4", "steps: 3");
   const Solved ref = solve(deck, 3);
   const Solved in = solve(replace(deck, "steps: 3", "steps: 3, break_during_newton: 1.0e-3"), 3);
   std::printf(
@@ -261,10 +261,11 @@ TEST(NewtonKrylov, MatchesNewtonLpsBlockJacobi) {
   expect_same_equilibria(kLps, "preconditioner: bjacobi");
 }
 TEST(NewtonKrylov, BreakingInNewtonGivesTheSameCrack) {
-  expect_same_crack_breaking_in_newton("newton_krylov");
+  expect_same_crack_breaking_in_newton(kLps, "newton_krylov");
 }
+// newton (LDLT) shares the iteration; PMB keeps its factorisations cheap.
 TEST(NewtonKrylov, BreakingInNewtonGivesTheSameCrackLdlt) {
-  expect_same_crack_breaking_in_newton("newton");
+  expect_same_crack_breaking_in_newton(kPmb, "newton");
 }
 
 }  // namespace
