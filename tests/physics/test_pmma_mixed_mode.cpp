@@ -264,5 +264,27 @@ TEST(PmmaCens, EnergyCriterionKinksAModeTwoCrackByAboutTheMtsAngle) {
               b.length * 1e3, kink);
 }
 
+// LPS with criterion: stress (a bond breaks when lambda theta + 2G s reaches E s_c): on the same
+// square lattice the stretch criterion runs the crack along the lattice diagonal (45.0 deg) and,
+// jittered, normal to the crack (87.5 deg); the stress criterion kinks it by about MTS's angle.
+TEST(PmmaCens, StressCriterionKinksAModeTwoLpsCrackByAboutTheMtsAngle) {
+  const double dx = 1.25e-4, delta = 3.015 * dx;
+  std::string deck = example_deck("pmma-cens/mode2-kfield.yaml");
+  deck = edit(deck, "failure: {critical_stretch: 1.3e-2}",
+              "failure: {critical_stretch: 1.3e-2, criterion: stress}");
+  const SpecimenRun r = run_specimen(deck, {"outer"}, 1);
+  const post::Branch b = crack(r, Vec3{0, 0, 0}, dx, delta);
+  ASSERT_GT(b.length, 2 * delta) << "no crack from the tip";
+  const Vec3 end = std::hypot(b.points.front().x, b.points.front().y) >
+                           std::hypot(b.points.back().x, b.points.back().y)
+                       ? b.points.front()
+                       : b.points.back();
+  const double kink = std::atan2(-end.y, end.x) * 180 / std::numbers::pi;
+  EXPECT_GT(kink, 62.0);
+  EXPECT_LT(kink, 80.0);
+  std::printf("mode II K-field, LPS stress criterion: crack %.2f mm, kink %.1f deg (MTS 70.5)\n",
+              b.length * 1e3, kink);
+}
+
 }  // namespace
 }  // namespace peridot

@@ -555,6 +555,19 @@ TEST_F(DeckErrors, LpsFailureTakesNoEnergyCriterion) {
                     {"criterion 'energy' is implemented for model 'pmb' only, not 'lps'"});
 }
 
+TEST_F(DeckErrors, StressCriterionIsForLpsOnly) {
+  const std::string text = replaced(kGood, "failure: {critical_stretch: 0.01}",
+                                    "failure: {critical_stretch: 0.01, criterion: stress}");
+  expect_deck_error(text, line_of(text, "criterion: stress"), "materials.steel.failure.criterion",
+                    {"criterion 'stress' is implemented for model 'lps' only, not 'pmb'"});
+}
+
+TEST_F(DeckErrors, LpsStressCriterionNeedsAFailureValue) {
+  const std::string text = lps_with_failure("failure: {criterion: stress}");
+  expect_deck_error(text, line_of(text, "criterion: stress"), "materials.steel.failure",
+                    {"give exactly one of critical_stretch or fracture_energy"});
+}
+
 TEST_F(DeckErrors, NoFailNamesAnUnknownNodeSet) {
   const std::string text =
       replaced(kGood, "initial_conditions:\n", "no_fail: [lef]\ninitial_conditions:\n");

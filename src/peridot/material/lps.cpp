@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 
 #include "peridot/core/simd.hpp"
 #include "peridot/material/lps_kernels.hpp"
@@ -13,7 +14,7 @@ namespace peridot {
 
 std::vector<ParamSpec> LpsMaterial::parameters() {
   std::vector<ParamSpec> p = density_and_moduli_params();
-  p.push_back(failure_param({"stretch"}));
+  p.push_back(failure_param({"stretch", "stress"}));
   p.push_back(influence_param());
   p.push_back(thermal_expansion_param());
   p.push_back(weighted_volume_param());
@@ -41,6 +42,21 @@ LpsMaterial::LpsMaterial(const MaterialParams& p, const MaterialContext& ctx)
   }
   c_ = pmb_micromodulus(kappa_, influence_, ctx);
   s0_ = critical_stretch_of(p.failure, c_, influence_, ctx);
+  if (p.values.has("failure")) {
+    const ParamValues& f = p.values.table("failure");
+    if (f.has("criterion") && f.choice("criterion") == "stress") {
+      // sigma_n = lambda theta + 2G s, lambda = kappa - 2G/d (3D K - 2G/3; plane strain the
+      // same; plane stress 2G nu/(1 - nu)): in units of 2G, s + beta theta.
+      by_stress_ = true;
+      stress_beta_ = (kappa_ - 2.0 * G_ / theta_factor_) / (2.0 * G_);
+      // The critical sigma_n: the uniaxial tensile strength E s_c (2D: the plane's uniaxial
+      // modulus, plane strain E/(1 - nu^2)), in units of 2G: E/(2G) s_c = (1 + nu) s_c (plane
+      // strain 1/(1 - nu)), the sigma_n of a bond along a uniaxial stress at stretch s_c.
+      const double E =
+          dimension_ == 3 ? 9.0 * K_ * G_ / (3.0 * K_ + G_) : 4.0 * kappa_ * G_ / (kappa_ + G_);
+      stress_s0_ = s0_ * E / (2.0 * G_);
+    }
+  }
 }
 
 namespace {
@@ -95,7 +111,8 @@ void dilatation_pass(const Args& g, std::size_t begin, std::size_t end) {
       const double e = (r - r0) - thermal_strain<Mixed, Thermal>(g, i, j) * r0;
       const double w = Scaled ? S[k] : 1.0;
       const int was = intact[k];
-      const int holds = (e <= s0 * r0 ? 1 : 0) | (was >> 1);  // kBondNoFail (3) always holds
+      const double lim = Mixed ? s0 * r0 : hold_limit(g, s0, r0, i, j);
+      const int holds = (e <= lim ? 1 : 0) | (was >> 1);  // kBondNoFail (3) always holds
       any_break |= was & (1 - holds);
       lost |= 1 - (was & holds);
       sum += static_cast<double>(was & holds) * same * w * r0 * e * V[j];
@@ -485,6 +502,12 @@ void run_pass(const Args& g, std::size_t begin, std::size_t end, int pass, bool 
 }  // namespace
 
 void LpsMaterial::setup(const Model& m, const BondPairs& pairs, std::size_t block) {
+  // criterion: stress reads s0 |xi| on the Mixed paths: refused there.
+  if (by_stress_ && pairs.mixed(block)) {
+    throw std::invalid_argument(
+        "model 'lps' with criterion: stress needs a block whose bonds stay within it (this "
+        "block bonds to another block)");
+  }
   // The rows exist from setup on every rank (exchange_scratch is a collective), for a block
   // whose bonds stay within it (BondPairs::isolated: the same on every rank).
   // The scalar passes keep sigma in the rows' 4th column where the rows exist, else in sigma_.
@@ -534,6 +557,15 @@ void LpsMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
          nullptr,
          1,
          analytic_m_};
+  if (by_stress_ && !call.hold_bonds) {
+    // criterion: stress reads the dilatations of the previous evaluation (m.dilatation, its
+    // ghosts exchanged after that evaluation's first pass), copied before this pass overwrites
+    // them; the scalar passes only.
+    if (pass == 0) theta_prev_ = m.dilatation;
+    g.theta_prev = theta_prev_.data();
+    g.half_beta = 0.5 * stress_beta_;
+    g.s0 = stress_s0_;
+  }
   const bool mixed = pairs.mixed(own), scaled = g.S != nullptr, thermal = g.dT != nullptr;
 #if defined(PERIDOT_SIMD_AVX512) || defined(PERIDOT_SIMD_AVX2)
   // The vector path (one block, no thermal load) gathers with signed 32-bit indices and hands
@@ -541,7 +573,7 @@ void LpsMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs
   if (!mixed && !thermal &&
       m.num_local() <= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
     if (pass == 0 && rows_.size() != 4 * m.num_local()) rows_.assign(4 * m.num_local(), 0.0);
-    if (rows_.size() == 4 * m.num_local()) g.rows = rows_.data();
+    if (rows_.size() == 4 * m.num_local() && !g.theta_prev) g.rows = rows_.data();
   }
 #endif
   if (rows_.size() == 4 * m.num_local()) {

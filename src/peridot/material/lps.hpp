@@ -50,6 +50,9 @@ class LpsMaterial final : public Material {
 
  private:
   double density_, K_, G_, kappa_, c_, s0_, alpha_, a_, b_, theta_factor_;
+  bool by_stress_ = false;  // criterion: stress
+  double stress_beta_ = 0;  // criterion: stress: lambda/(2G)
+  double stress_s0_ = 0;    // criterion: stress: sigma_c/(2G) = E s_c/(2G)
   Influence influence_;
   bool analytic_m_;
   int dimension_;
@@ -58,6 +61,7 @@ class LpsMaterial final : public Material {
   // force pass to read as rows (the ghosts' by exchange_scratch). Empty when the path is not
   // taken; sigma_ (n) then holds sigma for the scalar passes.
   mutable std::vector<double> rows_, sigma_;
+  mutable std::vector<double> theta_prev_;  // criterion: stress: the previous dilatations
 };
 
 }  // namespace peridot

@@ -37,7 +37,19 @@ struct Args {
   double* sig;
   std::size_t sig_stride;
   bool s_always;  // the analytic m: S is not 0 for a whole family either
+  // criterion: stress (LpsMaterial): the dilatations of the previous evaluation (null: the
+  // stretch criterion) and beta/2; a bond within the block then holds while
+  // e <= (s0 - beta (theta_i + theta_j)/2) |xi|, s0 = E s_c/(2G) (LpsMaterial).
+  const double* theta_prev = nullptr;
+  double half_beta = 0;
 };
+
+// The largest extension that bond (i, j) of one block holds at (the Mixed paths use s0 |xi|,
+// no criterion: stress there). Both ends compute the same bits (the sum commutes).
+inline double hold_limit(const Args& g, double s0, double r0, std::size_t i, std::size_t j) {
+  if (g.theta_prev) return (s0 - g.half_beta * (g.theta_prev[i] + g.theta_prev[j])) * r0;
+  return s0 * r0;
+}
 
 // sigma of a node from its dilatation, m' (sum w |xi|^2 V over the bonds counted in theta) and
 // 1/m.
@@ -108,7 +120,8 @@ inline void break_bonds(const Args& g, std::size_t i) {
     const Bond b = bond_at<Mixed, Thermal>(g, i, j);
     const double w = Scaled ? g.S[k] : 1.0;
     const double s0 = Mixed ? g.pairs->s0_of(g.own, g.bk[j]) : g.s0;
-    const bool fails = !(b.e <= s0 * b.r0) && g.intact[k] != kBondNoFail;
+    const bool fails =
+        !(b.e <= (Mixed ? s0 * b.r0 : hold_limit(g, s0, b.r0, i, j))) && g.intact[k] != kBondNoFail;
     if (is_state(j)) {
       sum_old += w * b.r0 * b.e * g.V[j];
       mp_old += w * b.r0 * b.r0 * g.V[j];
