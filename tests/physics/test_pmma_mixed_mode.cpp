@@ -286,5 +286,37 @@ TEST(PmmaCens, StressCriterionKinksAModeTwoLpsCrackByAboutTheMtsAngle) {
               b.length * 1e3, kink);
 }
 
+// The same square held to Williams' mode I field (K_I to 3 MPa m^0.5) with criterion: stress:
+// the crack runs straight ahead (the criterion kinks mode II cracks, not mode I ones).
+TEST(PmmaCens, StressCriterionLeavesAModeOneLpsCrackStraight) {
+  const double dx = 1.25e-4, delta = 3.015 * dx;
+  std::string deck = example_deck("pmma-cens/mode2-kfield.yaml");
+  deck = edit(deck, "failure: {critical_stretch: 1.3e-2}",
+              "failure: {critical_stretch: 1.3e-2, criterion: stress}");
+  deck = edit(deck,
+              "\"1.2e6*t/(2*0.93e9)*sqrt(sqrt(x^2+y^2)/(2*pi))*sin(atan2(y,x)/2)*(2.442+2*cos("
+              "atan2(y,x)/2)^2)\"",
+              "\"3.0e6*t/(2*0.93e9)*sqrt(sqrt(x^2+y^2)/(2*pi))*cos(atan2(y,x)/2)*(0.442+2*sin("
+              "atan2(y,x)/2)^2)\"");
+  deck = edit(deck,
+              "\"-1.2e6*t/(2*0.93e9)*sqrt(sqrt(x^2+y^2)/(2*pi))*cos(atan2(y,x)/2)*(0.442-2*sin("
+              "atan2(y,x)/2)^2)\"",
+              "\"3.0e6*t/(2*0.93e9)*sqrt(sqrt(x^2+y^2)/(2*pi))*sin(atan2(y,x)/2)*(2.442-2*cos("
+              "atan2(y,x)/2)^2)\"");
+  deck = edit(deck, "steps: 40", "steps: 30");
+  const SpecimenRun r = run_specimen(deck, {"outer"}, 1);
+  const post::Branch b = crack(r, Vec3{0, 0, 0}, dx, delta);
+  ASSERT_GT(b.length, 2 * delta) << "no crack from the tip";
+  const Vec3 end = std::hypot(b.points.front().x, b.points.front().y) >
+                           std::hypot(b.points.back().x, b.points.back().y)
+                       ? b.points.front()
+                       : b.points.back();
+  const double angle = std::atan2(end.y, end.x) * 180 / std::numbers::pi;
+  EXPECT_GT(end.x, 0.0);
+  EXPECT_LT(std::abs(angle), 5.0);
+  std::printf("mode I K-field, LPS stress criterion: crack %.2f mm at %.1f deg\n", b.length * 1e3,
+              angle);
+}
+
 }  // namespace
 }  // namespace peridot
