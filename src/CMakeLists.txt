@@ -20,6 +20,7 @@ add_library(peridot_core
   peridot/material/pmb_avx2.cpp
   peridot/material/pmb_inelastic.cpp
   peridot/material/lps.cpp
+  peridot/material/lps_simd.cpp
   peridot/material/elastic_plastic.cpp
   peridot/material/viscoelastic.cpp
   peridot/material/correspondence.cpp
@@ -67,6 +68,7 @@ add_library(peridot_core
   peridot/problem/mesh_sets.cpp
   peridot/solver/explicit.cpp
   peridot/solver/quasi_static.cpp
+  peridot/solver/quasi_static_linear.cpp
   peridot/solver/tangent.cpp
   peridot/output/file.cpp
   peridot/output/vtu.cpp
@@ -97,13 +99,15 @@ add_library(peridot_core
 # The PMB kernel spells out its floating-point operations (fma where it wants one) so that its
 # vector and scalar paths agree bit for bit: no contraction by the compiler. It reads no errno,
 # so sqrt need not set it (which lets sqrt stay inline).
-# lps.cpp likewise (its failure test must agree between its vector and scalar code), and
+# lps.cpp and lps_simd.cpp likewise (the failure test must agree between the vector and scalar
+# code), and
 # pmb_general.cpp (its madds are where GCC contracted the earlier scalar kernel).
 # The state-based models beyond LPS (material/ordinary_state.hpp) advance both ends' copies of a
 # bond's history by the same expressions, which must give the same bits wherever they are written.
 # The correspondence model's stretch test shares their bond geometry (and drucker_prager.cpp its
 # plastic stretch).
 set_source_files_properties(peridot/material/pmb.cpp peridot/material/lps.cpp
+  peridot/material/lps_simd.cpp
   peridot/material/pmb_general.cpp peridot/material/pmb_avx2.cpp
   peridot/material/pmb_inelastic.cpp
   peridot/material/elastic_plastic.cpp
@@ -164,8 +168,8 @@ if(PERIDOT_PETSC)
 endif()
 # GCC 12 reports a false -Wmaybe-uninitialized inside its AVX-512 intrinsics as Eigen's sparse
 # solvers use them (avx512fintrin.h, _mm512_undefined_pd). (Clang has no such option.)
-set_source_files_properties(peridot/solver/quasi_static.cpp peridot/solver/tangent.cpp
-  peridot/solver/newton_krylov.cpp PROPERTIES
+set_source_files_properties(peridot/solver/quasi_static.cpp peridot/solver/quasi_static_linear.cpp
+  peridot/solver/tangent.cpp peridot/solver/newton_krylov.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 # PERIDOT_FUZZ: the code that reads input (decks, node files, expressions, frames) and the
 # checks that refuse a deck before its lattice is built carry libFuzzer's coverage

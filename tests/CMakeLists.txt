@@ -2,7 +2,6 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 add_executable(peridot_tests
   regression/test_deck_errors.cpp
-  regression/test_malformed_corpus.cpp
   regression/test_output_folder.cpp
   regression/test_trust.cpp
   regression/test_restart.cpp
@@ -90,18 +89,25 @@ if(PERIDOT_GMSH)
   target_include_directories(peridot_mesh_tests PRIVATE ${GMSH_INCLUDE_DIR})
   target_link_libraries(peridot_mesh_tests PRIVATE ${GMSH_LIBRARY})
 endif()
+# The malformed-input corpus runs the `peridot` binary on each entry and calls no Peridot code:
+# a binary of its own without the library. Under the sanitizers peridot_tests (every test file,
+# 118 shared libraries) took 0.25 s to start, for each of the corpus's some 290 tests.
+add_executable(peridot_corpus_tests regression/test_malformed_corpus.cpp)
+target_link_libraries(peridot_corpus_tests PRIVATE GTest::gtest_main)
+target_compile_definitions(peridot_corpus_tests PRIVATE
+  $<$<BOOL:${PERIDOT_GMSH}>:PERIDOT_HAVE_GMSH=1> $<$<BOOL:${PERIDOT_EXODUS}>:PERIDOT_HAVE_EXODUS=1>)
 # The Exodus tests (and the importer's) write their meshes with the Exodus API, and run a deck
 # on three ranks.
-foreach(tests peridot_tests peridot_mesh_tests)
+foreach(tests peridot_tests peridot_mesh_tests peridot_corpus_tests)
   target_compile_definitions(${tests} PRIVATE
     PERIDOT_BINARY="$<TARGET_FILE:peridot>"
     PERIDOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${tests} peridot)
-  if(PERIDOT_EXODUS)
+  if(PERIDOT_EXODUS AND NOT tests STREQUAL "peridot_corpus_tests")
     target_include_directories(${tests} PRIVATE ${EXODUS_INCLUDE_DIR})
     target_link_libraries(${tests} PRIVATE ${EXODUS_LIBRARY})
   endif()
-  if(PERIDOT_MPI)
+  if(PERIDOT_MPI AND NOT tests STREQUAL "peridot_corpus_tests")
     target_compile_definitions(${tests} PRIVATE PERIDOT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   endif()
   # The tests' own code is set-up and checks: the library they call is built at the build's
@@ -127,12 +133,12 @@ set_property(SOURCE regression/test_malformed_corpus.cpp APPEND PROPERTY OBJECT_
 if(PERIDOT_SANITIZE)
   # LeakSanitizer ignores what Gmsh itself leaks (tests/lsan-gmsh.supp). gtest_discover_tests
   # splits a list into separate properties, so its environment is one variable here.
-  foreach(tests peridot_tests peridot_mesh_tests)
+  foreach(tests peridot_tests peridot_mesh_tests peridot_corpus_tests)
     gtest_discover_tests(${tests} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT
                          "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan-gmsh.supp")
   endforeach()
 else()
-  foreach(tests peridot_tests peridot_mesh_tests)
+  foreach(tests peridot_tests peridot_mesh_tests peridot_corpus_tests)
     gtest_discover_tests(${tests} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
   endforeach()
 endif()
@@ -224,8 +230,13 @@ if(PERIDOT_PETSC)
     PERIDOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PERIDOT_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/petsc_out")
   add_dependencies(peridot_petsc_tests peridot)
-  gtest_discover_tests(peridot_petsc_tests PROPERTIES TIMEOUT 600 PROCESSORS 2
-    DISCOVERY_TIMEOUT 60)
+  # One core a test (its main sets one OpenMP thread), but the one that runs mpirun on 3 ranks.
+  # The tests are listed from the source (gtest_add_tests), so that the one can take its own
+  # properties.
+  gtest_add_tests(TARGET peridot_petsc_tests SOURCES physics/test_newton_krylov.cpp
+                  TEST_LIST petsc_tests)
+  set_tests_properties(${petsc_tests} PROPERTIES TIMEOUT 600)
+  set_tests_properties(NewtonKrylov.SameAnswersOnOneTwoAndThreeRanks PROPERTIES PROCESSORS 2)
 endif()
 
 if(PERIDOT_FUZZ)

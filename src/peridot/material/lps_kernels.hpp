@@ -44,6 +44,12 @@ struct Args {
   double half_beta = 0;
 };
 
+// The vector passes (lps_simd.cpp) for nodes [begin, end) of one block without thermal load,
+// g.rows set: pass 0 the dilatations, pass 1 the forces (energy: and the strain energies). False
+// where the build has no vector path (the scalar passes then run).
+bool vector_pass(const Args& g, std::size_t begin, std::size_t end, int pass, bool scaled,
+                 bool energy);
+
 // The largest extension that bond (i, j) of one block holds at (the Mixed paths use s0 |xi|,
 // no criterion: stress there). Both ends compute the same bits (the sum commutes).
 inline double hold_limit(const Args& g, double s0, double r0, std::size_t i, std::size_t j) {
