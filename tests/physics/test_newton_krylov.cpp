@@ -246,6 +246,22 @@ TEST(NewtonKrylov, SameAnswersOnOneTwoAndThreeRanks) {
         EXPECT_LE(diff, 1e-6 * scale) << b << " " << name;
     }
   }
+  // break_during_newton reached the distributed solver: the breaking runs broke their bonds at
+  // Newton's iterates, with fewer break-and-re-solve passes (the history's break_passes) than
+  // the reference, which breaks at equilibrium only (measured: 0 against 22).
+  auto passes = [](const fs::path& d) {
+    const post::NumericCsv h = post::read_numeric_csv(d / "history.csv", "history");
+    const auto c = std::find(h.header.begin(), h.header.end(), "break_passes") - h.header.begin();
+    EXPECT_LT(static_cast<std::size_t>(c), h.header.size()) << d;
+    double sum = 0;
+    for (const auto& row : h.rows)
+      if (static_cast<std::size_t>(c) < row.size()) sum += row[static_cast<std::size_t>(c)];
+    return sum;
+  };
+  const double ref_passes = passes(ref);
+  EXPECT_GT(ref_passes, 2.0);
+  EXPECT_LT(passes(runs[3]), ref_passes / 2) << runs[3];
+  EXPECT_LT(passes(runs[4]), ref_passes / 2) << runs[4];
 }
 
 TEST(NewtonKrylov, MatchesNewtonPmbGamg) {
