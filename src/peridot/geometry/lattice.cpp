@@ -185,7 +185,12 @@ NodeCloud read_node_file(const std::string& path, long block_id) {
 NodeFilePart read_node_file_part(const std::string& path, int part, int parts) {
   std::ifstream in = open_node_file(path);
   in.seekg(0, std::ios::end);
-  const auto size = static_cast<std::uint64_t>(in.tellg());
+  const std::streamoff bytes = in.tellg();
+  // A pipe or a terminal has no size to split: the caller reads it whole instead (region.cpp).
+  if (!in || bytes < 0)
+    throw InputError(SourceLoc{path, 0, 0, ""},
+                     "cannot seek in the node file (not a regular file) to read it in parts");
+  const auto size = static_cast<std::uint64_t>(bytes);
   const std::uint64_t begin = size * static_cast<std::uint64_t>(part) /
                               static_cast<std::uint64_t>(parts),
                       end = size * static_cast<std::uint64_t>(part + 1) /

@@ -53,7 +53,8 @@ NodeCloud read_node_file(const std::string& path, long block_id);
 // The same file read in parts, for a rank that holds only its share of the nodes: part p of P
 // holds the lines that start in bytes [S p / P, S (p + 1) / P) of the file's S bytes (a line
 // starts at byte 0 and after each '\n'), and reads only those bytes and the rest of its last
-// line. Its first line's number is 1 + the lines of the parts before it.
+// line. Its first line's number is 1 + the lines of the parts before it. An InputError where
+// the file cannot be opened or has no size to split (a pipe).
 struct NodeFilePart {
   std::string text;         // the part's lines, each ending in '\n' but perhaps the file's last
   std::uint64_t lines = 0;  // how many

@@ -7,6 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <string>
+#include <thread>
+
+#include <sys/stat.h>
 
 #include "peridot/core/error.hpp"
 #include "peridot/geometry/lattice.hpp"
@@ -208,6 +212,28 @@ TEST(Geometry, JitterIsBoundedAndReproducible) {
 // A node file read in P parts (each the lines that start in its 1/P of the bytes) gives the
 // whole read's nodes, volumes and lines, in order, whatever the line ends, comments, blank and
 // long lines, and for more parts than lines (empty parts).
+// A node file that is a pipe has no size to split into parts: an input error naming it (the
+// region setup then reads the file whole, as one process does), not a read past its end.
+TEST(Geometry, NodeFileThatIsAPipeIsNotReadInParts) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "peridot_fifo_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string fifo = (dir / "nodes.fifo").string();
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  // The writer only opens the pipe (its open and the reader's wait for each other) and writes
+  // nothing: a write after the reader has gone would raise SIGPIPE.
+  std::thread writer([&] { std::ofstream{fifo}; });
+  try {
+    (void)geometry::read_node_file_part(fifo, 1, 2);
+    ADD_FAILURE() << "a pipe was read in parts";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot seek"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("nodes.fifo"), std::string::npos) << e.what();
+  }
+  writer.join();
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Geometry, NodeFileReadInPartsGivesTheWholeFile) {
   const auto path = std::filesystem::temp_directory_path() / "peridot_nodes_parts_test.txt";
   std::string many = "# header\n";
