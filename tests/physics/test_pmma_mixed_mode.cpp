@@ -236,6 +236,14 @@ TEST(PmmaCens, ModeTwoNotchCrackGrowsAtFortyFiveDegrees) {
 namespace peridot {
 namespace {
 
+// The end of a crack branch farther from the origin (the K-field square's crack tip).
+Vec3 far_end(const post::Branch& b) {
+  return std::hypot(b.points.front().x, b.points.front().y) >
+                 std::hypot(b.points.back().x, b.points.back().y)
+             ? b.points.front()
+             : b.points.back();
+}
+
 // examples/pmma-cens/mode2-kfield.yaml with PMB and the energy criterion: a square about a
 // crack tip whose outer layer follows Williams' mode II field. The crack kinks below the crack
 // line by about the maximum tangential stress angle, 70.5 degrees (measured 74.7 at this
@@ -253,10 +261,7 @@ TEST(PmmaCens, EnergyCriterionKinksAModeTwoCrackByAboutTheMtsAngle) {
   const post::Branch b = crack(r, tip, dx, delta);
   ASSERT_GT(b.length, delta) << "no crack from the tip";
   // the chord from the tip to the far end, below the crack line (+x)
-  const Vec3 end = std::hypot(b.points.front().x, b.points.front().y) >
-                           std::hypot(b.points.back().x, b.points.back().y)
-                       ? b.points.front()
-                       : b.points.back();
+  const Vec3 end = far_end(b);
   const double kink = std::atan2(-end.y, end.x) * 180 / std::numbers::pi;
   EXPECT_GT(kink, 60.0);
   EXPECT_LT(kink, 85.0);
@@ -275,10 +280,7 @@ TEST(PmmaCens, StressCriterionKinksAModeTwoLpsCrackByAboutTheMtsAngle) {
   const SpecimenRun r = run_specimen(deck, {"outer"}, 1);
   const post::Branch b = crack(r, Vec3{0, 0, 0}, dx, delta);
   ASSERT_GT(b.length, 2 * delta) << "no crack from the tip";
-  const Vec3 end = std::hypot(b.points.front().x, b.points.front().y) >
-                           std::hypot(b.points.back().x, b.points.back().y)
-                       ? b.points.front()
-                       : b.points.back();
+  const Vec3 end = far_end(b);
   const double kink = std::atan2(-end.y, end.x) * 180 / std::numbers::pi;
   EXPECT_GT(kink, 62.0);
   EXPECT_LT(kink, 80.0);
@@ -307,10 +309,7 @@ TEST(PmmaCens, StressCriterionLeavesAModeOneLpsCrackStraight) {
   const SpecimenRun r = run_specimen(deck, {"outer"}, 1);
   const post::Branch b = crack(r, Vec3{0, 0, 0}, dx, delta);
   ASSERT_GT(b.length, 2 * delta) << "no crack from the tip";
-  const Vec3 end = std::hypot(b.points.front().x, b.points.front().y) >
-                           std::hypot(b.points.back().x, b.points.back().y)
-                       ? b.points.front()
-                       : b.points.back();
+  const Vec3 end = far_end(b);
   const double angle = std::atan2(end.y, end.x) * 180 / std::numbers::pi;
   EXPECT_GT(end.x, 0.0);
   EXPECT_LT(std::abs(angle), 5.0);
