@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "../support.hpp"
 
@@ -326,5 +327,47 @@ TEST(Fracture, EnergyCriterionIsForBondBasedModels) {
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("criterion 'energy'"), std::string::npos) << e.what();
+  }
+}
+
+// LPS's criterion: stress breaks a bond when lambda theta + 2G s reaches E s_c (the dilatation of
+// the evaluation before). Under a uniform stretch s in every direction a family has theta = 3s
+// (its weighted volume is summed over the same bonds), so sigma_n = 3K s and its bonds break at s =
+// E s_c/(3K) = (1 - 2 nu) s_c, here 0.43 s_c, where the stretch criterion waits for s_c. The light
+// version, for the sanitizer stage, of the K-field tests (PmmaCens.StressCriterion*).
+TEST(Fracture, LpsStressCriterionBreaksAStretchedBodyAtItsNormalStress) {
+  const double s0 = 0.005, K = 1.0e9, G = 0.5e9, E = 9 * K * G / (3 * K + G);
+  ASSERT_NEAR(E * s0 / (3 * K), 0.4286 * s0, 1e-4 * s0);
+  struct Case {
+    const char* criterion;
+    double s;     // the uniform stretch, in units of s_c
+    bool breaks;  // the bonds between ends at theta = 3s
+  };
+  for (const Case c :
+       {Case{"stretch", 0.5, false}, Case{"stress", 0.35, false}, Case{"stress", 0.5, true}}) {
+    const std::string u = fmt::format("{0}*x, {0}*y, {0}*z", c.s * s0);
+    auto prob = test::problem_from_yaml(bar_deck(
+        fmt::format("critical_stretch: {}, criterion: {}", s0, c.criterion), u, "", "lps"));
+    Model& m = prob->model;
+    prob->compute_forces(false, nullptr);  // the dilatations the second evaluation reads
+    const std::vector<double> theta = m.dilatation;
+    prob->compute_forces(false, nullptr);
+    std::size_t at_3s = 0, broken = 0;
+    for (std::size_t i = 0; i < m.num_nodes; ++i) {
+      for (std::uint64_t k = m.families.offset[i]; k < m.families.offset[i + 1]; ++k) {
+        const std::size_t j = m.families.neighbor[k];
+        broken += m.intact[k] == kBondBroken;
+        // both ends with theta = 3s: their bonds carry sigma_n = 3K s
+        if (std::abs(theta[i] - 3 * c.s * s0) > 1e-12 || std::abs(theta[j] - 3 * c.s * s0) > 1e-12)
+          continue;
+        ++at_3s;
+        ASSERT_EQ(m.intact[k] == kBondBroken, c.breaks)
+            << c.criterion << " criterion at s = " << c.s << " s_c";
+      }
+    }
+    EXPECT_GT(at_3s, 1000u);
+    if (!c.breaks) {
+      EXPECT_EQ(broken, 0u) << c.criterion << " at " << c.s;
+    }
   }
 }
