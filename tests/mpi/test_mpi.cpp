@@ -400,6 +400,55 @@ TEST(Mpi, RegionSetupOfAMeshBuildsWhatTheWholeCloudBuilds) {
   }
 }
 
+// Pressures on several ranks: each rank finds its owned nodes' exposed facets among the nodes
+// near them (problem/region.hpp), the whole body's bits: the same pressure terms as the whole
+// cloud's. With a horizon too short to reach every point that decides a facet (1.7 spacings
+// against 1.66 + 2 x the jitter), the whole cloud builds them.
+TEST(Mpi, RegionSetupFindsTheWholeBodysFacetsForPressures) {
+  const std::string deck =
+      "discretization: {spacing: 1.0e-3, horizon_factor: 3.015, jitter: 0.2, seed: 5}\n"
+      "blocks:\n"
+      "  - {name: plate, material: m, shape: {box: {min: [0, 0, 0], max: [0.012, 0.045, "
+      "0.003]}}}\n"
+      "  - {name: post, material: m, shape: {box: {min: [0.004, 0.01, 0.005], max: [0.008, "
+      "0.02, 0.009]}}}\n"
+      "materials: {m: {model: pmb, density: 2440, youngs_modulus: 72.0e9}}\n"
+      "boundary_conditions:\n"
+      "  - {block: plate, pressure: \"1e8 * (1 + y / 0.045)\"}\n"
+      "  - {block: post, pressure: \"5e7\"}\n"
+      "solver: {final_time: 1.0e-6}\n";
+  for (const char* factor : {"3.015", "1.7"}) {
+    std::string text = deck;
+    text.replace(text.find("3.015"), 5, factor);
+    const config::Config cfg = config::parse_deck(text, "mpi.yaml", ".");
+    const auto region = build_problem(cfg);
+    const auto whole = build_problem(cfg, BuildOptions{.whole_cloud = true});
+    const bool short_reach = std::string(factor) == "1.7";
+    if (par::size() > 1) {
+      if (short_reach) {
+        EXPECT_EQ(region->setup_nodes_held, region->global_nodes) << "the whole cloud's route";
+      } else {
+        EXPECT_LT(par::max(static_cast<double>(region->setup_nodes_held)),
+                  static_cast<double>(region->global_nodes));
+      }
+    }
+    expect_same(*region, *whole);
+    const auto& a = region->loads.pressures;
+    const auto& b = whole->loads.pressures;
+    ASSERT_EQ(a.size(), 2u);
+    ASSERT_EQ(b.size(), 2u);
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      EXPECT_EQ(a[k].nodes, b[k].nodes) << "term " << k << ", horizon factor " << factor;
+      EXPECT_EQ(a[k].w, b[k].w) << "term " << k;
+      EXPECT_EQ(a[k].area, b[k].area) << "term " << k;
+    }
+    // The plate's six faces (12 x 45, 12 x 3, 45 x 3 cells, two of each) and the post's (4 x 10,
+    // 4 x 4, 10 x 4), in m^2, over the ranks: a facet between two ranks' nodes is not exposed.
+    EXPECT_NEAR(par::reproducible_sum(&a[0].area, 1), 2 * (540.0 + 36 + 135) * 1e-6, 1e-12);
+    EXPECT_NEAR(par::reproducible_sum(&a[1].area, 1), 2 * (40.0 + 16 + 40) * 1e-6, 1e-12);
+  }
+}
+
 TEST(Mpi, ReproducibleSumsDoNotDependOnTheSplit) {
   // Terms of mixed signs and magnitudes; each rank takes an uneven slice.
   const std::size_t n = 10007;

@@ -12,9 +12,10 @@ using Key = std::array<std::int64_t, 3>;
 }  // namespace
 
 std::vector<std::uint8_t> exposed_facets(std::span<const Vec3> position,
-                                         std::span<const double> spacing, int dimension) {
+                                         std::span<const double> spacing, int dimension,
+                                         std::size_t query) {
   const std::size_t n = position.size();
-  std::vector<std::uint8_t> out(n, 0);
+  std::vector<std::uint8_t> out(std::min(n, query), 0);
   if (n == 0) return out;
   // Buckets of side h (the finest spacing), sorted by key: a node's neighbouring cell spans a
   // few buckets, each found by binary search.
@@ -46,7 +47,7 @@ std::vector<std::uint8_t> exposed_facets(std::span<const Vec3> position,
     return false;
   };
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < out.size(); ++i) {
     const double dx = spacing[i];
     std::uint8_t bits = 0;
     for (int k = 0; k < dimension; ++k)

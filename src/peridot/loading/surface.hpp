@@ -23,8 +23,16 @@ constexpr std::uint8_t facet_bit(int k, int s) {
 
 // Per node, the bits of its exposed facets. position: every node of the body (lattice points,
 // before jitter); spacing: per node, its lattice's spacing (> 0). Depends only on the positions
-// and spacings, not on their order.
+// and spacings, not on their order. A facet of node i is exposed where no point lies in the
+// open cube of half-width spacing/2 about the neighbouring lattice point, so it depends only on
+// the points within sqrt(1.5^2 + 2 0.5^2) = 1.66 spacings of node i: with query, the bits of the
+// first `query` nodes alone (the region setup's owned nodes, among their neighbours).
 std::vector<std::uint8_t> exposed_facets(std::span<const Vec3> position,
-                                         std::span<const double> spacing, int dimension);
+                                         std::span<const double> spacing, int dimension,
+                                         std::size_t query = std::size_t(-1));
+
+// The reach of those points: every point that decides a node's facets lies within this many of
+// its spacings.
+inline constexpr double kFacetReach = 1.6584;  // > sqrt(2.75) = 1.65831
 
 }  // namespace peridot

@@ -15,8 +15,8 @@ namespace peridot {
 
 namespace {
 
-// A pressure condition on the given nodes: the nodes with exposed facets (facets: per serial
-// index) that face `facing`, each with w = (A / V) sum_f n_f. Throws InputError for a node of a
+// A pressure condition on the given nodes: the nodes with exposed facets (facets: per owned
+// node) that face `facing`, each with w = (A / V) sum_f n_f. Throws InputError for a node of a
 // node-file block (it has no lattice facets) and when no facet is kept on any rank.
 PressureTerm pressure_term(const Model& m, const config::Config& cfg,
                            const config::BoundaryCondition& bc,
@@ -32,7 +32,7 @@ PressureTerm pressure_term(const Model& m, const config::Config& cfg,
       ++from_file[m.block[i]];
       continue;
     }
-    const std::uint8_t bits = facets[m.global_index.empty() ? i : m.global_index[i]];
+    const std::uint8_t bits = facets[i];
     Vec3 normal;
     int count = 0;
     for (int k = 0; k < disc.dimension; ++k)

@@ -28,7 +28,8 @@ std::vector<std::uint32_t> target_nodes(const Problem& p, const config::Config& 
 void apply_initial_conditions(Problem& p, const config::Config& cfg);
 
 // The boundary conditions into p.loads (the last condition on a dof wins), each checked at
-// t = 0. total: the owned nodes; facets: every node's exposed facets, per serial index.
+// t = 0. total: the owned nodes; facets: each owned node's exposed facets (where the deck has a
+// pressure).
 void build_loads(Problem& p, const config::Config& cfg, std::size_t total,
                  const std::vector<std::uint8_t>& facets);
 

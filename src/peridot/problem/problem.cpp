@@ -137,10 +137,7 @@ void whole_cloud(Problem& problem, const config::Config& cfg, MeshSets& mesh_set
   std::vector<geometry::NodeCloud> clouds;
   std::size_t total = 0;
   // Pressures need the lattice points before jitter (loading/surface.hpp).
-  const bool pressure = std::any_of(cfg.boundary_conditions.begin(), cfg.boundary_conditions.end(),
-                                    [](const config::BoundaryCondition& bc) {
-                                      return bc.kind == config::BoundaryCondition::Kind::Pressure;
-                                    });
+  const bool pressure = has_pressure(cfg);
   std::vector<std::vector<Vec3>> lattice_points;
   for (std::size_t b = 0; b < cfg.blocks.size(); ++b) {
     const auto& bc = cfg.blocks[b];
@@ -310,17 +307,23 @@ std::unique_ptr<Problem> build_problem(const config::Config& cfg, const BuildOpt
   check_lattices(cfg);
   std::vector<std::int64_t> first_id;  // per block, its first node's global id
   std::vector<NodeLines> lines;        // per block, the node file's line of each node
-  std::vector<std::uint8_t> facets;    // pressures: every node's exposed facets
+  std::vector<std::uint8_t> facets;    // pressures: exposed facets (whole cloud: per serial index)
   std::optional<MeshSets> mesh_sets;
   mesh_sets.emplace(cfg);
   if (RegionSetup region; !options.whole_cloud && region_setup_applies(cfg) &&
                           build_region(m, prob->halo, cfg, *mesh_sets, region)) {
     first_id = std::move(region.first_id);
     lines = std::move(region.lines);
+    facets = std::move(region.facets);  // the owned nodes'
     prob->setup_nodes_held = region.held;
   } else {
     mesh_sets.emplace(cfg);  // what the region setup read of the meshes' sets, forgotten
     whole_cloud(*prob, cfg, *mesh_sets, first_id, lines, facets);
+    if (!facets.empty() && !m.global_index.empty()) {  // distributed: the owned nodes'
+      std::vector<std::uint8_t> own(m.num_nodes);
+      for (std::size_t i = 0; i < own.size(); ++i) own[i] = facets[m.global_index[i]];
+      facets = std::move(own);
+    }
   }
   std::size_t total = m.num_nodes;
   const std::size_t nloc = m.num_local();

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "peridot/geometry/lattice.hpp"
+#include "peridot/loading/surface.hpp"
 #include "peridot/neighbor/families.hpp"
 #include "peridot/parallel/comm.hpp"
 #include "peridot/problem/bonds.hpp"
@@ -18,13 +19,25 @@
 
 namespace peridot {
 
+bool has_pressure(const config::Config& cfg) {
+  return std::any_of(cfg.boundary_conditions.begin(), cfg.boundary_conditions.end(),
+                     [](const config::BoundaryCondition& bc) {
+                       return bc.kind == config::BoundaryCondition::Kind::Pressure;
+                     });
+}
+
 bool region_setup_applies(const config::Config& cfg) {
-  if (!par::distributed() || cfg.discretization.is_periodic()) return false;
-  for (const auto& b : cfg.blocks)
+  if (!par::distributed() || cfg.discretization.is_periodic() || cfg.blocks.empty()) return false;
+  double horizon = 0, spacing = 0;
+  for (const auto& b : cfg.blocks) {
     if (!b.shape && !b.node_file) return false;
-  for (const auto& bc : cfg.boundary_conditions)
-    if (bc.kind == config::BoundaryCondition::Kind::Pressure) return false;
-  return !cfg.blocks.empty();
+    horizon = std::max(horizon, b.horizon);
+    spacing = std::max(spacing, b.spacing);
+  }
+  // The search radius is at least the horizon (build_region's reach); a facet's points lie
+  // within kFacetReach spacings of the lattice point, a jittered node within jitter spacings.
+  return !has_pressure(cfg) ||
+         horizon >= (kFacetReach + 2 * cfg.discretization.jitter) * spacing * (1 + 1e-9);
 }
 
 namespace {
@@ -73,7 +86,7 @@ bool read_node_file_share(const config::Config& cfg, std::size_t b, std::vector<
     Node n;
     n.block = static_cast<std::uint16_t>(b);
     n.gen = static_cast<std::uint32_t>(first + i);
-    for (int d = 0; d < 3; ++d) n.x[d] = cloud.position[i][d];
+    for (int d = 0; d < 3; ++d) n.x[d] = n.p[d] = cloud.position[i][d];
     n.volume = cloud.volume[i];
     nodes.push_back(n);
   }
@@ -123,7 +136,7 @@ bool generate_shares(const config::Config& cfg, MeshSets& mesh_sets, std::vector
         Node node;
         node.block = static_cast<std::uint16_t>(b);
         node.gen = static_cast<std::uint32_t>(k);
-        for (int d = 0; d < 3; ++d) node.x[d] = cloud.position[k][d];
+        for (int d = 0; d < 3; ++d) node.x[d] = node.p[d] = cloud.position[k][d];
         node.volume = cloud.volume[k];
         nodes.push_back(node);
       }
@@ -192,13 +205,17 @@ bool generate_shares(const config::Config& cfg, MeshSets& mesh_sets, std::vector
       row.position.assign(share.position.begin() + static_cast<std::ptrdiff_t>(at),
                           share.position.begin() + static_cast<std::ptrdiff_t>(at + row_count[r]));
       const std::uint64_t gen = first[static_cast<std::size_t>(mine[r])];
+      const std::vector<Vec3> lattice_points = row.position;  // pressures' facets: before jitter
       geometry::apply_jitter(row, bc.spacing, disc.jitter, disc.seed + kGolden * b, disc.dimension,
                              gen);
       for (std::size_t i = 0; i < row.position.size(); ++i) {
         Node n;
         n.block = static_cast<std::uint16_t>(b);
         n.gen = static_cast<std::uint32_t>(gen + i);
-        for (int d = 0; d < 3; ++d) n.x[d] = row.position[i][d];
+        for (int d = 0; d < 3; ++d) {
+          n.x[d] = row.position[i][d];
+          n.p[d] = lattice_points[i][d];
+        }
         nodes.push_back(n);
       }
       at += row_count[r];
@@ -261,8 +278,11 @@ bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, MeshSets
   if (nb > std::numeric_limits<std::uint16_t>::max())
     throw InputError(cfg.blocks.back().loc, "too many blocks");
   Wire wire;
-  for (const auto& b : cfg.blocks)
-    if (b.node_file) wire.width = 6;  // the nodes carry their volumes
+  // Node files' (and meshes') nodes carry their volumes; with a pressure, every node its point
+  // before jitter.
+  wire.set(std::any_of(cfg.blocks.begin(), cfg.blocks.end(),
+                       [](const config::Block& b) { return b.node_file.has_value(); }),
+           has_pressure(cfg));
   std::vector<double> volume;
   std::vector<std::uint64_t> in_block;
   std::vector<Node> nodes;
@@ -311,7 +331,7 @@ bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, MeshSets
   // rank's are its halo, not the model.
   std::vector<std::uint64_t> block_begin(nb + 1, 0);
   for (std::size_t b = 0; b < nb; ++b) block_begin[b + 1] = block_begin[b] + in_block[b];
-  if (wire.width > 5) {
+  if (wire.volumes) {
     std::vector<double> x(3 * nodes.size()), weight(nodes.size(), 1.0);
     std::vector<std::uint32_t> id(nodes.size());
     for (std::size_t k = 0; k < nodes.size(); ++k) {
@@ -381,6 +401,20 @@ bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, MeshSets
       wire, nodes, reach, 1, [](const Node&) { return std::size_t{0}; }, &near_owner);
   out.held = std::max(out.held, nodes.size() + near.size());
   const std::size_t own = nodes.size();
+  if (wire.points) {
+    // Pressures: the owned nodes' exposed facets among the points near them, which hold every
+    // point within kFacetReach spacings of each (region_setup_applies): the whole body's bits.
+    std::vector<Vec3> points;
+    std::vector<double> spacing;
+    points.reserve(own + near.size());
+    spacing.reserve(own + near.size());
+    for (const std::vector<Node>* v : {&std::as_const(nodes), &std::as_const(near)})
+      for (const Node& n : *v) {
+        points.push_back({n.p[0], n.p[1], n.p[2]});
+        spacing.push_back(cfg.blocks[n.block].spacing);
+      }
+    out.facets = exposed_facets(points, spacing, disc.dimension, own);
+  }
   // points: owned, then the near nodes; sorted by serial index into `order`.
   std::vector<std::uint32_t> order(own + near.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<std::uint32_t>(k);

@@ -20,16 +20,22 @@
 
 namespace peridot {
 
+// Whether the deck loads a surface by a pressure (its exposed facets come from the lattice
+// points before jitter).
+bool has_pressure(const config::Config& cfg);
+
 // Whether build_problem builds the deck's nodes so: a distributed run whose blocks are
 // lattices (shapes), node files or meshes, with no periodic axis (its images are made from the
-// whole cloud) and no pressure load (its exposed facets are found on the whole body's lattice
-// points).
+// whole cloud). With a pressure load, only where the largest search radius reaches
+// (kFacetReach + 2 jitter) of the largest spacing, so that the nodes near a rank's (its
+// ghosts' candidates) hold every point that decides its nodes' exposed facets.
 bool region_setup_applies(const config::Config& cfg);
 
 struct RegionSetup {
   std::vector<std::int64_t> first_id;  // per block, its first node's global id
   std::size_t held = 0;                // the most node records this rank held at once
   std::vector<NodeLines> lines;        // per block, the lines of the node file this rank read
+  std::vector<std::uint8_t> facets;    // pressures: each owned node's exposed facets
 };
 
 // Builds m's nodes (owned, then ghosts), families and global_index, and the halo, as

@@ -17,8 +17,8 @@ namespace peridot::region_wire {
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A node while setup moves it between ranks: its block, its index in its block's lattice or
-// node file (generation order), its Morton key, once known its serial index, its position and
-// (node files) its volume.
+// node file (generation order), its Morton key, once known its serial index, its position,
+// (node files) its volume and (pressures) its lattice point before jitter.
 struct Node {
   std::uint16_t block = 0;
   std::uint32_t gen = 0;
@@ -26,20 +26,29 @@ struct Node {
   std::uint32_t serial = 0;
   std::uint32_t bonds = 0;  // its bond count, once known
   double x[3] = {0, 0, 0};
-  double volume = 0;  // node files' nodes; a lattice block's nodes have their block's
+  double volume = 0;        // node files' nodes; a lattice block's nodes have their block's
+  double p[3] = {0, 0, 0};  // pressures: x before jitter (the exposed facets' points)
 };
 inline constexpr double kTwo32 = 4294967296.0;
 
 // Doubles per node on the wire, every field exact: x, y, z, block 2^32 + gen, bonds 2^32 + serial
-// (bonds < 2^21), and where a block is a node file's, the volume. The key is not sent: the
-// receiver computes it again from x.
+// (bonds < 2^21), where a block is a node file's the volume, and where the deck has a pressure
+// the point before jitter. The key is not sent: the receiver computes it again from x.
 struct Wire {
+  bool volumes = false;  // a block is a node file's (or a mesh's)
+  bool points = false;   // a pressure load
   std::size_t width = 5;
 
+  void set(bool with_volumes, bool with_points) {
+    volumes = with_volumes;
+    points = with_points;
+    width = 5 + (volumes ? 1 : 0) + (points ? 3 : 0);
+  }
   void pack(const Node& n, std::vector<double>& out) const {
     out.insert(out.end(),
                {n.x[0], n.x[1], n.x[2], n.block * kTwo32 + n.gen, n.bonds * kTwo32 + n.serial});
-    if (width > 5) out.push_back(n.volume);
+    if (volumes) out.push_back(n.volume);
+    if (points) out.insert(out.end(), {n.p[0], n.p[1], n.p[2]});
   }
   Node unpack(const double* v) const {
     Node n;
@@ -49,7 +58,10 @@ struct Wire {
     n.gen = static_cast<std::uint32_t>(a & 0xffffffffu);
     n.bonds = static_cast<std::uint32_t>(b >> 32);
     n.serial = static_cast<std::uint32_t>(b & 0xffffffffu);
-    if (width > 5) n.volume = v[5];
+    std::size_t at = 5;
+    if (volumes) n.volume = v[at++];
+    if (points)
+      for (int d = 0; d < 3; ++d) n.p[d] = v[at + d];
     return n;
   }
 };
