@@ -441,7 +441,12 @@ void map_blocks(Ctx& ctx, const Param& top, const Discretization& disc, Built& b
         node["failure"] = map_damage(ctx, *d);
       }
       std::string name = slug(key.first);
-      if (dmg && taken.count(name)) name += "_" + slug(key.second);
+      if (dmg && taken.count(name)) {
+        // Two appends, not "_" + slug(...): on that operator+ GCC 12 without -fPIC (a build
+        // without Python) reports a false -Wrestrict.
+        name += '_';
+        name += slug(key.second);
+      }
       while (taken.count(name)) name += "_";
       taken.insert(name);
       b.materials[name] = node;

@@ -150,9 +150,22 @@ std::vector<Node> near_from_others(const Wire& wire, const std::vector<Node>& mi
       flat[6 * g + 3 + d] = own[g].hi[d];
     }
   const std::vector<double> all = par::allgatherv(flat);
+  // The box of all this rank's nodes: another rank's grown box that misses it holds none of
+  // them, so each node is tested against the few ranks near this one only, not every rank.
+  Box mine_box;
+  for (const Box& b : own)
+    for (int d = 0; d < 3; ++d) {
+      mine_box.lo[d] = std::min(mine_box.lo[d], b.lo[d]);
+      mine_box.hi[d] = std::max(mine_box.hi[d], b.hi[d]);
+    }
+  auto meets_mine = [&](const Box& b) {
+    for (int d = 0; d < 3; ++d)
+      if (b.hi[d] < mine_box.lo[d] || b.lo[d] > mine_box.hi[d]) return false;
+    return true;
+  };
   std::vector<std::vector<double>> to(static_cast<std::size_t>(parts));
   for (int q = 0; q < parts; ++q) {
-    if (q == me) continue;
+    if (q == me || mine_box.empty()) continue;
     std::vector<Box> theirs;
     for (std::size_t g = 0; g < groups; ++g) {
       Box b;
@@ -161,8 +174,9 @@ std::vector<Node> near_from_others(const Wire& wire, const std::vector<Node>& mi
         b.hi[d] = all[6 * (groups * static_cast<std::size_t>(q) + g) + 3 + d];
       }
       b = grown(b, reach);
-      if (!b.empty()) theirs.push_back(b);
+      if (!b.empty() && meets_mine(b)) theirs.push_back(b);
     }
+    if (theirs.empty()) continue;
     for (const Node& n : mine)
       for (const Box& b : theirs)
         if (inside(n.x, b)) {
