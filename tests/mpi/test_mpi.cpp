@@ -449,6 +449,38 @@ TEST(Mpi, RegionSetupFindsTheWholeBodysFacetsForPressures) {
   }
 }
 
+// Gathers past MPI's int counts (2^31 - 1 values) go in messages of at most that many to 64-bit
+// offsets: with the limit set to 7 values, blocks of 3 + 5 r values from rank r (none from rank
+// 2), several messages each, arrive whole and in rank order, to rank 0 and to every rank; the
+// same with the limit back at MPI's.
+TEST(Mpi, GathersPastTheMessageLimitArriveWholeInRankOrder) {
+  const int p = par::size(), r = par::rank();
+  auto block_of = [](int q) {
+    std::vector<double> v(q == 2 ? 0 : 3 + 5 * static_cast<std::size_t>(q));
+    for (std::size_t k = 0; k < v.size(); ++k) v[k] = 1000.0 * q + static_cast<double>(k);
+    return v;
+  };
+  std::vector<double> expected;
+  for (int q = 0; q < p; ++q) {
+    const std::vector<double> b = block_of(q);
+    expected.insert(expected.end(), b.begin(), b.end());
+  }
+  std::vector<std::int64_t> ids(static_cast<std::size_t>(3 * r + 4), r), expected_ids;
+  for (int q = 0; q < p; ++q) expected_ids.insert(expected_ids.end(), 3 * q + 4, q);
+  for (const std::size_t limit : {std::size_t{7}, std::size_t{0}}) {
+    par::detail::set_message_limit(limit);
+    EXPECT_EQ(par::allgatherv(block_of(r)), expected) << "limit " << limit;
+    const std::vector<double> to_root = par::gatherv(block_of(r));
+    EXPECT_EQ(to_root, r == 0 ? expected : std::vector<double>{}) << "limit " << limit;
+    EXPECT_EQ(par::allgatherv(ids), expected_ids) << "limit " << limit;
+    const std::vector<std::uint8_t> bytes(static_cast<std::size_t>(r) + 9, std::uint8_t(r));
+    std::vector<std::uint8_t> expected_bytes;
+    for (int q = 0; q < p; ++q)
+      expected_bytes.insert(expected_bytes.end(), static_cast<std::size_t>(q) + 9, std::uint8_t(q));
+    EXPECT_EQ(par::gatherv(bytes), r == 0 ? expected_bytes : std::vector<std::uint8_t>{});
+  }
+}
+
 TEST(Mpi, ReproducibleSumsDoNotDependOnTheSplit) {
   // Terms of mixed signs and magnitudes; each rank takes an uneven slice.
   const std::size_t n = 10007;

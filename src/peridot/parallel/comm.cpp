@@ -33,6 +33,10 @@ MPI_Datatype type<double>() {
   return MPI_DOUBLE;
 }
 template <>
+MPI_Datatype type<std::uint8_t>() {
+  return MPI_UINT8_T;
+}
+template <>
 MPI_Datatype type<std::uint32_t>() {
   return MPI_UINT32_T;
 }
@@ -41,38 +45,67 @@ MPI_Datatype type<std::int64_t>() {
   return MPI_INT64_T;
 }
 
+// The most values one MPI message of a gather carries: MPI's counts and displacements are int
+// (set lower by detail::set_message_limit, for the tests of the path past it).
+std::size_t message_limit = std::numeric_limits<int>::max();
+
 template <class T>
 std::vector<T> gather_any(const std::vector<T>& mine, bool all) {
   const int p = size();
   if (p == 1) return mine;
-  // MPI's counts and displacements are int: a gather past 2^31 - 1 values would wrap them.
-  constexpr std::size_t kMax = std::numeric_limits<int>::max();
-  auto too_many = [](std::size_t n) {
-    return std::length_error(
-        fmt::format("a gather of at least {} values: MPI's int counts and displacements address "
-                    "at most 2^31 - 1",
-                    n));
-  };
-  if (mine.size() > kMax) throw too_many(mine.size());
-  int count = static_cast<int>(mine.size());
-  std::vector<int> counts(static_cast<std::size_t>(p)), displs(static_cast<std::size_t>(p));
+  const auto n = static_cast<std::uint64_t>(mine.size());
+  std::vector<std::uint64_t> counts(static_cast<std::size_t>(p));
   if (all)
-    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    MPI_Allgather(&n, 1, MPI_UINT64_T, counts.data(), 1, MPI_UINT64_T, MPI_COMM_WORLD);
   else
-    MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-  std::size_t total = 0;
-  for (int r = 0; r < p; ++r) {
-    if (total > kMax) throw too_many(total);
-    displs[static_cast<std::size_t>(r)] = static_cast<int>(total);
-    total += static_cast<std::size_t>(counts[static_cast<std::size_t>(r)]);
-  }
+    MPI_Gather(&n, 1, MPI_UINT64_T, counts.data(), 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+  // Every rank decides the path alike: rank 0's total, broadcast (the others' counts are not
+  // known to them in a gather to rank 0).
+  std::uint64_t total = 0;
+  for (std::uint64_t c : counts) total += c;
+  MPI_Bcast(&total, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
   std::vector<T> out(all || rank() == 0 ? total : 0);
+  if (total <= message_limit) {
+    std::vector<int> c(static_cast<std::size_t>(p)), displs(static_cast<std::size_t>(p));
+    int at = 0;
+    for (std::size_t r = 0; r < c.size(); ++r) {
+      c[r] = static_cast<int>(counts[r]);
+      displs[r] = at;
+      at += c[r];
+    }
+    if (all)
+      MPI_Allgatherv(mine.data(), static_cast<int>(n), type<T>(), out.data(), c.data(),
+                     displs.data(), type<T>(), MPI_COMM_WORLD);
+    else
+      MPI_Gatherv(mine.data(), static_cast<int>(n), type<T>(), out.data(), c.data(), displs.data(),
+                  type<T>(), 0, MPI_COMM_WORLD);
+    return out;
+  }
+  // Past it: each rank's block goes to rank 0 in messages of at most message_limit values, to
+  // 64-bit offsets; an all-gather then broadcasts the whole in such pieces.
+  auto piece = [](std::uint64_t left) {
+    return static_cast<int>(std::min<std::uint64_t>(left, message_limit));
+  };
+  if (rank() == 0) {
+    std::uint64_t at = 0;
+    for (int r = 0; r < p; ++r) {
+      const std::uint64_t c = counts[static_cast<std::size_t>(r)];
+      if (r == 0) {
+        std::copy(mine.begin(), mine.end(), out.begin());
+      } else {
+        for (std::uint64_t k = 0; k < c; k += static_cast<std::uint64_t>(piece(c - k)))
+          MPI_Recv(out.data() + at + k, piece(c - k), type<T>(), r, 7, MPI_COMM_WORLD,
+                   MPI_STATUS_IGNORE);
+      }
+      at += c;
+    }
+  } else {
+    for (std::uint64_t k = 0; k < n; k += static_cast<std::uint64_t>(piece(n - k)))
+      MPI_Send(mine.data() + k, piece(n - k), type<T>(), 0, 7, MPI_COMM_WORLD);
+  }
   if (all)
-    MPI_Allgatherv(mine.data(), count, type<T>(), out.data(), counts.data(), displs.data(),
-                   type<T>(), MPI_COMM_WORLD);
-  else
-    MPI_Gatherv(mine.data(), count, type<T>(), out.data(), counts.data(), displs.data(), type<T>(),
-                0, MPI_COMM_WORLD);
+    for (std::uint64_t k = 0; k < total; k += static_cast<std::uint64_t>(piece(total - k)))
+      MPI_Bcast(out.data() + k, piece(total - k), type<T>(), 0, MPI_COMM_WORLD);
   return out;
 }
 #else
@@ -82,6 +115,16 @@ std::vector<T> gather_any(const std::vector<T>& mine, bool) {
 }
 #endif
 }  // namespace
+
+namespace detail {
+void set_message_limit(std::size_t values) {
+#ifdef PERIDOT_HAVE_MPI
+  message_limit = values > 0 ? values : std::numeric_limits<int>::max();
+#else
+  (void)values;
+#endif
+}
+}  // namespace detail
 
 void init(int* argc, char*** argv) {
 #ifdef PERIDOT_HAVE_MPI
@@ -292,6 +335,9 @@ std::vector<double> gatherv(const std::vector<double>& mine) {
   return gather_any(mine, false);
 }
 std::vector<std::int64_t> gatherv(const std::vector<std::int64_t>& mine) {
+  return gather_any(mine, false);
+}
+std::vector<std::uint8_t> gatherv(const std::vector<std::uint8_t>& mine) {
   return gather_any(mine, false);
 }
 

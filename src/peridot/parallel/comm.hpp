@@ -49,13 +49,15 @@ bool any(bool v);
 std::vector<double> reproducible_sums(const double* terms, std::size_t n, std::size_t k);
 double reproducible_sum(const double* terms, std::size_t n);
 
-// Gathers variable-length blocks to every rank, in rank order.
+// Gathers variable-length blocks to every rank, in rank order. Any total that fits in memory:
+// past 2^31 - 1 values (MPI's int counts) the blocks go in messages of at most that many.
 std::vector<double> allgatherv(const std::vector<double>& mine);
 std::vector<std::uint32_t> allgatherv(const std::vector<std::uint32_t>& mine);
 std::vector<std::int64_t> allgatherv(const std::vector<std::int64_t>& mine);
 // To rank 0 only (others get an empty vector).
 std::vector<double> gatherv(const std::vector<double>& mine);
 std::vector<std::int64_t> gatherv(const std::vector<std::int64_t>& mine);
+std::vector<std::uint8_t> gatherv(const std::vector<std::uint8_t>& mine);
 // Personalised exchange: to_rank[r] goes to rank r (to_rank has size() entries); returns, in
 // rank order, what each rank sent to this one.
 std::vector<std::vector<double>> alltoallv(const std::vector<std::vector<double>>& to_rank);
@@ -64,6 +66,12 @@ std::vector<std::vector<double>> alltoallv(const std::vector<std::vector<double>
 // recv_counts[r] values from rank r. Past 2^31 - 1 values a side: std::length_error.
 std::vector<double> alltoallv(std::vector<double>&& send, const std::vector<std::size_t>& counts,
                               std::vector<std::size_t>& recv_counts);
+namespace detail {
+// The most values one message of allgatherv/gatherv carries (0: MPI's int limit, 2^31 - 1); a
+// lower limit exercises the path past it in tests.
+void set_message_limit(std::size_t values);
+}  // namespace detail
+
 // Broadcast from rank 0 (or root).
 void broadcast(std::vector<double>& v);
 void broadcast(std::string& s, int root = 0);

@@ -183,19 +183,16 @@ void CheckpointOut::bonds(const std::string& name, const std::vector<double>& lo
 }
 
 void CheckpointOut::bonds(const std::string& name, const std::vector<std::uint8_t>& local) {
-  // Through doubles for the gather (exact for bytes); written as bytes.
-  const std::vector<double> as_double(local.begin(), local.end());
   const std::size_t nb = p_.model.families.offset[p_.model.num_nodes];
-  const std::vector<double> mine(as_double.begin(),
-                                 as_double.begin() + static_cast<std::ptrdiff_t>(nb));
-  const std::vector<double> all = par::gatherv(mine);
+  const std::vector<std::uint8_t> mine(local.begin(),
+                                       local.begin() + static_cast<std::ptrdiff_t>(nb));
+  const std::vector<std::uint8_t> all = par::gatherv(mine);
   if (!out_) return;
   std::vector<std::uint8_t> v(global_bonds_);
   for (std::size_t k = 0; k < serial_.size(); ++k)
     for (std::int64_t q = bond_from_[k]; q < bond_from_[k + 1]; ++q)
       v[static_cast<std::size_t>(bond_at_[static_cast<std::size_t>(serial_[k])] + q -
-                                 bond_from_[k])] =
-          static_cast<std::uint8_t>(all[static_cast<std::size_t>(q)]);
+                                 bond_from_[k])] = all[static_cast<std::size_t>(q)];
   out_->dataset(name, v);
 }
 
