@@ -205,7 +205,9 @@ bool generate_shares(const config::Config& cfg, MeshSets& mesh_sets, std::vector
       row.position.assign(share.position.begin() + static_cast<std::ptrdiff_t>(at),
                           share.position.begin() + static_cast<std::ptrdiff_t>(at + row_count[r]));
       const std::uint64_t gen = first[static_cast<std::size_t>(mine[r])];
-      const std::vector<Vec3> lattice_points = row.position;  // pressures' facets: before jitter
+      // The lattice points before jitter, for pressures' facets (without jitter, x itself).
+      std::vector<Vec3> before_jitter;
+      if (disc.jitter > 0) before_jitter = row.position;
       geometry::apply_jitter(row, bc.spacing, disc.jitter, disc.seed + kGolden * b, disc.dimension,
                              gen);
       for (std::size_t i = 0; i < row.position.size(); ++i) {
@@ -214,7 +216,7 @@ bool generate_shares(const config::Config& cfg, MeshSets& mesh_sets, std::vector
         n.gen = static_cast<std::uint32_t>(gen + i);
         for (int d = 0; d < 3; ++d) {
           n.x[d] = row.position[i][d];
-          n.p[d] = lattice_points[i][d];
+          n.p[d] = before_jitter.empty() ? n.x[d] : before_jitter[i][d];
         }
         nodes.push_back(n);
       }
