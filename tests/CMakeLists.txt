@@ -230,13 +230,15 @@ if(PERIDOT_PETSC)
     PERIDOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PERIDOT_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/petsc_out")
   add_dependencies(peridot_petsc_tests peridot)
-  # One core a test (its main sets one OpenMP thread), but the one that runs mpirun on 3 ranks.
+  # One core a test (its main sets one OpenMP thread), but the ones that run mpirun on 3 ranks.
   # The tests are listed from the source (gtest_add_tests), so that the one can take its own
   # properties.
   gtest_add_tests(TARGET peridot_petsc_tests SOURCES physics/test_newton_krylov.cpp
                   TEST_LIST petsc_tests)
   set_tests_properties(${petsc_tests} PROPERTIES TIMEOUT 600)
-  set_tests_properties(NewtonKrylov.SameAnswersOnOneTwoAndThreeRanks PROPERTIES PROCESSORS 2)
+  set_tests_properties(NewtonKrylov.SameAnswersOnOneTwoAndThreeRanks
+                       NewtonKrylov.CappedBreakingInNewtonOnOneTwoAndThreeRanks
+                       PROPERTIES PROCESSORS 2)
 endif()
 
 if(PERIDOT_FUZZ)

@@ -50,6 +50,25 @@ double max_abs(const std::vector<double>& v) {
   return m;
 }
 
+// The intact bonds whose stretch is past s0 (the bars' critical stretch) at the model's state.
+std::size_t intact_past_critical(const Model& m, double s0 = 4.0e-3) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < m.num_nodes; ++i)
+    for (std::size_t k = m.families.offset[i]; k < m.families.offset[i + 1]; ++k) {
+      if (!m.intact[k]) continue;
+      const std::size_t j = m.families.neighbor[k];
+      double len0 = 0, len = 0;
+      for (int c = 0; c < 3; ++c) {
+        const double xi = m.x[3 * j + c] - m.x[3 * i + c];
+        const double eta = m.u[3 * j + c] - m.u[3 * i + c];
+        len0 += xi * xi;
+        len += (xi + eta) * (xi + eta);
+      }
+      n += std::sqrt(len) / std::sqrt(len0) - 1 > s0;
+    }
+  return n;
+}
+
 struct Solved {
   std::vector<double> u;                      // the last step's displacements
   std::vector<std::vector<double>> reaction;  // per load step
@@ -57,10 +76,13 @@ struct Solved {
   long krylov_iterations = 0;
   std::vector<std::uint8_t> intact;       // the last step's bond states
   std::vector<std::size_t> broken_after;  // broken bonds after each load step
-  long newton_breaks = 0, break_passes = 0, iterations = 0;
+  std::vector<std::size_t> past_after;    // intact bonds past s0 after each load step
+  std::vector<LoadStepReport> reports;    // per load step
+  long newton_breaks = 0, break_passes = 0, iterations = 0, fallbacks = 0;
 };
 
-Solved solve(const std::string& yaml, long steps) {
+// fallbacks: whether a Newton solve may fall back to relaxation.
+Solved solve(const std::string& yaml, long steps, bool fallbacks = false) {
   const config::Config cfg = config::parse_deck(yaml, "test.yaml", ".");
   std::unique_ptr<Problem> prob = build_problem(cfg);
   QuasiStaticSolver qs = quasi_static_solver(*prob, quasi_static_options(cfg.solver, prob->steps));
@@ -69,12 +91,17 @@ Solved solve(const std::string& yaml, long steps) {
   for (long s = 0; s < steps; ++s) {
     const LoadStepReport rep = qs.step(false);
     EXPECT_TRUE(rep.converged) << cfg.solver.method << ", step " << s + 1 << ": " << rep.message;
-    EXPECT_EQ(rep.fallbacks, 0) << cfg.solver.method << ", step " << s + 1 << ": " << rep.message;
+    if (!fallbacks) {
+      EXPECT_EQ(rep.fallbacks, 0) << cfg.solver.method << ", step " << s + 1 << ": " << rep.message;
+    }
     out.reaction.push_back(qs.reaction());
     out.broken_after.push_back(count_broken(prob->model));
+    out.past_after.push_back(intact_past_critical(prob->model));
+    out.reports.push_back(rep);
     out.newton_breaks += rep.newton_breaks;
     out.break_passes += rep.break_passes;
     out.iterations += rep.iterations;
+    out.fallbacks += rep.fallbacks;
   }
   out.intact = prob->model.intact;
   out.u.assign(prob->model.u.begin(),
@@ -167,6 +194,60 @@ void expect_same_crack_breaking_in_newton(const char* material, const std::strin
       dr = std::max(dr, std::abs(ref.reaction[s][k] - in.reaction[s][k]));
     EXPECT_LT(dr, 1e-6 * max_abs(ref.reaction[s])) << "step " << s + 1;
   }
+}
+
+// max_break_passes caps the bonds that break at Newton's iterates as it caps the re-solves
+// after breaking at equilibrium: each iterate that broke bonds is one pass. In the notched bar
+// the ligament breaks in one load step, row by row; with max_break_passes 2 that step breaks
+// bonds at 2 iterates (or passes) only, says so (break_capped: the run's "(capped)" warning),
+// ends in equilibrium with bonds past their critical stretch left intact, and runs a bounded
+// number of Newton iterations: at most (max_break_passes + 1) x max_iterations, since each
+// break restarts the iteration limit of its solve. The steps after it go on breaking.
+void expect_capped_in_newton(const char* material, const std::string& method) {
+  const std::string deck = replace(
+      bar(material, "method: " + method + ", break_during_newton: 1.0e-3"), "steps: 4", "steps: 3");
+  const Solved open = solve(deck, 3);
+  const long cap = 2, max_iterations = 10;
+  const Solved capped = solve(replace(deck, "steps: 3",
+                                      fmt::format("steps: 3, max_break_passes: {}, "
+                                                  "max_iterations: {}",
+                                                  cap, max_iterations)),
+                              3);
+  long most = 0;  // the most passes of one step without the cap
+  for (std::size_t s = 0; s < open.reports.size(); ++s) {
+    const LoadStepReport& r = open.reports[s];
+    std::printf("%s, no cap: step %zu: %ld iterations, %ld break passes + %ld in Newton%s\n",
+                method.c_str(), s + 1, r.iterations, r.break_passes, r.newton_breaks,
+                r.break_capped ? " (capped)" : "");
+    EXPECT_FALSE(r.break_capped);
+    EXPECT_EQ(open.past_after[s], 0u) << "step " << s + 1;
+    most = std::max(most, r.break_passes + r.newton_breaks);
+  }
+  EXPECT_GT(most, cap) << "the crack should need more than the cap's passes in a step";
+  long capped_steps = 0;
+  for (std::size_t s = 0; s < capped.reports.size(); ++s) {
+    const LoadStepReport& r = capped.reports[s];
+    std::printf(
+        "%s, max_break_passes %ld: step %zu: %ld iterations, %ld break passes + %ld in "
+        "Newton%s, %zu broken, %zu intact past s0\n",
+        method.c_str(), cap, s + 1, r.iterations, r.break_passes, r.newton_breaks,
+        r.break_capped ? " (capped)" : "", capped.broken_after[s], capped.past_after[s]);
+    EXPECT_LE(r.break_passes + r.newton_breaks, cap) << "step " << s + 1;
+    EXPECT_LE(r.iterations, (cap + 1) * max_iterations) << "step " << s + 1;
+    EXPECT_LT(r.residual, 1e-9) << "step " << s + 1;
+    if (r.break_capped) {
+      ++capped_steps;
+      EXPECT_EQ(r.break_passes + r.newton_breaks, cap) << "step " << s + 1;
+    } else {
+      EXPECT_EQ(capped.past_after[s], 0u) << "step " << s + 1;
+    }
+  }
+  EXPECT_GT(capped_steps, 0) << "the cap should stop the breaking in a step";
+  // The capped step left bonds past their critical stretch to the next step.
+  std::size_t left = 0;
+  for (std::size_t s = 0; s < capped.reports.size(); ++s)
+    if (capped.reports[s].break_capped) left = std::max(left, capped.past_after[s]);
+  EXPECT_GT(left, 0u);
 }
 
 // tests/mpi/newton_krylov.yaml: method newton on one process (LDLT), against newton_krylov on
@@ -264,6 +345,64 @@ TEST(NewtonKrylov, SameAnswersOnOneTwoAndThreeRanks) {
   EXPECT_LT(passes(runs[4]), ref_passes / 2) << runs[4];
 }
 
+// max_break_passes caps the breaking at Newton's iterates by the same rule on one process
+// (newton, LDLT) and on 2 and 3 ranks (newton_krylov): tests/mpi/newton_krylov.yaml with
+// break_during_newton and max_break_passes 2 gives the same capped steps, the same Newton
+// iterates that broke bonds (the progress lines' "(capped)" and "(+N in Newton)") and the same
+// broken bonds after every step. Before the in-process PETSc tests (see above).
+TEST(NewtonKrylov, CappedBreakingInNewtonOnOneTwoAndThreeRanks) {
+  const fs::path out = fs::path(PERIDOT_TEST_OUT) / "newton_krylov_capped";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const std::string deck = read_text(fs::path(PERIDOT_SOURCE_DIR) / "tests/mpi/newton_krylov.yaml");
+  const std::string cap = "break_during_newton: 1.0e-3, max_break_passes: 2";
+  const fs::path newton = out / "newton.yaml", krylov = out / "newton_krylov.yaml";
+  std::ofstream(newton) << replace(deck, "method: newton", "method: newton, " + cap);
+  std::ofstream(krylov) << replace(deck, "method: newton", "method: newton_krylov, " + cap);
+  // Per load step: "break passes P[ (capped)][ (+N in Newton)]" from the progress lines.
+  auto run = [&](const std::string& launcher, const fs::path& d, const std::string& name) {
+    const fs::path log = out / (name + ".log");
+    const std::string cmd =
+        fmt::format("{} {} run {} -o {} --threads 1 > {} 2>&1", launcher, PERIDOT_BINARY,
+                    d.string(), (out / name).string(), log.string());
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    std::vector<std::string> steps;
+    std::istringstream lines(read_text(log));
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind("load step ", 0) != 0) continue;
+      const auto a = line.find("break passes "), b = line.find("  broken bonds");
+      EXPECT_NE(a, std::string::npos) << line;
+      EXPECT_NE(b, std::string::npos) << line;
+      if (a != std::string::npos && b != std::string::npos) steps.push_back(line.substr(a, b - a));
+    }
+    const post::NumericCsv h = post::read_numeric_csv(out / name / "history.csv", "history");
+    const auto c = static_cast<std::size_t>(
+        std::find(h.header.begin(), h.header.end(), "broken_bonds") - h.header.begin());
+    EXPECT_LT(c, h.header.size());
+    std::vector<double> broken;
+    for (const auto& row : h.rows)
+      if (c < row.size()) broken.push_back(row[c]);
+    return std::pair{steps, broken};
+  };
+  const auto ref = run("", newton, "serial");
+  const std::string mpi = fmt::format("{} -n", PERIDOT_MPIEXEC);
+  long capped = 0;
+  for (const std::string& s : ref.first) {
+    std::printf("serial: %s\n", s.c_str());
+    capped += s.find("(capped)") != std::string::npos;
+    // At most 2 passes: "break passes 0 (capped) (+2 in Newton)", "break passes 1 (+1 in ...".
+    EXPECT_TRUE(s.find("(+3") == std::string::npos && s.find("passes 3") == std::string::npos) << s;
+  }
+  EXPECT_EQ(ref.first.size(), 4u);
+  EXPECT_GT(capped, 0) << "the cap should stop the breaking in a step";
+  for (const auto& [launcher, name] :
+       {std::pair{mpi + " 2", std::string("np2")}, std::pair{mpi + " 3", std::string("np3")}}) {
+    const auto got = run(launcher, krylov, name);
+    EXPECT_EQ(got.first, ref.first) << name;
+    EXPECT_EQ(got.second, ref.second) << name;
+  }
+}
+
 TEST(NewtonKrylov, MatchesNewtonPmbGamg) {
   expect_same_equilibria(kPmb, "preconditioner: gamg");
 }
@@ -282,6 +421,38 @@ TEST(NewtonKrylov, BreakingInNewtonGivesTheSameCrack) {
 // newton (LDLT) shares the iteration; PMB keeps its factorisations cheap.
 TEST(NewtonKrylov, BreakingInNewtonGivesTheSameCrackLdlt) {
   expect_same_crack_breaking_in_newton(kPmb, "newton");
+}
+TEST(NewtonKrylov, BreakingInNewtonIsCapped) {
+  expect_capped_in_newton(kLps, "newton_krylov");
+}
+TEST(NewtonKrylov, BreakingInNewtonIsCappedLdlt) {
+  expect_capped_in_newton(kPmb, "newton");
+}
+// A Newton solve that broke bonds at its iterates and then failed (here it is given 2
+// iterations since the last break) falls back to relaxation from its last iterate, with the
+// bonds broken there still broken; the break passes at equilibrium follow, so that every step
+// still ends in equilibrium with no intact bond past its critical stretch.
+TEST(NewtonKrylov, FallbackAfterBreakingInNewton) {
+  const std::string deck =
+      replace(bar(kPmb, "method: newton, break_during_newton: 1.0e-3, max_iterations: 2"),
+              "steps: 4", "steps: 3");
+  const Solved s = solve(deck, 3, true);
+  // Steps whose one solve (no break pass) broke bonds at Newton's iterates and fell back.
+  long both = 0;
+  for (std::size_t k = 0; k < s.reports.size(); ++k) {
+    const LoadStepReport& r = s.reports[k];
+    std::printf(
+        "step %zu: %ld iterations, %ld fallbacks, %ld break passes + %ld in Newton, %zu broken: "
+        "%s\n",
+        k + 1, r.iterations, r.fallbacks, r.break_passes, r.newton_breaks, s.broken_after[k],
+        r.message.c_str());
+    EXPECT_FALSE(r.break_capped);
+    EXPECT_LT(r.residual, 1e-9) << "step " << k + 1;
+    EXPECT_EQ(s.past_after[k], 0u) << "step " << k + 1 << ": intact bonds past s0";
+    both += r.break_passes == 0 && r.fallbacks > 0 && r.newton_breaks > 0;
+  }
+  EXPECT_GT(both, 0) << "a step should fall back after breaking bonds in Newton";
+  EXPECT_GT(s.broken, 0u);
 }
 
 }  // namespace

@@ -139,10 +139,14 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     fallbacks += rep.fallbacks;
     if (!rep.message.empty()) msg.line(fmt::format("note: load step {}: {}", s, rep.message));
     if (rep.break_capped)
-      msg.line(
-          fmt::format("warning: load step {}: bonds were still breaking after "
-                      "max_break_passes = {} re-solves",
-                      s, opts.max_break_passes));
+      msg.line(fmt::format(
+          "warning: load step {}: bonds were still breaking after max_break_passes = {} "
+          "passes ({} re-solves{}); the bonds still past their critical stretch are left to the "
+          "next step",
+          s, opts.max_break_passes, rep.break_passes,
+          rep.newton_breaks > 0
+              ? fmt::format(", {} Newton iterates that broke bonds", rep.newton_breaks)
+              : ""));
     if (!rep.converged) {
       failed.push_back(s);
       msg.line(

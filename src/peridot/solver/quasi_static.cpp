@@ -274,17 +274,21 @@ QuasiStaticSolver::Solve QuasiStaticSolver::newton(LoadStepReport& rep) {
   forces();
   double res = residual_norm();
   // break_during_newton: the iterates whose relative residual is below it may break bonds; the
-  // iteration limit counts the iterations since bonds last broke (each break breaks at least
-  // one bond, so that the solve ends).
+  // iteration limit counts the iterations since bonds last broke. Each iterate that breaks
+  // bonds is one of the load step's max_break_passes passes (as a re-solve after breaking at
+  // equilibrium is): once they are spent, no more bonds break in this step (break_capped), so
+  // that a step runs at most about (max_break_passes + 1) x max_iterations Newton iterations.
   const double break_below = opts_.break_during_newton;
   bool breaking = false;  // bonds broke at an iterate of this solve
   long since_break = 0;
   for (long it = 0;; ++it, ++since_break) {
     double ref = reference_norm();
     out.breaks_checked = false;
-    if (break_below > 0 && std::isfinite(res) && relative_residual(res, ref) < break_below) {
+    if (break_below > 0 && break_passes_left(rep) && std::isfinite(res) &&
+        relative_residual(res, ref) < break_below) {
       if (break_bonds()) {
         ++rep.newton_breaks;
+        if (!break_passes_left(rep)) rep.break_capped = true;
         breaking = true;
         since_break = 0;
         res = residual_norm();
@@ -377,8 +381,9 @@ LoadStepReport QuasiStaticSolver::equilibrate(bool energy) {
   Solve s = solve(rep);
   rep.iterations += s.iterations;
   bool converged = s.converged;
-  // (A Newton solve that let bonds break at its converged state leaves none to break there.)
-  while (s.converged && !s.breaks_checked) {
+  // (A Newton solve that let bonds break at its converged state leaves none to break there;
+  // one that spent the step's break passes at its iterates leaves them for the next step.)
+  while (s.converged && !s.breaks_checked && !rep.break_capped) {
     const std::size_t before = count_broken(m_);
     hold_ = false;
     forces();  // breaks the bonds past their critical stretch at this equilibrium
@@ -388,7 +393,7 @@ LoadStepReport QuasiStaticSolver::equilibrate(bool energy) {
     s = solve(rep);
     rep.iterations += s.iterations;
     converged &= s.converged;
-    if (rep.break_passes >= opts_.max_break_passes) {
+    if (!break_passes_left(rep)) {
       rep.break_capped = true;
       break;
     }

@@ -12,7 +12,8 @@
 //      whose relative residual is below r, so that a running crack advances within one solve
 //      instead of one re-solve per row of bonds (the end state is still an equilibrium in
 //      which no intact bond is past its critical stretch); break_during_newton = r does the
-//      same at Newton's iterates (one Newton iteration per row of bonds instead of a solve);
+//      same at Newton's iterates (one Newton iteration per row of bonds instead of a solve;
+//      each such iterate counts as one of the step's max_break_passes passes);
 //   4. reactions R = -(f - b) V on the prescribed dofs, and the work they did.
 //
 // Convergence: ||f V||_2 over the free dofs <= tolerance x the reference force, the larger of
@@ -70,15 +71,16 @@ struct QuasiStaticOptions {
 };
 
 struct LoadStepReport {
-  long iterations = 0;        // summed over the step's equilibrium solves
-  double residual = 0;        // relative residual of the last solve
-  bool converged = true;      // every solve of the step converged
-  long break_passes = 0;      // re-solves after bonds broke
-  long newton_breaks = 0;     // Newton iterates at which bonds broke (break_during_newton)
-  bool break_capped = false;  // bonds were still breaking at max_break_passes
-  long fallbacks = 0;         // Newton solves that fell back to relaxation
-  long restarts = 0;          // relaxations restarted with a heavier density
-  std::string message;        // why a solve failed, or what was done about it
+  long iterations = 0;     // summed over the step's equilibrium solves
+  double residual = 0;     // relative residual of the last solve
+  bool converged = true;   // every solve of the step converged
+  long break_passes = 0;   // re-solves after bonds broke
+  long newton_breaks = 0;  // Newton iterates at which bonds broke (break_during_newton)
+  // break_passes + newton_breaks reached max_break_passes: no more bonds broke in this step.
+  bool break_capped = false;
+  long fallbacks = 0;   // Newton solves that fell back to relaxation
+  long restarts = 0;    // relaxations restarted with a heavier density
+  std::string message;  // why a solve failed, or what was done about it
 };
 
 class QuasiStaticSolver {
@@ -137,6 +139,11 @@ class QuasiStaticSolver {
   Solve relax_once(long max_iterations);
   Solve newton(LoadStepReport& rep);
   bool break_bonds();  // one evaluation that lets bonds break; true when some did
+  // The load step's break passes (re-solves after breaking at equilibrium and Newton iterates
+  // that broke bonds) are fewer than max_break_passes.
+  bool break_passes_left(const LoadStepReport& rep) const {
+    return rep.break_passes + rep.newton_breaks < opts_.max_break_passes;
+  }
   // One Newton direction: K du = rhs over the free dofs (rtol: for an iterative solver);
   // stale: du came from a factorisation kept from an earlier iterate.
   bool linear_solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& du, bool& stale, double rtol);
