@@ -2,15 +2,17 @@
 // Errors. InputError is a problem with what the user gave (deck, node file, command line):
 // it names the file, line and key and stops the program with exit status 2 before any
 // computation. Anything else that escapes is a runtime failure (exit status 1).
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
 namespace peridot {
 
 // Where in an input file a value came from. line and column are 1-based; 0 means unknown.
+// The line is 64-bit: a node file can hold more than 2^31 lines.
 struct SourceLoc {
   std::string file;
-  int line = 0;
+  std::int64_t line = 0;
   int column = 0;
   std::string key;  // dotted path of the key, e.g. "materials.steel.density"
 };

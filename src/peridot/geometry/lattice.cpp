@@ -123,8 +123,8 @@ namespace {
 // One line of a node file (its number lineno): the node it gives, appended to cloud when its
 // block column is block_id (block_id < 0: any), or an InputError naming the file, the line and
 // the column.
-void parse_node_line(const std::string& path, int lineno, std::string_view line, long block_id,
-                     NodeCloud& cloud) {
+void parse_node_line(const std::string& path, std::int64_t lineno, std::string_view line,
+                     long block_id, NodeCloud& cloud) {
   if (const auto hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
   const std::vector<Token> cols = tokens_of(line);
   if (cols.empty()) return;  // blank or comment
@@ -173,12 +173,17 @@ std::ifstream open_node_file(const std::string& path) {
 }
 }  // namespace
 
+void read_node_lines(std::istream& in, const std::string& path, std::int64_t first_line,
+                     long block_id, NodeCloud& cloud) {
+  std::string line;
+  for (std::int64_t lineno = first_line; std::getline(in, line); ++lineno)
+    parse_node_line(path, lineno, line, block_id, cloud);
+}
+
 NodeCloud read_node_file(const std::string& path, long block_id) {
   std::ifstream in = open_node_file(path);
   NodeCloud cloud;
-  std::string line;
-  int lineno = 0;
-  while (std::getline(in, line)) parse_node_line(path, ++lineno, line, block_id, cloud);
+  read_node_lines(in, path, 1, block_id, cloud);
   return cloud;
 }
 
@@ -224,10 +229,10 @@ NodeFilePart read_node_file_part(const std::string& path, int part, int parts) {
   return out;
 }
 
-void parse_node_file_part(const std::string& path, const NodeFilePart& part, int first_line,
-                          long block_id, NodeCloud& cloud) {
+void parse_node_file_part(const std::string& path, const NodeFilePart& part,
+                          std::int64_t first_line, long block_id, NodeCloud& cloud) {
   std::string_view text = part.text;
-  int lineno = first_line;
+  std::int64_t lineno = first_line;
   while (!text.empty()) {
     const std::size_t eol = text.find('\n');
     parse_node_line(path, lineno++, text.substr(0, eol), block_id, cloud);

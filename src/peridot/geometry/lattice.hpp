@@ -4,6 +4,7 @@
 // shape contains. Each node carries the full cell volume dx^3 (dx^2 h in 2D). Optional jitter moves
 // every node by a uniform random offset in [-j dx, j dx] per component from a seeded generator.
 #include <cstdint>
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -15,7 +16,7 @@ namespace peridot::geometry {
 struct NodeCloud {
   std::vector<Vec3> position;
   std::vector<double> volume;
-  std::vector<int> line;  // node files: the line of each node (empty for lattices)
+  std::vector<std::int64_t> line;  // node files: the line of each node (empty for lattices)
 };
 
 // thickness > 0 makes a plane (2D) lattice: plane shapes give one layer at z = 0, and each node
@@ -49,6 +50,10 @@ void apply_jitter(NodeCloud& cloud, double dx, double fraction, std::uint64_t se
 // parse as a whole token (x, y, z and volume finite numbers, block an integer, volume > 0).
 // Errors name the file, the line and the column, and say why.
 NodeCloud read_node_file(const std::string& path, long block_id);
+// read_node_file's reading of the lines of in, the first of them line first_line of path
+// (read_node_file: 1), appending their nodes to cloud.
+void read_node_lines(std::istream& in, const std::string& path, std::int64_t first_line,
+                     long block_id, NodeCloud& cloud);
 
 // The same file read in parts, for a rank that holds only its share of the nodes: part p of P
 // holds the lines that start in bytes [S p / P, S (p + 1) / P) of the file's S bytes (a line
@@ -62,7 +67,7 @@ struct NodeFilePart {
 NodeFilePart read_node_file_part(const std::string& path, int part, int parts);
 // The nodes of a part whose first line is first_line, as read_node_file reads those lines
 // (the same errors, at the same file, line and column).
-void parse_node_file_part(const std::string& path, const NodeFilePart& part, int first_line,
-                          long block_id, NodeCloud& cloud);
+void parse_node_file_part(const std::string& path, const NodeFilePart& part,
+                          std::int64_t first_line, long block_id, NodeCloud& cloud);
 
 }  // namespace peridot::geometry

@@ -353,7 +353,7 @@ void check_coincident(const Model& m, const config::Config& cfg,
       held = par::max(held);
     }
     if (held > 0) {
-      const int line = static_cast<int>(held);
+      const auto line = static_cast<std::int64_t>(held);  // exact: lines are below 2^53
       names[e] = fmt::format("the node of line {} of '{}' (block '{}') at ({:.6g}, {:.6g}, {:.6g})",
                              line, *bc.node_file, bc.name, d[4 * e], d[4 * e + 1], d[4 * e + 2]);
       where = SourceLoc{*bc.node_file, line, 1, ""};

@@ -64,7 +64,7 @@ std::vector<std::string> overlap_warnings(const Model& m, const config::Config& 
 // node file's line of each node this rank read (empty for lattices and meshes).
 struct NodeLines {
   std::uint64_t first = 0;  // the block's node (generation order) whose line is line[0]
-  std::vector<int> line;
+  std::vector<std::int64_t> line;
 };
 void check_coincident(const Model& m, const config::Config& cfg,
                       const std::vector<std::int64_t>& first_id,

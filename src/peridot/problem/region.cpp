@@ -54,11 +54,9 @@ bool read_node_file_share(const config::Config& cfg, std::size_t b, std::vector<
     std::uint64_t all_lines = 0;
     const std::uint64_t first_line = 1 + before_me(part.lines, all_lines);
     try {
-      if (!bad && all_lines < static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
-        geometry::parse_node_file_part(*bc.node_file, part, static_cast<int>(first_line),
+      if (!bad)
+        geometry::parse_node_file_part(*bc.node_file, part, static_cast<std::int64_t>(first_line),
                                        bc.node_file_block, cloud);
-      else
-        bad = true;
     } catch (const InputError&) {
       bad = true;
     }

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -183,7 +184,7 @@ TEST(Mesh, InpHexesGroupsAndSets) {
   EXPECT_DOUBLE_EQ(all.cloud.volume[1], 1.0);
   EXPECT_DOUBLE_EQ(all.cloud.position[0].x, 0.5);
   EXPECT_DOUBLE_EQ(all.cloud.position[1].x, 1.5);
-  EXPECT_EQ(all.cloud.line, (std::vector<int>{18, 20}));  // each element's line
+  EXPECT_EQ(all.cloud.line, (std::vector<std::int64_t>{18, 20}));  // each element's line
   // Names are case-insensitive; an NSET and a face set select the elements touching them, an
   // element set its own elements.
   EXPECT_EQ(all.set_found, (std::vector<bool>{true, true, true, true}));

@@ -3,10 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <thread>
 
@@ -300,6 +302,43 @@ TEST(Geometry, NodeFileReadInPartsGivesTheWholeFile) {
     EXPECT_EQ(got, expected) << parts << " parts";
   }
   std::filesystem::remove(path);
+}
+
+// A node file of more than 2^31 lines: both readers (read_node_file's, here on a stream, and the
+// parts' parser) count lines in 64 bits, so that the nodes' lines and the errors name the line
+// exactly past 2^31 and 2^32. The numbering starts at a synthetic offset (no multi-GB file).
+TEST(Geometry, NodeFileLinesPast2To31AreNumberedExactly) {
+  const std::string path = "big_nodes.txt";
+  const std::string good = "0 0 0 1 1e-9\n# a comment\n1e-3 0 0 1 1e-9\n2e-3 0 0 1 1e-9\n";
+  const std::string bad = "0 0 0 1 1e-9\n0 0 0 1 1e-9\n0 0 oops 1 1e-9\n";
+  for (const std::int64_t first :
+       {(std::int64_t{1} << 31) - 2, (std::int64_t{1} << 32) - 1, std::int64_t{5000000000}}) {
+    const std::vector<std::int64_t> lines = {first, first + 2, first + 3};
+    NodeCloud streamed, parsed;
+    std::istringstream in(good);
+    read_node_lines(in, path, first, -1, streamed);
+    parse_node_file_part(path, NodeFilePart{good, 4}, first, -1, parsed);
+    EXPECT_EQ(streamed.line, lines);
+    EXPECT_EQ(parsed.line, lines);
+    ASSERT_EQ(parsed.position.size(), 3u);
+    EXPECT_EQ(parsed.position[2].x, 2e-3);
+    const std::string where = path + ":" + std::to_string(first + 2) + ":";
+    try {
+      std::istringstream bad_in(bad);
+      NodeCloud c;
+      read_node_lines(bad_in, path, first, -1, c);
+      ADD_FAILURE() << "expected an InputError";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(where), std::string::npos) << e.what();
+    }
+    try {
+      NodeCloud c;
+      parse_node_file_part(path, NodeFilePart{bad, 3}, first, -1, c);
+      ADD_FAILURE() << "expected an InputError";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(where), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(Geometry, NodeFileReadsAndFilters) {
