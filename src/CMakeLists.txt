@@ -27,6 +27,7 @@ add_library(peridot_core
   peridot/material/correspondence_setup.cpp
   peridot/material/classical.cpp
   peridot/material/drucker_prager.cpp
+  peridot/material/jh2.cpp
   peridot/material/elastic.cpp
   peridot/material/influence.cpp
   peridot/material/registry.cpp

@@ -29,6 +29,7 @@ add_executable(peridot_tests
   physics/test_elastic_plastic.cpp
   physics/test_correspondence.cpp
   physics/test_drucker_prager.cpp
+  physics/test_jh2.cpp
   physics/test_sphere_drop.cpp
   physics/test_viscoelastic.cpp
   physics/test_pmb_inelastic.cpp

@@ -80,13 +80,14 @@ struct J2Params {
 };
 // The history of one node of a plastic model. Stored as deviations so that the zero-initialised
 // state arrays are the virgin state: t is C_p^{-1} - I for j2 (6 entries), E_p then the elastic
-// strain E_e of the last committed step for drucker_prager (material/drucker_prager.hpp; 12),
-// each (xx, yy, zz, xy, yz, xz); F_zz - 1 (plane stress).
+// strain E_e of the last committed step for drucker_prager (material/drucker_prager.hpp; 12)
+// and jh2 (material/jh2.hpp), each (xx, yy, zz, xy, yz, xz); F_zz - 1 (plane stress).
 struct PlasticState {
   double t[12] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
   double alpha = 0;      // equivalent plastic strain
   double work = 0;       // plastic work per unit reference volume (J/m^3)
   double stretch_z = 0;  // plane stress: F_zz - 1 at the last committed step
+  double damage = 0;     // jh2: the damage D, 0 intact to 1 fractured
 };
 // Advances now to next at F = I + H; false when F is not admissible (j2_admissible, or the
 // plane-stress iteration does not stay finite).

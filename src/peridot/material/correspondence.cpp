@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <stdexcept>
 
 #include "peridot/material/correspondence_sums.hpp"
 #include "peridot/material/drucker_prager.hpp"
+#include "peridot/material/jh2.hpp"
 #include "peridot/material/ordinary_state.hpp"
 #include "peridot/parallel/comm.hpp"
 
@@ -21,8 +23,10 @@ std::vector<ParamSpec> CorrespondenceMaterial::parameters() {
   std::vector<ParamSpec> p = density_and_moduli_params();
   p.push_back(table_param(
       "classical",
-      {choice_param("model", {"linear_elastic", "j2_plastic", "drucker_prager"}, "linear_elastic",
-                    "St. Venant–Kirchhoff, finite-strain J2 plasticity (Simo), or Drucker–Prager."),
+      {choice_param("model", {"linear_elastic", "j2_plastic", "drucker_prager", "jh2"},
+                    "linear_elastic",
+                    "St. Venant–Kirchhoff, finite-strain J2 plasticity (Simo), Drucker–Prager, "
+                    "or the Johnson–Holmquist ceramic (JH-2)."),
        number_param("yield_stress", "Pa", R::Positive,
                     "`j2_plastic` (required): the initial uniaxial yield stress Y."),
        number_param("hardening_modulus", "Pa", R::NonNegative,
@@ -34,7 +38,27 @@ std::vector<ParamSpec> CorrespondenceMaterial::parameters() {
        number_param("dilation_angle", "degrees", R::NonNegative,
                     "`drucker_prager`: the dilation angle ψ ≤ φ (0 when absent)."),
        flag_param("tension_cutoff", false,
-                  "`drucker_prager`: no plastic flow under mean tension; bonds fail there.")},
+                  "`drucker_prager`: no plastic flow under mean tension; bonds fail there."),
+       number_param("hugoniot_elastic_limit", "Pa", R::Positive,
+                    "`jh2` (required): the Hugoniot elastic limit HEL, above P_HEL."),
+       number_param("hel_pressure", "Pa", R::Positive,
+                    "`jh2` (required): P_HEL, the pressure at the HEL."),
+       number_param("hydrostatic_tensile_strength", "Pa", R::Positive,
+                    "`jh2` (required): T, the hydrostatic tensile strength."),
+       number_param("intact_coefficient", "–", R::Positive,
+                    "`jh2` (required): A of the intact strength A (P* + T*)^N."),
+       number_param("intact_exponent", "–", R::Positive,
+                    "`jh2` (required): N of the intact strength A (P* + T*)^N."),
+       number_param("fractured_coefficient", "–", R::NonNegative,
+                    "`jh2` (required): B of the fractured strength B P*^M."),
+       number_param("fractured_exponent", "–", R::Positive,
+                    "`jh2` (required): M of the fractured strength B P*^M."),
+       number_param("fractured_strength_max", "–", R::Positive,
+                    "`jh2` (required): SFMAX, the cap on the fractured strength (of σ_HEL)."),
+       number_param("damage_coefficient", "–", R::Positive,
+                    "`jh2` (required): D1 of the fracture strain D1 (P* + T*)^D2."),
+       number_param("damage_exponent", "–", R::NonNegative,
+                    "`jh2` (required): D2 of the fracture strain D1 (P* + T*)^D2.")},
       "The classical constitutive model. Without it, `linear_elastic`."));
   p.push_back(table_param(
       "zero_energy_control",
@@ -73,12 +97,28 @@ CorrespondenceMaterial::CorrespondenceMaterial(const MaterialParams& p, const Ma
     const std::string& name = t.choice("model");
     plastic_ = name != "linear_elastic";
     dp_ = name == "drucker_prager";
-    for (const char* key : {"yield_stress", "hardening_modulus", "compressive_strength",
-                            "friction_angle", "dilation_angle"}) {
-      const char* owner = key[0] == 'y' || key[0] == 'h' ? "j2_plastic" : "drucker_prager";
-      if (t.has(key) && name != owner)
-        t.fail(key, fmt::format("{} applies to classical model {}, not {}", key, owner, name));
-    }
+    jh2_ = name == "jh2";
+    struct Owned {
+      const char *key, *owner;
+    };
+    for (const Owned& o : std::initializer_list<Owned>{{"yield_stress", "j2_plastic"},
+                                                       {"hardening_modulus", "j2_plastic"},
+                                                       {"compressive_strength", "drucker_prager"},
+                                                       {"friction_angle", "drucker_prager"},
+                                                       {"dilation_angle", "drucker_prager"},
+                                                       {"hugoniot_elastic_limit", "jh2"},
+                                                       {"hel_pressure", "jh2"},
+                                                       {"hydrostatic_tensile_strength", "jh2"},
+                                                       {"intact_coefficient", "jh2"},
+                                                       {"intact_exponent", "jh2"},
+                                                       {"fractured_coefficient", "jh2"},
+                                                       {"fractured_exponent", "jh2"},
+                                                       {"fractured_strength_max", "jh2"},
+                                                       {"damage_coefficient", "jh2"},
+                                                       {"damage_exponent", "jh2"}})
+      if (t.has(o.key) && name != o.owner)
+        t.fail(o.key,
+               fmt::format("{} applies to classical model {}, not {}", o.key, o.owner, name));
     if (!dp_ && t.given("tension_cutoff"))
       t.fail("tension_cutoff",
              "tension_cutoff applies to classical model drucker_prager, not " + name);
@@ -91,6 +131,7 @@ CorrespondenceMaterial::CorrespondenceMaterial(const MaterialParams& p, const Ma
              t.optional_number("hardening_modulus").value_or(0.0)};
     }
     if (dp_) dp_p_ = classical::dp_from_deck(t, K_, G_, plane_);
+    if (jh2_) jh2_p_ = classical::jh2_from_deck(t, K_, G_, plane_);
   }
 
   if (p.values.has("failure")) {
@@ -152,13 +193,17 @@ std::vector<StateField> CorrespondenceMaterial::state_fields() const {
     out.push_back(F);
   }
   if (plastic_) {
-    StateField pd = node_state("plastic_deformation", K::History, "–",
-                               dp_ ? "E_p then E_e (xx, yy, zz, xy, yz, xz): Green plastic "
-                                     "strain, elastic strain at the last committed step"
-                                   : "C_p^-1 - I (xx, yy, zz, xy, yz, xz): inverse plastic right "
-                                     "Cauchy-Green tensor",
-                               dp_ ? 12 : 6);
-    if (dp_) pd.exchange = 1;  // the bonds' plastic stretch reads both ends' E_p
+    StateField pd =
+        node_state("plastic_deformation", K::History, "–",
+                   jh2_         ? "E_p then dev(E) - E_p (xx, yy, zz, xy, yz, xz): Green "
+                                  "plastic strain (a deviator), elastic deviator at the last "
+                                  "committed step"
+                   : additive() ? "E_p then E_e (xx, yy, zz, xy, yz, xz): Green plastic "
+                                  "strain, elastic strain at the last committed step"
+                                : "C_p^-1 - I (xx, yy, zz, xy, yz, xz): inverse plastic "
+                                  "right Cauchy-Green tensor",
+                   additive() ? 12 : 6);
+    if (additive()) pd.exchange = 1;  // the bonds' plastic stretch reads both ends' E_p
     out.push_back(pd);
     StateField eqps = node_state("plastic_strain", K::History, "–",
                                  "equivalent plastic strain (plastic work over the current yield "
@@ -172,6 +217,13 @@ std::vector<StateField> CorrespondenceMaterial::state_fields() const {
     if (plane_ == classical::Plane::Stress)
       out.push_back(node_state("thickness_stretch", K::History, "–",
                                "plane stress: F_zz - 1 at the last committed step"));
+    if (jh2_) {
+      StateField dm = node_state("jh2_damage", K::History, "–",
+                                 "JH-2 damage D: 0 intact, 1 fractured (the strength's, not the "
+                                 "bonds')");
+      dm.output = true;
+      out.push_back(dm);
+    }
   }
   return out;
 }
@@ -191,6 +243,7 @@ void CorrespondenceMaterial::bind(MaterialState& state, std::size_t block) {
   stretch_z_ = plastic_ && plane_ == classical::Plane::Stress
                    ? &state.at("thickness_stretch", block)
                    : nullptr;
+  jh2_damage_ = jh2_ ? &state.at("jh2_damage", block) : nullptr;
 }
 
 using namespace correspondence;
@@ -202,27 +255,30 @@ struct CorrespondenceMaterial::Eval {
   double* shape;
   double* force;
   double* defgrad;  // peridigm: H of every node, exchanged after pass 1
-  const double *cp_now, *eq_now, *wk_now, *sz_now;
-  double *cp_next, *eq_next, *wk_next, *sz_next;
+  const double *cp_now, *eq_now, *wk_now, *sz_now, *dm_now;
+  double *cp_next, *eq_next, *wk_next, *sz_next, *dm_next;
 };
 
 bool CorrespondenceMaterial::respond(const Eval& e, std::size_t i, const Mat3& H,
                                      classical::Response& r, bool commit) const {
   if (!plastic_) return classical::svk(svk_, plane_, H, r);
   classical::PlasticState now, next;
-  const int w = dp_ ? 12 : 6;  // the width of plastic_deformation
+  const int w = additive() ? 12 : 6;  // the width of plastic_deformation
   for (int c = 0; c < w; ++c) now.t[c] = e.cp_now[w * i + c];
   now.alpha = e.eq_now[i];
   now.work = e.wk_now[i];
   now.stretch_z = e.sz_now ? e.sz_now[i] : 0.0;
-  const bool ok = dp_ ? classical::dp(dp_p_, plane_, H, now, next, r)
-                      : classical::j2(j2_, plane_, H, now, next, r);
+  now.damage = e.dm_now ? e.dm_now[i] : 0.0;
+  const bool ok = dp_    ? classical::dp(dp_p_, plane_, H, now, next, r)
+                  : jh2_ ? classical::jh2(jh2_p_, plane_, H, now, next, r)
+                         : classical::j2(j2_, plane_, H, now, next, r);
   if (!commit) return ok;
   const classical::PlasticState& keep = ok ? next : now;
   for (int c = 0; c < w; ++c) e.cp_next[w * i + c] = keep.t[c];
   e.eq_next[i] = keep.alpha;
   e.wk_next[i] = keep.work;
   if (e.sz_next) e.sz_next[i] = keep.stretch_z;
+  if (e.dm_next) e.dm_next[i] = keep.damage;
   return ok;
 }
 
@@ -285,10 +341,12 @@ void CorrespondenceMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
   e.eq_now = eqps_ ? eqps_->read() : nullptr;
   e.wk_now = work_ ? work_->read() : nullptr;
   e.sz_now = stretch_z_ ? stretch_z_->read() : nullptr;
+  e.dm_now = jh2_damage_ ? jh2_damage_->read() : nullptr;
   e.cp_next = cp_ ? cp_->write() : nullptr;
   e.eq_next = eqps_ ? eqps_->write() : nullptr;
   e.wk_next = work_ ? work_->write() : nullptr;
   e.sz_next = stretch_z_ ? stretch_z_->write() : nullptr;
+  e.dm_next = jh2_damage_ ? jh2_damage_->write() : nullptr;
   const int dim = dimension_;
 
   if (pass == 0) {
@@ -312,7 +370,7 @@ void CorrespondenceMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
                   ? g.s0_to(j)
                   : g.s0 * std::min(strength_[i - strength_base_], strength_[j - strength_base_]);
           const double ep =
-              dp_ && g.same(j) ? classical::dp_plastic_stretch(e.cp_now, i, j, g.X) : 0;
+              additive() && g.same(j) ? classical::dp_plastic_stretch(e.cp_now, i, j, g.X) : 0;
           if (!(b.e - ep * b.r0 <= s0 * b.r0)) {
             g.intact[k] = 2;
             continue;
@@ -398,10 +456,12 @@ void CorrespondenceMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
         // No classical stress; the control (of bonds that stay: no-fail, or held) sees F = I.
         for (int c = 0; c < 9; ++c) H.a[c] = sh[9 + c] = 0.0;
         if (plastic_) {
-          for (int c = 0, w = dp_ ? 12 : 6; c < w; ++c) e.cp_next[w * i + c] = e.cp_now[w * i + c];
+          for (int c = 0, w = additive() ? 12 : 6; c < w; ++c)
+            e.cp_next[w * i + c] = e.cp_now[w * i + c];
           e.eq_next[i] = e.eq_now[i];
           e.wk_next[i] = e.wk_now[i];
           if (e.sz_next) e.sz_next[i] = e.sz_now[i];
+          if (e.dm_next) e.dm_next[i] = e.dm_now[i];
         }
       }
       double* B = e.force + 9 * i;

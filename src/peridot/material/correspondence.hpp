@@ -40,6 +40,7 @@
 #include "peridot/material/classical.hpp"
 #include "peridot/material/correspondence_sums.hpp"
 #include "peridot/material/drucker_prager.hpp"
+#include "peridot/material/jh2.hpp"
 #include "peridot/material/material.hpp"
 
 namespace peridot {
@@ -98,9 +99,14 @@ class CorrespondenceMaterial final : public Material {
   classical::J2Params j2_{};
   bool dp_ = false;  // drucker_prager (plastic_ too)
   classical::DpParams dp_p_{};
+  bool jh2_ = false;  // jh2 (plastic_ too)
+  classical::Jh2Params jh2_p_{};
+  // drucker_prager and jh2 keep E_p then E_e (12 wide), and their bonds break on the elastic
+  // stretch (classical::dp_plastic_stretch).
+  bool additive() const { return dp_ || jh2_; }
   StateArray *failure_ = nullptr, *shape_ = nullptr, *force_ = nullptr, *defgrad_ = nullptr,
              *stress_ = nullptr, *von_mises_ = nullptr, *cp_ = nullptr, *eqps_ = nullptr,
-             *work_ = nullptr, *stretch_z_ = nullptr;
+             *work_ = nullptr, *stretch_z_ = nullptr, *jh2_damage_ = nullptr;
 };
 
 }  // namespace peridot

@@ -1,7 +1,7 @@
 # A correspondence material whose classical model is misspelled.
 # expect: error
 # where: 19 materials.steel.classical.model
-# says: expected one of 'linear_elastic', 'j2_plastic', 'drucker_prager', got 'j2_plasticity'
+# says: expected one of 'linear_elastic', 'j2_plastic', 'drucker_prager', 'jh2', got 'j2_plasticity'
 # says: did you mean 'j2_plastic'?
 discretization:
   spacing: 1.0e-3
