@@ -203,7 +203,7 @@ std::vector<StateField> CorrespondenceMaterial::state_fields() const {
                                 : "C_p^-1 - I (xx, yy, zz, xy, yz, xz): inverse plastic "
                                   "right Cauchy-Green tensor",
                    additive() ? 12 : 6);
-    if (additive()) pd.exchange = 1;  // the bonds' plastic stretch reads both ends' E_p
+    if (dp_) pd.exchange = 1;  // the bonds' plastic stretch reads both ends' E_p
     out.push_back(pd);
     StateField eqps = node_state("plastic_strain", K::History, "–",
                                  "equivalent plastic strain (plastic work over the current yield "
@@ -370,7 +370,7 @@ void CorrespondenceMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
                   ? g.s0_to(j)
                   : g.s0 * std::min(strength_[i - strength_base_], strength_[j - strength_base_]);
           const double ep =
-              additive() && g.same(j) ? classical::dp_plastic_stretch(e.cp_now, i, j, g.X) : 0;
+              dp_ && g.same(j) ? classical::dp_plastic_stretch(e.cp_now, i, j, g.X) : 0;
           if (!(b.e - ep * b.r0 <= s0 * b.r0)) {
             g.intact[k] = 2;
             continue;

@@ -101,8 +101,9 @@ class CorrespondenceMaterial final : public Material {
   classical::DpParams dp_p_{};
   bool jh2_ = false;  // jh2 (plastic_ too)
   classical::Jh2Params jh2_p_{};
-  // drucker_prager and jh2 keep E_p then E_e (12 wide), and their bonds break on the elastic
-  // stretch (classical::dp_plastic_stretch).
+  // drucker_prager and jh2 keep E_p then an elastic strain (12 wide). drucker_prager's bonds
+  // break on the elastic stretch (classical::dp_plastic_stretch), jh2's on the total stretch
+  // (docs/theory.md, jh2: the elastic stretch failed the whole ceramic tile).
   bool additive() const { return dp_ || jh2_; }
   StateArray *failure_ = nullptr, *shape_ = nullptr, *force_ = nullptr, *defgrad_ = nullptr,
              *stress_ = nullptr, *von_mises_ = nullptr, *cp_ = nullptr, *eqps_ = nullptr,

@@ -35,7 +35,9 @@
 // break in tension first: the critical stretch s0 gives 3 K s0, below T), and the caps on
 // the intact strength (SIMAX) and on eps_f (EFMIN) that some codes add.
 //
-// 2D: plane strain only (E_zz = 0, the 3D model); plane stress is refused at input.
+// Bonds of a jh2 block break on their total stretch (not drucker_prager's elastic stretch:
+// docs/theory.md, jh2). 2D: plane strain only (E_zz = 0, the 3D model); plane stress is
+// refused at input.
 #include "peridot/material/classical.hpp"
 #include "peridot/material/parameters.hpp"
 
