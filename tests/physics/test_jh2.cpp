@@ -214,10 +214,10 @@ TEST(Jh2, TensionBeyondTCarriesNoDeviatoricStress) {
 }
 
 TEST(Jh2, CorrespondenceBodyFollowsTheCurveAndItsWorkIsEnergyPlusPlasticWork) {
-  // A correspondence block of AD995 (jh2) driven through the affine path above: compression to
-  // P = 2 GPa, then a deviatoric strain to 3 times the intact yield strain, in 200 committed
-  // steps. Every node's F is the path's (correspondence is exact on affine motion). The nodes'
-  // S (from the stress output and F) follow the model's curve at each node's D: the intact
+  // A correspondence block (6^3 nodes) of AD995 (jh2) driven through the affine path above:
+  // compression to P = 2 GPa, then a deviatoric strain to 3 times the intact yield strain, in 100
+  // and 200 committed steps. Every node's F is the path's (exact on affine motion). The
+  // nodes' S (from the stress output and F) follow the model's curve at each node's D: the intact
   // curve at first yield, the fractured one at the end; and the work of the internal forces
   // (trapezoidal) equals the strain energy plus the plastic work, to the rule's second order.
   const std::string deck = fmt::format(
