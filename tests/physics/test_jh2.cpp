@@ -5,17 +5,21 @@
 // D1 (P* + T*)^D2; once D = 1 the fractured curve sigma_HEL min(B P*^M, SFMAX) holds; with
 // P* + T* <= 0 the material carries its pressure and no deviatoric stress; in a correspondence
 // body driven along the same path the stress follows the curve and the work of the forces is
-// the stored energy plus the plastic work.
+// the stored energy plus the plastic work; the same bits on one and two threads.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <string>
+#include <vector>
 
 #include "../support.hpp"
 #include "peridot/material/jh2.hpp"
+#include "peridot/solver/explicit.hpp"
 
 using namespace peridot;
 using classical::Mat3;
@@ -313,4 +317,59 @@ TEST(Jh2, CorrespondenceBodyFollowsTheCurveAndItsWorkIsEnergyPlusPlasticWork) {
   EXPECT_GT(wp_total, 0.3 * work_total);
   EXPECT_LT(err[1], 2e-3);
   EXPECT_GT(err[0] / err[1], 3.0);  // second order
+}
+
+TEST(Jh2, SameBitsOnOneAndTwoThreads) {
+  // The free plate of the material-interface tests (3D), a jh2 correspondence block with a low
+  // HEL (sigma_HEL 0.3 GPa, so that it yields, fractures and flows at the plate's speeds), bonds
+  // breaking at a critical stretch of 1e-3 and a pre-crack: 40 steps on 1 and 2 threads give
+  // the same bits in u, v, f, the bonds and every state array (jh2_damage included).
+  const std::string deck =
+      test::free_plate_deck(
+          fmt::format("{{model: correspondence, density: 3900, bulk_modulus: {}, shear_modulus: "
+                      "{}, classical: {{model: jh2, hugoniot_elastic_limit: 0.3e9, hel_pressure: "
+                      "0.1e9, hydrostatic_tensile_strength: 0.05e9, intact_coefficient: {}, "
+                      "intact_exponent: {}, fractured_coefficient: {}, fractured_exponent: {}, "
+                      "fractured_strength_max: {}, damage_coefficient: {}, damage_exponent: {}}}, "
+                      "failure: {{critical_stretch: 1.0e-3}}}}",
+                      kK, kG, kA, kN, kB, kM, kSfmax, kD1, kD2),
+          4, 3) +
+      "precracks: [{rectangle: {corner: [0.012, 0.004, -1], edge1: [0.006, 0, 0], edge2: "
+      "[0, 0, 3]}}]\n";
+  const int threads = omp_get_max_threads();
+  std::vector<Model> runs;
+  for (int nt : {1, 2}) {
+    omp_set_num_threads(nt);
+    auto prob = test::problem_from_yaml(deck);
+    ExplicitSolver solver = test::explicit_solver(*prob);
+    solver.initialize(true);
+    for (int s = 1; s <= 40; ++s) solver.step(s % 4 == 0);
+    runs.push_back(prob->model);
+  }
+  omp_set_num_threads(threads);
+  const Model &a = runs[0], &b = runs[1];
+  auto same = [](const auto& x, const auto& y) {
+    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
+  };
+  std::size_t broken = 0, yielded = 0, damaged = 0;
+  for (std::size_t k = 0; k < a.num_bonds(); ++k) broken += !a.intact[k];
+  const double* eq = a.state.find("plastic_strain", 0)->read();
+  const double* dm = a.state.find("jh2_damage", 0)->read();
+  for (std::size_t i = 0; i < a.num_nodes; ++i) {
+    yielded += eq[i] > 0;
+    damaged += dm[i] > 0.5;
+  }
+  std::printf("broken bonds %zu, nodes yielded %zu, with D > 0.5 %zu of %zu\n", broken, yielded,
+              damaged, a.num_nodes);
+  EXPECT_GT(broken, a.precracked_bonds);
+  EXPECT_GT(yielded, 10u);
+  EXPECT_GT(damaged, 0u);
+  EXPECT_TRUE(same(a.u, b.u));
+  EXPECT_TRUE(same(a.v, b.v));
+  EXPECT_TRUE(same(a.f, b.f));
+  EXPECT_TRUE(same(a.intact, b.intact));
+  EXPECT_TRUE(same(a.dissipated, b.dissipated));
+  ASSERT_EQ(a.state.size(), b.state.size());
+  for (std::size_t k = 0; k < a.state.size(); ++k)
+    EXPECT_TRUE(same(a.state[k].now, b.state[k].now)) << a.state[k].field.name;
 }
