@@ -207,13 +207,14 @@ if(PERIDOT_MPI)
                    ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/mpi_out/region_node_file 3 0.7)
   set_tests_properties(Mpi.RegionSetup.node_file PROPERTIES ENVIRONMENT "${mpi_env}"
                        TIMEOUT 300 PROCESSORS 2)
-  # Three nodes on five ranks: ranks that own nothing take part and finish.
+  # Three nodes on five ranks: ranks that own nothing take part and finish (on 4 and 5 ranks, so
+  # not capped by the sanitizer stage's PERIDOT_TEST_MAX_RANKS).
   add_test(NAME Mpi.SameAnswers.empty_ranks
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/compare_ranks.sh $<TARGET_FILE:peridot>
                    ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/tiny.yaml
                    ${CMAKE_CURRENT_BINARY_DIR}/mpi_out/tiny 5)
-  set_tests_properties(Mpi.SameAnswers.empty_ranks PROPERTIES ENVIRONMENT "${mpi_env}"
-                       TIMEOUT 300 PROCESSORS 2)
+  set_tests_properties(Mpi.SameAnswers.empty_ranks PROPERTIES
+                       ENVIRONMENT "${mpi_env};PERIDOT_TEST_MAX_RANKS=" TIMEOUT 300 PROCESSORS 2)
 endif()
 
 # Newton-Krylov on PETSc (solver/newton_krylov.hpp): a binary of its own, whose main

@@ -3,7 +3,8 @@
 # with `peridot post compare` that every rank count writes bitwise the same fields (matched by
 # node id) and history. Usage: compare_ranks.sh PERIDOT MPIEXEC DECK OUT_DIR [MAX_RANKS]
 # PERIDOT_TEST_MAX_RANKS, where set, lowers MAX_RANKS: .ci/run's sanitizer stage sets 3 (the
-# Release stage before it has run every deck on 4).
+# Release stage before it has run every deck on 4). Mpi.SameAnswers.empty_ranks clears it: its
+# ranks that own nothing are those past the third.
 set -euo pipefail
 peridot=$1
 mpiexec=$2

@@ -1,6 +1,7 @@
 # A Friedlander pulse on the top face of a jittered plate (pressure varying in x), and a
-# uniform pressure on a notched block's whole surface: the facets are found on the serial node
-# cloud, so every rank count applies the same forces.
+# uniform pressure on a notched block's whole surface: the facets are the whole body's on every
+# rank count (the region setup finds them among each rank's near nodes), so every rank count
+# applies the same forces.
 discretization: {spacing: 1.0e-3, horizon_factor: 3.015, jitter: 0.1}
 blocks:
   - {name: plate, material: m, shape: {box: {min: [0, 0, 0], max: [0.03, 0.02, 0.004]}}}

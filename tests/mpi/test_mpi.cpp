@@ -449,6 +449,58 @@ TEST(Mpi, RegionSetupFindsTheWholeBodysFacetsForPressures) {
   }
 }
 
+// The same where the facets' points are the hardest to hold: a finer block (0.5 mm) bonded on
+// the plate's top, both under pressure (a facet of either block is covered by the other's
+// points), and a 2D plate.
+TEST(Mpi, RegionSetupFindsTheFacetsOfTouchingBlocksOfTwoSpacingsAndIn2D) {
+  const std::string touching =
+      "discretization: {spacing: 1.0e-3, horizon_factor: 3.015, jitter: 0.2, seed: 5}\n"
+      "blocks:\n"
+      "  - {name: plate, material: m, shape: {box: {min: [0, 0, 0], max: [0.012, 0.045, "
+      "0.003]}}}\n"
+      "  - {name: post, material: m, spacing: 5.0e-4, shape: {box: {min: [0.004, 0.01, 0.003], "
+      "max: [0.008, 0.02, 0.006]}}}\n"
+      "materials: {m: {model: pmb, density: 2440, youngs_modulus: 72.0e9}}\n"
+      "boundary_conditions:\n"
+      "  - {block: plate, pressure: \"1e8 * (1 + y / 0.045)\"}\n"
+      "  - {block: post, pressure: \"5e7\"}\n"
+      "solver: {final_time: 1.0e-6}\n";
+  const std::string plane =
+      "discretization: {spacing: 1.0e-3, horizon_factor: 3.015, jitter: 0.2, seed: 5, "
+      "dimension: 2, thickness: 1.0e-3}\n"
+      "blocks:\n"
+      "  - {name: plate, material: m, shape: {rectangle: {min: [0, 0], max: [0.03, 0.09]}}}\n"
+      "materials: {m: {model: pmb, density: 2440, youngs_modulus: 72.0e9}}\n"
+      "boundary_conditions:\n"
+      "  - {block: plate, pressure: \"1e8 * (1 + y / 0.09)\"}\n"
+      "solver: {final_time: 1.0e-6}\n";
+  for (const std::string* deck : {&touching, &plane}) {
+    const config::Config cfg = config::parse_deck(*deck, "mpi.yaml", ".");
+    const auto region = build_problem(cfg);
+    const auto whole = build_problem(cfg, BuildOptions{.whole_cloud = true});
+    if (par::size() > 1) {
+      EXPECT_LT(par::max(static_cast<double>(region->setup_nodes_held)),
+                static_cast<double>(region->global_nodes));
+    }
+    expect_same(*region, *whole);
+    const auto& a = region->loads.pressures;
+    const auto& b = whole->loads.pressures;
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      EXPECT_EQ(a[k].nodes, b[k].nodes) << "term " << k;
+      EXPECT_EQ(a[k].w, b[k].w) << "term " << k;
+      EXPECT_EQ(a[k].area, b[k].area) << "term " << k;
+    }
+  }
+  // The 2D plate's edge: 2 x (30 + 90) cells of 1 mm x the thickness.
+  {
+    const config::Config cfg = config::parse_deck(plane, "mpi.yaml", ".");
+    const auto region = build_problem(cfg);
+    EXPECT_NEAR(par::reproducible_sum(&region->loads.pressures[0].area, 1), 2 * (30.0 + 90) * 1e-6,
+                1e-12);
+  }
+}
+
 // Gathers past MPI's int counts (2^31 - 1 values) go in messages of at most that many to 64-bit
 // offsets: with the limit set to 7 values, blocks of 3 + 5 r values from rank r (none from rank
 // 2), several messages each, arrive whole and in rank order, to rank 0 and to every rank; the

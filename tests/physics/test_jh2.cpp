@@ -1,11 +1,11 @@
 // JH-2, the Johnson-Holmquist ceramic model (material/jh2.hpp), at a material point and in a
-// correspondence body, with the AD995 set of shared/REFERENCE.md (T = 262 MPa, the
-// tensile strength of CoorsTek's AD-995 data sheet): under a pressure P the deviatoric stress
-// saturates at the intact curve sigma_HEL A (P* + T*)^N; damage grows as the plastic strain over
-// D1 (P* + T*)^D2; once D = 1 the fractured curve sigma_HEL min(B P*^M, SFMAX) holds; with
-// P* + T* <= 0 the material carries its pressure and no deviatoric stress; in a correspondence
-// body driven along the same path the stress follows the curve and the work of the forces is
-// the stored energy plus the plastic work; the same bits on one and two threads.
+// correspondence body, with the AD995 set of shared/REFERENCE.md (T = 262 MPa is not in that
+// set: the value recalled for CoorsTek's AD-995 tensile strength, not confirmed here): under a
+// pressure P the deviatoric stress saturates at the intact curve sigma_HEL A (P* + T*)^N; damage
+// grows as the plastic strain over D1 (P* + T*)^D2; once D = 1 the fractured curve sigma_HEL min(B
+// P*^M, SFMAX) holds; with P* + T* <= 0 the material carries its pressure and no deviatoric stress;
+// in a correspondence body driven along the same path the stress follows the curve and the work of
+// the forces is the stored energy plus the plastic work; the same bits on one and two threads.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <omp.h>

@@ -13,13 +13,13 @@ using Key = std::array<std::int64_t, 3>;
 
 std::vector<std::uint8_t> exposed_facets(std::span<const Vec3> position,
                                          std::span<const double> spacing, int dimension,
-                                         std::size_t query) {
+                                         std::size_t query, double bucket) {
   const std::size_t n = position.size();
   std::vector<std::uint8_t> out(std::min(n, query), 0);
   if (n == 0) return out;
   // Buckets of side h (the finest spacing), sorted by key: a node's neighbouring cell spans a
   // few buckets, each found by binary search.
-  const double h = *std::min_element(spacing.begin(), spacing.end());
+  const double h = bucket > 0 ? bucket : *std::min_element(spacing.begin(), spacing.end());
   auto key_of = [&](const Vec3& q) {
     Key k{};
     for (int d = 0; d < 3; ++d) k[d] = static_cast<std::int64_t>(std::floor(q[d] / h));

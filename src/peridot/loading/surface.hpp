@@ -25,14 +25,17 @@ constexpr std::uint8_t facet_bit(int k, int s) {
 // before jitter); spacing: per node, its lattice's spacing (> 0). Depends only on the positions
 // and spacings, not on their order. A facet of node i is exposed where no point lies in the
 // open cube of half-width spacing/2 about the neighbouring lattice point, so it depends only on
-// the points within sqrt(1.5^2 + 2 0.5^2) = 1.66 spacings of node i: with query, the bits of the
-// first `query` nodes alone (the region setup's owned nodes, among their neighbours).
+// the points within 1.5 of i's spacings of it on each axis (sqrt(1.5^2 + 2 0.5^2) = 1.66 in
+// distance): with query, the bits of the first `query` nodes alone (the region setup's owned
+// nodes, among their neighbours). bucket: the side of the search's buckets (0: the smallest
+// spacing given); the result does not depend on it but where a point lies within rounding of a
+// cube's face, so both setups pass the deck's smallest spacing.
 std::vector<std::uint8_t> exposed_facets(std::span<const Vec3> position,
                                          std::span<const double> spacing, int dimension,
-                                         std::size_t query = std::size_t(-1));
+                                         std::size_t query = std::size_t(-1), double bucket = 0);
 
-// The reach of those points: every point that decides a node's facets lies within this many of
-// its spacings.
+// The reach of those points, in spacings: above the 1.5 per axis (and the 1.66 in distance) of
+// every point that decides a node's facets.
 inline constexpr double kFacetReach = 1.6584;  // > sqrt(2.75) = 1.65831
 
 }  // namespace peridot

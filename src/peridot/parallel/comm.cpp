@@ -81,11 +81,13 @@ std::vector<T> gather_any(const std::vector<T>& mine, bool all) {
                   type<T>(), 0, MPI_COMM_WORLD);
     return out;
   }
-  // Past it: each rank's block goes to rank 0 in messages of at most message_limit values, to
-  // 64-bit offsets; an all-gather then broadcasts the whole in such pieces.
-  auto piece = [](std::uint64_t left) {
-    return static_cast<int>(std::min<std::uint64_t>(left, message_limit));
-  };
+  // Past it: each rank's block goes to rank 0 in messages of at most message_limit values and
+  // 1 GiB (some MPI stacks count a message's bytes in an int), to 64-bit offsets, under a tag
+  // of their own; an all-gather then broadcasts the whole in such pieces.
+  constexpr int kTag = 0x6761;  // "ga"
+  const std::uint64_t most =
+      std::min<std::uint64_t>(message_limit, (std::uint64_t{1} << 30) / sizeof(T));
+  auto piece = [most](std::uint64_t left) { return static_cast<int>(std::min(left, most)); };
   if (rank() == 0) {
     std::uint64_t at = 0;
     for (int r = 0; r < p; ++r) {
@@ -94,14 +96,14 @@ std::vector<T> gather_any(const std::vector<T>& mine, bool all) {
         std::copy(mine.begin(), mine.end(), out.begin());
       } else {
         for (std::uint64_t k = 0; k < c; k += static_cast<std::uint64_t>(piece(c - k)))
-          MPI_Recv(out.data() + at + k, piece(c - k), type<T>(), r, 7, MPI_COMM_WORLD,
+          MPI_Recv(out.data() + at + k, piece(c - k), type<T>(), r, kTag, MPI_COMM_WORLD,
                    MPI_STATUS_IGNORE);
       }
       at += c;
     }
   } else {
     for (std::uint64_t k = 0; k < n; k += static_cast<std::uint64_t>(piece(n - k)))
-      MPI_Send(mine.data() + k, piece(n - k), type<T>(), 0, 7, MPI_COMM_WORLD);
+      MPI_Send(mine.data() + k, piece(n - k), type<T>(), 0, kTag, MPI_COMM_WORLD);
   }
   if (all)
     for (std::uint64_t k = 0; k < total; k += static_cast<std::uint64_t>(piece(total - k)))

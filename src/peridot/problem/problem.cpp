@@ -218,7 +218,9 @@ void whole_cloud(Problem& problem, const config::Config& cfg, MeshSets& mesh_set
   lattice_points.clear();
   // Every node's exposed facets, on the whole body before distribution: the same on any number
   // of ranks.
-  facets = exposed_facets(serial_points, serial_spacing, disc.dimension);
+  if (pressure)
+    facets = exposed_facets(serial_points, serial_spacing, disc.dimension, std::size_t(-1),
+                            smallest_spacing(cfg));
   serial_points = {};
   serial_spacing = {};
 

@@ -26,6 +26,12 @@ bool has_pressure(const config::Config& cfg) {
                      });
 }
 
+double smallest_spacing(const config::Config& cfg) {
+  double h = std::numeric_limits<double>::infinity();
+  for (const auto& b : cfg.blocks) h = std::min(h, b.spacing);
+  return h;
+}
+
 bool region_setup_applies(const config::Config& cfg) {
   if (!par::distributed() || cfg.discretization.is_periodic() || cfg.blocks.empty()) return false;
   double horizon = 0, spacing = 0;
@@ -34,8 +40,12 @@ bool region_setup_applies(const config::Config& cfg) {
     horizon = std::max(horizon, b.horizon);
     spacing = std::max(spacing, b.spacing);
   }
-  // The search radius is at least the horizon (build_region's reach); a facet's points lie
-  // within kFacetReach spacings of the lattice point, a jittered node within jitter spacings.
+  // A point that decides a facet of node i lies, per axis, within 1.5 of i's spacings of i's
+  // lattice point (below kFacetReach), and jitter moves each node by at most jitter spacings
+  // per axis. The near nodes of build_region are those inside a rank's box of owned nodes
+  // grown by the reach (at least the largest horizon) on each axis: a per-axis test, which such
+  // a horizon passes. (Were `near` ever narrowed by distance, the bound would need
+  // sqrt(3) jitter per node.)
   return !has_pressure(cfg) ||
          horizon >= (kFacetReach + 2 * cfg.discretization.jitter) * spacing * (1 + 1e-9);
 }
@@ -413,7 +423,9 @@ bool build_region(Model& m, par::Halo& halo, const config::Config& cfg, MeshSets
         points.push_back({n.p[0], n.p[1], n.p[2]});
         spacing.push_back(cfg.blocks[n.block].spacing);
       }
-    out.facets = exposed_facets(points, spacing, disc.dimension, own);
+    // `near` must stay the box test's set (region_setup_applies); the buckets those of the
+    // whole cloud's search (the deck's smallest spacing).
+    out.facets = exposed_facets(points, spacing, disc.dimension, own, smallest_spacing(cfg));
   }
   // points: owned, then the near nodes; sorted by serial index into `order`.
   std::vector<std::uint32_t> order(own + near.size());

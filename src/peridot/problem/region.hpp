@@ -23,12 +23,14 @@ namespace peridot {
 // Whether the deck loads a surface by a pressure (its exposed facets come from the lattice
 // points before jitter).
 bool has_pressure(const config::Config& cfg);
+// The smallest of the blocks' spacings (the facet search's bucket in both setups).
+double smallest_spacing(const config::Config& cfg);
 
 // Whether build_problem builds the deck's nodes so: a distributed run whose blocks are
 // lattices (shapes), node files or meshes, with no periodic axis (its images are made from the
-// whole cloud). With a pressure load, only where the largest search radius reaches
-// (kFacetReach + 2 jitter) of the largest spacing, so that the nodes near a rank's (its
-// ghosts' candidates) hold every point that decides its nodes' exposed facets.
+// whole cloud). With a pressure load, only where the largest horizon reaches (kFacetReach +
+// 2 jitter) of the largest spacing, so that the nodes near a rank's (inside its box grown by
+// the reach, per axis) hold every point that decides its nodes' exposed facets.
 bool region_setup_applies(const config::Config& cfg);
 
 struct RegionSetup {

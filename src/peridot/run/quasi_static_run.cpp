@@ -141,7 +141,7 @@ int run_quasi_static(const config::Config& cfg, Problem& prob, const std::filesy
     if (rep.break_capped)
       msg.line(fmt::format(
           "warning: load step {}: bonds were still breaking after max_break_passes = {} "
-          "passes ({} re-solves{}); the bonds still past their critical stretch are left to the "
+          "passes ({} re-solves{}); any bonds still past their critical stretch are left to the "
           "next step",
           s, opts.max_break_passes, rep.break_passes,
           rep.newton_breaks > 0
