@@ -27,14 +27,16 @@ run() {
   echo "$rc" >"$work/status"
 }
 
-# As many at once as there are cores.
+# As many at once as there are cores (counted without OMP_NUM_THREADS, which GNU nproc answers:
+# .ci/run sets it to 1 before this).
+cores=$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc)
 running=0
 for h in "${harnesses[@]}"; do
   read -r name len <<<"$h"
   rm -f "$build/fuzz/$name/status"
   run "$name" "$len" &
   running=$((running + 1))
-  if ((running >= $(nproc))); then
+  if ((running >= cores)); then
     wait -n || true
     running=$((running - 1))
   fi
