@@ -3,14 +3,17 @@
 // find a node, the reverse bond.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <initializer_list>
 #include <memory>
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "peridot/config/config.hpp"
 #include "peridot/model/energy.hpp"
@@ -102,6 +105,24 @@ inline EnergyBalance explicit_energy_balance(const std::string& deck, int steps,
   b.dissipated = dissipated_energy(m);
   b.broken = count_broken(m);
   return b;
+}
+
+// The model after `steps` explicit steps of the deck (energies every 4th) on each thread count,
+// for the tests of bitwise thread invariance; OpenMP's thread count is restored.
+inline std::vector<Model> explicit_runs_on_threads(const std::string& deck,
+                                                   std::initializer_list<int> threads, int steps) {
+  const int before = omp_get_max_threads();
+  std::vector<Model> runs;
+  for (int nt : threads) {
+    omp_set_num_threads(nt);
+    auto prob = problem_from_yaml(deck);
+    ExplicitSolver solver = explicit_solver(*prob);
+    solver.initialize(true);
+    for (int s = 1; s <= steps; ++s) solver.step(s % 4 == 0);
+    runs.push_back(prob->model);
+  }
+  omp_set_num_threads(before);
+  return runs;
 }
 
 // Index of the node nearest to p.

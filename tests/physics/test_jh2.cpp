@@ -8,7 +8,6 @@
 // the forces is the stored energy plus the plastic work; the same bits on one and two threads.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -336,17 +335,7 @@ TEST(Jh2, SameBitsOnOneAndTwoThreads) {
           4, 3) +
       "precracks: [{rectangle: {corner: [0.012, 0.004, -1], edge1: [0.006, 0, 0], edge2: "
       "[0, 0, 3]}}]\n";
-  const int threads = omp_get_max_threads();
-  std::vector<Model> runs;
-  for (int nt : {1, 2}) {
-    omp_set_num_threads(nt);
-    auto prob = test::problem_from_yaml(deck);
-    ExplicitSolver solver = test::explicit_solver(*prob);
-    solver.initialize(true);
-    for (int s = 1; s <= 40; ++s) solver.step(s % 4 == 0);
-    runs.push_back(prob->model);
-  }
-  omp_set_num_threads(threads);
+  const std::vector<Model> runs = test::explicit_runs_on_threads(deck, {1, 2}, 40);
   const Model &a = runs[0], &b = runs[1];
   auto same = [](const auto& x, const auto& y) {
     return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;

@@ -6,7 +6,6 @@
 // evaluation computes energy or not. (Ranks: Mpi.SameAnswers.materials.)
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <omp.h>
 
 #include <cstring>
 #include <fstream>
@@ -101,7 +100,6 @@ TEST(MaterialInterface, EveryModelClosesItsEnergyBalanceWithoutFailure) {
 }
 
 TEST(MaterialInterface, EveryModelGivesTheSameBitsOnOneAndTwoThreads) {
-  const int threads = omp_get_max_threads();
   for (const Example& e : kExamples)
     for (int dim : {3, 2}) {
       // Bonds break (critical stretch 1e-3) and a pre-crack cuts some.
@@ -109,16 +107,7 @@ TEST(MaterialInterface, EveryModelGivesTheSameBitsOnOneAndTwoThreads) {
           plate(e, dim, ", failure: {critical_stretch: 1.0e-3}") +
           "precracks: [{rectangle: {corner: [0.012, 0.004, -1], edge1: [0.006, 0, 0], edge2: "
           "[0, 0, 3]}}]\n";
-      std::vector<Model> runs;
-      for (int nt : {1, 2}) {
-        omp_set_num_threads(nt);
-        auto prob = test::problem_from_yaml(deck);
-        ExplicitSolver solver = test::explicit_solver(*prob);
-        solver.initialize(true);
-        for (int s = 1; s <= 40; ++s) solver.step(s % 4 == 0);
-        runs.push_back(prob->model);
-      }
-      omp_set_num_threads(threads);
+      const std::vector<Model> runs = test::explicit_runs_on_threads(deck, {1, 2}, 40);
       const Model &a = runs[0], &b = runs[1];
       const std::string what = fmt::format("{} {}D", e.name, dim);
       EXPECT_GT(count_broken(a), a.precracked_bonds) << what << ": no bond broke";
