@@ -154,6 +154,14 @@ void expect_same(const Problem& r, const Problem& w) {
   }
   EXPECT_EQ(region->global_bonds, whole->global_bonds);
   EXPECT_EQ(region->stable_time_step, whole->stable_time_step);
+  // Pressures: the same nodes with the same facet weights and areas.
+  const auto &pa = region->loads.pressures, &pb = whole->loads.pressures;
+  ASSERT_EQ(pa.size(), pb.size());
+  for (std::size_t k = 0; k < pa.size(); ++k) {
+    EXPECT_EQ(pa[k].nodes, pb[k].nodes) << "pressure " << k;
+    EXPECT_EQ(pa[k].w, pb[k].w) << "pressure " << k;
+    EXPECT_EQ(pa[k].area, pb[k].area) << "pressure " << k;
+  }
 }
 
 // Lattice blocks on several ranks: each rank generates only a share of the lattices and holds
@@ -432,16 +440,10 @@ TEST(Mpi, RegionSetupFindsTheWholeBodysFacetsForPressures) {
                   static_cast<double>(region->global_nodes));
       }
     }
+    SCOPED_TRACE(fmt::format("horizon factor {}", factor));
     expect_same(*region, *whole);
     const auto& a = region->loads.pressures;
-    const auto& b = whole->loads.pressures;
     ASSERT_EQ(a.size(), 2u);
-    ASSERT_EQ(b.size(), 2u);
-    for (std::size_t k = 0; k < a.size(); ++k) {
-      EXPECT_EQ(a[k].nodes, b[k].nodes) << "term " << k << ", horizon factor " << factor;
-      EXPECT_EQ(a[k].w, b[k].w) << "term " << k;
-      EXPECT_EQ(a[k].area, b[k].area) << "term " << k;
-    }
     // The plate's six faces (12 x 45, 12 x 3, 45 x 3 cells, two of each) and the post's (4 x 10,
     // 4 x 4, 10 x 4), in m^2, over the ranks: a facet between two ranks' nodes is not exposed.
     EXPECT_NEAR(par::reproducible_sum(&a[0].area, 1), 2 * (540.0 + 36 + 135) * 1e-6, 1e-12);
@@ -483,21 +485,12 @@ TEST(Mpi, RegionSetupFindsTheFacetsOfTouchingBlocksOfTwoSpacingsAndIn2D) {
                 static_cast<double>(region->global_nodes));
     }
     expect_same(*region, *whole);
-    const auto& a = region->loads.pressures;
-    const auto& b = whole->loads.pressures;
-    ASSERT_EQ(a.size(), b.size());
-    for (std::size_t k = 0; k < a.size(); ++k) {
-      EXPECT_EQ(a[k].nodes, b[k].nodes) << "term " << k;
-      EXPECT_EQ(a[k].w, b[k].w) << "term " << k;
-      EXPECT_EQ(a[k].area, b[k].area) << "term " << k;
+    ASSERT_EQ(region->loads.pressures.size(), deck == &plane ? 1u : 2u);
+    // The 2D plate's edge: 2 x (30 + 90) cells of 1 mm x the thickness.
+    if (deck == &plane) {
+      EXPECT_NEAR(par::reproducible_sum(&region->loads.pressures[0].area, 1),
+                  2 * (30.0 + 90) * 1e-6, 1e-12);
     }
-  }
-  // The 2D plate's edge: 2 x (30 + 90) cells of 1 mm x the thickness.
-  {
-    const config::Config cfg = config::parse_deck(plane, "mpi.yaml", ".");
-    const auto region = build_problem(cfg);
-    EXPECT_NEAR(par::reproducible_sum(&region->loads.pressures[0].area, 1), 2 * (30.0 + 90) * 1e-6,
-                1e-12);
   }
 }
 
