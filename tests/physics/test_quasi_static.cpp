@@ -276,6 +276,77 @@ TEST(Tangent, LpsMatchesForceDifferences) {
       "influence_function: linear}\n");
 }
 
+// newton_krylov's sparser preconditioner matrix (keep_radius): a bond longer than the radius
+// couples nothing. For PMB that is the tangent of the same body with those bonds broken, bit for
+// bit; for LPS (whose dilatations still count them) no entry joins nodes farther apart than the
+// radius and every row still sums to zero, so the rigid translations stay its null space. A
+// radius past the horizon is the tangent itself.
+Eigen::SparseMatrix<double> tangent_rows(const Model& m, const BondPairs& pairs, double keep) {
+  const std::size_t n3 = 3 * m.num_nodes;
+  std::vector<std::int64_t> index(n3);
+  for (std::size_t d = 0; d < n3; ++d) index[d] = static_cast<std::int64_t>(d);
+  std::vector<std::vector<Eigen::Triplet<double>>> rows;
+  assemble_tangent_rows(m, pairs, index, index, false, rows, keep);
+  std::vector<Eigen::Triplet<double>> all;
+  for (const auto& r : rows) all.insert(all.end(), r.begin(), r.end());
+  Eigen::SparseMatrix<double> K(static_cast<Eigen::Index>(n3), static_cast<Eigen::Index>(n3));
+  K.setFromTriplets(all.begin(), all.end());
+  return K;
+}
+
+void expect_sparser_preconditioner_matrix(const std::string& yaml, bool bond_based) {
+  auto prob = test::problem_from_yaml(yaml);
+  Model& m = prob->model;
+  const std::size_t n3 = 3 * m.num_nodes;
+  for (std::size_t d = 0; d < n3; ++d) m.u[d] = 2e-5 * std::sin(1.7 * static_cast<double>(d) + 0.3);
+  const ForceCall held{false, true};
+  prob->compute_forces(held, nullptr);
+  const double dx = 1e-3, keep = 2 * dx;
+  const Eigen::SparseMatrix<double> K = tangent_rows(m, prob->pairs, 0.0);
+  const Eigen::SparseMatrix<double> Kf = tangent_rows(m, prob->pairs, keep);
+  const Eigen::SparseMatrix<double> Kh = tangent_rows(m, prob->pairs, 3.1 * dx);  // past delta
+  EXPECT_EQ((Kh - K).norm(), 0.0);
+  EXPECT_LT(Kf.nonZeros(), K.nonZeros() / 2) << "the radius must leave most entries out";
+  double far_entry = 0;
+  for (int k = 0; k < Kf.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(Kf, k); it; ++it) {
+      const auto i = static_cast<std::size_t>(it.row() / 3),
+                 j = static_cast<std::size_t>(it.col() / 3);
+      double r2 = 0;
+      for (int c = 0; c < 3; ++c) r2 += std::pow(m.x[3 * j + c] - m.x[3 * i + c], 2);
+      if (r2 > keep * keep * (1 + 1e-6)) far_entry = std::max(far_entry, std::abs(it.value()));
+    }
+  EXPECT_EQ(far_entry, 0.0);
+  // Rows sum to zero over each component's columns: K times a rigid translation.
+  double largest = 0;
+  std::vector<double> row_sum(3 * n3, 0.0);  // [3 row + c]
+  for (int k = 0; k < Kf.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(Kf, k); it; ++it) {
+      largest = std::max(largest, std::abs(it.value()));
+      row_sum[3 * static_cast<std::size_t>(it.row()) + static_cast<std::size_t>(it.col() % 3)] +=
+          it.value();
+    }
+  double worst_sum = 0;
+  for (double v : row_sum) worst_sum = std::max(worst_sum, std::abs(v));
+  EXPECT_GT(largest, 0);
+  EXPECT_LT(worst_sum, 1e-9 * largest);
+  if (bond_based) {
+    for (std::size_t i = 0; i < m.num_nodes; ++i)
+      for (std::uint64_t k = m.families.offset[i]; k < m.families.offset[i + 1]; ++k) {
+        const std::size_t j = m.families.neighbor[k];
+        double r2 = 0;
+        for (int c = 0; c < 3; ++c) r2 += std::pow(m.x[3 * j + c] - m.x[3 * i + c], 2);
+        if (r2 > keep * keep * (1 + 1e-9)) m.intact[k] = 0;
+      }
+    EXPECT_EQ((tangent_rows(m, prob->pairs, 0.0) - Kf).norm(), 0.0);
+  }
+}
+
+TEST(Tangent, SparserPreconditionerMatrixLeavesTheFarBondsOut) {
+  expect_sparser_preconditioner_matrix(kBlock3 + "materials:\n  m: " + kPmb + "\n", true);
+  expect_sparser_preconditioner_matrix(kBlock3 + "materials:\n  m: " + kLps + "\n", false);
+}
+
 // A state that is NaN (here the volume of a node next to the fixed end, which makes its
 // neighbours' forces and the reactions NaN) shows as a relative residual of NaN and an
 // unconverged step, not as "relative residual 0".

@@ -130,6 +130,8 @@ struct Solver {
   std::string method = "relaxation";
   std::string linear_solver = "ldlt";
   std::string preconditioner = "gamg";  // newton_krylov: gamg | bjacobi
+  // newton_krylov: the preconditioner's matrix keeps the bonds up to this many lattice spacings.
+  double preconditioner_radius = 2.0;
   double tolerance = 1e-6;
   long max_iterations = 0;  // per equilibrium solve; 0: the method's default
   long max_break_passes = 100;

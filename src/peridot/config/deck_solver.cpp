@@ -36,6 +36,14 @@ void parse_quasi_static(const MapReader& s, Config& c) {
                        did_you_mean(q.preconditioner, {"gamg", "bjacobi"})));
   if (q.method != "newton_krylov" && s.has("preconditioner"))
     s.fail("preconditioner", "applies to method newton_krylov only");
+  q.preconditioner_radius = s.positive("preconditioner_radius", 2.0);
+  if (q.preconditioner_radius < 1)
+    s.fail(
+        "preconditioner_radius",
+        fmt::format("expected a number of lattice spacings >= 1 (the nearest neighbours), got {}",
+                    q.preconditioner_radius));
+  if (q.method != "newton_krylov" && s.has("preconditioner_radius"))
+    s.fail("preconditioner_radius", "applies to method newton_krylov only");
     // After the checks of its keys, so that those read the same in every build.
 #ifndef PERIDOT_HAVE_PETSC
   if (q.method == "newton_krylov")
@@ -106,7 +114,8 @@ void read_solver(const MapReader& top, Config& c) {
       top.map("solver", {"type", "final_time", "time_step", "steps", "safety_factor",
                          "allow_unstable_time_step", "method", "tolerance", "max_iterations",
                          "max_break_passes", "linear_solver", "density_factor", "on_failure",
-                         "break_during_relaxation", "break_during_newton", "preconditioner"});
+                         "break_during_relaxation", "break_during_newton", "preconditioner",
+                         "preconditioner_radius"});
   c.solver.loc = s.loc();
   c.solver.type = s.string("type", "explicit");
   if (c.solver.type != "explicit" && c.solver.type != "quasi_static")
@@ -116,9 +125,10 @@ void read_solver(const MapReader& top, Config& c) {
   if (c.solver.type == "quasi_static") {
     parse_quasi_static(s, c);
   } else {
-    for (const char* k : {"method", "tolerance", "max_iterations", "max_break_passes",
-                          "linear_solver", "density_factor", "on_failure",
-                          "break_during_relaxation", "break_during_newton", "preconditioner"})
+    for (const char* k :
+         {"method", "tolerance", "max_iterations", "max_break_passes", "linear_solver",
+          "density_factor", "on_failure", "break_during_relaxation", "break_during_newton",
+          "preconditioner", "preconditioner_radius"})
       if (s.has(k)) s.fail(k, "applies to solver type quasi_static only");
     c.solver.final_time = s.optional_positive("final_time");
     c.solver.time_step = s.optional_positive("time_step");

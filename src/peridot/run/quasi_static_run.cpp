@@ -32,6 +32,7 @@ QuasiStaticOptions quasi_static_options(const config::Solver& sc, long steps) {
   opts.krylov.preconditioner = sc.preconditioner == "bjacobi"
                                    ? KrylovOptions::Preconditioner::BlockJacobi
                                    : KrylovOptions::Preconditioner::Gamg;
+  opts.krylov.radius_spacings = sc.preconditioner_radius;
   opts.linear =
       sc.linear_solver == "cg" ? QuasiStaticOptions::Linear::Cg : QuasiStaticOptions::Linear::Ldlt;
   opts.steps = steps;

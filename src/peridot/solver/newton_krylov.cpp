@@ -96,6 +96,7 @@ struct NewtonKrylov::Impl {
   Shell shell;
   bool valid = false;
   long base_iterations = 0;
+  double keep_radius = 0;  // the preconditioner's bonds (0: all)
 
   ~Impl() {
     PetscBool done = PETSC_TRUE;
@@ -111,7 +112,7 @@ struct NewtonKrylov::Impl {
   // The preconditioner's matrix at the model's state.
   void assemble(const Model& m, const BondPairs& pairs) {
     std::vector<std::vector<Eigen::Triplet<double>>> rows;
-    assemble_tangent_rows(m, pairs, row_index, col_index, false, rows);
+    assemble_tangent_rows(m, pairs, row_index, col_index, false, rows, keep_radius);
     // The prescribed rows' scale: the mean diagonal over every rank.
     double diag = 0, count = 0;
     for (const auto& r : rows)
@@ -206,6 +207,15 @@ struct NewtonKrylov::Impl {
     check(KSPSetOptionsPrefix(ksp, "qs_"), "KSPSetOptionsPrefix");
     check(KSPSetFromOptions(ksp), "KSPSetFromOptions");
     check(PCSetOptionsPrefix(inner, "qs_inner_"), "PCSetOptionsPrefix");
+    // GAMG smooths each level with one Chebyshev step, not PETSc's two, unless PETSC_OPTIONS
+    // says otherwise: a V-cycle then costs 3 products with the finest matrix instead of 5, for
+    // about 10% more GMRES iterations (docs/performance.md).
+    PetscBool given = PETSC_FALSE;
+    check(PetscOptionsHasName(nullptr, "qs_inner_", "-mg_levels_ksp_max_it", &given),
+          "PetscOptionsHasName");
+    if (!given)
+      check(PetscOptionsSetValue(nullptr, "-qs_inner_mg_levels_ksp_max_it", "1"),
+            "PetscOptionsSetValue");
     check(PCSetFromOptions(inner), "PCSetFromOptions");
   }
 };
@@ -216,6 +226,11 @@ NewtonKrylov::NewtonKrylov(const Model& m, const std::vector<std::uint8_t>& fixe
   initialize_petsc();
   Impl& I = *impl_;
   I.opts = opts;
+  if (opts.radius_spacings > 0) {
+    double spacing = std::numeric_limits<double>::infinity();
+    for (const auto& blk : m.blocks) spacing = std::min(spacing, blk.spacing);
+    if (std::isfinite(spacing) && spacing > 0) I.keep_radius = opts.radius_spacings * spacing;
+  }
   const std::size_t n = m.num_nodes;
   I.fixed.assign(fixed.begin(), fixed.begin() + static_cast<std::ptrdiff_t>(3 * n));
   I.n_local = static_cast<PetscInt>(3 * n);
@@ -276,6 +291,8 @@ NewtonKrylov::Result NewtonKrylov::solve(const Model& m, const BondPairs& pairs,
       check(KSPSetOperators(I.ksp, I.A, I.P), "KSPSetOperators");
       check(PCSetOperators(I.inner, I.P, I.P), "PCSetOperators");
       check(PCSetUp(I.inner), "PCSetUp");
+      // -qs_inner_pc_view prints the preconditioner (GAMG's levels and their sizes).
+      check(PCViewFromOptions(I.inner, nullptr, "-pc_view"), "PCViewFromOptions");
     }
     check(KSPSetTolerances(I.ksp, rtol, 0.0, PETSC_DEFAULT, 2000), "KSPSetTolerances");
     PetscScalar* ba = nullptr;

@@ -92,7 +92,8 @@ class RowAccumulator {
 void assemble_tangent_rows(const Model& m, const BondPairs& pairs,
                            const std::vector<std::int64_t>& row_index,
                            const std::vector<std::int64_t>& col_index, bool neighbour_dilatation,
-                           std::vector<std::vector<Eigen::Triplet<double>>>& rows) {
+                           std::vector<std::vector<Eigen::Triplet<double>>>& rows,
+                           double keep_radius) {
   const std::size_t n = m.num_nodes;
   const bool one_process = par::size() == 1;
   const auto& off = m.families.offset;
@@ -154,11 +155,22 @@ void assemble_tangent_rows(const Model& m, const BondPairs& pairs,
     if (c < m.num_local()) return A[c];
     return pairs.state_a[m.block[j]] * m.inverse_weighted_volume[j];
   };
+  // A bond the preconditioner's sparser matrix leaves out (keep_radius), by its reference
+  // length: x of the neighbour itself (an image's own position, not its source's).
+  const double keep2 = keep_radius * keep_radius * (1 + 1e-9);
+  auto far = [&](std::size_t i, std::size_t j) {
+    if (keep_radius <= 0) return false;
+    double r2 = 0;
+    for (int c = 0; c < 3; ++c)
+      r2 += (m.x[3 * j + c] - m.x[3 * i + c]) * (m.x[3 * j + c] - m.x[3 * i + c]);
+    return r2 > keep2;
+  };
   auto add_theta_gradient = [&](RowAccumulator& acc, std::size_t owner, const double h[3]) {
     double self[3] = {0, 0, 0};
     for (std::uint64_t k = off[owner]; k < off[owner + 1]; ++k) {
       const double* g = &G[3 * k];
       if (g[0] == 0.0 && g[1] == 0.0 && g[2] == 0.0) continue;
+      if (far(owner, nbr[k])) continue;
       acc.outer(column(nbr[k]), h, g, 1.0);
       for (int c = 0; c < 3; ++c) self[c] -= g[c];
     }
@@ -181,7 +193,9 @@ void assemble_tangent_rows(const Model& m, const BondPairs& pairs,
         const std::size_t bj = m.block[j];
         const BondGeom b = bond_geom(m, pairs, i, j);
         const double w = weight(k), Vj = m.volume[j];
+        const bool drop = far(i, j);
         if (!is_state(i, j)) {
+          if (drop) continue;
           const double cw = pairs.c_of(bi, bj) * w * Vj;
           const double s = b.e / b.r0;
           acc.bond(column(j), b.n, cw / b.r0, cw * s / b.r);
@@ -191,12 +205,13 @@ void assemble_tangent_rows(const Model& m, const BondPairs& pairs,
         state_node = true;
         const double imi = m.inverse_weighted_volume[i], imj = m.inverse_weighted_volume[j];
         const double Ai = A[i], Aj = coefficient(j);  // a_i/m_i - c_i, a_j/m_j - c_j
+        const double hi = Vj * w * b.r0 * Ai;
+        for (int c = 0; c < 3; ++c) h[c] += hi * b.n[c];
+        if (drop) continue;
         const double bb = pairs.state_b[bi] * imi + pairs.state_b[bj] * imj;
         const double t = w * (b.r0 * (Ai * m.dilatation[i] + Aj * m.dilatation[j]) + b.e * bb);
         acc.bond(column(j), b.n, Vj * w * bb, Vj * t / b.r);
         acc.bond(i, b.n, -Vj * w * bb, -Vj * t / b.r);
-        const double hi = Vj * w * b.r0 * Ai;
-        for (int c = 0; c < 3; ++c) h[c] += hi * b.n[c];
         // theta_j coupling: V_j w |xi| (a_j / m_j - c_j) n_ij outer d theta_j / du.
         const double pj = Vj * w * b.r0 * Aj;
         const double p[3] = {pj * b.n[0], pj * b.n[1], pj * b.n[2]};
