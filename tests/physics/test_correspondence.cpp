@@ -569,6 +569,51 @@ TEST(Correspondence, EnergyBalanceClosesWithPlasticWork) {
   EXPECT_LT(b.worst_error, 5e-3 * b.initial);
 }
 
+TEST(Correspondence, EnergyBalanceClosesThroughBondBreaking) {
+  // A jittered plate 30 x 15 x 6 spacings expanding at 3e3/s breaks most of its bonds within 40
+  // steps: kinetic + strain + dissipated stays at the initial energy. Two things make it close:
+  // - A node that its neighbours' failures leave with a few bonds has a near-singular K (3 to 7
+  //   bonds, its stable time step 10 to 100 times below the run's): velocity Verlet's solution
+  //   grows without bound at it within a step or two, and its breaking charges that energy to
+  //   `dissipated`. Such a node is failed (node_failure 4), and it carries no classical stress in
+  //   the evaluation that leaves it so (nor one past the damage limit). Before: the error was
+  //   2.9e8 J of 8.9 J, and no node had reason 4.
+  // - The charge is W with the bonds less W without them, less half the work that the change of
+  //   the node's forces does over the step's increments. Without that term the error is 1.3e-1
+  //   (the stretch grows by a third of s0 per step here); with it 5.7e-3.
+  const std::string rest =
+      "initial_conditions: [{block: b, velocity: [\"3e3*(x-0.015)\", \"3e3*(y-0.0075)\", 0]}]\n"
+      "solver: {final_time: 1.0}\n";
+  const std::string mat = material(", failure: {critical_stretch: 1.5e-3}");
+  auto prob = test::problem_from_yaml(box_deck(30, 15, 6, mat, ", jitter: 0.05, seed: 1", rest));
+  Model& m = prob->model;
+  ExplicitSolver solver = test::explicit_solver(*prob);
+  solver.initialize(true);
+  const double e0 = kinetic_energy(m) + strain_energy(m);
+  double worst = 0;
+  for (int s = 1; s <= 60; ++s) {
+    solver.step(true);
+    const double total = kinetic_energy(m) + strain_energy(m) + dissipated_energy(m);
+    worst = std::max(worst, std::abs(total - e0 - solver.external_work()));
+  }
+  const double* fail = m.state.find("node_failure", 0)->read();
+  std::size_t unstable = 0, failed = 0;
+  for (std::size_t i = 0; i < m.num_nodes; ++i) {
+    failed += fail[i] != 0;
+    unstable += fail[i] == 4;
+  }
+  const std::size_t broken = count_broken(m);
+  std::printf(
+      "energy through breaking: worst |error| %.3e of %.3e J (%.2e); %zu of %zu bonds broken, "
+      "%zu of %zu nodes failed (%zu with an unstable family); dissipated %.3e J\n",
+      worst, e0, worst / e0, broken, m.num_bonds(), failed, m.num_nodes, unstable,
+      dissipated_energy(m));
+  EXPECT_GT(broken, m.num_bonds() / 2);
+  EXPECT_GT(unstable, 0u);
+  EXPECT_GT(dissipated_energy(m), 0.5 * e0);
+  EXPECT_LT(worst, 1.5e-2 * e0);
+}
+
 TEST(Correspondence, NodeWithSingularShapeTensorIsFailedAndReported) {
   // A pre-crack at x = 1 mm cuts the layer of nodes at x = 0.5 mm off the block: their bonds lie
   // in one plane, K is singular, and at the first evaluation every bond of theirs breaks (both

@@ -169,7 +169,8 @@ std::vector<StateField> CorrespondenceMaterial::state_fields() const {
   using K = StateField::Kind;
   StateField failure = node_state("node_failure", K::History, "–",
                                   "why the node's bonds were all broken: 0 not, 1 singular shape "
-                                  "tensor, 2 F not admissible, 3 damage above 0.85");
+                                  "tensor, 2 F not admissible, 3 damage above 0.85, 4 its "
+                                  "family's stable time step below the time step");
   failure.output = true;
   failure.exchange = 0;
   StateField shape = node_state(
@@ -251,7 +252,10 @@ using namespace correspondence;
 struct CorrespondenceMaterial::Eval {
   ordinary::Block g;
   bool hold;
-  const double* failure;  // this evaluation's (next)
+  const double* failure;      // this evaluation's (next)
+  const double* failure_now;  // the committed one
+  double tau;                 // the time step (Model::step_dt; 0: no stability test)
+  const double* vel;          // the mid-step velocity
   double* shape;
   double* force;
   double* defgrad;  // peridigm: H of every node, exchanged after pass 1
@@ -282,48 +286,90 @@ bool CorrespondenceMaterial::respond(const Eval& e, std::size_t i, const Mat3& H
   return ok;
 }
 
-double CorrespondenceMaterial::node_energy(const Eval& e, std::size_t i, bool with_marked) const {
+namespace {
+// c w V_j / |xi| of a bond to another block: its share of the stable time step's spring term.
+double spring_stiffness(const ordinary::Block& g, std::size_t j, double w,
+                        const ordinary::Bond& b) {
+  return g.pairs->c_of(g.own, g.bk[j]) * w * g.V[j] / b.r0;
+}
+}  // namespace
+
+CorrespondenceMaterial::NodeEnergy CorrespondenceMaterial::node_energy(const Eval& e, std::size_t i,
+                                                                       bool with_marked) const {
   const ordinary::Block& g = e.g;
+  // The step's displacement increment of bond i -> j, tau (v_j - v_i) (v the mid-step velocity
+  // during a force evaluation; tau = 0 at the first).
+  auto increment = [&](std::size_t j, double* d) {
+    for (int c = 0; c < 3; ++c) d[c] = e.tau * (e.vel[3 * j + c] - e.vel[3 * i + c]);
+  };
   Sums s;
-  double springs = 0;
+  double dN[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};  // sum q d (x) xi
+  NodeEnergy out;
+  double all = 0, kept = 0, stiff = 0;
   auto in_set = [&](std::uint64_t k) { return g.intact[k] && (with_marked || g.intact[k] != 2); };
   for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
-    if (!in_set(k)) continue;
     const std::size_t j = g.nb[k];
+    all += g.V[j];
+    if (!in_set(k)) continue;
+    kept += g.V[j];
+    const double w = g.weight(k);
     if (!g.same(j)) {
-      springs += ordinary::spring_energy(g, j, g.weight(k), g.at(i, j));
+      const ordinary::Bond b = g.at(i, j);
+      out.W += ordinary::spring_energy(g, j, w, b);
+      out.dW += 0.5 * ordinary::spring_force(g, j, w, b) *
+                ordinary::extension_increment(e.vel, e.tau, i, j, b) * g.V[j];
+      stiff += spring_stiffness(g, j, w, b);
       continue;
     }
-    double xi[3], eta[3];
+    double xi[3], eta[3], d[3];
     bond_vectors(g.X, g.U, i, j, xi, eta);
-    s.add(g.weight(k) * g.V[j], xi, eta);
+    s.add(w * g.V[j], xi, eta);
+    increment(j, d);
+    const double q = w * g.V[j];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) dN[3 * r + c] += q * d[r] * xi[c];
   }
   Mat3 Kinv, H;
   classical::Response r;
-  double W = 0;
-  if (shape_of(s, dimension_, Kinv, H) && respond(e, i, H, r, false))
-    W = r.W;
-  else
+  // The family before this evaluation's breaks had the committed failure, the one after has
+  // this evaluation's: a failed node carries no classical stress.
+  const bool failed = with_marked ? e.failure_now[i] != 0 : e.failure[i] != 0;
+  if (unstressed(s, all, kept, stiff, e.tau, Kinv, H) == 0 && !failed &&
+      respond(e, i, H, r, false)) {
+    out.W += r.W;
+    // P : dH, dH = dN K^-1: the work of the node's classical force over the increment.
+    const Mat3 dH =
+        classical::mul(Mat3{{dN[0], dN[1], dN[2], dN[3], dN[4], dN[5], dN[6], dN[7], dN[8]}}, Kinv);
+    for (int c = 0; c < 9; ++c) out.dW += r.P.a[c] * dH.a[c];
+  } else {
     H = Mat3{{0, 0, 0, 0, 0, 0, 0, 0, 0}};  // as pass 1 takes it
-  double zem = 0;
+  }
+  double zem = 0, dzem = 0;
   if (control_ != Control::None)
     for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
       if (!in_set(k) || !g.same(g.nb[k])) continue;
       const std::size_t j = g.nb[k];
-      double xi[3], eta[3];
+      double xi[3], eta[3], d[3];
       bond_vectors(g.X, g.U, i, j, xi, eta);
+      increment(j, d);
       double z[3] = {eta[0], eta[1], eta[2]};
       matvec_add(H.a, xi, -1.0, z);
       const double q = g.weight(k) * g.V[j];
       if (control_ == Control::Silling) {
+        // d(q |z|^2 / 2) = q z . d: F is the least-squares fit, sum q z (x) xi = 0.
         zem += q * dot3(z, z);
+        dzem += q * dot3(z, d);
       } else {
+        // The work of the node's share of the hourglass force, q k (z . y)/(|xi||y|) y.
         const double y[3] = {xi[0] + eta[0], xi[1] + eta[1], xi[2] + eta[2]};
-        const double zy = dot3(z, y);
-        zem += q * zy * zy / std::sqrt(dot3(xi, xi) * dot3(y, y));
+        const double zy = dot3(z, y), ry = std::sqrt(dot3(xi, xi) * dot3(y, y));
+        zem += q * zy * zy / ry;
+        dzem += q * zy * dot3(y, d) / ry;
       }
     }
-  return W + 0.5 * k_zem_ * zem + springs;
+  out.W += 0.5 * k_zem_ * zem;
+  out.dW += k_zem_ * dzem;
+  return out;
 }
 
 void CorrespondenceMaterial::compute_forces(Model& m, const BlockInfo& blk, const BondPairs& pairs,
@@ -334,6 +380,9 @@ void CorrespondenceMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
   const ordinary::Block& g = e.g;
   e.hold = call.hold_bonds;
   e.failure = failure_->next.data();
+  e.failure_now = failure_->read();
+  e.tau = m.step_dt;
+  e.vel = m.v.data();
   e.shape = shape_->now.data();
   e.force = force_->now.data();
   e.defgrad = defgrad_ ? defgrad_->now.data() : nullptr;
@@ -347,7 +396,6 @@ void CorrespondenceMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
   e.wk_next = work_ ? work_->write() : nullptr;
   e.sz_next = stretch_z_ ? stretch_z_->write() : nullptr;
   e.dm_next = jh2_damage_ ? jh2_damage_->write() : nullptr;
-  const int dim = dimension_;
 
   if (pass == 0) {
     // Bonds past their critical stretch are marked 2 (broken in pass 1, where their energy is
@@ -358,7 +406,7 @@ void CorrespondenceMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
 #pragma omp parallel for schedule(static)
     for (std::size_t i = g.begin; i < g.end; ++i) {
       Sums s;
-      double all = 0, kept = 0;
+      double all = 0, kept = 0, stiff = 0;
       for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
         const std::size_t j = g.nb[k];
         all += g.V[j];
@@ -377,23 +425,26 @@ void CorrespondenceMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
           }
         }
         kept += g.V[j];
-        if (!g.same(j)) continue;
+        if (!g.same(j)) {
+          stiff += spring_stiffness(g, j, g.weight(k), g.at(i, j));
+          continue;
+        }
         double xi[3], eta[3];
         bond_vectors(g.X, g.U, i, j, xi, eta);
         s.add(g.weight(k) * g.V[j], xi, eta);
       }
       Mat3 Kinv, H;
-      const bool ok = shape_of(s, dim, Kinv, H);
+      const int why = unstressed(s, all, kept, stiff, e.tau, Kinv, H);
       double reason = fail_now[i];
       if (reason == 0 && !e.hold) {
         const bool admissible = plastic_ ? classical::j2_admissible(plane_, H)
                                          : classical::svk_admissible(svk_, plane_, H);
-        if (!ok)
+        if (why == 1)
           reason = 1;
         else if (!admissible)
           reason = 2;
-        else if (all > 0 && 1.0 - kept / all > kMaxDamage)
-          reason = 3;
+        else if (why != 0)
+          reason = why;
       }
       fail_next[i] = reason;
       double* sh = e.shape + 19 * i;
@@ -401,7 +452,7 @@ void CorrespondenceMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
         sh[c] = Kinv.a[c];
         sh[9 + c] = H.a[c];
       }
-      sh[18] = ok ? 1.0 : 0.0;
+      sh[18] = why == 0 ? 1.0 : 0.0;
     }
     return;
   }
@@ -427,18 +478,29 @@ void CorrespondenceMaterial::compute_forces(Model& m, const BlockInfo& blk, cons
       }
       double* sh = e.shape + 19 * i;
       if (any) {
-        g.D[i] += node_energy(e, i, true) - node_energy(e, i, false);
+        // W with the broken bonds less W without them, less half the work that the change of
+        // the node's forces does over the step's increments (velocity Verlet's second half-kick
+        // takes the forces without them; docs/theory.md).
+        const NodeEnergy before = node_energy(e, i, true), after = node_energy(e, i, false);
+        g.D[i] += before.W - after.W - 0.5 * (before.dW - after.dW);
         Sums s;
+        double all = 0, kept = 0, stiff = 0;
         for (std::uint64_t k = g.off[i]; k < g.off[i + 1]; ++k) {
           if (g.intact[k] == 2) g.intact[k] = kBondBroken;
           const std::size_t j = g.nb[k];
-          if (!g.intact[k] || !g.same(j)) continue;
+          all += g.V[j];
+          if (!g.intact[k]) continue;
+          kept += g.V[j];
+          if (!g.same(j)) {
+            stiff += spring_stiffness(g, j, g.weight(k), g.at(i, j));
+            continue;
+          }
           double xi[3], eta[3];
           bond_vectors(g.X, g.U, i, j, xi, eta);
           s.add(g.weight(k) * g.V[j], xi, eta);
         }
         Mat3 Kinv, H;
-        const bool ok = shape_of(s, dim, Kinv, H);
+        const bool ok = unstressed(s, all, kept, stiff, e.tau, Kinv, H) == 0;
         for (int c = 0; c < 9; ++c) {
           sh[c] = Kinv.a[c];
           sh[9 + c] = H.a[c];

@@ -24,10 +24,15 @@
 //
 // Failure: bonds break at the critical stretch (given, or from G0 by the PMB relation); bonds to
 // other blocks are PMB springs of the pair's micromodulus and critical stretch. A node whose
-// shape tensor is singular, whose F is not admissible (not finite, det F <= 0), or whose damage
-// (1 - intact V / all V over its family) exceeds 0.85 (Peridynamics.jl's rule) has every breakable
-// bond within its block broken, at both ends in the same evaluation; the energy that leaves goes
-// to `dissipated`, and the node is reported in the output `node_failure` (1, 2, 3: the reason).
+// shape tensor is singular, whose F is not admissible (not finite, det F <= 0), whose damage
+// (1 - intact V / all V over its family) exceeds 0.85 (Peridynamics.jl's rule), or (explicit
+// runs) whose family has lost bonds and has a stable time step (setup's bound over the bonds
+// left) below the time step has every breakable bond within its block broken, at both ends in
+// the same evaluation; the node is reported in the output `node_failure` (1, 2, 3, 4: the
+// reason). A node that its neighbours' failure leaves so carries no classical stress in that
+// evaluation and fails in the next. The energy that leaves goes to `dissipated`: W with the bonds
+// less W without them, less half the work that the change of the node's forces does over the
+// step's increments (consistent with velocity Verlet, as for LPS).
 //
 // Passes: 0 breaks nothing yet: marks the bonds past their critical stretch, computes K^-1 and
 // F, decides the node's failure (exchanged); 1 breaks the marked bonds and those of failing
@@ -74,10 +79,36 @@ class CorrespondenceMaterial final : public Material {
   static constexpr double kMaxDamage = 0.85;
   // A shape tensor is singular when det(K) / (tr(K)/d)^d falls below this (d the dimension).
   static constexpr double kSingular = correspondence::kSingular;
+  // Damage 1 - kept / all (V over the node's family) past kMaxDamage.
+  static bool past_max_damage(double all, double kept) {
+    return all > 0 && 1.0 - kept / all > kMaxDamage;
+  }
 
  private:
   struct Eval;
-  double node_energy(const Eval& e, std::size_t i, bool with_marked) const;
+  // A node's energy density over a set of its bonds (with or without those marked to break in
+  // this evaluation), and its derivative along the step's displacement increment tau v.
+  struct NodeEnergy {
+    double W = 0, dW = 0;
+  };
+  NodeEnergy node_energy(const Eval& e, std::size_t i, bool with_marked) const;
+  // rho omega^2 of a family's stable time step 2/omega (setup's bound): springs is
+  // sum c w V/|xi| over its bonds to other blocks.
+  double rho_omega2(const correspondence::Sums& s, double springs) const {
+    return p_modulus_ * s.Q / classical::smallest_eigenvalue(s.K, dimension_) + 4.0 * k_zem_ * s.Q +
+           2.0 * springs;
+  }
+  // Why a family (its sums, all and kept V, springs as above) carries no classical stress: 0 it
+  // does; 1 K singular; 3 damage past kMaxDamage; 4 (tau > 0, the time step) a family that has
+  // lost bonds and whose stable time step 2/omega is below tau: velocity Verlet cannot follow
+  // it (docs/theory.md). K^-1 and H as shape_of gives them (0 where K is singular).
+  int unstressed(const correspondence::Sums& s, double all, double kept, double springs, double tau,
+                 classical::Mat3& Kinv, classical::Mat3& H) const {
+    if (!correspondence::shape_of(s, dimension_, Kinv, H)) return 1;
+    if (past_max_damage(all, kept)) return 3;
+    if (tau > 0 && kept < all && rho_omega2(s, springs) * tau * tau > 4.0 * density_) return 4;
+    return 0;
+  }
   bool respond(const Eval& e, std::size_t i, const classical::Mat3& F, classical::Response& r,
                bool commit) const;
 

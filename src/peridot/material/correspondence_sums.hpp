@@ -22,12 +22,14 @@ inline void bond_vectors(const double* X, const double* U, std::size_t i, std::s
   }
 }
 
-// Sums of a node's bonds: K (xx, yy, zz, xy, yz, xz) and N = sum q eta (x) xi (row-major), so
+// Sums of a node's bonds: K (xx, yy, zz, xy, yz, xz), N = sum q eta (x) xi (row-major) and Q, so
 // that H = F - I = N K^-1 (sum q y (x) xi = K + N): no displacement gives exactly H = 0.
 struct Sums {
   double K[6] = {0, 0, 0, 0, 0, 0};
   double N[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+  double Q = 0;  // sum q
   void add(double q, const double* xi, const double* eta) {
+    Q += q;
     const double a = q * xi[0], b = q * xi[1], c = q * xi[2];
     K[0] += a * xi[0];
     K[1] += b * xi[1];
