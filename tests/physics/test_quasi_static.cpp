@@ -301,10 +301,10 @@ void expect_sparser_preconditioner_matrix(const std::string& yaml, bool bond_bas
   for (std::size_t d = 0; d < n3; ++d) m.u[d] = 2e-5 * std::sin(1.7 * static_cast<double>(d) + 0.3);
   const ForceCall held{false, true};
   prob->compute_forces(held, nullptr);
-  const double dx = 1e-3, keep = 2 * dx;
+  const double dx = 1e-3, keep = 2 * dx;  // 2 of the block's spacings
   const Eigen::SparseMatrix<double> K = tangent_rows(m, prob->pairs, 0.0);
-  const Eigen::SparseMatrix<double> Kf = tangent_rows(m, prob->pairs, keep);
-  const Eigen::SparseMatrix<double> Kh = tangent_rows(m, prob->pairs, 3.1 * dx);  // past delta
+  const Eigen::SparseMatrix<double> Kf = tangent_rows(m, prob->pairs, 2.0);
+  const Eigen::SparseMatrix<double> Kh = tangent_rows(m, prob->pairs, 3.1);  // past delta
   EXPECT_EQ((Kh - K).norm(), 0.0);
   EXPECT_LT(Kf.nonZeros(), K.nonZeros() / 2) << "the radius must leave most entries out";
   double far_entry = 0;
@@ -345,6 +345,30 @@ void expect_sparser_preconditioner_matrix(const std::string& yaml, bool bond_bas
 TEST(Tangent, SparserPreconditionerMatrixLeavesTheFarBondsOut) {
   expect_sparser_preconditioner_matrix(kBlock3 + "materials:\n  m: " + kPmb + "\n", true);
   expect_sparser_preconditioner_matrix(kBlock3 + "materials:\n  m: " + kLps + "\n", false);
+}
+
+// The deck's preconditioner_radius reaches the solver's options; its default is 2 spacings,
+// raised where the jitter puts nearest neighbours farther than that.
+TEST(QuasiStatic, PreconditionerRadiusReachesTheKrylovOptions) {
+  auto radius = [](const std::string& disc, const std::string& key) {
+    const std::string deck = "discretization: {spacing: 1.0e-3, horizon_factor: 3.015" + disc +
+                             "}\n"
+                             "blocks:\n  - {name: b, material: m, shape: {box: {min: [0, 0, 0], "
+                             "max: [0.006, 0.005, 0.004]}}}\n"
+                             "materials:\n  m: " +
+                             kPmb +
+                             "\nnode_sets: {left: {block: b, box: {min: [0, 0, 0], max: [0.001, "
+                             "0.005, 0.004]}}}\n"
+                             "boundary_conditions: [{node_set: left, displacement: {x: \"1e-6 * "
+                             "t\"}}]\n"
+                             "solver: {type: quasi_static, steps: 1, method: newton_krylov" +
+                             key + "}\n";
+    const config::Config cfg = config::parse_deck(deck, "radius.yaml", ".");
+    return quasi_static_options(cfg.solver, 1).krylov.radius_spacings;
+  };
+  EXPECT_EQ(radius("", ""), 2.0);
+  EXPECT_EQ(radius("", ", preconditioner_radius: 3"), 3.0);
+  EXPECT_NEAR(radius(", jitter: 0.4", ""), 1 + 2 * std::sqrt(3.0) * 0.4, 1e-12);
 }
 
 // A state that is NaN (here the volume of a node next to the fixed end, which makes its

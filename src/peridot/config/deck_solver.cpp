@@ -1,6 +1,9 @@
 // The deck's solver section: explicit time stepping or quasi-static load steps.
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "peridot/config/deck_sections.hpp"
 
 namespace peridot::config::deck {
@@ -36,11 +39,20 @@ void parse_quasi_static(const MapReader& s, Config& c) {
                        did_you_mean(q.preconditioner, {"gamg", "bjacobi"})));
   if (q.method != "newton_krylov" && s.has("preconditioner"))
     s.fail("preconditioner", "applies to method newton_krylov only");
-  q.preconditioner_radius = s.positive("preconditioner_radius", 2.0);
-  if (q.preconditioner_radius < 1)
+  // A jittered nearest neighbour lies up to 1 + 2 sqrt(3) jitter spacings away: the radius
+  // keeps every one (the default 2 is raised to that where the jitter asks).
+  const double nearest = 1.0 + 2.0 * std::sqrt(3.0) * c.discretization.jitter;
+  q.preconditioner_radius = s.positive("preconditioner_radius", std::max(2.0, nearest));
+  if (q.preconditioner_radius < nearest)
     s.fail(
         "preconditioner_radius",
-        fmt::format("expected a number of lattice spacings >= 1 (the nearest neighbours), got {}",
+        fmt::format("expected a number of lattice spacings >= {:.4g} (the nearest neighbours{}), "
+                    "got {}",
+                    nearest,
+                    c.discretization.jitter > 0
+                        ? fmt::format(" at discretization.jitter {}: 1 + 2 sqrt(3) jitter",
+                                      c.discretization.jitter)
+                        : std::string(),
                     q.preconditioner_radius));
   if (q.method != "newton_krylov" && s.has("preconditioner_radius"))
     s.fail("preconditioner_radius", "applies to method newton_krylov only");

@@ -229,24 +229,6 @@ std::vector<StateField> CorrespondenceMaterial::state_fields() const {
   return out;
 }
 
-void CorrespondenceMaterial::bind(MaterialState& state, std::size_t block) {
-  failure_ = &state.at("node_failure", block);
-  shape_ = &state.at("shape_inverse", block);
-  force_ = &state.at("force_tensor", block);
-  stress_ = &state.at("stress", block);
-  von_mises_ = &state.at("von_mises_stress", block);
-  // What only some variants declare (per-node arrays are shared by name across blocks, so bind
-  // only what this block declared).
-  defgrad_ = control_ == Control::Peridigm ? &state.at("displacement_gradient", block) : nullptr;
-  cp_ = plastic_ ? &state.at("plastic_deformation", block) : nullptr;
-  eqps_ = plastic_ ? &state.at("plastic_strain", block) : nullptr;
-  work_ = plastic_ ? &state.at("plastic_work", block) : nullptr;
-  stretch_z_ = plastic_ && plane_ == classical::Plane::Stress
-                   ? &state.at("thickness_stretch", block)
-                   : nullptr;
-  jh2_damage_ = jh2_ ? &state.at("jh2_damage", block) : nullptr;
-}
-
 using namespace correspondence;
 
 struct CorrespondenceMaterial::Eval {

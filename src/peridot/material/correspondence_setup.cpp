@@ -95,7 +95,24 @@ double CorrespondenceMaterial::stable_time_step(double elastic_bound) const {
   return dt_ > 0 ? dt_ : elastic_bound;
 }
 
-// What one evaluation of a block reads and writes. The per-node scratch `shape` holds K^-1 (9),
-// H = F - I (9) and 1 where K is invertible; `force` holds B (9).
+// The state arrays of this block (material/correspondence.cpp's evaluations: the per-node scratch
+// `shape` holds K^-1 (9), H = F - I (9) and 1 where K is invertible; `force` holds B (9)).
+void CorrespondenceMaterial::bind(MaterialState& state, std::size_t block) {
+  failure_ = &state.at("node_failure", block);
+  shape_ = &state.at("shape_inverse", block);
+  force_ = &state.at("force_tensor", block);
+  stress_ = &state.at("stress", block);
+  von_mises_ = &state.at("von_mises_stress", block);
+  // What only some variants declare (per-node arrays are shared by name across blocks, so bind
+  // only what this block declared).
+  defgrad_ = control_ == Control::Peridigm ? &state.at("displacement_gradient", block) : nullptr;
+  cp_ = plastic_ ? &state.at("plastic_deformation", block) : nullptr;
+  eqps_ = plastic_ ? &state.at("plastic_strain", block) : nullptr;
+  work_ = plastic_ ? &state.at("plastic_work", block) : nullptr;
+  stretch_z_ = plastic_ && plane_ == classical::Plane::Stress
+                   ? &state.at("thickness_stretch", block)
+                   : nullptr;
+  jh2_damage_ = jh2_ ? &state.at("jh2_damage", block) : nullptr;
+}
 
 }  // namespace peridot

@@ -96,7 +96,6 @@ struct NewtonKrylov::Impl {
   Shell shell;
   bool valid = false;
   long base_iterations = 0;
-  double keep_radius = 0;  // the preconditioner's bonds (0: all)
 
   ~Impl() {
     PetscBool done = PETSC_TRUE;
@@ -112,7 +111,7 @@ struct NewtonKrylov::Impl {
   // The preconditioner's matrix at the model's state.
   void assemble(const Model& m, const BondPairs& pairs) {
     std::vector<std::vector<Eigen::Triplet<double>>> rows;
-    assemble_tangent_rows(m, pairs, row_index, col_index, false, rows, keep_radius);
+    assemble_tangent_rows(m, pairs, row_index, col_index, false, rows, opts.radius_spacings);
     // The prescribed rows' scale: the mean diagonal over every rank.
     double diag = 0, count = 0;
     for (const auto& r : rows)
@@ -209,11 +208,12 @@ struct NewtonKrylov::Impl {
     check(PCSetOptionsPrefix(inner, "qs_inner_"), "PCSetOptionsPrefix");
     // GAMG smooths each level with one Chebyshev step, not PETSc's two, unless PETSC_OPTIONS
     // says otherwise: a V-cycle then costs 3 products with the finest matrix instead of 5, for
-    // about 10% more GMRES iterations (docs/performance.md).
+    // about as many GMRES iterations per Newton iteration with the sparser matrix (the 3D
+    // SEN(B): 15.3 before and after; docs/performance.md).
     PetscBool given = PETSC_FALSE;
     check(PetscOptionsHasName(nullptr, "qs_inner_", "-mg_levels_ksp_max_it", &given),
           "PetscOptionsHasName");
-    if (!given)
+    if (!given && opts.preconditioner == KrylovOptions::Preconditioner::Gamg)
       check(PetscOptionsSetValue(nullptr, "-qs_inner_mg_levels_ksp_max_it", "1"),
             "PetscOptionsSetValue");
     check(PCSetFromOptions(inner), "PCSetFromOptions");
@@ -226,11 +226,6 @@ NewtonKrylov::NewtonKrylov(const Model& m, const std::vector<std::uint8_t>& fixe
   initialize_petsc();
   Impl& I = *impl_;
   I.opts = opts;
-  if (opts.radius_spacings > 0) {
-    double spacing = std::numeric_limits<double>::infinity();
-    for (const auto& blk : m.blocks) spacing = std::min(spacing, blk.spacing);
-    if (std::isfinite(spacing) && spacing > 0) I.keep_radius = opts.radius_spacings * spacing;
-  }
   const std::size_t n = m.num_nodes;
   I.fixed.assign(fixed.begin(), fixed.begin() + static_cast<std::ptrdiff_t>(3 * n));
   I.n_local = static_cast<PetscInt>(3 * n);

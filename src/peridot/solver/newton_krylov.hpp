@@ -17,7 +17,7 @@
 //   number (received through the halo). It leaves out the coupling through a neighbour's
 //   dilatation (LPS): that 2 delta stencil would take ten times the memory, and a ghost's
 //   family is not on its neighbour's rank. It is sparser than the tangent: a bond longer than
-//   KrylovOptions::radius_spacings lattice spacings couples nothing in it (its rows still sum
+//   KrylovOptions::radius_spacings block spacings couples nothing in it (its rows still sum
 //   to zero; tangent.hpp). PETSc's GAMG (smoothed aggregation, the rigid-body modes from the
 //   nodes' positions, one Chebyshev step per level unless PETSC_OPTIONS says otherwise) or
 //   block Jacobi (ILU(0) on each rank's block) works on it.
@@ -42,8 +42,8 @@ namespace peridot {
 struct KrylovOptions {
   enum class Preconditioner { Gamg, BlockJacobi };
   Preconditioner preconditioner = Preconditioner::Gamg;
-  // The preconditioner's matrix keeps the bonds no longer than this many of the model's
-  // smallest lattice spacing (0: all of them); the operator keeps every bond.
+  // The preconditioner's matrix keeps the bonds no longer than this many of the larger of their
+  // two ends' block spacings (0: all of them); the operator keeps every bond.
   double radius_spacings = 2.0;
 };
 

@@ -93,7 +93,7 @@ void assemble_tangent_rows(const Model& m, const BondPairs& pairs,
                            const std::vector<std::int64_t>& row_index,
                            const std::vector<std::int64_t>& col_index, bool neighbour_dilatation,
                            std::vector<std::vector<Eigen::Triplet<double>>>& rows,
-                           double keep_radius) {
+                           double keep_spacings) {
   const std::size_t n = m.num_nodes;
   const bool one_process = par::size() == 1;
   const auto& off = m.families.offset;
@@ -155,15 +155,18 @@ void assemble_tangent_rows(const Model& m, const BondPairs& pairs,
     if (c < m.num_local()) return A[c];
     return pairs.state_a[m.block[j]] * m.inverse_weighted_volume[j];
   };
-  // A bond the preconditioner's sparser matrix leaves out (keep_radius), by its reference
-  // length: x of the neighbour itself (an image's own position, not its source's).
-  const double keep2 = keep_radius * keep_radius * (1 + 1e-9);
+  // A bond the preconditioner's sparser matrix leaves out (keep_spacings), by its reference
+  // length (x of the neighbour itself: an image's own position, not its source's) against the
+  // larger of its ends' block spacings. Symmetric in i and j, so both ends and both ranks agree.
   auto far = [&](std::size_t i, std::size_t j) {
-    if (keep_radius <= 0) return false;
+    if (keep_spacings <= 0) return false;
+    const double spacing =
+        std::max(m.blocks[m.block[i]].spacing, m.blocks[m.block[j]].spacing) * keep_spacings;
+    if (!(spacing > 0)) return false;
     double r2 = 0;
     for (int c = 0; c < 3; ++c)
       r2 += (m.x[3 * j + c] - m.x[3 * i + c]) * (m.x[3 * j + c] - m.x[3 * i + c]);
-    return r2 > keep2;
+    return r2 > spacing * spacing * (1 + 1e-9);
   };
   auto add_theta_gradient = [&](RowAccumulator& acc, std::size_t owner, const double h[3]) {
     double self[3] = {0, 0, 0};

@@ -25,16 +25,16 @@ namespace peridot {
 // column of dof (l, c) of any local node (owned or ghost); -1 leaves a row or column out.
 // neighbour_dilatation: the coupling through a neighbour j's dilatation (the 2 delta stencil of
 // LPS); it needs j's family, so it is left out for ghosts, and everywhere when false.
-// keep_radius > 0 (a preconditioner's sparser matrix): a bond longer than this (reference
-// length, 1e-9 relative slack) couples nothing. Its stiffness leaves both its off-diagonal block
-// and its share of the diagonal, so each row still sums to zero (the rigid translations stay in
-// the null space); it still counts in the dilatations and in a state node's coefficient of its
-// own dilatation. 0 keeps every bond (the tangent).
+// keep_spacings > 0 (a preconditioner's sparser matrix): a bond longer than this many of the
+// larger of its two ends' block spacings (reference length, 1e-9 relative slack) couples nothing.
+// Its stiffness leaves both its off-diagonal block and its share of the diagonal, so each row still
+// sums to zero (the rigid translations stay in the null space); it still counts in the dilatations
+// and in a state node's coefficient of its own dilatation. 0 keeps every bond (the tangent).
 void assemble_tangent_rows(const Model& m, const BondPairs& pairs,
                            const std::vector<std::int64_t>& row_index,
                            const std::vector<std::int64_t>& col_index, bool neighbour_dilatation,
                            std::vector<std::vector<Eigen::Triplet<double>>>& rows,
-                           double keep_radius = 0.0);
+                           double keep_spacings = 0.0);
 
 // One process: K over the free dofs.
 // free_index[3 i + c]: the row of dof (i, c), or -1 when prescribed; n_free rows in all.
