@@ -614,6 +614,32 @@ TEST(Correspondence, EnergyBalanceClosesThroughBondBreaking) {
   EXPECT_LT(worst, 1.5e-2 * e0);
 }
 
+TEST(Correspondence, PreCrackedFamiliesAreNotFailedAsUnstable) {
+  // node_failure 4 tests a family that has lost bonds against the run's time step, and setup's
+  // time step is taken over whole families: pre-cracks that cut families (one through the
+  // middle, one leaving a slab of two rows under a face) in a jittered body that breaks nothing
+  // must fail no node there, at the default safety factor.
+  const std::string rest =
+      "precracks:\n"
+      "  - rectangle: {corner: [0.015, -0.001, -0.001], edge1: [0, 0.011, 0], edge2: [0, 0, "
+      "0.008]}\n"
+      "  - rectangle: {corner: [-0.001, 0.002, -0.001], edge1: [0.04, 0, 0], edge2: [0, 0, "
+      "0.008]}\n"
+      "initial_conditions: [{block: b, velocity: [\"20*(x-0.015)/0.015\", 0, 0]}]\n"
+      "solver: {final_time: 1.0}\n";
+  auto prob =
+      test::problem_from_yaml(box_deck(30, 20, 6, material(), ", jitter: 0.05, seed: 3", rest));
+  Model& m = prob->model;
+  ExplicitSolver solver = test::explicit_solver(*prob);
+  solver.initialize(true);
+  for (int s = 0; s < 40; ++s) solver.step(true);
+  const double* fail = m.state.find("node_failure", 0)->read();
+  std::size_t failed = 0;
+  for (std::size_t i = 0; i < m.num_nodes; ++i) failed += fail[i] != 0;
+  EXPECT_GT(count_broken(m), 0u);  // the pre-cracks
+  EXPECT_EQ(failed, 0u);
+}
+
 TEST(Correspondence, NodeWithSingularShapeTensorIsFailedAndReported) {
   // A pre-crack at x = 1 mm cuts the layer of nodes at x = 0.5 mm off the block: their bonds lie
   // in one plane, K is singular, and at the first evaluation every bond of theirs breaks (both
