@@ -294,7 +294,10 @@ Eigen::SparseMatrix<double> tangent_rows(const Model& m, const BondPairs& pairs,
   return K;
 }
 
-void expect_sparser_preconditioner_matrix(const std::string& yaml, bool bond_based) {
+// positions: check that no entry joins nodes farther apart than the radius (not in a periodic
+// cell, whose columns are the images' sources across the cell).
+void expect_sparser_preconditioner_matrix(const std::string& yaml, bool bond_based,
+                                          bool positions = true) {
   auto prob = test::problem_from_yaml(yaml);
   Model& m = prob->model;
   const std::size_t n3 = 3 * m.num_nodes;
@@ -316,7 +319,9 @@ void expect_sparser_preconditioner_matrix(const std::string& yaml, bool bond_bas
       for (int c = 0; c < 3; ++c) r2 += std::pow(m.x[3 * j + c] - m.x[3 * i + c], 2);
       if (r2 > keep * keep * (1 + 1e-6)) far_entry = std::max(far_entry, std::abs(it.value()));
     }
-  EXPECT_EQ(far_entry, 0.0);
+  if (positions) {
+    EXPECT_EQ(far_entry, 0.0);
+  }
   // Rows sum to zero over each component's columns: K times a rigid translation.
   double largest = 0;
   std::vector<double> row_sum(3 * n3, 0.0);  // [3 row + c]
@@ -345,6 +350,14 @@ void expect_sparser_preconditioner_matrix(const std::string& yaml, bool bond_bas
 TEST(Tangent, SparserPreconditionerMatrixLeavesTheFarBondsOut) {
   expect_sparser_preconditioner_matrix(kBlock3 + "materials:\n  m: " + kPmb + "\n", true);
   expect_sparser_preconditioner_matrix(kBlock3 + "materials:\n  m: " + kLps + "\n", false);
+  // A periodic cell: a bond to an image is measured by the image's own position (its source
+  // across the cell is far, the image near).
+  const std::string periodic =
+      "discretization: {spacing: 1.0e-3, horizon_factor: 3.015, periodic: [x]}\n"
+      "blocks:\n  - {name: b, material: m, shape: {box: {min: [0, 0, 0], max: [0.008, 0.005, "
+      "0.004]}}}\n"
+      "solver: {type: explicit, final_time: 1.0e-6}\n";
+  expect_sparser_preconditioner_matrix(periodic + "materials:\n  m: " + kPmb + "\n", true, false);
 }
 
 // The deck's preconditioner_radius reaches the solver's options; its default is 2 spacings,
