@@ -304,24 +304,31 @@ void expect_sparser_preconditioner_matrix(const std::string& yaml, bool bond_bas
   for (std::size_t d = 0; d < n3; ++d) m.u[d] = 2e-5 * std::sin(1.7 * static_cast<double>(d) + 0.3);
   const ForceCall held{false, true};
   prob->compute_forces(held, nullptr);
-  const double dx = 1e-3, keep = 2 * dx;  // 2 of the block's spacings
+  // 2 of the larger of the two ends' block spacings.
+  auto keep2 = [&](std::size_t i, std::size_t j) {
+    const double keep = 2 * std::max(m.blocks[m.block[i]].spacing, m.blocks[m.block[j]].spacing);
+    return keep * keep;
+  };
   const Eigen::SparseMatrix<double> K = tangent_rows(m, prob->pairs, 0.0);
   const Eigen::SparseMatrix<double> Kf = tangent_rows(m, prob->pairs, 2.0);
   const Eigen::SparseMatrix<double> Kh = tangent_rows(m, prob->pairs, 3.1);  // past delta
   EXPECT_EQ((Kh - K).norm(), 0.0);
   EXPECT_LT(Kf.nonZeros(), K.nonZeros() / 2) << "the radius must leave most entries out";
   double far_entry = 0;
+  std::vector<std::uint8_t> coupled(m.num_nodes, 0);  // a row with an off-diagonal block
   for (int k = 0; k < Kf.outerSize(); ++k)
     for (Eigen::SparseMatrix<double>::InnerIterator it(Kf, k); it; ++it) {
       const auto i = static_cast<std::size_t>(it.row() / 3),
                  j = static_cast<std::size_t>(it.col() / 3);
       double r2 = 0;
       for (int c = 0; c < 3; ++c) r2 += std::pow(m.x[3 * j + c] - m.x[3 * i + c], 2);
-      if (r2 > keep * keep * (1 + 1e-6)) far_entry = std::max(far_entry, std::abs(it.value()));
+      if (r2 > keep2(i, j) * (1 + 1e-6)) far_entry = std::max(far_entry, std::abs(it.value()));
+      if (i != j) coupled[i] = 1;
     }
   if (positions) {
     EXPECT_EQ(far_entry, 0.0);
   }
+  EXPECT_EQ(std::count(coupled.begin(), coupled.end(), 0), 0) << "a node kept no neighbour";
   // Rows sum to zero over each component's columns: K times a rigid translation.
   double largest = 0;
   std::vector<double> row_sum(3 * n3, 0.0);  // [3 row + c]
@@ -341,7 +348,7 @@ void expect_sparser_preconditioner_matrix(const std::string& yaml, bool bond_bas
         const std::size_t j = m.families.neighbor[k];
         double r2 = 0;
         for (int c = 0; c < 3; ++c) r2 += std::pow(m.x[3 * j + c] - m.x[3 * i + c], 2);
-        if (r2 > keep * keep * (1 + 1e-9)) m.intact[k] = 0;
+        if (r2 > keep2(i, j) * (1 + 1e-9)) m.intact[k] = 0;
       }
     EXPECT_EQ((tangent_rows(m, prob->pairs, 0.0) - Kf).norm(), 0.0);
   }
@@ -358,6 +365,18 @@ TEST(Tangent, SparserPreconditionerMatrixLeavesTheFarBondsOut) {
       "0.004]}}}\n"
       "solver: {type: explicit, final_time: 1.0e-6}\n";
   expect_sparser_preconditioner_matrix(periodic + "materials:\n  m: " + kPmb + "\n", true, false);
+  // Two blocks of spacings 3 and 1 mm: the radius counts in the larger of a bond's two ends'
+  // spacings, so the coarse block keeps its nearest neighbours (in the smallest spacing, 2 mm,
+  // it would keep none).
+  const std::string two =
+      "discretization: {spacing: 1.0e-3, horizon_factor: 3.015}\n"
+      "blocks:\n"
+      "  - {name: c, material: m, spacing: 3.0e-3, shape: {box: {min: [0, 0, 0], max: [0.012, "
+      "0.009, 0.009]}}}\n"
+      "  - {name: f, material: m, shape: {box: {min: [0.012, 0, 0], max: [0.018, 0.009, "
+      "0.009]}}}\n"
+      "solver: {type: explicit, final_time: 1.0e-6}\n";
+  expect_sparser_preconditioner_matrix(two + "materials:\n  m: " + kPmb + "\n", true);
 }
 
 // The deck's preconditioner_radius reaches the solver's options; its default is 2 spacings,
