@@ -92,8 +92,8 @@ class CorrespondenceMaterial final : public Material {
     double W = 0, dW = 0;
   };
   NodeEnergy node_energy(const Eval& e, std::size_t i, bool with_marked) const;
-  // rho omega^2 of a family's stable time step 2/omega (setup's bound): springs is
-  // sum c w V/|xi| over its bonds to other blocks.
+  // rho omega^2 of a family's stable time step 2/omega (setup's bound, also node_failure 4's):
+  // springs is sum c w V/|xi| over its bonds to other blocks.
   double rho_omega2(const correspondence::Sums& s, double springs) const {
     return p_modulus_ * s.Q / classical::smallest_eigenvalue(s.K, dimension_) + 4.0 * k_zem_ * s.Q +
            2.0 * springs;

@@ -27,7 +27,7 @@ void CorrespondenceMaterial::setup(const Model& m, const BondPairs& pairs, std::
 #pragma omp parallel for schedule(static) reduction(+ : singular) reduction(min : first, dt)
   for (std::size_t i = blk.begin; i < blk.end; ++i) {
     Sums s;
-    double Q = 0, springs = 0;
+    double springs = 0;
     for (std::uint64_t k = off[i]; k < off[i + 1]; ++k) {
       const std::size_t j = nb[k];
       const double w = m.bond_scale.empty() ? 1.0 : m.bond_scale[k];
@@ -37,9 +37,7 @@ void CorrespondenceMaterial::setup(const Model& m, const BondPairs& pairs, std::
         springs += pairs.c_of(block, m.block[j]) * w * m.volume[j] / std::sqrt(dot3(xi, xi));
         continue;
       }
-      const double q = w * m.volume[j];
-      s.add(q, xi, zeros);
-      Q += q;
+      s.add(w * m.volume[j], xi, zeros);
     }
     Mat3 Kinv, H;
     if (!shape_of(s, m.dimension, Kinv, H)) {
@@ -51,10 +49,7 @@ void CorrespondenceMaterial::setup(const Model& m, const BondPairs& pairs, std::
     // operator (|s(k)|^2 <= Q / lambda_min(K)); + 4 k Q: the control, whose energy is at most
     // that of springs k between the nodes; + 2 sum c w V/|xi|: the springs to other blocks, as
     // the Silling-Askari bound counts them.
-    const double w2 = (p_modulus_ * Q / classical::smallest_eigenvalue(s.K, m.dimension) +
-                       4.0 * k_zem_ * Q + 2.0 * springs) /
-                      m.density[i];
-    dt = std::min(dt, 2.0 / std::sqrt(w2));
+    dt = std::min(dt, 2.0 / std::sqrt(rho_omega2(s, springs) / m.density[i]));
   }
   singular = par::sum(singular);
   if (singular > 0) {
